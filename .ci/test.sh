@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# Every check: formatting, clippy, Rust tests (heavy ones in release), Python validation.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cargo fmt --all -- --check
+cargo clippy --workspace --all-targets -- -D warnings
+cargo test --workspace
+cargo test --workspace --release -- --ignored
+if [ -d validation ] && ls validation/test_*.py >/dev/null 2>&1; then
+  cargo build --release --bin magsheet
+  MAGSHEET_BIN="$PWD/target/release/magsheet" validation/.venv/bin/python -m pytest -q validation
+fi

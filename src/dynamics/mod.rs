@@ -1,0 +1,1 @@
+//! dynamics (to be filled).

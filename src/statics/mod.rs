@@ -1,0 +1,1 @@
+//! statics (to be filled).
