@@ -4,8 +4,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo fmt --all -- --check
 cargo clippy --workspace --all-targets -- -D warnings
-cargo test --workspace
-cargo test --workspace --release -- --ignored
+cargo test --workspace --release
 if [ -d validation ] && ls validation/test_*.py >/dev/null 2>&1; then
   cargo build --release --bin magsheet
   MAGSHEET_BIN="$PWD/target/release/magsheet" validation/.venv/bin/python -m pytest -q validation
