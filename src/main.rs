@@ -1,8 +1,20 @@
-//! The `magsheet` command line.
+//! The `magsheet` command line. Each subcommand lives in its own file under `src/cli/`; this file
+//! only dispatches and reports errors (the error's chain of causes, no backtrace).
+use std::process::ExitCode;
+
 use clap::{Parser, Subcommand};
 
+mod cli;
+
 #[derive(Parser)]
-#[command(name = "magsheet", version, about = "Simulate millimetre-scale soft magnetic swimming sheets")]
+#[command(
+    name = "magsheet",
+    version,
+    about = "Simulate millimetre-scale soft magnetic swimming sheets",
+    long_about = "Simulate millimetre-scale soft magnetic swimming sheets: elastomer sheets with a \
+                  sinusoidal magnetization that a rotating uniform field bends into a travelling \
+                  wave. Without a subcommand, runs the built-in default scene."
+)]
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
@@ -10,15 +22,20 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Print the linked SUNDIALS version.
+    /// Print version, linked libraries and build information.
     Info,
 }
 
-fn main() {
+fn main() -> ExitCode {
     let cli = Cli::parse();
-    match cli.command {
-        Some(Command::Info) | None => {
-            println!("magsheet {} (SUNDIALS {})", env!("CARGO_PKG_VERSION"), solver_ffi::sundials_version());
+    let result = match cli.command {
+        Some(Command::Info) | None => cli::info::run(),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            cli::report_error(e.as_ref());
+            ExitCode::FAILURE
         }
     }
 }

@@ -1,0 +1,15 @@
+//! Subcommands of the `magsheet` binary, one file each.
+pub mod info;
+
+/// What a subcommand returns: any library error, reported by `main` without a backtrace.
+pub type CliResult = Result<(), Box<dyn std::error::Error>>;
+
+/// Prints an error and its chain of causes on stderr.
+pub fn report_error(e: &dyn std::error::Error) {
+    eprintln!("error: {e}");
+    let mut source = e.source();
+    while let Some(cause) = source {
+        eprintln!("  caused by: {cause}");
+        source = cause.source();
+    }
+}
