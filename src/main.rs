@@ -24,12 +24,21 @@ struct Cli {
 enum Command {
     /// Print version, linked libraries and build information.
     Info,
+    /// Equilibrium shapes per field direction and their TWC analysis.
+    Statics(cli::statics::Args),
+    /// The seed's Table 1 recomputed beside the seed's values.
+    Table1(cli::table1::Args),
+    /// Young-Laplace meniscus table and its linear fit against the seed's Eq. 16.
+    Meniscus(cli::meniscus::Args),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Some(Command::Info) | None => cli::info::run(),
+        Some(Command::Statics(a)) => cli::statics::run(a),
+        Some(Command::Table1(a)) => cli::table1::run(a),
+        Some(Command::Meniscus(a)) => cli::meniscus::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

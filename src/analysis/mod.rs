@@ -1,1 +1,2 @@
-//! analysis (to be filled).
+//! Observers of computed shapes: the travelling-wave-component analysis ([`twc`]).
+pub mod twc;

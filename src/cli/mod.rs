@@ -1,5 +1,8 @@
 //! Subcommands of the `magsheet` binary, one file each.
 pub mod info;
+pub mod meniscus;
+pub mod statics;
+pub mod table1;
 
 /// What a subcommand returns: any library error, reported by `main` without a backtrace.
 pub type CliResult = Result<(), Box<dyn std::error::Error>>;

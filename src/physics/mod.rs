@@ -1,1 +1,16 @@
-//! physics (to be filled).
+//! Physics terms, one idea per module (DESIGN.md section 2). Angles are measured from +x
+//! towards +z (counter-clockwise); couples are positive counter-clockwise, forces positive along
+//! +x and +z (up). SI units throughout.
+//!
+//! - [`field`]: the applied uniform field program B(t) (constant, rotating, steering, ramp);
+//! - [`magnetization`]: the programmed magnetization angle in the material frame (seed Eq. 1);
+//! - [`magnetic_couple`]: the couple per length A M |B| sin(beta) (seed Eq. 2);
+//! - [`elasticity`]: the bending law of the planar Kirchhoff rod (seed Eq. 14);
+//! - [`meniscus`]: the surface-tension angle theta_t(h) (seed Eqs. 15, 16);
+//! - [`interface`]: buoyancy and surface-tension loads on a floating sheet (seed Eqs. 3-6).
+pub mod elasticity;
+pub mod field;
+pub mod interface;
+pub mod magnetic_couple;
+pub mod magnetization;
+pub mod meniscus;

@@ -1,0 +1,120 @@
+//! The applied uniform field B(t) = B_s x_hat + r(t) |B_a| (cos a(t), sin a(t)) (DESIGN sec. 2,
+//! seed 3.1.5): actuation field B_a of magnitude |B_a| at angle a(t) (constant, or
+//! a0 + sense * 2 pi f t for a rotating field), steering field B_s along +x, ramp factor
+//! r(t) = min(1, t / t_ramp) (1 without ramp).
+use std::f64::consts::PI;
+
+use crate::scene::{FieldKind, FieldSpec};
+
+/// A field as a function of time.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FieldProgram {
+    /// |B_a|, T.
+    pub magnitude: f64,
+    /// Angle at t = 0, rad.
+    pub angle0: f64,
+    /// d angle / dt, rad/s (signed; 0 for a constant field).
+    pub angular_velocity: f64,
+    /// B_s along +x, T.
+    pub steering: f64,
+    /// Ramp-up time, s.
+    pub ramp: Option<f64>,
+}
+
+impl FieldProgram {
+    /// The program a scene describes.
+    pub fn from_spec(spec: &FieldSpec) -> FieldProgram {
+        let (angle0, angular_velocity) = match spec.kind {
+            FieldKind::Constant { angle } => (angle, 0.0),
+            FieldKind::Rotating { frequency, sense } => (0.0, sense.sign() * 2.0 * PI * frequency),
+        };
+        FieldProgram {
+            magnitude: spec.magnitude,
+            angle0,
+            angular_velocity,
+            steering: spec.steering,
+            ramp: spec.ramp,
+        }
+    }
+
+    /// A constant field of `magnitude` T at `angle` rad, no steering.
+    pub fn constant(magnitude: f64, angle: f64) -> FieldProgram {
+        FieldProgram {
+            magnitude,
+            angle0: angle,
+            angular_velocity: 0.0,
+            steering: 0.0,
+            ramp: None,
+        }
+    }
+
+    /// The scene's field frozen at actuation angle `angle` (statics), steering kept, no ramp.
+    pub fn frozen(spec: &FieldSpec, angle: f64) -> FieldProgram {
+        FieldProgram {
+            magnitude: spec.magnitude,
+            angle0: angle,
+            angular_velocity: 0.0,
+            steering: spec.steering,
+            ramp: None,
+        }
+    }
+
+    /// Actuation angle a(t), rad.
+    pub fn angle(&self, t: f64) -> f64 {
+        self.angle0 + self.angular_velocity * t
+    }
+
+    /// [Bx, Bz] at time t, T.
+    pub fn b(&self, t: f64) -> [f64; 2] {
+        let r = match self.ramp {
+            Some(tr) if t < tr => (t / tr).max(0.0),
+            _ => 1.0,
+        };
+        let a = self.angle(t);
+        [
+            self.steering + r * self.magnitude * a.cos(),
+            r * self.magnitude * a.sin(),
+        ]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::Sense;
+
+    #[test]
+    fn rotating_field_turns_with_its_sense() {
+        let spec = FieldSpec {
+            kind: FieldKind::Rotating {
+                frequency: 40.0,
+                sense: Sense::Ccw,
+            },
+            magnitude: 9e-3,
+            steering: 2e-3,
+            angles: 10,
+            ramp: None,
+        };
+        let f = FieldProgram::from_spec(&spec);
+        // A quarter period later a ccw field points along +z (plus steering along x).
+        let b = f.b(1.0 / 160.0);
+        assert!((b[0] - 2e-3).abs() < 1e-15 && (b[1] - 9e-3).abs() < 1e-15);
+        let cw = FieldProgram::from_spec(&FieldSpec {
+            kind: FieldKind::Rotating {
+                frequency: 40.0,
+                sense: Sense::Cw,
+            },
+            ..spec
+        });
+        assert!((cw.b(1.0 / 160.0)[1] + 9e-3).abs() < 1e-15);
+    }
+
+    #[test]
+    fn ramp_scales_the_actuation_field_only() {
+        let mut f = FieldProgram::constant(1.0, 0.0);
+        f.ramp = Some(2.0);
+        f.steering = 0.5;
+        assert_eq!(f.b(1.0), [1.0, 0.0]);
+        assert_eq!(f.b(3.0), [1.5, 0.0]);
+    }
+}

@@ -1,0 +1,59 @@
+//! Magnetic couple per unit length (seed Eq. 2, Algorithm 1 lines 10-11):
+//!
+//!   m(s) = A M |B| sin(beta),  beta = angle(B) - (theta(s) + phi(s)),
+//!
+//! A = W T the cross-section, M the magnetization magnitude, theta the tangent angle of the
+//! deformed sheet, phi(s) the programmed angle ([`super::magnetization`]). Written as the planar
+//! cross product m = A (M_x B_z - M_z B_x) with M = M (cos(theta+phi), sin(theta+phi)): positive
+//! (counter-clockwise) when B is ahead of the local moment, so the couple turns the moment
+//! towards B. Its derivative dm/dtheta = -A M |B| cos(beta) is what makes the couple follow the
+//! deformed slope (the sheet "leans into" or "away from" the field).
+use super::magnetization::MagnetizationProfile;
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MagneticCouple {
+    /// A M, A m (cross-section times magnetization).
+    pub area_times_m: f64,
+    pub profile: MagnetizationProfile,
+}
+
+impl MagneticCouple {
+    pub fn new(area_times_m: f64, profile: MagnetizationProfile) -> MagneticCouple {
+        MagneticCouple {
+            area_times_m,
+            profile,
+        }
+    }
+
+    /// Couple per length at arc length s, tangent angle theta, field b = [Bx, Bz]; N m / m.
+    pub fn couple(&self, s: f64, theta: f64, b: [f64; 2]) -> f64 {
+        let a = theta + self.profile.angle(s);
+        self.area_times_m * (a.cos() * b[1] - a.sin() * b[0])
+    }
+
+    /// d couple / d theta = -A M |B| cos(beta).
+    pub fn dcouple_dtheta(&self, s: f64, theta: f64, b: [f64; 2]) -> f64 {
+        let a = theta + self.profile.angle(s);
+        -self.area_times_m * (a.cos() * b[0] + a.sin() * b[1])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn couple_turns_the_moment_towards_the_field() {
+        let c = MagneticCouple::new(2.0, MagnetizationProfile::Uniform);
+        // Moment along +x, field along +z: beta = +90 deg, couple +A M |B| (ccw).
+        assert!((c.couple(0.0, 0.0, [0.0, 3.0]) - 6.0).abs() < 1e-14);
+        // Field along -z: clockwise.
+        assert!((c.couple(0.0, 0.0, [0.0, -3.0]) + 6.0).abs() < 1e-14);
+        // Aligned: no couple, and turning the sheet ccw makes the couple restoring (negative).
+        assert!(c.couple(0.0, 0.0, [3.0, 0.0]).abs() < 1e-14);
+        assert!(c.dcouple_dtheta(0.0, 0.0, [3.0, 0.0]) < 0.0);
+        let (t, h) = (0.3, 1e-6);
+        let fd = (c.couple(0.1, t + h, [1.0, 2.0]) - c.couple(0.1, t - h, [1.0, 2.0])) / (2.0 * h);
+        assert!((fd - c.dcouple_dtheta(0.1, t, [1.0, 2.0])).abs() < 1e-8);
+    }
+}

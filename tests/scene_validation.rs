@@ -1,0 +1,97 @@
+//! Bad scenes are refused with a message naming the key and the file (issue 3 item 1, DESIGN 5).
+use magsheet::scene::{Scene, SceneError, BUILTIN_DEFAULT};
+
+fn refuse(text: &str) -> (SceneError, String) {
+    let e = Scene::from_toml_str(text, "bad_scene.toml").expect_err("scene must be refused");
+    let msg = e.to_string();
+    assert!(
+        msg.contains("bad_scene.toml"),
+        "message names the file: {msg}"
+    );
+    (e, msg)
+}
+
+#[test]
+fn unknown_key_is_refused() {
+    let (e, msg) = refuse(&BUILTIN_DEFAULT.replace("[sheet]", "[sheet]\nlenght = \"1 mm\""));
+    assert!(matches!(e, SceneError::UnknownKey { .. }));
+    assert!(msg.contains("sheet.lenght"), "{msg}");
+    let (e, _) = refuse(&format!("{BUILTIN_DEFAULT}\n[physics]\nx = 1\n"));
+    assert!(matches!(e, SceneError::UnknownKey { .. }));
+}
+
+#[test]
+fn missing_required_key_is_refused() {
+    let (e, msg) = refuse(&BUILTIN_DEFAULT.replace("youngs_modulus = \"0.165 MPa\"", ""));
+    assert!(matches!(e, SceneError::MissingKey { .. }));
+    assert!(msg.contains("sheet.youngs_modulus"), "{msg}");
+    let (_, msg) = refuse(&BUILTIN_DEFAULT.replace("frequency = \"40 Hz\"", ""));
+    assert!(msg.contains("field.frequency"), "{msg}");
+}
+
+#[test]
+fn bad_unit_is_refused() {
+    let (e, msg) = refuse(&BUILTIN_DEFAULT.replace("\"9 mT\"", "\"9 mm\""));
+    assert!(matches!(e, SceneError::BadUnit { .. }));
+    assert!(
+        msg.contains("field.magnitude") && msg.contains("mm"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn unphysical_values_are_refused() {
+    let (e, msg) = refuse(&BUILTIN_DEFAULT.replace("\"4.59 mm\"", "\"-4.59 mm\""));
+    assert!(matches!(e, SceneError::BadValue { .. }));
+    assert!(msg.contains("sheet.length"), "{msg}");
+    let (_, msg) = refuse(&BUILTIN_DEFAULT.replace("\"0.165 MPa\"", "0"));
+    assert!(msg.contains("sheet.youngs_modulus"), "{msg}");
+    let (_, msg) = refuse(&BUILTIN_DEFAULT.replace("\"1.31 mm\"", "nan"));
+    assert!(msg.contains("sheet.width"), "{msg}");
+    let (_, msg) = refuse(&BUILTIN_DEFAULT.replace("\"1.31 mm\"", "\"NaN mm\""));
+    assert!(msg.contains("sheet.width"), "{msg}");
+    let (_, msg) = refuse(&BUILTIN_DEFAULT.replace("kind = \"free\"", "kind = \"glued\""));
+    assert!(msg.contains("boundary.kind"), "{msg}");
+    let (_, msg) = refuse(&BUILTIN_DEFAULT.replace(
+        "kind = \"free\"",
+        "kind = \"pinned\"\nframe_span = \"5 mm\"",
+    ));
+    assert!(msg.contains("boundary.frame_span"), "{msg}");
+}
+
+#[test]
+fn file_errors_name_the_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("broken.toml");
+    std::fs::write(&p, "[sheet\nlength = 1").unwrap();
+    let msg = Scene::from_file(&p).unwrap_err().to_string();
+    assert!(msg.contains("broken.toml"), "{msg}");
+    let msg = Scene::from_file(&dir.path().join("absent.toml"))
+        .unwrap_err()
+        .to_string();
+    assert!(msg.contains("absent.toml"), "{msg}");
+}
+
+#[test]
+fn example_scenes_parse_with_seed_values() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    for f in [
+        "floating_table1",
+        "fig7",
+        "submerged_fig10",
+        "underwater_fig11",
+    ] {
+        let s = Scene::from_file(&std::path::Path::new(root).join(format!("scenes/{f}.toml")))
+            .unwrap_or_else(|e| panic!("{f}: {e}"));
+        assert_eq!(s.magnetization.magnitude, 45e3, "{f}");
+        assert_eq!(s.sheet.youngs_modulus, 0.165e6, "{f}");
+    }
+    let f7 = Scene::from_file(&std::path::Path::new(root).join("scenes/fig7.toml")).unwrap();
+    let dirs: Vec<f64> = f7
+        .statics_directions()
+        .iter()
+        .map(|a| a.to_degrees())
+        .collect();
+    assert_eq!(dirs.len(), 8);
+    assert!((dirs[7] - 315.0).abs() < 1e-9);
+}
