@@ -32,7 +32,10 @@ Terms (SI units, z up, angles from +x towards +z):
 Supports: ``"free"``, ``"pinned"`` (w = 0) or ``"clamped"`` (w = w' = 0) at each end.
 A free-free beam without foundation has the rigid modes w = a + b s; they are fixed by Lagrange
 multipliers, ``gauge="mean"``: int w ds = 0 and int w (s - L/2) ds = 0 (the rigid part removed in
-the L2 sense), or ``gauge="none"`` when springs/foundation hold the beam.
+the L2 sense), or ``gauge="none"`` when springs/foundation hold the beam. The multipliers are
+zero when the loads are self-equilibrated; ``holding_couple=True`` makes them so for a free
+sheet "held" in its orientation (magsheet's ``orientation = "held"``): an unknown uniform couple
+mu per length with int (m0 - c w') ds + mu L = 0.
 
 The floating sheet of the seed (Eqs. 3-6, 16) linearised about the flat sheet on the undisturbed
 surface (derivation in :func:`floating_sheet`):
@@ -143,6 +146,7 @@ class Beam:
     end_forces: tuple[float, float] = (0.0, 0.0)
     point_loads: Sequence[tuple[float, float]] = field(default_factory=list)  # (s_p, F_p), s_p on a node
     gauge: str = "auto"  # "auto" | "mean" | "none"
+    holding_couple: bool = False  # unknown uniform couple mu making the net torque vanish
 
     def _profile(self, p: Profile | float) -> Profile:
         return p if callable(p) else _const(p)
@@ -221,10 +225,37 @@ class Beam:
             G = sp.csr_matrix(np.array([g[free] for g in constraints]))
             Af = sp.bmat([[Af, G.T], [G, None]], format="csc")
             bf = np.concatenate([bf, np.zeros(len(constraints))])
+        mu = None
+        if self.holding_couple:
+            # unknown uniform couple mu: load mu int v' ds; equation: the net torque
+            # int (m0 - c w') ds + mu L = 0 (on u = s/L: int m0 ds = L int m0 du, and
+            # int c w' ds = int c W' du)
+            @LinearForm
+            def slope_load(v, w):
+                return d(v)[0]
+
+            @LinearForm
+            def couple_slope(v, w):
+                return c(L * w.x[0]) * d(v)[0]
+
+            g = slope_load.assemble(basis)[free]
+            hrow = couple_slope.assemble(basis)[free]
+            # int m0 ds by Gauss quadrature of order 10 on the same mesh
+            xs, ws = _gauss_points(elements, 10)
+            torque0 = float(L * np.sum(ws * m(L * xs)))
+            nc = len(constraints)
+            pad = np.zeros(nc)
+            col = np.concatenate([-g, pad])
+            row = np.concatenate([-hrow, pad])
+            Af = sp.bmat([[Af, sp.csr_matrix(col[:, None])],
+                          [sp.csr_matrix(row[None, :]), sp.csr_matrix([[L]])]], format="csc")
+            bf = np.concatenate([bf, [-torque0]])
         x = np.zeros(n)
         sol = _solve_refined(sp.csc_matrix(Af), np.asarray(bf, dtype=float))
         x[free] = sol[: free.size]
-        return BeamSolution(self, basis, x)
+        if self.holding_couple:
+            mu = float(sol[-1])
+        return BeamSolution(self, basis, x, holding_couple=mu)
 
     def converged(self, start: int = 32, rtol: float = 1e-9, max_elements: int = 256):
         """Doubles the mesh until the h^4 error estimate |w_2n - w_n| / 15 (relative to max |w|,
@@ -248,6 +279,7 @@ class BeamSolution:
     problem: Beam
     basis: Basis
     dofs: np.ndarray
+    holding_couple: float | None = None
 
     @property
     def s(self) -> np.ndarray:
@@ -287,6 +319,16 @@ class BeamSolution:
         h01 = -2 * t**3 + 3 * t**2
         h11 = t**3 - t**2
         return h00 * w0 + h10 * d0 + h01 * w1 + h11 * d1
+
+
+def _gauss_points(elements: int, order: int):
+    """Gauss-Legendre points and weights on the uniform mesh of [0, 1]."""
+    g, wg = np.polynomial.legendre.leggauss(order)
+    h = 1.0 / elements
+    left = np.arange(elements) * h
+    xs = (left[:, None] + h * (g[None, :] + 1) / 2).ravel()
+    ws = np.tile(wg * h / 2, elements)
+    return xs, ws
 
 
 def _solve_refined(A: sp.csc_matrix, b: np.ndarray, steps: int = 4) -> np.ndarray:

@@ -91,6 +91,27 @@ def test_free_beam_dead_couple(report, angle_deg):
     assert err < 2e-8
 
 
+def test_free_beam_holding_couple(report):
+    """lambda = 1.5 L: the dead couple has a net torque, a uniform holding couple
+    mu = -(1/L) int m0 takes it; then EI w'' = -int_0^s (m0 + mu), i.e.
+    EI w = A M B (cos(phi - k s)/k^3 + cos(phi) s^2/(2k)) - mu s^3/6 + line."""
+    area_m, b_mag, phi, lam = 1.31e-3 * 0.106e-3 * 45e3, 1e-4, np.radians(50), 1.5 * L
+    k = 2 * np.pi / lam
+    beam = Beam(length=L, ei=EI, holding_couple=True,
+                **magnetic_couple(area_m, b_mag, phi, lam, follower=False))
+    sol, conv = beam.converged()
+    mu = -area_m * b_mag * (np.cos(phi - k * L) - np.cos(phi)) / (k * L)
+    err_mu = abs(sol.holding_couple - mu) / abs(mu)
+    report("holding couple mu", err_mu, 1e-10)
+    assert err_mu < 1e-10
+    s = sol.s
+    exact = (area_m * b_mag * (np.cos(phi - k * s) / k**3 + np.cos(phi) * s**2 / (2 * k))
+             - mu * s**3 / 6) / EI
+    err = relative_error(remove_rigid(s, sol.w), remove_rigid(s, exact))
+    report(f"free beam with holding couple (mesh conv {conv:.1e})", err, 2e-8)
+    assert err < 2e-8
+
+
 def test_tension_foundation_end_springs_manufactured(report):
     """Free ends with springs: w = C + sin(2 pi s/L) solves the strong form
     EI w'''' - T w'' + K w = q with w''(e) = 0 and shears -/+(EI w''' - T w') + k w_e = f_e,
