@@ -184,7 +184,6 @@ impl LinearSolver {
     /// # Safety
     /// `raw` must be a valid SUNLinearSolver whose `free` op releases everything it owns, and
     /// nothing else may free it.
-    #[allow(dead_code)] // used by the custom linear-solver seam
     pub(crate) unsafe fn from_raw(
         raw: sys::SUNLinearSolver,
         name: &'static str,

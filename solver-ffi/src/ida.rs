@@ -8,6 +8,7 @@ use crate::callback::{
 use crate::error::{return_code_info, IdaError};
 use crate::handle::{Context, IdaMemory, LinearSolver, Matrix, MatrixLayout, Vector};
 use crate::jacobian::DiscardingJacobian;
+use crate::linear_solver::{custom_linear_solver, custom_matrix, CustomContent, RustLinearSolver};
 use crate::problem::DaeProblem;
 use std::os::raw::{c_int, c_long, c_void};
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -22,12 +23,25 @@ pub enum Tolerance {
 }
 
 /// Which linear solver IDA's Newton iteration uses.
-#[derive(Debug, Clone, PartialEq, Eq)]
 pub enum LinearSolverKind {
     /// SUNDIALS' dense LU (SUNLinSol_Dense on a SUNDenseMatrix).
     Dense,
     /// SUNDIALS' band LU with `upper` and `lower` half-bandwidths.
     Band { upper: usize, lower: usize },
+    /// A Rust solver on the dense iteration matrix (see [`crate::linear_solver`]).
+    Custom(Box<dyn RustLinearSolver>),
+}
+
+impl std::fmt::Debug for LinearSolverKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            LinearSolverKind::Dense => write!(f, "Dense"),
+            LinearSolverKind::Band { upper, lower } => {
+                write!(f, "Band {{ upper: {upper}, lower: {lower} }}")
+            }
+            LinearSolverKind::Custom(_) => write!(f, "Custom(..)"),
+        }
+    }
 }
 
 /// What [`Ida::calc_ic`] computes (IDACalcIC's `icopt`).
@@ -41,7 +55,7 @@ pub enum IcMode {
 }
 
 /// Integrator settings.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug)]
 pub struct IdaOptions {
     pub rtol: f64,
     pub atol: Tolerance,
@@ -156,6 +170,8 @@ pub struct Ida<P: DaeProblem> {
     _ctx: Context,
     t: f64,
     has_id: bool,
+    /// Content of the custom linear solver, owned by `_linear_solver`.
+    custom: Option<NonNull<CustomContent>>,
 }
 
 impl<P: DaeProblem> Ida<P> {
@@ -175,15 +191,27 @@ impl<P: DaeProblem> Ida<P> {
         let mut y = Vector::from_slice(y0, &ctx)?;
         let mut yp = Vector::from_slice(yp0, &ctx)?;
         let layout = match opts.linear_solver {
-            LinearSolverKind::Dense => MatrixLayout::Dense,
+            LinearSolverKind::Dense | LinearSolverKind::Custom(_) => MatrixLayout::Dense,
             LinearSolverKind::Band { upper, lower } => MatrixLayout::Band { upper, lower },
         };
         let mut data = UserData::new(CallbackData::new(problem, n, nroots, layout));
-        let matrix = match layout {
-            MatrixLayout::Dense => Matrix::dense(n, &ctx)?,
-            MatrixLayout::Band { upper, lower } => Matrix::band(n, upper, lower, &ctx)?,
+        let (matrix, linear_solver, custom) = match opts.linear_solver {
+            LinearSolverKind::Dense => {
+                let matrix = Matrix::dense(n, &ctx)?;
+                let ls = LinearSolver::direct(&y, &matrix, &ctx)?;
+                (matrix, ls, None)
+            }
+            LinearSolverKind::Band { upper, lower } => {
+                let matrix = Matrix::band(n, upper, lower, &ctx)?;
+                let ls = LinearSolver::direct(&y, &matrix, &ctx)?;
+                (matrix, ls, None)
+            }
+            LinearSolverKind::Custom(solver) => {
+                let matrix = custom_matrix(n, &ctx)?;
+                let (ls, content) = custom_linear_solver(solver, n, &ctx)?;
+                (matrix, ls, NonNull::new(content))
+            }
         };
-        let linear_solver = LinearSolver::direct(&y, &matrix, &ctx)?;
         let provides_jacobian = probe_jacobian(data.get_mut(), t0, y.as_slice(), yp.as_slice())?;
         let mem = IdaMemory::new(&ctx)?;
         let m = mem.as_raw();
@@ -290,17 +318,29 @@ impl<P: DaeProblem> Ida<P> {
             _ctx: ctx,
             t: t0,
             has_id,
+            custom,
         })
     }
 
     /// Turn an IDA return code into `Ok(rc)` or the stored callback failure / typed IDA error.
     fn finish_call(&mut self, call: &'static str, rc: c_int, t: f64) -> Result<c_int, IdaError> {
-        let data = self.data.get_mut();
         if rc >= 0 {
             return Ok(rc);
         }
-        if let Some(failure) = data.failure.take() {
+        if let Some(failure) = self.data.get_mut().failure.take() {
             return Err(failure);
+        }
+        let mut detail = self.data.get().detail();
+        if let Some(content) = self.custom_content() {
+            if let Some(failure) = content.take_failure() {
+                return Err(failure.into_error(t));
+            }
+            if let Some(m) = &content.last_recoverable {
+                if !detail.is_empty() {
+                    detail.push_str("; ");
+                }
+                detail.push_str(&format!("last recoverable linear solver error: {m}"));
+            }
         }
         let (name, meaning) = return_code_info(rc);
         Err(IdaError::Ida {
@@ -309,8 +349,23 @@ impl<P: DaeProblem> Ida<P> {
             name,
             meaning,
             t,
-            detail: data.detail(),
+            detail,
         })
+    }
+
+    /// Clear the outcome of the previous IDA call (callback and custom-solver failures).
+    fn begin_call(&mut self) {
+        self.data.get_mut().begin_call();
+        if let Some(content) = self.custom_content() {
+            content.take_failure();
+            content.last_recoverable = None;
+        }
+    }
+
+    fn custom_content(&mut self) -> Option<&mut CustomContent> {
+        // SAFETY: the content lives as long as `_linear_solver`, which `self` owns; no IDA call
+        // (the only other user) runs while `&mut self` is borrowed here.
+        self.custom.map(|p| unsafe { &mut *p.as_ptr() })
     }
 
     /// Compute consistent initial conditions (IDACalcIC); `t_out1` is the first output time,
@@ -328,7 +383,7 @@ impl<P: DaeProblem> Ida<P> {
             }
             IcMode::States => sys::IDA_Y_INIT,
         };
-        self.data.get_mut().begin_call();
+        self.begin_call();
         let m = self.mem.as_raw();
         // SAFETY: live IDA memory; callbacks reach the data only through `user_data`, and we
         // hold no reference to it across the call.
@@ -347,7 +402,7 @@ impl<P: DaeProblem> Ida<P> {
                 "output time {t_out} is not finite"
             )));
         }
-        self.data.get_mut().begin_call();
+        self.begin_call();
         let m = self.mem.as_raw();
         let mut tret = self.t;
         // SAFETY: live IDA memory; y and yp are our vectors of the problem size, written by IDA
@@ -463,7 +518,7 @@ impl<P: DaeProblem> Ida<P> {
         }
         self.y.as_mut_slice().copy_from_slice(y0);
         self.yp.as_mut_slice().copy_from_slice(yp0);
-        self.data.get_mut().begin_call();
+        self.begin_call();
         // SAFETY: live memory, our vectors of length n.
         let rc =
             unsafe { sys::IDAReInit(self.mem.as_raw(), t0, self.y.as_raw(), self.yp.as_raw()) };

@@ -138,7 +138,7 @@ fn solve(analytic: bool, linear_solver: LinearSolverKind) -> (Vec<f64>, solver_f
 fn dense_and_band_with_analytic_and_quotient_jacobians_agree() {
     let band = LinearSolverKind::Band { upper: 1, lower: 1 };
     let (dense_a, st_da) = solve(true, LinearSolverKind::Dense);
-    let (band_a, st_ba) = solve(true, band.clone());
+    let (band_a, st_ba) = solve(true, LinearSolverKind::Band { upper: 1, lower: 1 });
     let (dense_q, st_dq) = solve(false, LinearSolverKind::Dense);
     let (band_q, st_bq) = solve(false, band);
     println!(
