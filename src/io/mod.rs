@@ -1,1 +1,13 @@
-//! io (to be filled).
+//! Outputs (DESIGN.md section 6): HDF5 result files with an XDMF sidecar, their inspection, PNG
+//! plots, and graceful interrupts of long runs.
+//!
+//! - [`hdf5`]: the result file layout (`docs/hdf5.md`), its safe writer and its reader.
+//! - [`xdmf`]: the XDMF 3 sidecar that lets ParaView and meshio read the frames.
+//! - [`inspect`]: a summary of a result file (`magsheet inspect`).
+//! - [`plot`]: PNG plots (shapes, curves, TWC polar plot, maps).
+//! - [`interrupt`]: SIGINT/SIGTERM set a flag that long loops poll.
+pub mod hdf5;
+pub mod inspect;
+pub mod interrupt;
+pub mod plot;
+pub mod xdmf;

@@ -1,0 +1,700 @@
+//! [`ResultWriter`]: writes one run to `"<final>.partial"`, renamed to the final name by
+//! [`ResultWriter::finish`]. See `docs/hdf5.md` for the layout.
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
+
+use ::hdf5::types::VarLenUnicode;
+use ::hdf5::{Dataset, File, Group, H5Type, Location};
+
+use super::{
+    git_commit, partial_path, program_version, xdmf_path, Hdf5Context, OutputError, RunKind,
+    FORMAT_NAME, FORMAT_VERSION,
+};
+use crate::io::xdmf;
+
+/// Groups every result file has (created empty at [`ResultWriter::create`]).
+pub const GROUPS: [&str; 5] = ["provenance", "mesh", "frames", "analysis", "solver"];
+/// Frames per chunk of the extendable frame datasets.
+const FRAME_CHUNK: usize = 16;
+
+/// What a run records about where it came from (written to `/provenance`).
+#[derive(Debug, Clone)]
+pub struct Provenance<'a> {
+    /// The scene file's text, verbatim.
+    pub scene_text: &'a str,
+    /// The scene file's path, or `"<builtin default>"`.
+    pub scene_origin: &'a str,
+    /// Every resolved parameter in SI (`Scene::resolved_json`).
+    pub resolved: &'a serde_json::Value,
+    /// The command line that started the run.
+    pub command_line: String,
+}
+
+/// One frame: the centreline at one time (dynamics) or one field direction (statics).
+#[derive(Debug, Clone, Copy)]
+pub struct Frame<'a> {
+    /// Time, s (statics: 0).
+    pub time: f64,
+    /// Direction of the applied field from +x towards +z, rad.
+    pub field_angle: f64,
+    /// Horizontal position of each node, m.
+    pub x: &'a [f64],
+    /// Vertical position of each node, m.
+    pub z: &'a [f64],
+    /// Tangent angle of each node from +x towards +z, rad.
+    pub theta: &'a [f64],
+}
+
+/// The extendable datasets of `/frames`, created with the first frame.
+struct FrameDatasets {
+    time: Dataset,
+    field_angle: Dataset,
+    x: Dataset,
+    z: Dataset,
+    theta: Dataset,
+    xdmf: Group,
+}
+
+/// Writes a result file as the run goes; see the module doc of [`crate::io::hdf5`].
+pub struct ResultWriter {
+    final_path: PathBuf,
+    partial: PathBuf,
+    kind: RunKind,
+    force: bool,
+    file: Option<File>,
+    frames: Option<FrameDatasets>,
+    nodes: Option<usize>,
+    axis_values: Vec<f64>,
+    mesh_written: bool,
+    provenance_written: bool,
+    started: Instant,
+    last_flush: Instant,
+    flush_interval: Duration,
+}
+
+impl ResultWriter {
+    /// Starts a result file for `final_path`, writing to `"<final>.partial"` (root attribute
+    /// `complete = false`). Refuses, without touching anything, when the final file or a stale
+    /// partial file exists and `force` is false.
+    pub fn create(
+        final_path: &Path,
+        kind: RunKind,
+        force: bool,
+    ) -> Result<ResultWriter, OutputError> {
+        let partial = partial_path(final_path);
+        if !force {
+            for existing in [final_path, partial.as_path()] {
+                if existing.exists() {
+                    return Err(OutputError::Exists {
+                        path: existing.to_path_buf(),
+                    });
+                }
+            }
+        }
+        if let Some(dir) = final_path.parent().filter(|d| !d.as_os_str().is_empty()) {
+            if !dir.is_dir() {
+                return Err(OutputError::Fs {
+                    path: final_path.to_path_buf(),
+                    action: format!("output directory {} does not exist", dir.display()),
+                    source: std::io::Error::from(std::io::ErrorKind::NotFound),
+                });
+            }
+        }
+        let file = File::create(&partial).ctx(&partial, || "creating the file".into())?;
+        let now = Instant::now();
+        let writer = ResultWriter {
+            final_path: final_path.to_path_buf(),
+            partial,
+            kind,
+            force,
+            file: Some(file),
+            frames: None,
+            nodes: None,
+            axis_values: Vec::new(),
+            mesh_written: false,
+            provenance_written: false,
+            started: now,
+            last_flush: now,
+            flush_interval: Duration::from_secs(1),
+        };
+        writer.write_header()?;
+        writer.flush()?;
+        Ok(writer)
+    }
+
+    /// The final path given to [`ResultWriter::create`].
+    pub fn final_path(&self) -> &Path {
+        &self.final_path
+    }
+
+    /// The temporary path being written (`"<final>.partial"`).
+    pub fn partial_path(&self) -> &Path {
+        &self.partial
+    }
+
+    /// Frames written so far.
+    pub fn frame_count(&self) -> usize {
+        self.axis_values.len()
+    }
+
+    /// How often frames are flushed to disk at most (default 1 s; zero flushes every frame).
+    pub fn set_flush_interval(&mut self, interval: Duration) {
+        self.flush_interval = interval;
+    }
+
+    fn file(&self) -> &File {
+        self.file
+            .as_ref()
+            .expect("the file stays open until finish or drop consume the writer")
+    }
+
+    fn write_header(&self) -> Result<(), OutputError> {
+        let path = &self.partial;
+        let file = self.file();
+        set_str_attr(file, "format", FORMAT_NAME, path)?;
+        set_attr(file, "format_version", &FORMAT_VERSION, path)?;
+        set_str_attr(file, "run_kind", self.kind.as_str(), path)?;
+        set_str_attr(file, "frame_axis", self.kind.frame_axis(), path)?;
+        set_attr(file, "complete", &false, path)?;
+        for name in GROUPS {
+            file.create_group(name)
+                .ctx(path, || format!("creating group /{name}"))?;
+        }
+        let prov = self.group("provenance")?;
+        set_str_attr(&prov, "program", "magsheet", path)?;
+        set_str_attr(&prov, "program_version", program_version(), path)?;
+        set_str_attr(&prov, "git_commit", git_commit().unwrap_or("unknown"), path)?;
+        let (unix, iso) = now_utc();
+        set_str_attr(&prov, "start_time", &iso, path)?;
+        set_attr(&prov, "start_time_unix", &unix, path)?;
+        set_attr(&prov, "wall_time", &0.0f64, path)?;
+        Ok(())
+    }
+
+    fn group(&self, name: &str) -> Result<Group, OutputError> {
+        let file = self.file();
+        let mut group: Group = file.group("/").ctx(&self.partial, || "opening /".into())?;
+        for part in name.split('/') {
+            check_name(part, "group", &self.partial)?;
+            group = if group.link_exists(part) {
+                group.group(part)
+            } else {
+                group.create_group(part)
+            }
+            .ctx(&self.partial, || format!("opening group /{name}"))?;
+        }
+        Ok(group)
+    }
+
+    /// Writes `/provenance`: the scene text and origin, the resolved parameters (JSON) and the
+    /// command line (program version, git commit and start time are written at creation).
+    pub fn write_provenance(&mut self, provenance: &Provenance) -> Result<(), OutputError> {
+        if self.provenance_written {
+            return Err(OutputError::AlreadyWritten {
+                path: self.partial.clone(),
+                what: "/provenance".into(),
+            });
+        }
+        let path = self.partial.clone();
+        let prov = self.group("provenance")?;
+        set_str_attr(&prov, "command_line", &provenance.command_line, &path)?;
+        set_str_attr(&prov, "scene_origin", provenance.scene_origin, &path)?;
+        write_string_dataset(&prov, "scene_text", provenance.scene_text, &path)?;
+        let json = serde_json::to_string_pretty(provenance.resolved).map_err(|source| {
+            OutputError::Json {
+                path: path.clone(),
+                what: "resolved parameters".into(),
+                source,
+            }
+        })?;
+        let ds = write_string_dataset(&prov, "resolved_parameters", &json, &path)?;
+        set_str_attr(&ds, "content_type", "application/json", &path)?;
+        set_str_attr(&ds, "units", "SI", &path)?;
+        self.provenance_written = true;
+        self.flush()
+    }
+
+    /// Writes `/mesh/s` (arc-length of the nodes, m) and `/mesh/segments` (the polyline's node
+    /// pairs, used by the XDMF sidecar).
+    pub fn write_mesh(&mut self, s: &[f64]) -> Result<(), OutputError> {
+        if self.mesh_written {
+            return Err(OutputError::AlreadyWritten {
+                path: self.partial.clone(),
+                what: "/mesh".into(),
+            });
+        }
+        self.check_nodes("mesh s", s.len())?;
+        let path = self.partial.clone();
+        let mesh = self.group("mesh")?;
+        let ds = mesh
+            .new_dataset_builder()
+            .with_data(s)
+            .create("s")
+            .ctx(&path, || "writing /mesh/s".into())?;
+        set_str_attr(&ds, "units", "m", &path)?;
+        set_str_attr(
+            &ds,
+            "description",
+            "arc length of the nodes from the s = 0 end",
+            &path,
+        )?;
+        self.write_segments(&mesh, s.len())?;
+        self.mesh_written = true;
+        self.flush()
+    }
+
+    fn write_segments(&self, mesh: &Group, nodes: usize) -> Result<(), OutputError> {
+        if mesh.link_exists("segments") || nodes < 2 {
+            return Ok(());
+        }
+        let flat: Vec<i64> = (0..nodes as i64 - 1).flat_map(|i| [i, i + 1]).collect();
+        let ds = mesh
+            .new_dataset::<i64>()
+            .shape((nodes - 1, 2))
+            .create("segments")
+            .ctx(&self.partial, || "creating /mesh/segments".into())?;
+        ds.write_raw(&flat)
+            .ctx(&self.partial, || "writing /mesh/segments".into())?;
+        set_str_attr(
+            &ds,
+            "description",
+            "node index pairs of the centreline polyline",
+            &self.partial,
+        )?;
+        Ok(())
+    }
+
+    fn check_nodes(&mut self, what: &str, got: usize) -> Result<(), OutputError> {
+        match self.nodes {
+            Some(expected) if expected != got => Err(OutputError::Shape {
+                path: self.partial.clone(),
+                what: what.into(),
+                got,
+                expected,
+            }),
+            Some(_) => Ok(()),
+            None if got < 2 => Err(OutputError::Shape {
+                path: self.partial.clone(),
+                what: format!("{what} (a centreline needs at least 2 nodes)"),
+                got,
+                expected: 2,
+            }),
+            None => {
+                self.nodes = Some(got);
+                Ok(())
+            }
+        }
+    }
+
+    fn create_frame_datasets(&mut self, nodes: usize) -> Result<FrameDatasets, OutputError> {
+        let path = self.partial.clone();
+        let frames = self.group("frames")?;
+        let series = |name: &str, units: &str, description: &str| -> Result<Dataset, OutputError> {
+            let ds = frames
+                .new_dataset::<f64>()
+                .chunk(256)
+                .shape(0..)
+                .create(name)
+                .ctx(&path, || format!("creating /frames/{name}"))?;
+            set_str_attr(&ds, "units", units, &path)?;
+            set_str_attr(&ds, "description", description, &path)?;
+            Ok(ds)
+        };
+        let field = |name: &str, units: &str, description: &str| -> Result<Dataset, OutputError> {
+            let ds = frames
+                .new_dataset::<f64>()
+                .chunk((FRAME_CHUNK, nodes))
+                .shape((0.., nodes))
+                .create(name)
+                .ctx(&path, || format!("creating /frames/{name}"))?;
+            set_str_attr(&ds, "units", units, &path)?;
+            set_str_attr(&ds, "description", description, &path)?;
+            Ok(ds)
+        };
+        let datasets = FrameDatasets {
+            time: series("time", "s", "time of each frame")?,
+            field_angle: series(
+                "field_angle",
+                "rad",
+                "direction of the applied field, from +x towards +z",
+            )?,
+            x: field("x", "m", "horizontal position of each node [frame][node]")?,
+            z: field("z", "m", "vertical position of each node [frame][node]")?,
+            theta: field(
+                "theta",
+                "rad",
+                "tangent angle of each node from +x towards +z [frame][node]",
+            )?,
+            xdmf: self.group("xdmf")?,
+        };
+        set_str_attr(
+            &datasets.xdmf,
+            "description",
+            "per-frame copies for XDMF readers: points_NNNNNN (node, xyz with y = 0) m, theta_NNNNNN rad",
+            &path,
+        )?;
+        let mesh = self.group("mesh")?;
+        self.write_segments(&mesh, nodes)?;
+        Ok(datasets)
+    }
+
+    /// Appends one frame to `/frames` (and its XDMF copy to `/xdmf`); flushed to disk at most
+    /// [`ResultWriter::set_flush_interval`] after the previous flush.
+    pub fn append_frame(&mut self, frame: &Frame) -> Result<(), OutputError> {
+        let n = frame.x.len();
+        self.check_nodes("frame x", n)?;
+        for (what, len) in [
+            ("frame z", frame.z.len()),
+            ("frame theta", frame.theta.len()),
+        ] {
+            self.check_nodes(what, len)?;
+        }
+        if self.frames.is_none() {
+            let datasets = self.create_frame_datasets(n)?;
+            self.frames = Some(datasets);
+        }
+        let k = self.axis_values.len();
+        let path = self.partial.clone();
+        let ds = self.frames.as_ref().expect("created above");
+        let at = |what: &str| format!("appending frame {k} to /frames/{what}");
+        for (set, value, name) in [
+            (&ds.time, frame.time, "time"),
+            (&ds.field_angle, frame.field_angle, "field_angle"),
+        ] {
+            set.resize(k + 1).ctx(&path, || at(name))?;
+            set.write_slice(&[value], k..k + 1)
+                .ctx(&path, || at(name))?;
+        }
+        for (set, values, name) in [
+            (&ds.x, frame.x, "x"),
+            (&ds.z, frame.z, "z"),
+            (&ds.theta, frame.theta, "theta"),
+        ] {
+            set.resize((k + 1, n)).ctx(&path, || at(name))?;
+            set.write_slice(values, (k, ..)).ctx(&path, || at(name))?;
+        }
+        let points: Vec<f64> = frame
+            .x
+            .iter()
+            .zip(frame.z)
+            .flat_map(|(&x, &z)| [x, 0.0, z])
+            .collect();
+        let pts = ds
+            .xdmf
+            .new_dataset::<f64>()
+            .shape((n, 3))
+            .create(xdmf::points_name(k).as_str())
+            .ctx(&path, || at("xdmf points"))?;
+        pts.write_raw(&points).ctx(&path, || at("xdmf points"))?;
+        ds.xdmf
+            .new_dataset_builder()
+            .with_data(frame.theta)
+            .create(xdmf::theta_name(k).as_str())
+            .ctx(&path, || at("xdmf theta"))?;
+        let axis = match self.kind {
+            RunKind::Statics => frame.field_angle,
+            RunKind::Dynamics => frame.time,
+            RunKind::Sweep => k as f64,
+        };
+        self.axis_values.push(axis);
+        set_attr(self.file(), "frame_count", &(k as u64 + 1), &path)?;
+        if k == 0 || self.last_flush.elapsed() >= self.flush_interval {
+            self.flush()?;
+        }
+        Ok(())
+    }
+
+    /// Writes a 1-D dataset `/<group>/<name>` with a `units` attribute, e.g.
+    /// `("analysis", "twc_r", values, "m")`. `group` may be nested (`"analysis/sweep"`).
+    pub fn write_series(
+        &mut self,
+        group: &str,
+        name: &str,
+        values: &[f64],
+        units: &str,
+    ) -> Result<(), OutputError> {
+        let g = self.new_entry(group, name)?;
+        let path = self.partial.clone();
+        let ds = g
+            .new_dataset_builder()
+            .with_data(values)
+            .create(name)
+            .ctx(&path, || format!("writing /{group}/{name}"))?;
+        set_str_attr(&ds, "units", units, &path)?;
+        self.flush()
+    }
+
+    /// Writes a scalar dataset `/<group>/<name>` with a `units` attribute.
+    pub fn write_scalar(
+        &mut self,
+        group: &str,
+        name: &str,
+        value: f64,
+        units: &str,
+    ) -> Result<(), OutputError> {
+        let g = self.new_entry(group, name)?;
+        let path = self.partial.clone();
+        let ds = g
+            .new_dataset::<f64>()
+            .create(name)
+            .ctx(&path, || format!("creating /{group}/{name}"))?;
+        ds.write_scalar(&value)
+            .ctx(&path, || format!("writing /{group}/{name}"))?;
+        set_str_attr(&ds, "units", units, &path)?;
+        self.flush()
+    }
+
+    /// Writes a JSON document as a string dataset `/<group>/<name>` (attribute
+    /// `content_type = "application/json"`), e.g. solver statistics or summaries.
+    pub fn write_json(
+        &mut self,
+        group: &str,
+        name: &str,
+        value: &serde_json::Value,
+    ) -> Result<(), OutputError> {
+        let g = self.new_entry(group, name)?;
+        let path = self.partial.clone();
+        let text = serde_json::to_string_pretty(value).map_err(|source| OutputError::Json {
+            path: path.clone(),
+            what: format!("/{group}/{name}"),
+            source,
+        })?;
+        let ds = write_string_dataset(&g, name, &text, &path)?;
+        set_str_attr(&ds, "content_type", "application/json", &path)?;
+        self.flush()
+    }
+
+    fn new_entry(&self, group: &str, name: &str) -> Result<Group, OutputError> {
+        check_name(name, "dataset", &self.partial)?;
+        if group == "frames" || group == "mesh" || group == "xdmf" {
+            return Err(OutputError::BadName {
+                path: self.partial.clone(),
+                what: "group (frames, mesh and xdmf are written by the writer itself)",
+                name: group.into(),
+            });
+        }
+        let g = self.group(group)?;
+        if g.link_exists(name) {
+            return Err(OutputError::AlreadyWritten {
+                path: self.partial.clone(),
+                what: format!("/{group}/{name}"),
+            });
+        }
+        Ok(g)
+    }
+
+    fn flush(&self) -> Result<(), OutputError> {
+        let wall = self.started.elapsed().as_secs_f64();
+        if let Ok(prov) = self.file().group("provenance") {
+            set_attr(&prov, "wall_time", &wall, &self.partial)?;
+        }
+        self.file()
+            .flush()
+            .ctx(&self.partial, || "flushing to disk".into())
+    }
+
+    /// Completes the run: sets `complete = true` and the wall time, closes the file, renames it
+    /// to the final name and writes the XDMF sidecar `"<final>.xdmf"` (when there are frames).
+    /// Returns the final path.
+    pub fn finish(mut self) -> Result<PathBuf, OutputError> {
+        if !self.force && self.final_path.exists() {
+            return Err(OutputError::Exists {
+                path: self.final_path.clone(),
+            });
+        }
+        let path = self.partial.clone();
+        set_attr(self.file(), "complete", &true, &path)?;
+        set_attr(
+            self.file(),
+            "frame_count",
+            &(self.axis_values.len() as u64),
+            &path,
+        )?;
+        self.flush()?;
+        self.frames = None;
+        let file = self.file.take().expect("open until finish");
+        file.close().ctx(&path, || "closing the file".into())?;
+
+        let sidecar = xdmf_path(&self.final_path);
+        let sidecar_tmp = partial_path(&sidecar);
+        let write_sidecar = !self.axis_values.is_empty();
+        if write_sidecar {
+            let h5_name = self
+                .final_path
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            xdmf::write_sidecar(
+                &sidecar_tmp,
+                &h5_name,
+                self.nodes.unwrap_or(0),
+                &self.axis_values,
+                self.kind,
+            )?;
+        }
+        std::fs::rename(&self.partial, &self.final_path).map_err(|source| OutputError::Fs {
+            path: self.partial.clone(),
+            action: format!("renaming to {}", self.final_path.display()),
+            source,
+        })?;
+        if write_sidecar {
+            std::fs::rename(&sidecar_tmp, &sidecar).map_err(|source| OutputError::Fs {
+                path: sidecar_tmp.clone(),
+                action: format!("renaming to {}", sidecar.display()),
+                source,
+            })?;
+        } else if self.force && sidecar.exists() {
+            // A sidecar of an overwritten run would describe frames this file does not have.
+            std::fs::remove_file(&sidecar).map_err(|source| OutputError::Fs {
+                path: sidecar.clone(),
+                action: "removing the stale XDMF sidecar".into(),
+                source,
+            })?;
+        }
+        Ok(self.final_path.clone())
+    }
+}
+
+impl Drop for ResultWriter {
+    /// Not finished (an error or an interrupt): record the wall time, flush and close; the file
+    /// stays under its temporary name with `complete = false`.
+    fn drop(&mut self) {
+        if self.file.is_some() {
+            let _ = self.flush();
+            self.frames = None;
+            if let Some(file) = self.file.take() {
+                let _ = file.close();
+            }
+        }
+    }
+}
+
+fn check_name(name: &str, what: &'static str, path: &Path) -> Result<(), OutputError> {
+    let ok = !name.is_empty()
+        && name != "."
+        && name != ".."
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.'));
+    if ok {
+        Ok(())
+    } else {
+        Err(OutputError::BadName {
+            path: path.to_path_buf(),
+            what,
+            name: name.into(),
+        })
+    }
+}
+
+fn unicode(text: &str, path: &Path) -> Result<VarLenUnicode, OutputError> {
+    // Only fails on interior NUL bytes, which HDF5 strings cannot hold.
+    text.replace('\0', "\u{FFFD}")
+        .parse::<VarLenUnicode>()
+        .map_err(|e| OutputError::Hdf5 {
+            path: path.to_path_buf(),
+            action: "encoding a string".into(),
+            source: ::hdf5::Error::from(e.to_string()),
+        })
+}
+
+/// Creates or overwrites a scalar attribute.
+pub(crate) fn set_attr<T: H5Type>(
+    loc: &Location,
+    name: &str,
+    value: &T,
+    path: &Path,
+) -> Result<(), OutputError> {
+    let attr = if loc
+        .attr_names()
+        .unwrap_or_default()
+        .iter()
+        .any(|a| a == name)
+    {
+        loc.attr(name)
+    } else {
+        loc.new_attr::<T>().create(name)
+    }
+    .ctx(path, || format!("creating attribute {name}"))?;
+    attr.write_scalar(value)
+        .ctx(path, || format!("writing attribute {name}"))
+}
+
+pub(crate) fn set_str_attr(
+    loc: &Location,
+    name: &str,
+    value: &str,
+    path: &Path,
+) -> Result<(), OutputError> {
+    set_attr(loc, name, &unicode(value, path)?, path)
+}
+
+fn write_string_dataset(
+    group: &Group,
+    name: &str,
+    text: &str,
+    path: &Path,
+) -> Result<Dataset, OutputError> {
+    let ds = group
+        .new_dataset::<VarLenUnicode>()
+        .create(name)
+        .ctx(path, || format!("creating {}/{name}", group.name()))?;
+    ds.write_scalar(&unicode(text, path)?)
+        .ctx(path, || format!("writing {}/{name}", group.name()))?;
+    Ok(ds)
+}
+
+/// Now as (seconds since the Unix epoch, ISO 8601 UTC text).
+fn now_utc() -> (f64, String) {
+    let since = SystemTime::now()
+        .duration_since(UNIX_EPOCH)
+        .unwrap_or_default();
+    let secs = since.as_secs() as i64;
+    (since.as_secs_f64(), iso8601_utc(secs))
+}
+
+/// Formats seconds since the Unix epoch as `YYYY-MM-DDTHH:MM:SSZ` (proleptic Gregorian calendar,
+/// days-to-civil algorithm of H. Hinnant).
+pub(crate) fn iso8601_utc(secs: i64) -> String {
+    let days = secs.div_euclid(86_400);
+    let rem = secs.rem_euclid(86_400);
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let day = doy - (153 * mp + 2) / 5 + 1;
+    let month = if mp < 10 { mp + 3 } else { mp - 9 };
+    let year = yoe + era * 400 + i64::from(month <= 2);
+    format!(
+        "{year:04}-{month:02}-{day:02}T{:02}:{:02}:{:02}Z",
+        rem / 3600,
+        rem % 3600 / 60,
+        rem % 60
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn iso8601_matches_known_dates() {
+        // References: `date -u -d @SECS +%FT%TZ`.
+        assert_eq!(iso8601_utc(0), "1970-01-01T00:00:00Z");
+        assert_eq!(iso8601_utc(951_782_400), "2000-02-29T00:00:00Z");
+        assert_eq!(iso8601_utc(1_798_761_599), "2026-12-31T23:59:59Z");
+        assert_eq!(iso8601_utc(-1), "1969-12-31T23:59:59Z");
+    }
+
+    #[test]
+    fn names_are_checked() {
+        let p = Path::new("f.h5");
+        assert!(check_name("twc_r", "dataset", p).is_ok());
+        assert!(check_name("R-nor.2", "dataset", p).is_ok());
+        for bad in ["", "..", "a/b", "a b", "é"] {
+            assert!(check_name(bad, "dataset", p).is_err(), "{bad:?}");
+        }
+    }
+}
