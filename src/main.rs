@@ -24,12 +24,18 @@ struct Cli {
 enum Command {
     /// Print version, linked libraries and build information.
     Info,
+    /// Summarise a result file (HDF5): kind, complete flag, provenance, frames, analysis.
+    Inspect(cli::inspect::Args),
+    /// Make the PNG figures of a result file.
+    Plot(cli::plot::Args),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Some(Command::Info) | None => cli::info::run(),
+        Some(Command::Inspect(a)) => cli::inspect::run(a),
+        Some(Command::Plot(a)) => cli::plot::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -110,6 +110,13 @@ fn finish_renames_and_frames_read_back() {
     let (t, xl, zl, thl) = read_last_frame(&out).unwrap();
     let expected = centreline(19);
     assert_eq!((t, xl, zl, thl), expected);
+
+    // For looking at the layout (h5dump -H) or reading the sidecar with meshio by hand.
+    if let Some(keep) = std::env::var_os("MAGSHEET_KEEP_EXAMPLE_DIR") {
+        let keep = Path::new(&keep);
+        std::fs::copy(&out, keep.join("run.h5")).unwrap();
+        std::fs::copy(xdmf_path(&out), keep.join("run.h5.xdmf")).unwrap();
+    }
 }
 
 #[test]
@@ -215,6 +222,6 @@ fn a_foreign_file_is_not_a_result() {
     let missing = Path::new("/nonexistent/dir/x.h5");
     assert!(matches!(
         ResultFile::open(missing),
-        Err(OutputError::Hdf5 { .. })
+        Err(OutputError::Fs { .. })
     ));
 }

@@ -1,5 +1,7 @@
 //! Subcommands of the `magsheet` binary, one file each.
 pub mod info;
+pub mod inspect;
+pub mod plot;
 
 /// What a subcommand returns: any library error, reported by `main` without a backtrace.
 pub type CliResult = Result<(), Box<dyn std::error::Error>>;

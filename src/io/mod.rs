@@ -5,7 +5,9 @@
 //! - [`xdmf`]: the XDMF 3 sidecar that lets ParaView and meshio read the frames.
 //! - [`inspect`]: a summary of a result file (`magsheet inspect`).
 //! - [`plot`]: PNG plots (shapes, curves, TWC polar plot, maps).
+//! - [`figures`]: the standard figures of a result file (`magsheet plot`).
 //! - [`interrupt`]: SIGINT/SIGTERM set a flag that long loops poll.
+pub mod figures;
 pub mod hdf5;
 pub mod inspect;
 pub mod interrupt;

@@ -171,9 +171,23 @@ where
     Y::CoordDescType: ValueFormatter<f64>,
 {
     let err = draw_err(path);
+    let n = curves.len();
+    let every = n.div_ceil(MAX_LEGEND).max(1);
+    let legend: Vec<(String, RGBColor)> = curves
+        .iter()
+        .enumerate()
+        .filter(|(i, c)| !c.label.is_empty() && (i % every == 0 || *i == n - 1))
+        .map(|(i, c)| (c.label.clone(), colour(i, n)))
+        .collect();
     let root = BitMapBackend::new(path, SIZE).into_drawing_area();
     root.fill(&WHITE).map_err(&err)?;
-    let mut chart = ChartBuilder::on(&root)
+    let (plot_area, legend_area) = if legend.is_empty() {
+        (root.clone(), None)
+    } else {
+        let (a, b) = root.split_horizontally(SIZE.0 - LEGEND_WIDTH);
+        (a, Some(b))
+    };
+    let mut chart = ChartBuilder::on(&plot_area)
         .caption(title, ("sans-serif", 28))
         .margin(20)
         .x_label_area_size(55)
@@ -189,9 +203,6 @@ where
         .light_line_style(RGBColor(235, 235, 235))
         .draw()
         .map_err(&err)?;
-    let n = curves.len();
-    let every = n.div_ceil(MAX_LEGEND).max(1);
-    let mut labelled = false;
     for (i, c) in curves.iter().enumerate() {
         let col = colour(i, n);
         let pts = finite_points(c, scale.0, scale.1, log.0, log.1);
@@ -200,27 +211,36 @@ where
                 .draw_series(pts.iter().map(|&p| Circle::new(p, 3, col.filled())))
                 .map_err(&err)?;
         }
-        let series = chart
+        chart
             .draw_series(LineSeries::new(pts.iter().copied(), col.stroke_width(2)))
             .map_err(&err)?;
-        if !c.label.is_empty() && (i % every == 0 || i == n - 1) {
-            labelled = true;
-            series
-                .label(c.label.clone())
-                .legend(move |(x, y)| PathElement::new([(x, y), (x + 24, y)], col.stroke_width(3)));
-        }
     }
-    if labelled {
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 16))
-            .position(SeriesLabelPosition::UpperRight)
-            .draw()
-            .map_err(&err)?;
+    if let Some(area) = legend_area {
+        draw_legend(&area, &legend).map_err(&err)?;
     }
     root.present().map_err(&err)?;
+    Ok(())
+}
+
+/// Width of the legend strip right of a chart, pixels.
+const LEGEND_WIDTH: u32 = 190;
+
+/// A legend as a column of (line sample, label) beside the chart, so it never hides a curve.
+fn draw_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    entries: &[(String, RGBColor)],
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let top = 80;
+    let step = 26;
+    for (k, (label, col)) in entries.iter().enumerate() {
+        let y = top + step * k as i32;
+        area.draw(&PathElement::new([(8, y), (36, y)], col.stroke_width(3)))?;
+        area.draw(&Text::new(
+            label.clone(),
+            (44, y - 9),
+            ("sans-serif", 16).into_font().color(&BLACK),
+        ))?;
+    }
     Ok(())
 }
 
@@ -403,7 +423,7 @@ pub fn plot_polar(
                     .map(|w| PathElement::new([w[0], w[1]], dark.stroke_width(2))),
             )
             .map_err(&err)?
-            .label(format!("R = {:.4} {unit}", rc * s))
+            .label(format!("R = {} {unit}", significant(rc * s, 4)))
             .legend(move |(x, y)| PathElement::new([(x, y), (x + 24, y)], dark.stroke_width(2)));
     }
     chart
@@ -533,6 +553,16 @@ pub fn plot_map_with_axes(
     Ok(())
 }
 
+/// `v` with `digits` significant digits, without an exponent for everyday magnitudes.
+fn significant(v: f64, digits: usize) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let magnitude = v.abs().log10().floor() as i32;
+    let decimals = (digits as i32 - 1 - magnitude).max(0) as usize;
+    format!("{v:.decimals$}")
+}
+
 /// Cell edges around sorted cell centres (half-way between neighbours).
 fn edges(c: &[f64]) -> Option<Vec<f64>> {
     if c.is_empty() || c.iter().any(|v| !v.is_finite()) {
@@ -591,6 +621,13 @@ mod tests {
     #[test]
     fn edges_halfway() {
         assert_eq!(edges(&[0.0, 1.0, 3.0]).unwrap(), vec![-0.5, 0.5, 2.0, 4.0]);
+    }
+
+    #[test]
+    fn significant_digits() {
+        assert_eq!(significant(250.0, 4), "250.0");
+        assert_eq!(significant(0.012345, 3), "0.0123");
+        assert_eq!(significant(12345.0, 2), "12345");
     }
 
     #[test]

@@ -31,11 +31,12 @@ pub fn sidecar_xml(h5_name: &str, nodes: usize, axis: &[f64], kind: RunKind) -> 
     let mut xml = String::new();
     xml.push_str("<?xml version=\"1.0\" encoding=\"utf-8\"?>\n");
     xml.push_str("<Xdmf Version=\"3.0\">\n  <Domain>\n");
+    // Information sits in the Domain: meshio counts every child of the collection as a step.
     let _ = writeln!(
         xml,
-        "    <Grid Name=\"centreline\" GridType=\"Collection\" CollectionType=\"Temporal\">\n      \
-         <Information Name=\"run_kind\" Value=\"{}\"/>\n      \
-         <Information Name=\"time_is\" Value=\"{}\"/>",
+        "    <Information Name=\"run_kind\" Value=\"{}\"/>\n    \
+         <Information Name=\"time_is\" Value=\"{}\"/>\n    \
+         <Grid Name=\"centreline\" GridType=\"Collection\" CollectionType=\"Temporal\">",
         kind.as_str(),
         kind.frame_axis()
     );

@@ -40,6 +40,13 @@ pub struct DatasetSummary {
 impl ResultFile {
     /// Opens `path` read-only and checks it is a magsheet result file.
     pub fn open(path: &Path) -> Result<ResultFile, OutputError> {
+        if let Err(source) = std::fs::metadata(path) {
+            return Err(OutputError::Fs {
+                path: path.to_path_buf(),
+                action: "cannot open the result file".into(),
+                source,
+            });
+        }
         let file = File::open(path).ctx(path, || "opening the file".into())?;
         let not = |reason: String| OutputError::NotAResult {
             path: path.to_path_buf(),

@@ -1,0 +1,114 @@
+//! A run stopped by SIGINT or SIGTERM: the process keeps running after the signal (the flag is
+//! set), the loop stops, and the writer's drop leaves a readable `.partial` file marked
+//! incomplete while the final name is never created. The signal is sent by `kill` to a child
+//! process (this test binary running the ignored test `child_writes_until_interrupted`).
+use std::io::{BufRead, BufReader};
+use std::path::Path;
+use std::process::{Command, Stdio};
+
+use magsheet::io::hdf5::{partial_path, Frame, ResultFile, ResultWriter, RunKind};
+use magsheet::io::interrupt;
+
+const NODES: usize = 11;
+const CHILD_ENV: &str = "MAGSHEET_INTERRUPT_CHILD_OUT";
+
+#[test]
+#[ignore = "child process of the sig*_leaves_incomplete_partial_file tests, run by them"]
+fn child_writes_until_interrupted() {
+    let Some(out) = std::env::var_os(CHILD_ENV) else {
+        eprintln!("nothing to do: only the sig*_leaves_incomplete_partial_file tests run this");
+        return;
+    };
+    interrupt::install();
+    let mut w = ResultWriter::create(Path::new(&out), RunKind::Dynamics, false).unwrap();
+    w.set_flush_interval(std::time::Duration::ZERO);
+    let x: Vec<f64> = (0..NODES).map(|i| i as f64 * 1e-4).collect();
+    let zeros = vec![0.0; NODES];
+    for k in 0..100_000 {
+        if interrupt::requested() {
+            println!("interrupted after {k} frames");
+            // The writer drops here, as it would on an `Interrupted { t }` error.
+            return;
+        }
+        w.append_frame(&Frame {
+            time: k as f64 * 1e-3,
+            field_angle: 0.0,
+            x: &x,
+            z: &zeros,
+            theta: &zeros,
+        })
+        .unwrap();
+        println!("frame {k}");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    panic!("never interrupted");
+}
+
+fn interrupted_by(signal: &str) {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run.h5");
+    let mut child = Command::new(std::env::current_exe().unwrap())
+        .args([
+            "child_writes_until_interrupted",
+            "--exact",
+            "--ignored",
+            "--nocapture",
+            "--test-threads=1",
+        ])
+        .env(CHILD_ENV, &out)
+        .stdout(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut lines = BufReader::new(child.stdout.take().unwrap()).lines();
+    // Wait until three frames are on disk (flushed before each "frame k" line).
+    for line in lines.by_ref() {
+        if line.unwrap() == "frame 2" {
+            break;
+        }
+    }
+    let status = Command::new("kill")
+        .args([signal, &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let rest: Vec<String> = lines.map(|l| l.unwrap()).collect();
+    let exit = child.wait().unwrap();
+    assert!(
+        exit.success(),
+        "child did not stop cleanly: {exit:?}, output {rest:?}"
+    );
+    let stopped = rest
+        .iter()
+        .find_map(|l| l.strip_prefix("interrupted after "))
+        .expect("child saw the interrupt");
+    let frames: usize = stopped.trim_end_matches(" frames").parse().unwrap();
+    assert!(frames >= 3);
+
+    assert!(
+        !out.exists(),
+        "the final name must not exist after an interrupt"
+    );
+    let f = ResultFile::open(&partial_path(&out)).unwrap();
+    assert!(!f.complete());
+    assert_eq!(f.frame_count(), frames);
+    let last = f.frame(frames - 1).unwrap();
+    assert_eq!(last.time, (frames - 1) as f64 * 1e-3);
+    assert_eq!(last.x.len(), NODES);
+}
+
+#[test]
+fn sigint_leaves_incomplete_partial_file() {
+    interrupted_by("-INT");
+}
+
+#[test]
+fn sigterm_leaves_incomplete_partial_file() {
+    interrupted_by("-TERM");
+}
+
+#[test]
+fn not_requested_without_a_signal() {
+    interrupt::install();
+    interrupt::install(); // idempotent
+    assert!(!interrupt::requested());
+}
