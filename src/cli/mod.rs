@@ -3,6 +3,8 @@ pub mod info;
 pub mod meniscus;
 pub mod statics;
 pub mod table1;
+pub mod inspect;
+pub mod plot;
 
 /// What a subcommand returns: any library error, reported by `main` without a backtrace.
 pub type CliResult = Result<(), Box<dyn std::error::Error>>;
