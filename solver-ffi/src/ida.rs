@@ -188,8 +188,8 @@ impl<P: DaeProblem> Ida<P> {
         validate(n, t0, y0, yp0, &opts)?;
         // Locals are created in reverse drop order so that an early return frees them soundly.
         let ctx = Context::new()?;
-        let mut y = Vector::from_slice(y0, &ctx)?;
-        let mut yp = Vector::from_slice(yp0, &ctx)?;
+        let y = Vector::from_slice(y0, &ctx)?;
+        let yp = Vector::from_slice(yp0, &ctx)?;
         let layout = match opts.linear_solver {
             LinearSolverKind::Dense | LinearSolverKind::Custom(_) => MatrixLayout::Dense,
             LinearSolverKind::Band { upper, lower } => MatrixLayout::Band { upper, lower },
@@ -306,8 +306,6 @@ impl<P: DaeProblem> Ida<P> {
             let rc = unsafe { sys::IDASetSuppressAlg(m, 1) };
             check(&mut data, "IDASetSuppressAlg", rc)?;
         }
-        // Keep `y`/`yp` as the output vectors of IDASolve.
-        let _ = (&mut y, &mut yp);
         Ok(Ida {
             mem,
             _linear_solver: linear_solver,

@@ -23,7 +23,7 @@
 //! the problem's [`crate::JacobianMut`] writes work unchanged; only the factorization and
 //! triangular solves move to Rust. The content of `S` is a leaked `Box<CustomContent>` holding
 //! the `Box<dyn RustLinearSolver>`; `free` is the only place it is released, and the owning
-//! [`crate::handle::LinearSolver`] calls it once, after the IDA memory is gone.
+//! `handle::LinearSolver` calls it once, after the IDA memory is gone.
 //!
 //! Errors follow the callback convention: [`CallbackError::Recoverable`] (e.g. a singular
 //! matrix) returns a positive code, so IDA re-evaluates the Jacobian or cuts the step;

@@ -123,7 +123,31 @@ fn robertson_matches_sundials_published_output() {
             OutcomeKind::StopTime => panic!("no stop time was set"),
         }
     }
-    println!("{:?}", ida.stats());
+    let st = ida.stats();
+    println!("{st:?}");
+    // "Final Statistics" of the same .out file. Linked against the very library the reference
+    // was produced with, the wrapper must make IDA take exactly the same path (same options,
+    // same Jacobian, same residual arithmetic); on another SUNDIALS version only the values
+    // above are compared.
+    if solver_ffi::sundials_version() == "6.4.1" {
+        assert_eq!(
+            (
+                st.steps,
+                st.residual_evals,
+                st.jacobian_evals,
+                st.nonlinear_iters
+            ),
+            (362, 537, 60, 537)
+        );
+        assert_eq!(
+            (
+                st.error_test_failures,
+                st.nonlinear_conv_failures,
+                st.root_evals
+            ),
+            (15, 5, 404)
+        );
+    }
 
     // Tolerance: both runs are IDA 6.4.1 on the same problem with the same tolerances, so they
     // agree to within the local error tolerance IDA enforces, rtol |y| + atol_i, plus the
