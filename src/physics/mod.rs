@@ -1,1 +1,2 @@
 //! physics (to be filled).
+pub mod fluid;

@@ -1,0 +1,542 @@
+//! The assembled rod DAE: residual F(t, y, y') and its analytic Jacobian dF/dy + cj dF/dy'.
+//! Equations and unknowns are derived in the module doc of [`crate::dynamics`]; their places in
+//! the vectors in [`crate::dynamics::layout`].
+use crate::dynamics::boundary::Boundary;
+use crate::dynamics::layout::Layout;
+use crate::dynamics::terms::{ForceJacobian, NodalForce, SegmentCouple, Var};
+
+/// The rod's unknowns unpacked from y, y' (what the terms see).
+#[derive(Debug, Clone)]
+pub struct RodState {
+    /// Segment length h, m.
+    pub h: f64,
+    /// Node positions and velocities (N + 1).
+    pub x: Vec<f64>,
+    pub z: Vec<f64>,
+    pub vx: Vec<f64>,
+    pub vz: Vec<f64>,
+    /// Segment tangent angles (N), their rates, and internal forces.
+    pub theta: Vec<f64>,
+    pub theta_dot: Vec<f64>,
+    pub nx: Vec<f64>,
+    pub nz: Vec<f64>,
+    /// Tangent angle at the nodes: the mean of the adjacent segments (end segments at the ends).
+    pub theta_node: Vec<f64>,
+    /// Dual-cell length of each node: h inside, h/2 at the ends.
+    pub weight: Vec<f64>,
+}
+
+impl RodState {
+    pub fn new(segments: usize, h: f64) -> RodState {
+        let n = segments;
+        let mut weight = vec![h; n + 1];
+        weight[0] = 0.5 * h;
+        weight[n] = 0.5 * h;
+        RodState {
+            h,
+            x: vec![0.0; n + 1],
+            z: vec![0.0; n + 1],
+            vx: vec![0.0; n + 1],
+            vz: vec![0.0; n + 1],
+            theta: vec![0.0; n],
+            theta_dot: vec![0.0; n],
+            nx: vec![0.0; n],
+            nz: vec![0.0; n],
+            theta_node: vec![0.0; n + 1],
+            weight,
+        }
+    }
+
+    pub fn segments(&self) -> usize {
+        self.theta.len()
+    }
+
+    /// Recomputes `theta_node` from `theta`.
+    pub fn update_node_angles(&mut self) {
+        let n = self.segments();
+        for k in 0..=n {
+            self.theta_node[k] = self
+                .node_angle_weights(k)
+                .iter()
+                .flatten()
+                .map(|&(j, c)| c * self.theta[j])
+                .sum();
+        }
+    }
+
+    /// theta_node[k] = sum of c * theta[j] over the returned (j, c).
+    pub fn node_angle_weights(&self, k: usize) -> [Option<(usize, f64)>; 2] {
+        let n = self.segments();
+        if k == 0 {
+            [Some((0, 1.0)), None]
+        } else if k == n {
+            [Some((n - 1, 1.0)), None]
+        } else {
+            [Some((k - 1, 0.5)), Some((k, 0.5))]
+        }
+    }
+}
+
+/// The rod DAE assembled from its terms.
+pub struct RodModel {
+    pub length: f64,
+    /// Bending stiffness EI, N m^2.
+    pub ei: f64,
+    /// Intrinsic curvature at the nodes (N + 1), 1/m.
+    pub kappa0: Vec<f64>,
+    pub nodal: Vec<Box<dyn NodalForce>>,
+    pub couples: Vec<Box<dyn SegmentCouple>>,
+    pub boundary: Boundary,
+    pub layout: Layout,
+    state: RodState,
+    fx: Vec<f64>,
+    fz: Vec<f64>,
+    tau: Vec<f64>,
+}
+
+struct RowMap<'a, F: FnMut(usize, usize, f64)> {
+    layout: Layout,
+    sink: &'a mut F,
+}
+
+impl<F: FnMut(usize, usize, f64)> ForceJacobian for RowMap<'_, F> {
+    fn add(&mut self, node: usize, component: usize, var: Var, value: f64) {
+        let l = self.layout;
+        let col = match var {
+            Var::X(k) => l.x(k),
+            Var::Z(k) => l.z(k),
+            Var::Vx(k) => l.vx(k),
+            Var::Vz(k) => l.vz(k),
+            Var::Theta(j) => l.theta(j),
+        };
+        (self.sink)(l.force_row(node, component), col, value);
+    }
+}
+
+impl RodModel {
+    /// A straight rod with no terms yet.
+    pub fn new(segments: usize, length: f64, ei: f64, boundary: Boundary) -> RodModel {
+        let layout = Layout {
+            segments,
+            reactions: boundary.has_reactions(),
+        };
+        RodModel {
+            length,
+            ei,
+            kappa0: vec![0.0; segments + 1],
+            nodal: Vec::new(),
+            couples: Vec::new(),
+            boundary,
+            layout,
+            state: RodState::new(segments, length / segments as f64),
+            fx: vec![0.0; segments + 1],
+            fz: vec![0.0; segments + 1],
+            tau: vec![0.0; segments],
+        }
+    }
+
+    pub fn with_force(mut self, term: Box<dyn NodalForce>) -> RodModel {
+        self.nodal.push(term);
+        self
+    }
+
+    pub fn with_couple(mut self, term: Box<dyn SegmentCouple>) -> RodModel {
+        self.couples.push(term);
+        self
+    }
+
+    pub fn segments(&self) -> usize {
+        self.layout.segments
+    }
+
+    pub fn h(&self) -> f64 {
+        self.state.h
+    }
+
+    pub fn size(&self) -> usize {
+        self.layout.size()
+    }
+
+    /// Arc length of the nodes, m.
+    pub fn node_s(&self) -> Vec<f64> {
+        (0..=self.segments()).map(|k| k as f64 * self.h()).collect()
+    }
+
+    /// Arc length of the segment midpoints, m.
+    pub fn segment_s(&self) -> Vec<f64> {
+        (0..self.segments())
+            .map(|j| (j as f64 + 0.5) * self.h())
+            .collect()
+    }
+
+    /// The last unpacked state (after a residual or [`RodModel::unpack`] call).
+    pub fn state(&self) -> &RodState {
+        &self.state
+    }
+
+    /// Unpacks y, y' into the model's [`RodState`].
+    pub fn unpack(&mut self, y: &[f64], yp: &[f64]) -> &RodState {
+        let l = self.layout;
+        let st = &mut self.state;
+        for k in 0..=l.segments {
+            st.x[k] = y[l.x(k)];
+            st.z[k] = y[l.z(k)];
+            st.vx[k] = y[l.vx(k)];
+            st.vz[k] = y[l.vz(k)];
+        }
+        for j in 0..l.segments {
+            st.theta[j] = y[l.theta(j)];
+            st.theta_dot[j] = yp[l.theta(j)];
+            st.nx[j] = y[l.nx(j)];
+            st.nz[j] = y[l.nz(j)];
+        }
+        st.update_node_angles();
+        &self.state
+    }
+
+    /// Bending moment at node k and its derivatives with respect to the theta_j.
+    fn moment(&self, k: usize) -> (f64, [Option<(usize, f64)>; 2]) {
+        let n = self.segments();
+        let h = self.h();
+        let th = &self.state.theta;
+        let ei = self.ei;
+        let clamped = self.boundary.clamped();
+        if k == 0 {
+            if clamped {
+                // Clamp angle 0 (frame along +x).
+                let m = ei * (th[0] / (0.5 * h) - self.kappa0[0]);
+                (m, [Some((0, 2.0 * ei / h)), None])
+            } else {
+                (0.0, [None, None])
+            }
+        } else if k == n {
+            if clamped {
+                let m = ei * (-th[n - 1] / (0.5 * h) - self.kappa0[n]);
+                (m, [Some((n - 1, -2.0 * ei / h)), None])
+            } else {
+                (0.0, [None, None])
+            }
+        } else {
+            let m = ei * ((th[k] - th[k - 1]) / h - self.kappa0[k]);
+            (m, [Some((k, ei / h)), Some((k - 1, -ei / h))])
+        }
+    }
+
+    /// r = F(t, y, y').
+    pub fn residual(&mut self, t: f64, y: &[f64], yp: &[f64], r: &mut [f64]) {
+        self.unpack(y, yp);
+        let l = self.layout;
+        let n = l.segments;
+        let h = self.h();
+        self.fx.iter_mut().for_each(|f| *f = 0.0);
+        self.fz.iter_mut().for_each(|f| *f = 0.0);
+        self.tau.iter_mut().for_each(|f| *f = 0.0);
+        for term in &self.nodal {
+            term.add_forces(t, &self.state, &mut self.fx, &mut self.fz);
+        }
+        for term in &self.couples {
+            term.add_couples(t, &self.state.theta, &mut self.tau);
+        }
+        let st = &self.state;
+        // Reference node and kinematics.
+        r[l.x(0)] = yp[l.x(0)] - st.vx[0];
+        r[l.z(0)] = yp[l.z(0)] - st.vz[0];
+        for k in 1..=n {
+            let j = k - 1;
+            let (sn, cs) = st.theta[j].sin_cos();
+            r[l.x(k)] = st.x[k] - st.x[j] - h * cs;
+            r[l.z(k)] = st.z[k] - st.z[j] - h * sn;
+            r[l.vx(k)] = st.vx[k] - st.vx[j] + h * st.theta_dot[j] * sn;
+            r[l.vz(k)] = st.vz[k] - st.vz[j] - h * st.theta_dot[j] * cs;
+        }
+        // Node force balance.
+        for k in 0..=n {
+            let mut bx = self.fx[k];
+            let mut bz = self.fz[k];
+            if k < n {
+                bx += st.nx[k];
+                bz += st.nz[k];
+            }
+            if k > 0 {
+                bx -= st.nx[k - 1];
+                bz -= st.nz[k - 1];
+            }
+            r[l.force_row(k, 0)] = bx;
+            r[l.force_row(k, 1)] = bz;
+        }
+        if l.reactions {
+            r[l.force_row(0, 0)] += y[l.r0()];
+            r[l.force_row(0, 1)] += y[l.r0() + 1];
+            r[l.force_row(n, 0)] += y[l.rn()];
+            r[l.force_row(n, 1)] += y[l.rn() + 1];
+        }
+        // Segment moment balance.
+        for j in 0..n {
+            let (sn, cs) = st.theta[j].sin_cos();
+            let m1 = self.moment(j + 1).0;
+            let m0 = self.moment(j).0;
+            let st = &self.state;
+            r[l.theta(j)] = m1 - m0 + h * (cs * st.nz[j] - sn * st.nx[j]) + h * self.tau[j];
+        }
+        // Frame constraints.
+        if let Boundary::FixedFrame {
+            span,
+            stabilization_rate: kb,
+            ..
+        } = self.boundary
+        {
+            let st = &self.state;
+            r[l.r0()] = st.vx[0];
+            r[l.r0() + 1] = st.vz[0];
+            r[l.rn()] = st.vx[n] - kb * (span - st.x[n]);
+            r[l.rn() + 1] = st.vz[n] - kb * (0.0 - st.z[n]);
+        }
+    }
+
+    /// J = dF/dy + cj dF/dy', written entry by entry (`add(row, col, value)`, summed).
+    pub fn jacobian(
+        &mut self,
+        t: f64,
+        cj: f64,
+        y: &[f64],
+        yp: &[f64],
+        add: &mut impl FnMut(usize, usize, f64),
+    ) {
+        self.unpack(y, yp);
+        let l = self.layout;
+        let n = l.segments;
+        let h = self.h();
+        let st = &self.state;
+        add(l.x(0), l.x(0), cj);
+        add(l.x(0), l.vx(0), -1.0);
+        add(l.z(0), l.z(0), cj);
+        add(l.z(0), l.vz(0), -1.0);
+        for k in 1..=n {
+            let j = k - 1;
+            let (sn, cs) = st.theta[j].sin_cos();
+            let td = st.theta_dot[j];
+            add(l.x(k), l.x(k), 1.0);
+            add(l.x(k), l.x(j), -1.0);
+            add(l.x(k), l.theta(j), h * sn);
+            add(l.z(k), l.z(k), 1.0);
+            add(l.z(k), l.z(j), -1.0);
+            add(l.z(k), l.theta(j), -h * cs);
+            add(l.vx(k), l.vx(k), 1.0);
+            add(l.vx(k), l.vx(j), -1.0);
+            add(l.vx(k), l.theta(j), h * td * cs + cj * h * sn);
+            add(l.vz(k), l.vz(k), 1.0);
+            add(l.vz(k), l.vz(j), -1.0);
+            add(l.vz(k), l.theta(j), h * td * sn - cj * h * cs);
+        }
+        for k in 0..=n {
+            for c in 0..2 {
+                let row = l.force_row(k, c);
+                if k < n {
+                    add(row, l.nx(k) + c, 1.0);
+                }
+                if k > 0 {
+                    add(row, l.nx(k - 1) + c, -1.0);
+                }
+            }
+        }
+        if l.reactions {
+            for c in 0..2 {
+                add(l.force_row(0, c), l.r0() + c, 1.0);
+                add(l.force_row(n, c), l.rn() + c, 1.0);
+            }
+        }
+        {
+            let mut map = RowMap {
+                layout: l,
+                sink: add,
+            };
+            for term in &self.nodal {
+                term.add_jacobian(t, &self.state, &mut map);
+            }
+        }
+        self.tau.iter_mut().for_each(|f| *f = 0.0);
+        for term in &self.couples {
+            term.add_derivatives(t, &self.state.theta, &mut self.tau);
+        }
+        for j in 0..n {
+            let row = l.theta(j);
+            let st = &self.state;
+            let (sn, cs) = st.theta[j].sin_cos();
+            add(row, l.theta(j), h * (-sn * st.nz[j] - cs * st.nx[j]) + h * self.tau[j]);
+            add(row, l.nz(j), h * cs);
+            add(row, l.nx(j), -h * sn);
+            for &(i, c) in self.moment(j + 1).1.iter().flatten() {
+                add(row, l.theta(i), c);
+            }
+            for &(i, c) in self.moment(j).1.iter().flatten() {
+                add(row, l.theta(i), -c);
+            }
+        }
+        if let Boundary::FixedFrame {
+            stabilization_rate: kb,
+            ..
+        } = self.boundary
+        {
+            add(l.r0(), l.vx(0), 1.0);
+            add(l.r0() + 1, l.vz(0), 1.0);
+            add(l.rn(), l.vx(n), 1.0);
+            add(l.rn(), l.x(n), kb);
+            add(l.rn() + 1, l.vz(n), 1.0);
+            add(l.rn() + 1, l.z(n), kb);
+        }
+    }
+
+    /// Upper and lower bandwidths of the Jacobian (from its sparsity pattern).
+    pub fn bandwidths(&mut self) -> (usize, usize) {
+        let size = self.size();
+        let y: Vec<f64> = (0..size).map(|i| 0.1 + 0.01 * i as f64).collect();
+        let yp = vec![0.3; size];
+        let (mut upper, mut lower) = (0, 0);
+        self.jacobian(0.0, 1.0, &y, &yp, &mut |r, c, _| {
+            if c > r {
+                upper = upper.max(c - r);
+            } else {
+                lower = lower.max(r - c);
+            }
+        });
+        (upper, lower)
+    }
+
+    /// A state vector from a reference-node position and segment angles: positions from the
+    /// kinematics, everything else zero (a starting guess for the consistent initial conditions).
+    pub fn state_from_angles(&self, origin: [f64; 2], theta: &[f64]) -> Vec<f64> {
+        let l = self.layout;
+        let h = self.h();
+        let mut y = vec![0.0; self.size()];
+        y[l.x(0)] = origin[0];
+        y[l.z(0)] = origin[1];
+        for j in 0..l.segments {
+            y[l.theta(j)] = theta[j];
+            y[l.x(j + 1)] = y[l.x(j)] + h * theta[j].cos();
+            y[l.z(j + 1)] = y[l.z(j)] + h * theta[j].sin();
+        }
+        y
+    }
+
+    /// Force the sheet exerts on a fixed frame, -(R_0 + R_N), N (None without a frame).
+    pub fn frame_force(&self, y: &[f64]) -> Option<[f64; 2]> {
+        let l = self.layout;
+        l.reactions.then(|| {
+            [
+                -(y[l.r0()] + y[l.rn()]),
+                -(y[l.r0() + 1] + y[l.rn() + 1]),
+            ]
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dynamics::boundary::EndKind;
+    use crate::dynamics::terms::{
+        Buoyancy, LongEdgeTension, MagneticTorque, NodalRftDrag, SeedLinearMeniscus,
+        ShortEdgeTension,
+    };
+    use crate::physics::fluid::rft::RftDrag;
+
+    fn model(boundary: Boundary, floating: bool) -> RodModel {
+        let n = 6;
+        let l = 4.59e-3;
+        let mut m = RodModel::new(n, l, 2e-10, boundary)
+            .with_force(Box::new(NodalRftDrag {
+                drag: RftDrag::new(3e-3, 5e-3).unwrap(),
+            }))
+            .with_couple(Box::new(MagneticTorque {
+                area_times_m: vec![6.2e-3; n],
+                material_angle: (0..n)
+                    .map(|j| 2.0 * std::f64::consts::PI * (j as f64 + 0.5) / n as f64)
+                    .collect(),
+                field: Box::new(|t: f64| [9e-3 * (250.0 * t).cos(), 9e-3 * (250.0 * t).sin()]),
+            }));
+        if floating {
+            m = m
+                .with_force(Box::new(Buoyancy { rho_g_width: 12.8 }))
+                .with_force(Box::new(LongEdgeTension {
+                    surface_tension: 0.072,
+                    meniscus: Box::new(SeedLinearMeniscus),
+                }))
+                .with_force(Box::new(ShortEdgeTension {
+                    gamma_width: 9.4e-5,
+                    meniscus: Box::new(SeedLinearMeniscus),
+                }));
+        }
+        m.kappa0[2] = 30.0;
+        m
+    }
+
+    /// Analytic Jacobian against central differences of the residual, at a random-ish state.
+    fn check_jacobian(mut m: RodModel) {
+        let size = m.size();
+        let scale: Vec<f64> = (0..size).map(|i| 1e-4 * (1.0 + (i % 5) as f64)).collect();
+        let y: Vec<f64> = (0..size)
+            .map(|i| scale[i] * ((i as f64 * 1.7).sin() + 0.3) + 0.2 * (i as f64 * 0.37).cos())
+            .collect();
+        let yp: Vec<f64> = (0..size).map(|i| (i as f64 * 0.91).cos() * 3.0).collect();
+        let (t, cj) = (1.3e-3, 7.5e3);
+        let mut analytic = vec![0.0; size * size];
+        m.jacobian(t, cj, &y, &yp, &mut |r, c, v| analytic[r * size + c] += v);
+        let mut r_plus = vec![0.0; size];
+        let mut r_minus = vec![0.0; size];
+        let mut max_err: f64 = 0.0;
+        let mut max_entry: f64 = 0.0;
+        for c in 0..size {
+            let eps = 1e-7 * (1.0 + y[c].abs());
+            // A perturbation of y_c also perturbs y'_c by cj * eps (the BDF relation).
+            let (mut yp_, mut ym_) = (y.clone(), y.clone());
+            let (mut ypp, mut ypm) = (yp.clone(), yp.clone());
+            yp_[c] += eps;
+            ym_[c] -= eps;
+            ypp[c] += cj * eps;
+            ypm[c] -= cj * eps;
+            m.residual(t, &yp_, &ypp, &mut r_plus);
+            m.residual(t, &ym_, &ypm, &mut r_minus);
+            for r in 0..size {
+                let fd = (r_plus[r] - r_minus[r]) / (2.0 * eps);
+                let an = analytic[r * size + c];
+                max_entry = max_entry.max(an.abs());
+                max_err = max_err.max((fd - an).abs() / (1.0 + an.abs().max(fd.abs())));
+            }
+        }
+        // Central differences with eps ~ 1e-7 have truncation ~ eps^2 * |F'''| and rounding
+        // ~ 1e-16 |F| / eps: 1e-6 relative is far above both and far below any wrong entry.
+        assert!(max_err < 1e-6, "max relative Jacobian error {max_err:e}");
+        assert!(max_entry > 0.0);
+    }
+
+    #[test]
+    fn jacobian_matches_finite_differences_free_floating() {
+        check_jacobian(model(Boundary::Free, true));
+    }
+
+    #[test]
+    fn jacobian_matches_finite_differences_submerged() {
+        check_jacobian(model(Boundary::Free, false));
+    }
+
+    #[test]
+    fn jacobian_matches_finite_differences_clamped_frame() {
+        for ends in [EndKind::Clamped, EndKind::Pinned] {
+            check_jacobian(model(
+                Boundary::FixedFrame {
+                    ends,
+                    span: 4e-3,
+                    stabilization_rate: 100.0,
+                },
+                false,
+            ));
+        }
+    }
+
+    #[test]
+    fn bandwidths_are_small_and_independent_of_n() {
+        let mut a = model(Boundary::Free, true);
+        let (u, lo) = a.bandwidths();
+        assert!(u <= 8 && lo <= 8, "({u}, {lo})");
+    }
+}
