@@ -1,1 +1,3 @@
 //! analysis (to be filled).
+pub mod regime;
+pub mod swim;

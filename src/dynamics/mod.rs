@@ -60,8 +60,10 @@
 //! [`terms::NodalForce`] / [`terms::SegmentCouple`] with its own analytic derivatives; a scene
 //! includes only the terms its physics needs.
 pub mod boundary;
+pub mod integrate;
 pub mod layout;
 pub mod rod;
+pub mod setup;
 pub mod terms;
 
 pub use boundary::{Boundary, EndKind};

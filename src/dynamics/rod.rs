@@ -362,7 +362,11 @@ impl RodModel {
             let row = l.theta(j);
             let st = &self.state;
             let (sn, cs) = st.theta[j].sin_cos();
-            add(row, l.theta(j), h * (-sn * st.nz[j] - cs * st.nx[j]) + h * self.tau[j]);
+            add(
+                row,
+                l.theta(j),
+                h * (-sn * st.nz[j] - cs * st.nx[j]) + h * self.tau[j],
+            );
             add(row, l.nz(j), h * cs);
             add(row, l.nx(j), -h * sn);
             for &(i, c) in self.moment(j + 1).1.iter().flatten() {
@@ -421,12 +425,8 @@ impl RodModel {
     /// Force the sheet exerts on a fixed frame, -(R_0 + R_N), N (None without a frame).
     pub fn frame_force(&self, y: &[f64]) -> Option<[f64; 2]> {
         let l = self.layout;
-        l.reactions.then(|| {
-            [
-                -(y[l.r0()] + y[l.rn()]),
-                -(y[l.r0() + 1] + y[l.rn() + 1]),
-            ]
-        })
+        l.reactions
+            .then(|| [-(y[l.r0()] + y[l.rn()]), -(y[l.r0() + 1] + y[l.rn() + 1])])
     }
 }
 

@@ -162,7 +162,8 @@ impl NodalForce for LongEdgeTension {
         for k in 0..rod.z.len() {
             let z = rod.z[k];
             let th = self.meniscus.theta_t(z);
-            let d = rod.weight[k] * 2.0 * self.surface_tension * th.cos() * self.meniscus.dtheta_dh(z);
+            let d =
+                rod.weight[k] * 2.0 * self.surface_tension * th.cos() * self.meniscus.dtheta_dh(z);
             jac.add(k, 1, Var::Z(k), d);
         }
     }
@@ -193,7 +194,12 @@ impl NodalForce for ShortEdgeTension {
             let z = rod.z[k];
             let th = self.meniscus.theta_t(z);
             let dth = self.meniscus.dtheta_dh(z);
-            jac.add(k, 0, Var::Z(k), -outward * self.gamma_width * th.sin() * dth);
+            jac.add(
+                k,
+                0,
+                Var::Z(k),
+                -outward * self.gamma_width * th.sin() * dth,
+            );
             jac.add(k, 1, Var::Z(k), self.gamma_width * th.cos() * dth);
         }
     }

@@ -49,9 +49,13 @@ pub enum RftError {
         radius: f64,
         log_ratio: f64,
     },
-    #[error("RFT drag coefficients must be positive and finite (xi_t = {xi_t}, xi_n = {xi_n} Pa*s)")]
+    #[error(
+        "RFT drag coefficients must be positive and finite (xi_t = {xi_t}, xi_n = {xi_n} Pa*s)"
+    )]
     BadCoefficients { xi_t: f64, xi_n: f64 },
-    #[error("RFT geometry must be positive and finite (mu = {mu} Pa*s, L = {length} m, a = {radius} m)")]
+    #[error(
+        "RFT geometry must be positive and finite (mu = {mu} Pa*s, L = {length} m, a = {radius} m)"
+    )]
     BadGeometry { mu: f64, length: f64, radius: f64 },
 }
 

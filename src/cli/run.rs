@@ -1,0 +1,126 @@
+//! `magsheet run [SCENE] [--json] [-o FILE.h5]`: a transient dynamics run (issue 4).
+//!
+//! Without a scene, runs [`Scene::builtin_default`] (the floating Table 1 sheet at 9 mT, 40 Hz,
+//! 1 cSt). Frames go to HDF5 (`-o`, or `[output] file`); a failed or interrupted run leaves only
+//! `<file>.partial`, never the final name.
+use std::path::PathBuf;
+
+use magsheet::dynamics::integrate::DynamicsError;
+use magsheet::dynamics::scene_setup::setup_from_scene;
+use magsheet::dynamics::summary::summarize_run;
+use magsheet::io::hdf5::{Frame, Provenance, ResultWriter, RunKind};
+use magsheet::io::interrupt;
+use magsheet::scene::Scene;
+
+use super::CliResult;
+
+#[derive(clap::Args, Debug, Default)]
+pub struct Args {
+    /// Scene file (TOML); the built-in default scene when absent.
+    pub scene: Option<PathBuf>,
+    /// Print a machine-readable JSON summary on stdout.
+    #[arg(long)]
+    pub json: bool,
+    /// Write the frames and results to this HDF5 file (overrides [output] file).
+    #[arg(short = 'o', long = "output")]
+    pub output: Option<PathBuf>,
+    /// Overwrite an existing output file.
+    #[arg(long)]
+    pub force: bool,
+}
+
+pub fn run(args: Args) -> CliResult {
+    interrupt::install();
+    let scene = match &args.scene {
+        Some(p) => Scene::from_file(p)?,
+        None => Scene::builtin_default(),
+    };
+    let (mut setup, warnings) = setup_from_scene(&scene)?;
+    setup.progress = true;
+    for w in &warnings {
+        eprintln!("warning: {w}");
+    }
+    let out_path = args.output.clone().or_else(|| scene.output.file.clone());
+    let mut writer = match &out_path {
+        Some(p) => {
+            let mut w = ResultWriter::create(p, RunKind::Dynamics, args.force)?;
+            w.write_provenance(&Provenance {
+                scene_text: &scene.text,
+                scene_origin: &scene.origin,
+                resolved: &scene.resolved_json(),
+                command_line: std::env::args().collect::<Vec<_>>().join(" "),
+            })?;
+            w.write_mesh(&setup.build_model().node_s())?;
+            Some(w)
+        }
+        None => None,
+    };
+    let run = setup.run(&interrupt::requested, &mut |f| {
+        if let Some(w) = writer.as_mut() {
+            let n = f.theta.len();
+            let theta_node: Vec<f64> = (0..=n)
+                .map(|k| match k {
+                    0 => f.theta[0],
+                    k if k == n => f.theta[n - 1],
+                    k => 0.5 * (f.theta[k - 1] + f.theta[k]),
+                })
+                .collect();
+            w.append_frame(&Frame {
+                time: f.time,
+                field_angle: f.field[1].atan2(f.field[0]),
+                x: &f.x,
+                z: &f.z,
+                theta: &theta_node,
+            })
+            .map_err(|e| DynamicsError::Output {
+                t: f.time,
+                message: e.to_string(),
+            })?;
+        }
+        Ok(())
+    })?;
+    let summary = summarize_run(&setup, &run)?;
+    let json = summary.to_json();
+    let mut written = None;
+    if let Some(mut w) = writer {
+        let times: Vec<f64> = run.frames.iter().map(|f| f.time).collect();
+        let cx: Vec<f64> = run
+            .frames
+            .iter()
+            .map(|f| magsheet::analysis::swim::centroid(&f.x, &f.z)[0])
+            .collect();
+        let cz: Vec<f64> = run
+            .frames
+            .iter()
+            .map(|f| magsheet::analysis::swim::centroid(&f.x, &f.z)[1])
+            .collect();
+        w.write_series("analysis", "time", &times, "s")?;
+        w.write_series("analysis", "centroid_x", &cx, "m")?;
+        w.write_series("analysis", "centroid_z", &cz, "m")?;
+        if run.frames[0].frame_force.is_some() {
+            let fx: Vec<f64> = run.frames.iter().map(|f| f.frame_force.unwrap()[0]).collect();
+            let fz: Vec<f64> = run.frames.iter().map(|f| f.frame_force.unwrap()[1]).collect();
+            w.write_series("analysis", "frame_force_x", &fx, "N")?;
+            w.write_series("analysis", "frame_force_z", &fz, "N")?;
+        }
+        let r: Vec<f64> = summary.twc_vectors.iter().map(|v| v.r).collect();
+        let ph: Vec<f64> = summary.twc_vectors.iter().map(|v| v.phase).collect();
+        w.write_series("analysis", "twc_r", &r, "m")?;
+        w.write_series("analysis", "twc_phase", &ph, "rad")?;
+        w.write_scalar("analysis", "swim_speed", summary.swim.speed_along_axis, "m/s")?;
+        w.write_json("analysis", "summary", &json)?;
+        written = Some(w.finish()?);
+    }
+    if args.json {
+        let mut j = json;
+        j["output_file"] = serde_json::json!(written.as_ref().map(|p| p.display().to_string()));
+        println!("{}", serde_json::to_string_pretty(&j)?);
+    } else {
+        println!("scene: {}", scene.origin);
+        print!("{}", summary.to_text());
+        if let Some(p) = written {
+            println!("frames written to {}", p.display());
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,280 @@
+//! From physical parameters to a ready model: chooses the terms the physics needs, the initial
+//! shape (flat, or the buckled equilibrium of a framed sheet), and runs it.
+//!
+//! Buckled initial state of a framed sheet (span < L): the Euler elastica under the end-shortening
+//! constraint, solved by Newton's method on the same discrete equations with all rates zero
+//! (then drag vanishes and the residual is the discrete elastica: kinematics, force and moment
+//! balance, end position). The starting guess is the first buckling mode with its amplitude set
+//! by the span: pinned theta = A cos(pi s/L), clamped theta = A sin(2 pi s/L), with
+//! mean(cos theta) = span/L solved for A by bisection. It buckles towards +z.
+use std::sync::Arc;
+
+use crate::dynamics::boundary::{Boundary, EndKind};
+use crate::dynamics::integrate::{
+    integrate, DynamicsError, FrameRecord, IntegrationReport, IntegrationSettings,
+};
+use crate::dynamics::rod::RodModel;
+use crate::dynamics::terms::{
+    Buoyancy, LongEdgeTension, MagneticTorque, MeniscusLaw, NodalRftDrag, ShortEdgeTension,
+};
+use crate::physics::fluid::rft::RftDrag;
+
+/// The sheet as the dynamics sees it (SI).
+#[derive(Debug, Clone)]
+pub struct SheetParams {
+    pub length: f64,
+    pub width: f64,
+    pub thickness: f64,
+    pub youngs_modulus: f64,
+    /// Magnetization magnitude, A/m.
+    pub magnetization: f64,
+    /// Wavelength of the sinusoidal profile (None: uniform along the tangent).
+    pub wavelength: Option<f64>,
+}
+
+impl SheetParams {
+    pub fn area(&self) -> f64 {
+        self.width * self.thickness
+    }
+    pub fn bending_stiffness(&self) -> f64 {
+        self.youngs_modulus * self.width * self.thickness.powi(3) / 12.0
+    }
+    /// Material magnetization angle at arc length s (seed Eq. 1: 2 pi s / lambda).
+    pub fn material_angle(&self, s: f64) -> f64 {
+        self.wavelength
+            .map(|l| 2.0 * std::f64::consts::PI * s / l)
+            .unwrap_or(0.0)
+    }
+}
+
+/// Where the sheet is.
+pub enum Medium {
+    /// In an air-water interface: buoyancy, surface tension (seed Eqs. 3-6), half-space drag.
+    Floating {
+        fluid_density: f64,
+        gravity: f64,
+        surface_tension: f64,
+        meniscus: Arc<dyn Fn() -> Box<dyn MeniscusLaw> + Send + Sync>,
+    },
+    /// Fully immersed: drag only.
+    Submerged,
+}
+
+/// Everything a dynamics run needs.
+pub struct DynamicsSetup {
+    pub sheet: SheetParams,
+    pub medium: Medium,
+    /// Full-space drag coefficients (halved here for a floating sheet).
+    pub drag: RftDrag,
+    /// Kinematic viscosity nu of the liquid, m^2/s (regime numbers).
+    pub kinematic_viscosity: f64,
+    pub boundary: Boundary,
+    pub field: Arc<dyn Fn(f64) -> [f64; 2] + Send + Sync>,
+    /// Field period T (1/f; a time scale for constant fields), s.
+    pub period: f64,
+    pub elements: usize,
+    pub rtol: f64,
+    pub atol: f64,
+    pub periods: f64,
+    pub frames_per_period: usize,
+    pub progress: bool,
+}
+
+/// A finished dynamics run.
+pub struct DynamicsRun {
+    pub frames: Vec<FrameRecord>,
+    pub report: IntegrationReport,
+    pub node_s: Vec<f64>,
+}
+
+impl DynamicsSetup {
+    /// The drag actually applied (half-space for a floating sheet).
+    pub fn effective_drag(&self) -> RftDrag {
+        match self.medium {
+            Medium::Floating { .. } => self.drag.half_space(),
+            Medium::Submerged => self.drag,
+        }
+    }
+
+    /// Assembles the rod model from the terms this physics needs.
+    pub fn build_model(&self) -> RodModel {
+        let n = self.elements;
+        let sh = &self.sheet;
+        let mut m = RodModel::new(n, sh.length, sh.bending_stiffness(), self.boundary).with_force(
+            Box::new(NodalRftDrag {
+                drag: self.effective_drag(),
+            }),
+        );
+        let h = sh.length / n as f64;
+        let field = self.field.clone();
+        m = m.with_couple(Box::new(MagneticTorque {
+            area_times_m: vec![sh.area() * sh.magnetization; n],
+            material_angle: (0..n)
+                .map(|j| sh.material_angle((j as f64 + 0.5) * h))
+                .collect(),
+            field: Box::new(move |t: f64| field(t)),
+        }));
+        if let Medium::Floating {
+            fluid_density,
+            gravity,
+            surface_tension,
+            meniscus,
+        } = &self.medium
+        {
+            m = m
+                .with_force(Box::new(Buoyancy {
+                    rho_g_width: fluid_density * gravity * sh.width,
+                }))
+                .with_force(Box::new(LongEdgeTension {
+                    surface_tension: *surface_tension,
+                    meniscus: meniscus(),
+                }))
+                .with_force(Box::new(ShortEdgeTension {
+                    gamma_width: surface_tension * sh.width,
+                    meniscus: meniscus(),
+                }));
+        }
+        m
+    }
+
+    /// Initial reference-node position and segment angles.
+    pub fn initial_shape(&self) -> Result<([f64; 2], Vec<f64>), DynamicsError> {
+        let n = self.elements;
+        match self.boundary {
+            Boundary::Free => Ok(([0.0, 0.0], vec![0.0; n])),
+            Boundary::FixedFrame { .. } => {
+                let mut model = self.build_model();
+                // No field while finding the buckled state.
+                model.couples.clear();
+                buckled_equilibrium(&mut model).map(|th| ([0.0, 0.0], th))
+            }
+        }
+    }
+
+    /// Integrates `periods` field periods, storing `frames_per_period` frames per period.
+    pub fn run(
+        &self,
+        interrupted: &dyn Fn() -> bool,
+        on_frame: &mut dyn FnMut(&FrameRecord) -> Result<(), DynamicsError>,
+    ) -> Result<DynamicsRun, DynamicsError> {
+        if self.elements < 2 || self.frames_per_period == 0 {
+            return Err(DynamicsError::Setup(format!(
+                "need at least 2 elements and 1 frame per period (elements = {}, frames_per_period = {})",
+                self.elements, self.frames_per_period
+            )));
+        }
+        let (origin, theta0) = self.initial_shape()?;
+        let model = self.build_model();
+        let node_s = model.node_s();
+        let settings = IntegrationSettings {
+            rtol: self.rtol,
+            atol: self.atol,
+            t_end: self.periods * self.period,
+            frame_interval: self.period / self.frames_per_period as f64,
+            time_scale: self.period,
+            max_steps: None,
+            progress: self.progress,
+        };
+        let mut frames = Vec::new();
+        let field = self.field.clone();
+        let report = integrate(
+            model,
+            origin,
+            &theta0,
+            &settings,
+            &move |t| field(t),
+            interrupted,
+            &mut |f| {
+                frames.push(f.clone());
+                on_frame(f)
+            },
+        )?;
+        Ok(DynamicsRun {
+            frames,
+            report,
+            node_s,
+        })
+    }
+}
+
+/// Amplitude A of the first buckling mode with mean(cos theta) = span / L.
+fn mode_amplitude(shape: &dyn Fn(f64) -> f64, n: usize, ratio: f64) -> f64 {
+    let mean_cos = |a: f64| {
+        (0..n)
+            .map(|j| (a * shape((j as f64 + 0.5) / n as f64)).cos())
+            .sum::<f64>()
+            / n as f64
+    };
+    let (mut lo, mut hi) = (0.0, 2.4);
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if mean_cos(mid) > ratio {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// Newton solve of the static elastica of a framed sheet (see the module doc).
+pub fn buckled_equilibrium(model: &mut RodModel) -> Result<Vec<f64>, DynamicsError> {
+    let Boundary::FixedFrame { ends, span, .. } = model.boundary else {
+        return Err(DynamicsError::Setup("buckling needs a frame".into()));
+    };
+    let n = model.segments();
+    let ratio = span / model.length;
+    if !(ratio > 0.0 && ratio <= 1.0) {
+        return Err(DynamicsError::Setup(format!(
+            "frame span {span} m must be in (0, L = {} m]",
+            model.length
+        )));
+    }
+    let shape: Box<dyn Fn(f64) -> f64> = match ends {
+        EndKind::Pinned => Box::new(|u: f64| (std::f64::consts::PI * u).cos()),
+        EndKind::Clamped => Box::new(|u: f64| (2.0 * std::f64::consts::PI * u).sin()),
+    };
+    let a = mode_amplitude(shape.as_ref(), n, ratio);
+    let theta: Vec<f64> = (0..n)
+        .map(|j| a * shape((j as f64 + 0.5) / n as f64))
+        .collect();
+    if ratio == 1.0 {
+        return Ok(theta);
+    }
+    let mut y = model.state_from_angles([0.0, 0.0], &theta);
+    let size = y.len();
+    let yp = vec![0.0; size];
+    let l = model.layout;
+    let mut r = vec![0.0; size];
+    for _iter in 0..50 {
+        model.residual(0.0, &y, &yp, &mut r);
+        // Row x(0), z(0) (r_0' = v_0) become r_0 = origin for the static problem.
+        r[l.x(0)] = y[l.x(0)];
+        r[l.z(0)] = y[l.z(0)];
+        let mut jac = nalgebra::DMatrix::<f64>::zeros(size, size);
+        model.jacobian(0.0, 0.0, &y, &yp, &mut |row, col, v| jac[(row, col)] += v);
+        for c in 0..size {
+            jac[(l.x(0), c)] = 0.0;
+            jac[(l.z(0), c)] = 0.0;
+        }
+        jac[(l.x(0), l.x(0))] = 1.0;
+        jac[(l.z(0), l.z(0))] = 1.0;
+        let rhs = nalgebra::DVector::from_column_slice(&r);
+        let dy = jac.lu().solve(&rhs).ok_or_else(|| {
+            DynamicsError::Setup("buckled-state Newton: singular Jacobian".into())
+        })?;
+        let mut step = 0.0f64;
+        for j in 0..n {
+            step = step.max(dy[l.theta(j)].abs());
+        }
+        for i in 0..size {
+            y[i] -= dy[i];
+        }
+        if step < 1e-13 {
+            return Ok((0..n).map(|j| y[l.theta(j)]).collect());
+        }
+    }
+    Err(DynamicsError::Setup(
+        "buckled-state Newton did not converge in 50 iterations".into(),
+    ))
+}
