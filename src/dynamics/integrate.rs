@@ -179,6 +179,11 @@ pub fn integrate(
         linear_solver: LinearSolverKind::Band { upper, lower },
         max_steps: settings.max_steps.or(Some(100_000)),
         differential: Some(model.layout.differential()),
+        // The algebraic unknowns (velocities, internal forces) are functions of the differential
+        // state and of theta': leaving them out of the local error test keeps BDF from treating
+        // the O(h) noise of the derivative estimate as an error (they stay accurate because the
+        // differential unknowns are).
+        suppress_algebraic_in_error_test: true,
         ..IdaOptions::default()
     };
     let ida_err = |t: f64| move |source: IdaError| DynamicsError::Ida { t, source };
