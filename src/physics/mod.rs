@@ -8,8 +8,10 @@
 //! - [`elasticity`]: the bending law of the planar Kirchhoff rod (seed Eq. 14);
 //! - [`meniscus`]: the surface-tension angle theta_t(h) (seed Eqs. 15, 16);
 //! - [`interface`]: buoyancy and surface-tension loads on a floating sheet (seed Eqs. 3-6).
+//! - [`fluid`]: the liquid's force on the moving sheet (resistive-force theory, ...).
 pub mod elasticity;
 pub mod field;
+pub mod fluid;
 pub mod interface;
 pub mod magnetic_couple;
 pub mod magnetization;
