@@ -1,1 +1,2 @@
-//! physics (to be filled).
+//! Physics terms.
+pub mod fluid;

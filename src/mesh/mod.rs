@@ -1,0 +1,137 @@
+//! Surface meshes (nodes and quad/triangle cells) for the fluid models, and their file format
+//! (Gmsh MSH 2.2 ASCII, [`gmsh`]).
+//!
+//! The sheet's reference surface is the flat rectangle `x = s in [0, L]`, `y in [-W/2, W/2]`,
+//! `z = 0`: a mesh of it stores arc length along x and the across-width coordinate along y; the
+//! Stokeslet sheet model maps it onto the deformed centreline (the sheet does not bend across its
+//! width).
+pub mod gmsh;
+
+/// A cell of a surface mesh (0-based node indices, counter-clockwise seen from +z for the flat
+/// sheet).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Cell {
+    /// Three-node triangle.
+    Triangle([usize; 3]),
+    /// Four-node quadrilateral.
+    Quad([usize; 4]),
+}
+
+/// Nodes and cells.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SurfaceMesh {
+    /// Node coordinates, m.
+    pub nodes: Vec<[f64; 3]>,
+    /// Cells.
+    pub cells: Vec<Cell>,
+}
+
+fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+fn triangle_area(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> f64 {
+    let (u, v) = (sub(b, a), sub(c, a));
+    let n = [
+        u[1] * v[2] - u[2] * v[1],
+        u[2] * v[0] - u[0] * v[2],
+        u[0] * v[1] - u[1] * v[0],
+    ];
+    0.5 * (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt()
+}
+
+impl SurfaceMesh {
+    /// The flat rectangle `[0, length] x [-width/2, width/2]` in z = 0 with
+    /// `n_length x n_width` quads: `(n_length + 1)(n_width + 1)` nodes, node `i * (n_width + 1) + j`
+    /// at `(i length / n_length, -width/2 + j width / n_width, 0)`; cell `i * n_width + j`.
+    pub fn rectangle(length: f64, width: f64, n_length: usize, n_width: usize) -> Self {
+        let (nl, nw) = (n_length.max(1), n_width.max(1));
+        let mut nodes = Vec::with_capacity((nl + 1) * (nw + 1));
+        for i in 0..=nl {
+            for j in 0..=nw {
+                nodes.push([
+                    length * i as f64 / nl as f64,
+                    -0.5 * width + width * j as f64 / nw as f64,
+                    0.0,
+                ]);
+            }
+        }
+        let id = |i: usize, j: usize| i * (nw + 1) + j;
+        let mut cells = Vec::with_capacity(nl * nw);
+        for i in 0..nl {
+            for j in 0..nw {
+                cells.push(Cell::Quad([
+                    id(i, j),
+                    id(i + 1, j),
+                    id(i + 1, j + 1),
+                    id(i, j + 1),
+                ]));
+            }
+        }
+        Self { nodes, cells }
+    }
+
+    /// Axis-aligned bounding box `(min, max)` of the nodes.
+    pub fn bounding_box(&self) -> ([f64; 3], [f64; 3]) {
+        let mut lo = [f64::INFINITY; 3];
+        let mut hi = [f64::NEG_INFINITY; 3];
+        for p in &self.nodes {
+            for d in 0..3 {
+                lo[d] = lo[d].min(p[d]);
+                hi[d] = hi[d].max(p[d]);
+            }
+        }
+        (lo, hi)
+    }
+
+    /// Centroid and area of every cell (a quad is split along its diagonal 0-2 into two
+    /// triangles; its centroid is their area-weighted centroid).
+    pub fn centroids_and_areas(&self) -> (Vec<[f64; 3]>, Vec<f64>) {
+        let mut centroids = Vec::with_capacity(self.cells.len());
+        let mut areas = Vec::with_capacity(self.cells.len());
+        let tri = |a: usize, b: usize, c: usize| {
+            let (pa, pb, pc) = (self.nodes[a], self.nodes[b], self.nodes[c]);
+            let area = triangle_area(pa, pb, pc);
+            let g = [0, 1, 2].map(|d| (pa[d] + pb[d] + pc[d]) / 3.0);
+            (area, g)
+        };
+        for cell in &self.cells {
+            let (area, g) = match *cell {
+                Cell::Triangle([a, b, c]) => tri(a, b, c),
+                Cell::Quad([a, b, c, d]) => {
+                    let (a1, g1) = tri(a, b, c);
+                    let (a2, g2) = tri(a, c, d);
+                    let area = a1 + a2;
+                    let g = [0, 1, 2].map(|k| (a1 * g1[k] + a2 * g2[k]) / area.max(f64::MIN_POSITIVE));
+                    (area, g)
+                }
+            };
+            centroids.push(g);
+            areas.push(area);
+        }
+        (centroids, areas)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Node and cell counts, bounding box and total area of the rectangle equal the formulas.
+    #[test]
+    fn rectangle_counts_box_and_area() {
+        let m = SurfaceMesh::rectangle(2.2e-3, 2.1e-3, 48, 12);
+        assert_eq!(m.nodes.len(), 49 * 13);
+        assert_eq!(m.cells.len(), 48 * 12);
+        let (lo, hi) = m.bounding_box();
+        assert!((hi[0] - lo[0] - 2.2e-3).abs() < 1e-15);
+        assert!((hi[1] - lo[1] - 2.1e-3).abs() < 1e-15);
+        assert!((lo[1] + 1.05e-3).abs() < 1e-15);
+        let (c, a) = m.centroids_and_areas();
+        let total: f64 = a.iter().sum();
+        assert!((total - 2.2e-3 * 2.1e-3).abs() < 1e-18);
+        // first cell centred at (ds/2, -W/2 + dw/2)
+        assert!((c[0][0] - 2.2e-3 / 96.0).abs() < 1e-15);
+        assert!((c[0][1] + 1.05e-3 - 2.1e-3 / 24.0).abs() < 1e-15);
+    }
+}

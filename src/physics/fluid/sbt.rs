@@ -1,0 +1,351 @@
+//! Slender-body theory for the centreline (Keller & Rubinow 1976, Johnson 1980), in the form of
+//! Tornberg & Shelley (2004, J. Comput. Phys. 196, Eqs. 4-7) for a filament whose radius has the
+//! spheroidal profile `r(s) = 2 a sqrt(s (L - s)) / L` (maximum radius `a` at mid-length).
+//!
+//! With `f(s)` the force per length exerted by the filament ON the fluid, `t(s)` the unit
+//! tangent and `R = X(s) - X(s')`, the centreline velocity is (unbounded fluid at rest)
+//!
+//! ```text
+//! 8 pi mu u(s) = Lambda[f](s) + K[f](s),
+//! Lambda[f] = [ L_c (I + t t) + (I - 3 t t) ] f(s),       L_c = ln(L^2 / a^2) = 2 ln(L/a),
+//! K[f]      = int_0^L [ (I + R R / |R|^2) / |R| f(s') - (I + t t) / |s - s'| f(s) ] ds'.
+//! ```
+//!
+//! The spheroidal profile makes the local log term constant along `s`: this is the
+//! "regularized" Keller-Rubinow operator (the uniform-radius operator's `ln(4 s (L-s)/a^2)` turns
+//! negative within `a` of the ends). For a spheroid the theory is accurate to `O((a/L)^2 ln(a/L))`
+//! (Johnson 1980); for a straight rod it gives the drag of the prolate spheroid,
+//! `F_par = 4 pi mu U L / (2 ln(L/a) - 1)`, `F_perp = 8 pi mu U L / (2 ln(L/a) + 1)`, and the
+//! torque about the midpoint `T = 2 pi mu Omega L^3 / (3 (2 ln(L/a) - 1))`. A ribbon of width `W`
+//! is taken as a filament of radius `a = W / 4` (Batchelor 1970: a flat ribbon's equivalent
+//! radius; the default of DESIGN.md).
+//!
+//! **Discretization.** Panels: every node interval of the rod split into `panels_per_interval`
+//! equal parts; `f` constant on each panel; collocation at panel midpoints (positions, tangents
+//! and velocities from the Hermite interpolant of [`Centreline`]). `K` is integrated by
+//! Gauss-Legendre quadrature (4 points per sub-interval; the collocation panel and its
+//! neighbours are split into 8 sub-intervals each, symmetric about the collocation point), using
+//! the same nodes for the subtracted term so that the difference is exactly zero for a straight
+//! rod with uniform `f`. Motion is planar (x-z), so only in-plane force components are unknown:
+//! `2 P` unknowns for `P` panels, ordered `[f_0x, f_0z, f_1x, ...]`; the matrix is not symmetric
+//! and is factorized by LU.
+use std::f64::consts::PI;
+
+use faer::Mat;
+
+use super::line_force::{Centreline, CentrelineError, CentrelineRates, LineForce};
+use super::mobility::{DenseMobility, FactorizedMobility, MobilityError};
+
+/// Why slender-body theory could not produce forces.
+#[derive(thiserror::Error, Debug, Clone, PartialEq)]
+pub enum SlenderBodyError {
+    /// Bad centreline input.
+    #[error("slender-body theory: bad centreline")]
+    Centreline(#[from] CentrelineError),
+    /// Assembly or factorization failed.
+    #[error("slender-body theory: mobility")]
+    Mobility(#[from] MobilityError),
+    /// Forces asked before a geometry was set.
+    #[error("slender-body theory: no geometry yet (call update_geometry first)")]
+    NoGeometry,
+    /// The radius is not small against the length (the log term would be non-positive).
+    #[error("slender-body theory: radius {radius} m is not small against the length {length} m (need L/a > e)")]
+    NotSlender {
+        /// Filament radius, m.
+        radius: f64,
+        /// Length, m.
+        length: f64,
+    },
+}
+
+/// Slender-body model parameters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SlenderBody {
+    /// Dynamic viscosity, Pa s.
+    pub viscosity: f64,
+    /// Maximum radius of the equivalent spheroidal filament, m.
+    pub radius: f64,
+    /// Panels per rod node interval (>= 1).
+    pub panels_per_interval: usize,
+}
+
+const GAUSS4: [(f64, f64); 4] = [
+    (-0.861_136_311_594_052_6, 0.347_854_845_137_453_9),
+    (-0.339_981_043_584_856_3, 0.652_145_154_862_546_1),
+    (0.339_981_043_584_856_3, 0.652_145_154_862_546_1),
+    (0.861_136_311_594_052_6, 0.347_854_845_137_453_9),
+];
+
+/// Panels of a discretized centreline.
+#[derive(Debug, Clone)]
+struct Panels {
+    edges: Vec<f64>,
+    mid: Vec<f64>,
+    pos: Vec<[f64; 2]>,
+    tan: Vec<[f64; 2]>,
+}
+
+impl SlenderBody {
+    /// A ribbon of width `width` as a filament of radius `width / 4`, one panel per interval.
+    pub fn ribbon(viscosity: f64, width: f64) -> Self {
+        Self {
+            viscosity,
+            radius: width / 4.0,
+            panels_per_interval: 1,
+        }
+    }
+
+    fn panels(&self, c: &Centreline<'_>) -> Panels {
+        let p = self.panels_per_interval.max(1);
+        let mut edges = vec![c.s[0]];
+        for i in 0..c.s.len() - 1 {
+            let h = (c.s[i + 1] - c.s[i]) / p as f64;
+            for k in 1..=p {
+                edges.push(if k == p { c.s[i + 1] } else { c.s[i] + k as f64 * h });
+            }
+        }
+        let mid: Vec<f64> = edges.windows(2).map(|w| 0.5 * (w[0] + w[1])).collect();
+        let pos = mid.iter().map(|&s| c.position(s)).collect();
+        let tan = mid.iter().map(|&s| tangent(c, s)).collect();
+        Panels {
+            edges,
+            mid,
+            pos,
+            tan,
+        }
+    }
+
+    /// The mobility `u = M f` at the panel midpoints of centreline `c` (f = force per length on
+    /// the fluid), and the panels' midpoints and lengths.
+    pub fn mobility(
+        &self,
+        c: &Centreline<'_>,
+    ) -> Result<(DenseMobility, Vec<f64>, Vec<f64>), SlenderBodyError> {
+        c.validate()?;
+        let length = c.length();
+        if length / self.radius <= std::f64::consts::E {
+            return Err(SlenderBodyError::NotSlender {
+                radius: self.radius,
+                length,
+            });
+        }
+        let pn = self.panels(c);
+        let np = pn.mid.len();
+        let lc = 2.0 * (length / self.radius).ln();
+        let scale = 1.0 / (8.0 * PI * self.viscosity);
+        let mut m = Mat::<f64>::zeros(2 * np, 2 * np);
+        for i in 0..np {
+            let (xi, ti, si) = (pn.pos[i], pn.tan[i], pn.mid[i]);
+            let itt = [
+                [1.0 + ti[0] * ti[0], ti[0] * ti[1]],
+                [ti[1] * ti[0], 1.0 + ti[1] * ti[1]],
+            ];
+            // local term
+            for a in 0..2 {
+                for b in 0..2 {
+                    let d = (a == b) as u8 as f64;
+                    let tt = ti[a] * ti[b];
+                    m[(2 * i + a, 2 * i + b)] += scale * (lc * (d + tt) + d - 3.0 * tt);
+                }
+            }
+            let mut subtract = 0.0;
+            for j in 0..np {
+                let (e0, e1) = (pn.edges[j], pn.edges[j + 1]);
+                let sub = if i.abs_diff(j) <= 1 { 8 } else { 1 };
+                let h = (e1 - e0) / sub as f64;
+                let mut g = [[0.0; 2]; 2];
+                for q in 0..sub {
+                    let a0 = e0 + q as f64 * h;
+                    for (gx, gw) in GAUSS4 {
+                        let sq = a0 + 0.5 * h * (1.0 + gx);
+                        let w = 0.5 * h * gw;
+                        let xq = c.position(sq);
+                        let r = [xi[0] - xq[0], xi[1] - xq[1]];
+                        let rn = (r[0] * r[0] + r[1] * r[1]).sqrt();
+                        for a in 0..2 {
+                            for b in 0..2 {
+                                let d = (a == b) as u8 as f64;
+                                g[a][b] += w * (d + r[a] * r[b] / (rn * rn)) / rn;
+                            }
+                        }
+                        subtract += w / (si - sq).abs();
+                    }
+                }
+                for a in 0..2 {
+                    for b in 0..2 {
+                        m[(2 * i + a, 2 * j + b)] += scale * g[a][b];
+                    }
+                }
+            }
+            for a in 0..2 {
+                for b in 0..2 {
+                    m[(2 * i + a, 2 * i + b)] -= scale * itt[a][b] * subtract;
+                }
+            }
+        }
+        let ds = pn.edges.windows(2).map(|w| w[1] - w[0]).collect();
+        Ok((
+            DenseMobility::from_matrix(m, false, "slender-body theory")?,
+            pn.mid,
+            ds,
+        ))
+    }
+}
+
+/// Unit tangent of the Hermite interpolant at `s`.
+fn tangent(c: &Centreline<'_>, s: f64) -> [f64; 2] {
+    let hw = c.weights(s);
+    let i = hw.interval;
+    let h = c.s[i + 1] - c.s[i];
+    let u = (s - c.s[i]) / h;
+    let d = [
+        (6.0 * u * u - 6.0 * u) / h,
+        3.0 * u * u - 4.0 * u + 1.0,
+        (-6.0 * u * u + 6.0 * u) / h,
+        3.0 * u * u - 2.0 * u,
+    ];
+    let (c0, s0) = (c.theta[i].cos(), c.theta[i].sin());
+    let (c1, s1) = (c.theta[i + 1].cos(), c.theta[i + 1].sin());
+    let t = [
+        d[0] * c.x[i] + d[1] * c0 + d[2] * c.x[i + 1] + d[3] * c1,
+        d[0] * c.z[i] + d[1] * s0 + d[2] * c.z[i + 1] + d[3] * s1,
+    ];
+    let n = (t[0] * t[0] + t[1] * t[1]).sqrt();
+    [t[0] / n, t[1] / n]
+}
+
+struct Geometry {
+    s_nodes: Vec<f64>,
+    mid: Vec<f64>,
+    ds: Vec<f64>,
+    interp: Vec<[(usize, [[f64; 2]; 3]); 2]>,
+    mobility: DenseMobility,
+    factor: FactorizedMobility,
+}
+
+/// Slender-body theory applied to a rod: set the geometry, then ask for line forces.
+pub struct SlenderBodyRod {
+    model: SlenderBody,
+    geometry: Option<Geometry>,
+}
+
+impl SlenderBodyRod {
+    /// A rod with model parameters `model`.
+    pub fn new(model: SlenderBody) -> Self {
+        Self {
+            model,
+            geometry: None,
+        }
+    }
+
+    /// The model parameters.
+    pub fn model(&self) -> SlenderBody {
+        self.model
+    }
+
+    /// Assembles and factorizes the operator for centreline `c`.
+    pub fn update_geometry(&mut self, c: &Centreline<'_>) -> Result<(), SlenderBodyError> {
+        let (mobility, mid, ds) = self.model.mobility(c)?;
+        let factor = mobility.factorize()?;
+        let interp = mid.iter().map(|&s| c.velocity_derivatives(s)).collect();
+        self.geometry = Some(Geometry {
+            s_nodes: c.s.to_vec(),
+            mid,
+            ds,
+            interp,
+            mobility,
+            factor,
+        });
+        Ok(())
+    }
+
+    fn velocities(g: &Geometry, r: &CentrelineRates<'_>) -> Vec<f64> {
+        let mut u = vec![0.0; 2 * g.mid.len()];
+        for (k, w) in g.interp.iter().enumerate() {
+            for (node, d) in w {
+                let rates = [r.vx[*node], r.vz[*node], r.omega[*node]];
+                for (q, rate) in rates.iter().enumerate() {
+                    u[2 * k] += d[q][0] * rate;
+                    u[2 * k + 1] += d[q][1] * rate;
+                }
+            }
+        }
+        u
+    }
+
+    fn to_line_force(g: &Geometry, f_on_fluid: &[f64]) -> LineForce {
+        LineForce {
+            s: g.mid.clone(),
+            ds: g.ds.clone(),
+            fx: (0..g.mid.len()).map(|k| -f_on_fluid[2 * k]).collect(),
+            fz: (0..g.mid.len()).map(|k| -f_on_fluid[2 * k + 1]).collect(),
+        }
+    }
+
+    /// Line force on the rod (panel midpoints) for node rates, at the current geometry.
+    pub fn line_force_for(&self, r: &CentrelineRates<'_>) -> Result<LineForce, SlenderBodyError> {
+        let g = self.geometry.as_ref().ok_or(SlenderBodyError::NoGeometry)?;
+        r.validate(g.s_nodes.len())?;
+        let mut f = Self::velocities(g, r);
+        g.factor.solve_in_place(&mut f)?;
+        Ok(Self::to_line_force(g, &f))
+    }
+
+    /// `line_force(s, x, z, theta, vx, vz, omega)`: geometry update and forces in one call.
+    #[allow(clippy::too_many_arguments)]
+    pub fn line_force(
+        &mut self,
+        s: &[f64],
+        x: &[f64],
+        z: &[f64],
+        theta: &[f64],
+        vx: &[f64],
+        vz: &[f64],
+        omega: &[f64],
+    ) -> Result<LineForce, SlenderBodyError> {
+        self.update_geometry(&Centreline { s, x, z, theta })?;
+        self.line_force_for(&CentrelineRates { vx, vz, omega })
+    }
+
+    /// The reverse problem: centreline velocities `(ux, uz)` at the panel midpoints produced by
+    /// a line force on the rod (`on_rod`, at the panel midpoints as returned by
+    /// [`SlenderBodyRod::line_force_for`]).
+    pub fn velocity_for(&self, on_rod: &LineForce) -> Result<Vec<[f64; 2]>, SlenderBodyError> {
+        let g = self.geometry.as_ref().ok_or(SlenderBodyError::NoGeometry)?;
+        let mut f = vec![0.0; 2 * g.mid.len()];
+        for k in 0..g.mid.len().min(on_rod.fx.len()) {
+            f[2 * k] = -on_rod.fx[k];
+            f[2 * k + 1] = -on_rod.fz[k];
+        }
+        let u = g.mobility.apply(&f)?;
+        Ok((0..g.mid.len()).map(|k| [u[2 * k], u[2 * k + 1]]).collect())
+    }
+
+    /// Linear map from node rates to nodal loads (`2n x 3n`, same layout as
+    /// [`super::stokeslet_sheet::StokesletSheet::nodal_resistance`]).
+    pub fn nodal_resistance(&self) -> Result<Mat<f64>, SlenderBodyError> {
+        let g = self.geometry.as_ref().ok_or(SlenderBodyError::NoGeometry)?;
+        let n = g.s_nodes.len();
+        let np = g.mid.len();
+        let mut rhs = Mat::<f64>::zeros(2 * np, 3 * n);
+        for (k, w) in g.interp.iter().enumerate() {
+            for (node, d) in w {
+                for q in 0..3 {
+                    rhs[(2 * k, q * n + node)] += d[q][0];
+                    rhs[(2 * k + 1, q * n + node)] += d[q][1];
+                }
+            }
+        }
+        g.factor.solve_columns_in_place(&mut rhs)?;
+        let mut out = Mat::<f64>::zeros(2 * n, 3 * n);
+        for col in 0..3 * n {
+            let f: Vec<f64> = (0..2 * np).map(|i| rhs[(i, col)]).collect();
+            let lf = Self::to_line_force(g, &f);
+            for (i, l) in lf.nodal_loads(&g.s_nodes).iter().enumerate() {
+                out[(i, col)] = l[0];
+                out[(n + i, col)] = l[1];
+            }
+        }
+        Ok(out)
+    }
+}

@@ -1,0 +1,201 @@
+//! Point grids over body surfaces for the regularized-Stokeslet method, and the rule tying the
+//! blob size to the grid spacing.
+//!
+//! A [`SurfaceGrid`] is a set of points `x_k` on a surface with quadrature weights `A_k` (the
+//! area each point stands for; they sum to the surface area). The method of regularized
+//! Stokeslets puts a point force `F_k` at each `x_k` (so the traction there is `F_k / A_k`).
+//!
+//! **Blob rule** ([`BlobRule`]): `eps = c * h` with `h = sqrt(area / N)` the mean point spacing.
+//! The ratio `c` is chosen by the convergence study in `tests/fluid_convergence.rs`
+//! (see [`BlobRule::DEFAULT_RATIO`]).
+//!
+//! Grids provided: a body of revolution about x (sphere, prolate spheroid) in rings of equal
+//! meridian arc length, a flat disk in cell-centred rings, and a flat rectangle (the sheet) in
+//! cell-centred cells; any quad/triangle mesh via [`SurfaceGrid::from_mesh`] (cell centroids and
+//! areas).
+use std::f64::consts::PI;
+
+use crate::mesh::SurfaceMesh;
+
+/// Points and quadrature weights on a surface.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SurfaceGrid {
+    /// Point positions, m.
+    pub points: Vec<[f64; 3]>,
+    /// Area each point stands for, m^2.
+    pub weights: Vec<f64>,
+}
+
+/// Blob size from grid spacing: `eps = ratio * h`, `h = sqrt(area / N)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BlobRule {
+    /// The ratio `c = eps / h`.
+    pub ratio: f64,
+}
+
+impl BlobRule {
+    /// Default `c = eps/h`. From the convergence study (tests/fluid_convergence.rs, run with
+    /// `--nocapture`): on the ring sphere grids the drag error at fixed N changes sign between
+    /// c = 0.2 and c = 0.3, and c = 0.25 keeps the sphere error under 2 % from N ~ 300 points.
+    pub const DEFAULT_RATIO: f64 = 0.25;
+
+    /// The blob size for a grid.
+    pub fn blob(&self, grid: &SurfaceGrid) -> f64 {
+        self.ratio * grid.spacing()
+    }
+}
+
+impl Default for BlobRule {
+    fn default() -> Self {
+        Self {
+            ratio: Self::DEFAULT_RATIO,
+        }
+    }
+}
+
+impl SurfaceGrid {
+    /// Number of points.
+    pub fn len(&self) -> usize {
+        self.points.len()
+    }
+
+    /// `true` without points.
+    pub fn is_empty(&self) -> bool {
+        self.points.is_empty()
+    }
+
+    /// Total area (sum of weights), m^2.
+    pub fn area(&self) -> f64 {
+        self.weights.iter().sum()
+    }
+
+    /// Mean spacing `h = sqrt(area / N)`, m.
+    pub fn spacing(&self) -> f64 {
+        (self.area() / self.len().max(1) as f64).sqrt()
+    }
+
+    /// A body of revolution about the x axis with meridian `x = c cos t`, `r = a sin t`
+    /// (`t` in `[0, pi]`): a sphere (`c = a`) or a prolate/oblate spheroid, centred at the origin.
+    /// `rings` bands of equal meridian arc length; ring `i` holds `max(3, round(2 pi r_i / d))`
+    /// points (`d` the meridian spacing), staggered from ring to ring; weights are the exact band
+    /// areas (numerical quadrature of `2 pi r ds`) shared equally by the ring's points.
+    pub fn spheroid(semi_axis_x: f64, radius: f64, rings: usize) -> Self {
+        let (c, a) = (semi_axis_x, radius);
+        let rings = rings.max(1);
+        // Tabulate the meridian arc length sigma(t) finely.
+        let nt = 4000 * rings.max(8);
+        let speed = |t: f64| ((c * t.sin()).powi(2) + (a * t.cos()).powi(2)).sqrt();
+        let dt = PI / nt as f64;
+        let mut sigma = vec![0.0; nt + 1];
+        for i in 0..nt {
+            let tm = (i as f64 + 0.5) * dt;
+            sigma[i + 1] = sigma[i] + speed(tm) * dt;
+        }
+        let total = sigma[nt];
+        let t_at = |target: f64| -> f64 {
+            let i = sigma.partition_point(|&v| v < target).clamp(1, nt);
+            let (s0, s1) = (sigma[i - 1], sigma[i]);
+            ((i - 1) as f64 + (target - s0) / (s1 - s0)) * dt
+        };
+        let band_area = |t0: f64, t1: f64| -> f64 {
+            let m = 400;
+            let h = (t1 - t0) / m as f64;
+            (0..m)
+                .map(|j| {
+                    let t = t0 + (j as f64 + 0.5) * h;
+                    2.0 * PI * a * t.sin() * speed(t) * h
+                })
+                .sum()
+        };
+        let d = total / rings as f64;
+        let mut grid = SurfaceGrid {
+            points: Vec::new(),
+            weights: Vec::new(),
+        };
+        for i in 0..rings {
+            let t0 = t_at(i as f64 * d);
+            let t1 = t_at((i + 1) as f64 * d);
+            let tm = t_at((i as f64 + 0.5) * d);
+            let (x, r) = (c * tm.cos(), a * tm.sin());
+            let m = ((2.0 * PI * r / d).round() as usize).max(3);
+            let w = band_area(t0, t1) / m as f64;
+            let shift = if i % 2 == 0 { 0.0 } else { 0.5 };
+            for k in 0..m {
+                let phi = 2.0 * PI * (k as f64 + shift) / m as f64;
+                grid.points.push([x, r * phi.cos(), r * phi.sin()]);
+                grid.weights.push(w);
+            }
+        }
+        grid
+    }
+
+    /// A sphere of radius `radius` ([`SurfaceGrid::spheroid`] with equal axes).
+    pub fn sphere(radius: f64, rings: usize) -> Self {
+        Self::spheroid(radius, radius, rings)
+    }
+
+    /// A flat disk of radius `radius` in the plane z = 0 (zero thickness): `rings` cell-centred
+    /// rings of width `dr = radius / rings`, ring `i` at `r_i = (i + 1/2) dr` with
+    /// `max(3, round(2 pi r_i / dr))` points; weights are the ring areas shared equally.
+    pub fn disk(radius: f64, rings: usize) -> Self {
+        let rings = rings.max(1);
+        let dr = radius / rings as f64;
+        let mut grid = SurfaceGrid {
+            points: Vec::new(),
+            weights: Vec::new(),
+        };
+        for i in 0..rings {
+            let r = (i as f64 + 0.5) * dr;
+            let m = ((2.0 * PI * r / dr).round() as usize).max(3);
+            let area = PI * dr * dr * (((i + 1) * (i + 1) - i * i) as f64);
+            let shift = if i % 2 == 0 { 0.0 } else { 0.5 };
+            for k in 0..m {
+                let phi = 2.0 * PI * (k as f64 + shift) / m as f64;
+                grid.points.push([r * phi.cos(), r * phi.sin(), 0.0]);
+                grid.weights.push(area / m as f64);
+            }
+        }
+        grid
+    }
+
+    /// A flat rectangle `[0, length] x [-width/2, width/2]` in z = 0, cell-centred on an
+    /// `n_length x n_width` grid; point `k = i * n_width + j` is cell `(i, j)`.
+    pub fn rectangle(length: f64, width: f64, n_length: usize, n_width: usize) -> Self {
+        Self::from_mesh(&SurfaceMesh::rectangle(length, width, n_length, n_width))
+    }
+
+    /// Cell centroids and cell areas of a surface mesh (quads split into two triangles for the
+    /// area; the centroid is the area-weighted centroid of the two triangles).
+    pub fn from_mesh(mesh: &SurfaceMesh) -> Self {
+        let (points, weights) = mesh.centroids_and_areas();
+        Self { points, weights }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The weights add up to the exact areas: sphere 4 pi a^2, disk pi a^2, prolate spheroid
+    /// 2 pi a^2 (1 + c/(a e) asin e) (the quadrature of the band areas is converged to 1e-6).
+    #[test]
+    fn weights_sum_to_area() {
+        let s = SurfaceGrid::sphere(2.0, 12);
+        assert!((s.area() - 4.0 * PI * 4.0).abs() < 1e-6 * s.area());
+        for p in &s.points {
+            let r = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt();
+            assert!((r - 2.0).abs() < 1e-12);
+        }
+        let d = SurfaceGrid::disk(1.5, 7);
+        assert!((d.area() - PI * 2.25).abs() < 1e-12);
+        let (c, a) = (3.0, 1.0);
+        let e: f64 = (1.0 - a * a / (c * c)).sqrt();
+        let exact = 2.0 * PI * a * a * (1.0 + c / (a * e) * e.asin());
+        let sp = SurfaceGrid::spheroid(c, a, 20);
+        assert!((sp.area() - exact).abs() < 1e-6 * exact);
+        let r = SurfaceGrid::rectangle(2.0, 0.5, 8, 4);
+        assert_eq!(r.len(), 32);
+        assert!((r.area() - 1.0).abs() < 1e-12);
+        assert!((r.spacing() - 0.125).abs() < 1e-12);
+    }
+}
