@@ -24,12 +24,18 @@ struct Cli {
 enum Command {
     /// Print version, linked libraries and build information.
     Info,
+    /// Write the flat reference surface grid of a sheet as a Gmsh MSH 2.2 file.
+    Mesh(cli::mesh::Args),
+    /// Resistance of the flat sheet under the nonlocal fluid models, side by side.
+    CompareFluids(cli::compare_fluids::Args),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Some(Command::Info) | None => cli::info::run(),
+        Some(Command::Mesh(args)) => cli::mesh::run(args),
+        Some(Command::CompareFluids(args)) => cli::compare_fluids::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

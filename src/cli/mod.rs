@@ -1,5 +1,7 @@
 //! Subcommands of the `magsheet` binary, one file each.
+pub mod compare_fluids;
 pub mod info;
+pub mod mesh;
 
 /// What a subcommand returns: any library error, reported by `main` without a backtrace.
 pub type CliResult = Result<(), Box<dyn std::error::Error>>;

@@ -48,7 +48,14 @@ pub fn to_msh22_string(mesh: &SurfaceMesh) -> String {
     for (i, c) in mesh.cells.iter().enumerate() {
         match c {
             Cell::Triangle(n) => {
-                let _ = writeln!(out, "{} 2 2 1 1 {} {} {}", i + 1, n[0] + 1, n[1] + 1, n[2] + 1);
+                let _ = writeln!(
+                    out,
+                    "{} 2 2 1 1 {} {} {}",
+                    i + 1,
+                    n[0] + 1,
+                    n[1] + 1,
+                    n[2] + 1
+                );
             }
             Cell::Quad(n) => {
                 let _ = writeln!(
@@ -134,6 +141,10 @@ pub fn parse_msh22(text: &str, path: &Path) -> Result<SurfaceMesh, MeshFileError
                     return Err(err(ln, "binary MSH is not supported (file-type 1)".into()));
                 }
                 version_ok = true;
+                let (ln, e) = next(&mut idx, "$MeshFormat")?;
+                if e != "$EndMeshFormat" {
+                    return Err(err(ln, format!("expected $EndMeshFormat, found {e:?}")));
+                }
             }
             "$Nodes" => {
                 let n = count(next(&mut idx, "$Nodes")?, "nodes")?;
@@ -187,9 +198,9 @@ pub fn parse_msh22(text: &str, path: &Path) -> Result<SurfaceMesh, MeshFileError
                     }
                     let mut ids = [0usize; 4];
                     for (k, id) in conn.iter().enumerate() {
-                        ids[k] = *node_ids
-                            .get(id)
-                            .ok_or_else(|| err(ln, format!("element refers to unknown node {id}")))?;
+                        ids[k] = *node_ids.get(id).ok_or_else(|| {
+                            err(ln, format!("element refers to unknown node {id}"))
+                        })?;
                     }
                     cells.push(if want == 3 {
                         Cell::Triangle([ids[0], ids[1], ids[2]])
@@ -244,10 +255,14 @@ mod tests {
     #[test]
     fn errors_name_the_line() {
         let bad = "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n";
-        let e = parse_msh22(bad, Path::new("x.msh")).unwrap_err().to_string();
+        let e = parse_msh22(bad, Path::new("x.msh"))
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("x.msh") && e.contains("line 2"), "{e}");
         let bad2 = "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n1\n1 0 0\n$EndNodes\n";
-        let e2 = parse_msh22(bad2, Path::new("y.msh")).unwrap_err().to_string();
+        let e2 = parse_msh22(bad2, Path::new("y.msh"))
+            .unwrap_err()
+            .to_string();
         assert!(e2.contains("line 6"), "{e2}");
     }
 }

@@ -102,7 +102,8 @@ impl SurfaceMesh {
                     let (a1, g1) = tri(a, b, c);
                     let (a2, g2) = tri(a, c, d);
                     let area = a1 + a2;
-                    let g = [0, 1, 2].map(|k| (a1 * g1[k] + a2 * g2[k]) / area.max(f64::MIN_POSITIVE));
+                    let g =
+                        [0, 1, 2].map(|k| (a1 * g1[k] + a2 * g2[k]) / area.max(f64::MIN_POSITIVE));
                     (area, g)
                 }
             };

@@ -293,7 +293,9 @@ mod tests {
             fz: vec![0.5, 0.5, 0.5],
         };
         let loads = lf.nodal_loads(&s);
-        let tot = loads.iter().fold([0.0; 2], |a, l| [a[0] + l[0], a[1] + l[1]]);
+        let tot = loads
+            .iter()
+            .fold([0.0; 2], |a, l| [a[0] + l[0], a[1] + l[1]]);
         let t = lf.total();
         assert!((tot[0] - t[0]).abs() < 1e-12 && (tot[1] - t[1]).abs() < 1e-12);
         let bad = Centreline {

@@ -101,7 +101,11 @@ impl SlenderBody {
         for i in 0..c.s.len() - 1 {
             let h = (c.s[i + 1] - c.s[i]) / p as f64;
             for k in 1..=p {
-                edges.push(if k == p { c.s[i + 1] } else { c.s[i] + k as f64 * h });
+                edges.push(if k == p {
+                    c.s[i + 1]
+                } else {
+                    c.s[i] + k as f64 * h
+                });
             }
         }
         let mid: Vec<f64> = edges.windows(2).map(|w| 0.5 * (w[0] + w[1])).collect();

@@ -167,8 +167,16 @@ mod tests {
                 [0, 1, 2].map(|i| b[i][0] * f[0] + b[i][1] * f[1] + b[i][2] * f[2])
             };
             let on = vel([0.4, 0.3, 0.2]);
-            assert!(on[2].abs() < 1e-12, "normal velocity on the plane {}", on[2]);
-            let (h, above, below) = (1e-4, vel([0.4, 0.3, 0.2 + 1e-4]), vel([0.4, 0.3, 0.2 - 1e-4]));
+            assert!(
+                on[2].abs() < 1e-12,
+                "normal velocity on the plane {}",
+                on[2]
+            );
+            let (h, above, below) = (
+                1e-4,
+                vel([0.4, 0.3, 0.2 + 1e-4]),
+                vel([0.4, 0.3, 0.2 - 1e-4]),
+            );
             for i in 0..2 {
                 let shear = (above[i] - below[i]) / (2.0 * h);
                 assert!(shear.abs() < 1e-9, "shear du_{i}/dz = {shear}");

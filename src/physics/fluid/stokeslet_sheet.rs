@@ -45,7 +45,9 @@ pub enum StokesletSheetError {
     #[error("Stokeslet sheet: reference mesh {0}")]
     BadReference(String),
     /// The centreline is shorter/longer than the reference surface.
-    #[error("Stokeslet sheet: centreline length {centreline} m differs from the sheet's {sheet} m")]
+    #[error(
+        "Stokeslet sheet: centreline length {centreline} m differs from the sheet's {sheet} m"
+    )]
     LengthMismatch {
         /// Length of the reference surface.
         sheet: f64,
@@ -251,8 +253,14 @@ impl StokesletSheet {
 
     /// Line force on the sheet for node rates, at the current geometry (reuses the
     /// factorization).
-    pub fn line_force_for(&self, r: &CentrelineRates<'_>) -> Result<LineForce, StokesletSheetError> {
-        let g = self.geometry.as_ref().ok_or(StokesletSheetError::NoGeometry)?;
+    pub fn line_force_for(
+        &self,
+        r: &CentrelineRates<'_>,
+    ) -> Result<LineForce, StokesletSheetError> {
+        let g = self
+            .geometry
+            .as_ref()
+            .ok_or(StokesletSheetError::NoGeometry)?;
         r.validate(g.s_nodes.len())?;
         let mut f = self.surface_velocities(g, r);
         g.factor.solve_in_place(&mut f)?;
@@ -298,7 +306,10 @@ impl StokesletSheet {
     /// R [vx_0..vx_{n-1}, vz_0.., omega_0..]` (loads as in [`LineForce::nodal_loads`]). This is
     /// the fluid block of the DAE Jacobian with respect to the rates; it costs `3n` solves.
     pub fn nodal_resistance(&self) -> Result<Mat<f64>, StokesletSheetError> {
-        let g = self.geometry.as_ref().ok_or(StokesletSheetError::NoGeometry)?;
+        let g = self
+            .geometry
+            .as_ref()
+            .ok_or(StokesletSheetError::NoGeometry)?;
         let n = g.s_nodes.len();
         let np = self.reference.len();
         let mut rhs = Mat::<f64>::zeros(3 * np, 3 * n);

@@ -6,7 +6,7 @@
 //! Stokeslets puts a point force `F_k` at each `x_k` (so the traction there is `F_k / A_k`).
 //!
 //! **Blob rule** ([`BlobRule`]): `eps = c * h` with `h = sqrt(area / N)` the mean point spacing.
-//! The ratio `c` is chosen by the convergence study in `tests/fluid_convergence.rs`
+//! The ratio `c` is chosen by the convergence study in `tests/fluid_drag.rs`
 //! (see [`BlobRule::DEFAULT_RATIO`]).
 //!
 //! Grids provided: a body of revolution about x (sphere, prolate spheroid) in rings of equal
@@ -34,10 +34,15 @@ pub struct BlobRule {
 }
 
 impl BlobRule {
-    /// Default `c = eps/h`. From the convergence study (tests/fluid_convergence.rs, run with
-    /// `--nocapture`): on the ring sphere grids the drag error at fixed N changes sign between
-    /// c = 0.2 and c = 0.3, and c = 0.25 keeps the sphere error under 2 % from N ~ 300 points.
-    pub const DEFAULT_RATIO: f64 = 0.25;
+    /// Default `c = eps/h = 0.5`, from the convergence study (tests/fluid_drag.rs, run with
+    /// `--nocapture`). The drag grows with the blob at fixed grid. On the sphere the error at
+    /// N = 326 changes sign between c = 0.3 and 0.4 (+1.9 % at c = 0.5); on the thin disk
+    /// (edge-singular traction, the case closest to the sheet) small blobs under-predict badly
+    /// (-6.4 % broadside at c = 0.25, N = 1257; -2.0 % at c = 0.5). With c = 0.5 the errors at the
+    /// finest grids are sphere +0.9 % (N = 1302), disk broadside -1.6 % and edgewise +1.1 %
+    /// (N = 2124), prolate spheroid (5:1) +1.6 % axial, +1.0 % transverse (N = 1052), all falling
+    /// as O(h^0.6..1.1).
+    pub const DEFAULT_RATIO: f64 = 0.5;
 
     /// The blob size for a grid.
     pub fn blob(&self, grid: &SurfaceGrid) -> f64 {
@@ -188,7 +193,7 @@ mod tests {
         }
         let d = SurfaceGrid::disk(1.5, 7);
         assert!((d.area() - PI * 2.25).abs() < 1e-12);
-        let (c, a) = (3.0, 1.0);
+        let (c, a): (f64, f64) = (3.0, 1.0);
         let e: f64 = (1.0 - a * a / (c * c)).sqrt();
         let exact = 2.0 * PI * a * a * (1.0 + c / (a * e) * e.asin());
         let sp = SurfaceGrid::spheroid(c, a, 20);
@@ -196,6 +201,6 @@ mod tests {
         let r = SurfaceGrid::rectangle(2.0, 0.5, 8, 4);
         assert_eq!(r.len(), 32);
         assert!((r.area() - 1.0).abs() < 1e-12);
-        assert!((r.spacing() - 0.125).abs() < 1e-12);
+        assert!((r.spacing() - (0.25f64 * 0.125).sqrt()).abs() < 1e-12);
     }
 }

@@ -1,0 +1,136 @@
+//! `magsheet mesh`: writes the flat reference surface grid of a sheet as a Gmsh MSH 2.2 ASCII
+//! file (x = arc length in [0, L], y across the width in [-W/2, W/2], z = 0; quads).
+use std::path::PathBuf;
+
+use super::CliResult;
+use magsheet::mesh::{gmsh, SurfaceMesh};
+
+/// Arguments of `magsheet mesh`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Sheet length, with a unit ("2.2mm", "2.2 mm", "2200um") or in metres.
+    #[arg(long)]
+    pub length: String,
+    /// Sheet width, with a unit or in metres.
+    #[arg(long)]
+    pub width: String,
+    /// Cells along the length x across the width, e.g. "48x12".
+    #[arg(long)]
+    pub grid: String,
+    /// Output file (.msh).
+    #[arg(short = 'o', long)]
+    pub output: PathBuf,
+    /// Print a JSON summary on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Errors of the mesh command (bad arguments).
+#[derive(thiserror::Error, Debug)]
+pub enum MeshArgError {
+    /// A length could not be parsed.
+    #[error(
+        "--{key} {value:?}: expected a length such as \"2.2mm\", \"2.2 mm\", \"150um\" or metres"
+    )]
+    Length {
+        /// Which option.
+        key: &'static str,
+        /// Its text.
+        value: String,
+    },
+    /// The grid could not be parsed.
+    #[error("--grid {0:?}: expected two positive integers NxM, e.g. 48x12")]
+    Grid(String),
+}
+
+/// Parses a length: a number with an optional unit m, cm, mm, um/µm.
+// TODO(integrator): switch to scene::units::parse_quantity once the statics branch is merged.
+pub fn parse_length(key: &'static str, text: &str) -> Result<f64, MeshArgError> {
+    let t = text.trim();
+    let split = t
+        .find(|c: char| c.is_alphabetic() || c == 'µ')
+        .unwrap_or(t.len());
+    let (num, unit) = (t[..split].trim(), t[split..].trim());
+    let scale = match unit {
+        "" | "m" => 1.0,
+        "cm" => 1e-2,
+        "mm" => 1e-3,
+        "um" | "µm" => 1e-6,
+        _ => {
+            return Err(MeshArgError::Length {
+                key,
+                value: text.into(),
+            })
+        }
+    };
+    match num.parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v * scale),
+        _ => Err(MeshArgError::Length {
+            key,
+            value: text.into(),
+        }),
+    }
+}
+
+/// Parses "NxM".
+pub fn parse_grid(text: &str) -> Result<(usize, usize), MeshArgError> {
+    let mut it = text.split(['x', 'X']);
+    match (
+        it.next().and_then(|a| a.trim().parse::<usize>().ok()),
+        it.next().and_then(|b| b.trim().parse::<usize>().ok()),
+        it.next(),
+    ) {
+        (Some(a), Some(b), None) if a > 0 && b > 0 => Ok((a, b)),
+        _ => Err(MeshArgError::Grid(text.into())),
+    }
+}
+
+/// Runs the command.
+pub fn run(args: Args) -> CliResult {
+    let length = parse_length("length", &args.length)?;
+    let width = parse_length("width", &args.width)?;
+    let (nl, nw) = parse_grid(&args.grid)?;
+    let mesh = SurfaceMesh::rectangle(length, width, nl, nw);
+    gmsh::write_msh22(&args.output, &mesh)?;
+    if args.json {
+        println!(
+            "{}",
+            serde_json::json!({
+                "file": args.output.display().to_string(),
+                "length_m": length, "width_m": width,
+                "grid": [nl, nw], "nodes": mesh.nodes.len(), "cells": mesh.cells.len(),
+            })
+        );
+    } else {
+        println!(
+            "wrote {} ({} nodes, {} quads; {} m x {} m)",
+            args.output.display(),
+            mesh.nodes.len(),
+            mesh.cells.len(),
+            length,
+            width
+        );
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parses_lengths_and_grids() {
+        assert!((parse_length("length", "2.2mm").unwrap() - 2.2e-3).abs() < 1e-15);
+        assert!((parse_length("length", "2.1 mm").unwrap() - 2.1e-3).abs() < 1e-15);
+        assert!((parse_length("length", "150um").unwrap() - 1.5e-4).abs() < 1e-15);
+        assert!((parse_length("length", "0.002").unwrap() - 2e-3).abs() < 1e-15);
+        assert!(parse_length("length", "2.2 furlong").is_err());
+        assert!(parse_length("length", "-1mm").is_err());
+        assert_eq!(parse_grid("48x12").unwrap(), (48, 12));
+        assert!(
+            parse_grid("48x").is_err()
+                && parse_grid("0x3").is_err()
+                && parse_grid("1x2x3").is_err()
+        );
+    }
+}

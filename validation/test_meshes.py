@@ -1,0 +1,43 @@
+"""The surface grids in meshes/ read with meshio: point and cell counts and bounding box equal
+the sizes stated in meshes/README.md (the command line that made each file)."""
+import pathlib
+import re
+
+import meshio
+import numpy as np
+import pytest
+
+MESHES = pathlib.Path(__file__).resolve().parent.parent / "meshes"
+UNITS = {"mm": 1e-3, "um": 1e-6, "m": 1.0, "cm": 1e-2}
+
+
+def stated():
+    """(file, length_m, width_m, n_length, n_width) from the commands in meshes/README.md."""
+    text = (MESHES / "README.md").read_text()
+    pat = re.compile(
+        r"magsheet mesh --length ([\d.]+)(mm|um|cm|m) --width ([\d.]+)(mm|um|cm|m) "
+        r"--grid (\d+)x(\d+) -o meshes/(\S+\.msh)"
+    )
+    rows = [
+        (m[7], float(m[1]) * UNITS[m[2]], float(m[3]) * UNITS[m[4]], int(m[5]), int(m[6]))
+        for m in pat.findall(text)
+    ]
+    assert rows, "no mesh commands found in meshes/README.md"
+    return rows
+
+
+@pytest.mark.parametrize("name,length,width,nl,nw", stated())
+def test_mesh_matches_stated_size(name, length, width, nl, nw):
+    mesh = meshio.read(MESHES / name)
+    assert len(mesh.points) == (nl + 1) * (nw + 1)
+    quads = [c.data for c in mesh.cells if c.type == "quad"]
+    assert len(quads) == 1 and len(quads[0]) == nl * nw
+    lo, hi = mesh.points.min(axis=0), mesh.points.max(axis=0)
+    # coordinates are written with 17 significant digits: exact to rounding
+    np.testing.assert_allclose(hi - lo, [length, width, 0.0], rtol=0, atol=1e-15)
+    np.testing.assert_allclose(lo[:2], [0.0, -width / 2], rtol=0, atol=1e-15)
+    # every quad has the cell area L W / (nl nw) (no degenerate or flipped cells)
+    p = mesh.points[quads[0]]
+    d1, d2 = p[:, 2] - p[:, 0], p[:, 3] - p[:, 1]
+    area = 0.5 * np.cross(d1, d2)[:, 2]
+    np.testing.assert_allclose(area, length * width / (nl * nw), rtol=1e-9)
