@@ -34,6 +34,10 @@ enum Command {
     Inspect(cli::inspect::Args),
     /// Make the PNG figures of a result file.
     Plot(cli::plot::Args),
+    /// Write the flat reference surface grid of a sheet as a Gmsh MSH 2.2 file.
+    Mesh(cli::mesh::Args),
+    /// Resistance of the flat sheet under the nonlocal fluid models, side by side.
+    CompareFluids(cli::compare_fluids::Args),
 }
 
 fn main() -> ExitCode {
@@ -45,6 +49,8 @@ fn main() -> ExitCode {
         Some(Command::Meniscus(a)) => cli::meniscus::run(a),
         Some(Command::Inspect(a)) => cli::inspect::run(a),
         Some(Command::Plot(a)) => cli::plot::run(a),
+        Some(Command::Mesh(args)) => cli::mesh::run(args),
+        Some(Command::CompareFluids(args)) => cli::compare_fluids::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,6 +1,18 @@
 //! Fluid models: the force the surrounding liquid exerts on the moving sheet (Stokes flow).
 //!
-//! One model per scene (DESIGN.md section 2): [`rft`] (resistive-force theory, local drag
-//! f = -(xi_t t t^T + xi_n n n^T) v) is owned here; nonlocal slender-body theory and regularized
-//! Stokeslets are added beside it by the fluids work.
+//! One model per scene (DESIGN.md section 2):
+//! - [`rft`]: resistive-force theory, local drag f = -(xi_t t t^T + xi_n n n^T) v;
+//! - [`sbt`]: slender-body theory for the centreline (nonlocal);
+//! - [`stokeslet`]: the regularized Stokeslet kernel and its free-surface image;
+//! - [`surface_grid`]: point grids on surfaces and the blob-size rule;
+//! - [`mobility`]: dense mobility matrices and their factorization (faer);
+//! - [`stokeslet_sheet`]: the sheet as a surface of regularized Stokeslets driven by the
+//!   centreline motion, giving a line force;
+//! - [`line_force`]: the common output (line force per length along the centreline).
+pub mod line_force;
+pub mod mobility;
 pub mod rft;
+pub mod sbt;
+pub mod stokeslet;
+pub mod stokeslet_sheet;
+pub mod surface_grid;
