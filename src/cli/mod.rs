@@ -1,12 +1,12 @@
 //! Subcommands of the `magsheet` binary, one file each.
 pub mod compare_fluids;
 pub mod info;
+pub mod inspect;
 pub mod meniscus;
+pub mod mesh;
+pub mod plot;
 pub mod statics;
 pub mod table1;
-pub mod inspect;
-pub mod plot;
-pub mod mesh;
 
 /// What a subcommand returns: any library error, reported by `main` without a backtrace.
 pub type CliResult = Result<(), Box<dyn std::error::Error>>;
