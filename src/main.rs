@@ -30,6 +30,10 @@ enum Command {
     Table1(cli::table1::Args),
     /// Young-Laplace meniscus table and its linear fit against the seed's Eq. 16.
     Meniscus(cli::meniscus::Args),
+    /// Stray field Bz of the programmed sheet on a plane above it (seed Fig. 3).
+    Field(cli::field::Args),
+    /// Young's modulus from a cantilever force-displacement record (seed Eq. S5).
+    Modulus(cli::modulus::Args),
 }
 
 fn main() -> ExitCode {
@@ -39,6 +43,8 @@ fn main() -> ExitCode {
         Some(Command::Statics(a)) => cli::statics::run(a),
         Some(Command::Table1(a)) => cli::table1::run(a),
         Some(Command::Meniscus(a)) => cli::meniscus::run(a),
+        Some(Command::Field(a)) => cli::field::run(a),
+        Some(Command::Modulus(a)) => cli::modulus::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,2 +1,4 @@
-//! Observers of computed shapes: the travelling-wave-component analysis ([`twc`]).
+//! Observers of computed shapes: the travelling-wave-component analysis ([`twc`]); and the
+//! seed tool [`modulus`] (Young's modulus from a force-displacement record, Eq. S5).
+pub mod modulus;
 pub mod twc;

@@ -1,6 +1,8 @@
 //! Subcommands of the `magsheet` binary, one file each.
+pub mod field;
 pub mod info;
 pub mod meniscus;
+pub mod modulus;
 pub mod statics;
 pub mod table1;
 

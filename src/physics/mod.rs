@@ -8,9 +8,11 @@
 //! - [`elasticity`]: the bending law of the planar Kirchhoff rod (seed Eq. 14);
 //! - [`meniscus`]: the surface-tension angle theta_t(h) (seed Eqs. 15, 16);
 //! - [`interface`]: buoyancy and surface-tension loads on a floating sheet (seed Eqs. 3-6).
+//! - [`stray_field`]: the stray field of the programmed flat sheet (seed Fig. 3).
 pub mod elasticity;
 pub mod field;
 pub mod interface;
 pub mod magnetic_couple;
 pub mod magnetization;
 pub mod meniscus;
+pub mod stray_field;

@@ -1,0 +1,189 @@
+//! `magsheet field [SCENE] --height 0.15mm [--json] [--csv FILE] [--png FILE]`: the stray field
+//! of the programmed flat sheet (the seed's Fig. 3 check of the magnetization): Bz on the plane
+//! at `height` above the sheet's top surface, on a grid over the sheet and a margin around it.
+//! Without a scene, the built-in default sheet. Field model and conventions:
+//! [`magsheet::physics::stray_field`].
+use std::io::Write;
+use std::path::PathBuf;
+
+use serde_json::json;
+
+use super::CliResult;
+use magsheet::physics::stray_field::{linspace, CellModel, Pattern, ProgrammedSheet, StrayField};
+use magsheet::scene::{parse_quantity, Dimension, MagnetizationProfile, Scene};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Model {
+    /// Exact field of uniformly magnetized slabs.
+    Prism,
+    /// Point dipoles (the seed's model).
+    Dipoles,
+}
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Scene file (TOML); the built-in default sheet without one.
+    pub scene: Option<PathBuf>,
+    /// Height of the plane above the sheet's top surface, e.g. "0.15 mm".
+    #[arg(long, default_value = "0.15 mm")]
+    pub height: String,
+    /// Margin of the map around the sheet, e.g. "0.5 mm".
+    #[arg(long, default_value = "0.5 mm")]
+    pub margin: String,
+    /// Map points along x (length).
+    #[arg(long, default_value_t = 121)]
+    pub nx: usize,
+    /// Map points along y (width).
+    #[arg(long, default_value_t = 41)]
+    pub ny: usize,
+    /// Slabs the sheet is cut into along its length.
+    #[arg(long, default_value_t = 400)]
+    pub cells: usize,
+    /// Field model of a slab.
+    #[arg(long, value_enum, default_value_t = Model::Prism)]
+    pub model: Model,
+    /// Dipoles per slab across the width and through the thickness (`--model dipoles`).
+    #[arg(long, default_value_t = 20)]
+    pub dipoles_across: usize,
+    #[arg(long, default_value_t = 1)]
+    pub dipoles_through: usize,
+    /// Print machine-readable JSON on stdout (grid and values).
+    #[arg(long)]
+    pub json: bool,
+    /// Write the map as CSV (x_m, y_m, bz_t rows).
+    #[arg(long)]
+    pub csv: Option<PathBuf>,
+    /// Write the map as a PNG.
+    #[arg(long)]
+    pub png: Option<PathBuf>,
+}
+
+fn length(name: &str, text: &str) -> Result<f64, Box<dyn std::error::Error>> {
+    let v = parse_quantity(text, Dimension::Length).map_err(|e| format!("--{name}: {e}"))?;
+    if !(v.is_finite() && v >= 0.0) {
+        return Err(format!("--{name} = {text}: must be a length >= 0").into());
+    }
+    Ok(v)
+}
+
+pub fn run(args: Args) -> CliResult {
+    let scene = match &args.scene {
+        Some(p) => Scene::from_file(p)?,
+        None => Scene::builtin_default(),
+    };
+    let height = length("height", &args.height)?;
+    if height <= 0.0 {
+        return Err("--height must be > 0: the plane must lie outside the sheet".into());
+    }
+    let margin = length("margin", &args.margin)?;
+    if args.nx < 2 || args.ny < 1 || args.cells < 1 {
+        return Err("need --nx >= 2, --ny >= 1 and --cells >= 1".into());
+    }
+    let sheet = ProgrammedSheet {
+        length: scene.sheet.length,
+        width: scene.sheet.width,
+        thickness: scene.sheet.thickness,
+        magnetization: scene.magnetization.magnitude,
+        pattern: match scene.magnetization.profile {
+            MagnetizationProfile::Sinusoidal { wavelength } => Pattern::Sinusoidal { wavelength },
+            MagnetizationProfile::Uniform => Pattern::Uniform,
+        },
+    };
+    let model = match args.model {
+        Model::Prism => CellModel::Prism,
+        Model::Dipoles => CellModel::Dipoles {
+            ny: args.dipoles_across.max(1),
+            nz: args.dipoles_through.max(1),
+        },
+    };
+    let field = StrayField::new(sheet, args.cells, model);
+    let xs = linspace(-margin, sheet.length + margin, args.nx);
+    let ys = linspace(
+        -0.5 * sheet.width - margin,
+        0.5 * sheet.width + margin,
+        args.ny,
+    );
+    eprintln!(
+        "field: {} x {} points, {} slabs ({:?})",
+        args.nx, args.ny, args.cells, args.model
+    );
+    let map = field.bz_map(height, &xs, &ys);
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for v in map.iter().flatten() {
+        lo = lo.min(*v);
+        hi = hi.max(*v);
+    }
+    if let Some(path) = &args.csv {
+        let mut f = std::io::BufWriter::new(
+            std::fs::File::create(path)
+                .map_err(|e| format!("cannot create {}: {e}", path.display()))?,
+        );
+        writeln!(f, "x_m,y_m,bz_t")?;
+        for (iy, row) in map.iter().enumerate() {
+            for (ix, v) in row.iter().enumerate() {
+                writeln!(f, "{:.9e},{:.9e},{:.9e}", xs[ix], ys[iy], v)?;
+            }
+        }
+        f.flush()?;
+    }
+    if let Some(path) = &args.png {
+        write_png(path, &sheet, height, &xs, &ys, &map)?;
+    }
+    let net = field.net_moment();
+    if args.json {
+        let out = json!({
+            "scene": scene.origin,
+            "height_m": height,
+            "plane_z_m": 0.5 * sheet.thickness + height,
+            "model": format!("{:?}", args.model).to_lowercase(),
+            "cells": args.cells,
+            "net_moment_am2": net,
+            "x_m": xs,
+            "y_m": ys,
+            "bz_t": map,
+            "bz_min_t": lo,
+            "bz_max_t": hi,
+        });
+        println!("{}", serde_json::to_string_pretty(&out)?);
+        return Ok(());
+    }
+    println!(
+        "{}: Bz at {:.3} mm above the sheet ({:.2} x {:.2} x {:.3} mm, M = {:.1} kA/m)",
+        scene.origin,
+        height * 1e3,
+        sheet.length * 1e3,
+        sheet.width * 1e3,
+        sheet.thickness * 1e3,
+        sheet.magnetization * 1e-3
+    );
+    println!("  range {:.4} .. {:.4} mT", lo * 1e3, hi * 1e3);
+    println!(
+        "  net moment [{:.3e}, {:.3e}, {:.3e}] A m^2",
+        net[0], net[1], net[2]
+    );
+    println!("  along the centre line y = 0:");
+    println!("  {:>10} {:>12}", "x mm", "Bz mT");
+    let iy = ys
+        .iter()
+        .enumerate()
+        .min_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+        .map(|(i, _)| i)
+        .unwrap_or(0);
+    let step = (args.nx / 12).max(1);
+    for ix in (0..args.nx).step_by(step) {
+        println!("  {:>10.3} {:>12.5}", xs[ix] * 1e3, map[iy][ix] * 1e3);
+    }
+    Ok(())
+}
+
+fn write_png(
+    path: &std::path::Path,
+    sheet: &ProgrammedSheet,
+    height: f64,
+    xs: &[f64],
+    ys: &[f64],
+    map: &[Vec<f64>],
+) -> CliResult {
+    let _ = (path, sheet, height, xs, ys, map);
+    Err("--png needs the plotting module (io::plot::plot_map), not merged yet; use --csv".into())
+}
