@@ -38,6 +38,10 @@ enum Command {
     Mesh(cli::mesh::Args),
     /// Resistance of the flat sheet under the nonlocal fluid models, side by side.
     CompareFluids(cli::compare_fluids::Args),
+    /// Stray field Bz of the programmed sheet on a plane above it (seed Fig. 3).
+    Field(cli::field::Args),
+    /// Young's modulus from a cantilever force-displacement record (seed Eq. S5).
+    Modulus(cli::modulus::Args),
 }
 
 fn main() -> ExitCode {
@@ -51,6 +55,8 @@ fn main() -> ExitCode {
         Some(Command::Plot(a)) => cli::plot::run(a),
         Some(Command::Mesh(args)) => cli::mesh::run(args),
         Some(Command::CompareFluids(args)) => cli::compare_fluids::run(args),
+        Some(Command::Field(a)) => cli::field::run(a),
+        Some(Command::Modulus(a)) => cli::modulus::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

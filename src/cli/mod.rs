@@ -1,9 +1,11 @@
 //! Subcommands of the `magsheet` binary, one file each.
 pub mod compare_fluids;
+pub mod field;
 pub mod info;
 pub mod inspect;
 pub mod meniscus;
 pub mod mesh;
+pub mod modulus;
 pub mod plot;
 pub mod statics;
 pub mod table1;

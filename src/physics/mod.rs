@@ -9,6 +9,7 @@
 //! - [`meniscus`]: the surface-tension angle theta_t(h) (seed Eqs. 15, 16);
 //! - [`interface`]: buoyancy and surface-tension loads on a floating sheet (seed Eqs. 3-6).
 //! - [`fluid`]: the liquid's force on the moving sheet (resistive-force theory, ...).
+//! - [`stray_field`]: the stray field of the programmed flat sheet (seed Fig. 3).
 pub mod elasticity;
 pub mod field;
 pub mod fluid;
@@ -16,3 +17,4 @@ pub mod interface;
 pub mod magnetic_couple;
 pub mod magnetization;
 pub mod meniscus;
+pub mod stray_field;
