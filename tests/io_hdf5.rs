@@ -141,6 +141,30 @@ fn dropped_writer_leaves_incomplete_partial_only() {
 }
 
 #[test]
+fn abandoned_run_records_why() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run.h5");
+    let mut w = ResultWriter::create(&out, RunKind::Dynamics, false).unwrap();
+    write_frames(&mut w, 3);
+    let partial = w.abandon("interrupted at t = 0.02 s").unwrap();
+    assert_eq!(partial, partial_path(&out));
+    assert!(!out.exists());
+    let f = ResultFile::open(&partial).unwrap();
+    assert!(!f.complete());
+    assert_eq!(
+        f.incomplete_reason().as_deref(),
+        Some("interrupted at t = 0.02 s")
+    );
+    assert_eq!(f.frame_count(), 3);
+    let summary = magsheet::io::inspect::inspect(&partial).unwrap();
+    assert!(summary.to_text().contains("INCOMPLETE"));
+    assert_eq!(
+        summary.to_json()["incomplete_reason"],
+        "interrupted at t = 0.02 s"
+    );
+}
+
+#[test]
 fn existing_outputs_are_not_overwritten_without_force() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("run.h5");

@@ -13,6 +13,8 @@ pub struct Inspection {
     pub path: PathBuf,
     pub kind: RunKind,
     pub complete: bool,
+    /// Why an unfinished run stopped, when it said so.
+    pub incomplete_reason: Option<String>,
     pub format_version: Option<u32>,
     pub frame_count: usize,
     pub node_count: usize,
@@ -44,6 +46,7 @@ pub fn inspect(path: &Path) -> Result<Inspection, OutputError> {
         path: path.to_path_buf(),
         kind: f.kind(),
         complete: f.complete(),
+        incomplete_reason: f.incomplete_reason(),
         format_version: f.format_version(),
         frame_count: f.frame_count(),
         node_count: f.node_count(),
@@ -81,6 +84,7 @@ impl Inspection {
             "path": self.path.display().to_string(),
             "run_kind": self.kind.as_str(),
             "complete": self.complete,
+            "incomplete_reason": self.incomplete_reason,
             "format_version": self.format_version,
             "frame_axis": self.kind.frame_axis(),
             "frame_count": self.frame_count,
@@ -126,6 +130,9 @@ impl Inspection {
             );
         }
         out.push('\n');
+        if let Some(reason) = &self.incomplete_reason {
+            let _ = writeln!(out, "  stopped: {reason}");
+        }
         let wall = p
             .get("wall_time")
             .and_then(Value::as_f64)

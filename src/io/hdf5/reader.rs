@@ -81,6 +81,11 @@ impl ResultFile {
         num_attr::<bool>(&self.file, "complete").unwrap_or(false)
     }
 
+    /// Why an unfinished run stopped, when it said so (`ResultWriter::abandon`).
+    pub fn incomplete_reason(&self) -> Option<String> {
+        str_attr(&self.file, "incomplete_reason")
+    }
+
     pub fn format_version(&self) -> Option<u32> {
         num_attr::<u32>(&self.file, "format_version")
     }

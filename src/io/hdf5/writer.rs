@@ -555,6 +555,22 @@ impl ResultWriter {
     }
 }
 
+impl ResultWriter {
+    /// Ends an unfinished run on purpose (an error, an interrupt): records `reason` in the root
+    /// attribute `incomplete_reason`, flushes and closes. The file stays under its temporary name
+    /// with `complete = false`; returns that path. (Dropping the writer does the same without a
+    /// reason.)
+    pub fn abandon(mut self, reason: &str) -> Result<PathBuf, OutputError> {
+        let path = self.partial.clone();
+        set_str_attr(self.file(), "incomplete_reason", reason, &path)?;
+        self.flush()?;
+        self.frames = None;
+        let file = self.file.take().expect("open until finish or abandon");
+        file.close().ctx(&path, || "closing the file".into())?;
+        Ok(path)
+    }
+}
+
 impl Drop for ResultWriter {
     /// Not finished (an error or an interrupt): record the wall time, flush and close; the file
     /// stays under its temporary name with `complete = false`.
