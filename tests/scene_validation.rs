@@ -84,7 +84,7 @@ fn example_scenes_parse_with_seed_values() {
         let s = Scene::from_file(&std::path::Path::new(root).join(format!("scenes/{f}.toml")))
             .unwrap_or_else(|e| panic!("{f}: {e}"));
         assert_eq!(s.magnetization.magnitude, 45e3, "{f}");
-        assert_eq!(s.sheet.youngs_modulus, 0.165e6, "{f}");
+        assert!((s.sheet.youngs_modulus - 0.165e6).abs() < 1e-6, "{f}");
     }
     let f7 = Scene::from_file(&std::path::Path::new(root).join("scenes/fig7.toml")).unwrap();
     let dirs: Vec<f64> = f7

@@ -110,13 +110,14 @@ fn max_rel(a: &[f64], b: &[f64]) -> f64 {
 #[test]
 fn small_deflection_is_the_small_field_limit() {
     // Floating Table-1 sheet and the held submerged sheet at fields 100x and 200x below the
-    // seed's: the geometric nonlinearity is O(deflection slope^2) ~ O(B^2), so the relative
-    // difference is small and falls about 4x when B halves.
+    // seed's: the geometric nonlinearity (O(slope^2) ~ 1e-8 here) is negligible, so the two
+    // formulations must agree to their discretization error (both O(h^4); ~5e-7 at 80
+    // elements): tolerance 1e-5. At the seed's field they differ by more (the nonlinearity).
     let root = env!("CARGO_MANIFEST_DIR");
     for (file, b1) in [("floating_table1", 9e-5), ("submerged_fig10", 4e-6)] {
         let text = std::fs::read_to_string(format!("{root}/scenes/{file}.toml")).unwrap();
         let mut diffs = Vec::new();
-        for b in [b1, b1 / 2.0] {
+        for b in [b1, b1 / 2.0, b1 * 100.0] {
             let t = text
                 .replace("\"9 mT\"", &format!("{b}"))
                 .replace("\"0.4 mT\"", &format!("{b}"));
@@ -126,15 +127,14 @@ fn small_deflection_is_the_small_field_limit() {
             large.solver.large_deflection = true;
             let ps = StaticsProblem::new(&small).unwrap();
             let pl = StaticsProblem::new(&large).unwrap();
-            let a = 1.0;
-            let ws = ps.solve_direction(a, None).unwrap();
-            let wl = pl.solve_direction(a, None).unwrap();
+            let ws = ps.solve_direction(1.0, None).unwrap();
+            let wl = pl.solve_direction(1.0, None).unwrap();
             diffs.push(max_rel(&wl.w, &ws.w));
         }
-        assert!(diffs[0] < 2e-3, "{file}: {diffs:?}");
+        assert!(diffs[0] < 1e-5 && diffs[1] < 1e-5, "{file}: {diffs:?}");
         assert!(
-            diffs[0] / diffs[1] > 3.0,
-            "{file}: second order in B: {diffs:?}"
+            diffs[2] > 3.0 * diffs[0],
+            "{file}: nonlinear at the seed's field: {diffs:?}"
         );
     }
 }

@@ -135,8 +135,16 @@ fn relaxation_below_the_stability_bound_is_reported_as_divergence() {
     sc.solver.statics_method = StaticsMethod::SeedRelaxation;
     let p = StaticsProblem::new(&sc).unwrap();
     let bound = p.small(0.0).step_size_bound();
-    // DESIGN sec. 3: "some tens for the Table 1 sheet".
-    assert!(bound > 10.0 && bound < 100.0, "bound {bound}");
+    // By hand (DESIGN sec. 3): K = rho g W + 2 gamma * 384.7 = 12.84 + 55.40 = 68.24 N/m^2,
+    // (L/pi)^4 = 4.557e-12 m^4, EI = 2.145e-11 N m^2: N > (1 + 14.49) / 2 = 7.75.
+    let ei = 0.165e6 * 1.31e-3 * (0.106e-3f64).powi(3) / 12.0;
+    let k = 1000.0 * 9.8 * 1.31e-3 + 2.0 * 0.072 * 384.7;
+    let by_hand = (1.0 + k * (4.59e-3 / std::f64::consts::PI).powi(4) / ei) / 2.0;
+    assert!(
+        (bound - by_hand).abs() < 1e-9 * by_hand,
+        "bound {bound} vs {by_hand}"
+    );
+    assert!((bound - 7.75).abs() < 0.01, "bound {bound}");
     sc.solver.step_size = Some(0.3 * bound);
     let err = StaticsProblem::new(&sc)
         .unwrap()

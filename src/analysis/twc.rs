@@ -159,7 +159,14 @@ pub fn twc_summary(vectors: &[TwcVector], length: f64, sense: PhaseSense) -> Twc
     let n = vectors.len();
     let steps: Vec<f64> = (0..n)
         .map(|i| {
-            (sense.sign() * (vectors[(i + 1) % n].phase - vectors[i].phase)).rem_euclid(2.0 * PI)
+            let d = (sense.sign() * (vectors[(i + 1) % n].phase - vectors[i].phase))
+                .rem_euclid(2.0 * PI);
+            // A phase that did not move (to round-off) is a zero step, not a full turn.
+            if d > 2.0 * PI - 1e-9 {
+                0.0
+            } else {
+                d
+            }
         })
         .collect();
     let swept: f64 = vectors

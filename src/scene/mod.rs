@@ -938,10 +938,10 @@ mod tests {
     #[test]
     fn builtin_default_is_the_table1_sheet() {
         let s = Scene::builtin_default();
-        assert_eq!(s.sheet.length, 4.59e-3);
-        assert_eq!(s.sheet.thickness, 0.106e-3);
+        assert!((s.sheet.length - 4.59e-3).abs() < 1e-15);
+        assert!((s.sheet.thickness - 0.106e-3).abs() < 1e-15);
         assert_eq!(s.magnetization.magnitude, 45e3);
-        assert_eq!(s.field.magnitude, 9e-3);
+        assert!((s.field.magnitude - 9e-3).abs() < 1e-15);
         assert_eq!(s.environment.medium, Medium::OnWater);
         assert_eq!(s.fluid.model, FluidModel::Rft);
         assert_eq!(s.field.angles, 10);

@@ -64,7 +64,8 @@ pub struct LargeDeflection {
     pub interface: Option<Interface>,
     pub start: StartSupport,
     pub end: EndSupport,
-    /// Free-free submerged sheets: torque balance or held (uniform holding couple, mean angle 0).
+    /// Free-free submerged sheets: torque balance or held (uniform holding couple, gauge
+    /// int z (s - L/2) ds = 0 as in the small-deflection model).
     pub orientation: Orientation,
 }
 
@@ -204,7 +205,10 @@ impl LargeDeflection {
                         r.push((vz[n] + force[1]) / fm);
                     }
                     if self.held() {
-                        r.push(self.mesh.integral(theta) / l);
+                        // Same gauge as the small-deflection model: int z (s - L/2) ds = 0.
+                        let zs: Vec<f64> =
+                            z.iter().zip(s).map(|(z, s)| z * (s - 0.5 * l)).collect();
+                        r.push(self.mesh.integral(&zs) / (l * l * l));
                     }
                 }
             }
@@ -272,6 +276,28 @@ impl LargeDeflection {
             let du =
                 dense::solve(&jac, &r).ok_or(StaticsError::SingularJacobian { iteration: it })?;
             let r0 = norm(&r);
+            let full_step = du[..=n].iter().fold(0.0f64, |a, x| a.max(x.abs()));
+            let tmax0 = u[..=n].iter().fold(0.0f64, |a, x| a.max(x.abs()));
+            if it > 1 && full_step <= (tolerance * tmax0).max(1e-13) {
+                for (a, d) in u.iter_mut().zip(&du) {
+                    *a -= d;
+                }
+                r = self.residual(&u);
+                let names = self.extras_names();
+                let z0 = names
+                    .iter()
+                    .position(|e| *e == "z0_m")
+                    .map_or(0.0, |k| u[n + 1 + k]);
+                let (x, z) = self.positions(&u[..=n], z0);
+                return Ok(LargeSolution {
+                    theta: u[..=n].to_vec(),
+                    x,
+                    z,
+                    extras: u[n + 1..].to_vec(),
+                    iterations: it,
+                    residual: norm(&r),
+                });
+            }
             let mut alpha = 1.0;
             let mut trial;
             loop {
@@ -320,6 +346,41 @@ impl LargeDeflection {
             method: "newton (large deflection)",
             iterations: 80,
         })
+    }
+
+    /// Newton along a ramp of the magnetic field, |B| k / steps for k = 0..steps, each step
+    /// from the previous solution (for strong fields or buckled frames far from the guess).
+    pub fn solve_with_field_ramp(
+        &self,
+        guess: Option<&[f64]>,
+        tolerance: f64,
+        steps: usize,
+    ) -> Result<LargeSolution, StaticsError> {
+        let mut u: Option<Vec<f64>> = guess.map(|g| g.to_vec());
+        let mut last = None;
+        for k in 0..=steps {
+            let mut p = self.clone();
+            if let Some((c, b)) = self.couple {
+                let f = k as f64 / steps as f64;
+                p.couple = Some((c, [b[0] * f, b[1] * f]));
+            }
+            let sol = p.solve(u.as_deref(), tolerance)?;
+            let mut g = sol.theta.clone();
+            g.extend(&sol.extras);
+            u = Some(g);
+            last = Some(sol);
+        }
+        Ok(last.expect("at least one step"))
+    }
+
+    /// The initial guess buckled the other way (a frame's second branch).
+    pub fn mirrored_initial_guess(&self) -> Vec<f64> {
+        let n = self.n();
+        let mut u = self.initial_guess();
+        for v in u.iter_mut().take(n + 1) {
+            *v = -*v;
+        }
+        u
     }
 
     fn initial_guess(&self) -> Vec<f64> {

@@ -234,7 +234,19 @@ impl<'a> StaticsProblem<'a> {
         if sv.large_deflection {
             let p = self.large(angle);
             let guess = previous.and_then(|p| p.large.as_deref());
-            let sol = p.solve(guess, sv.tolerance).map_err(|e| e.at(angle))?;
+            let sol = match p.solve(guess, sv.tolerance) {
+                Ok(s) => Ok(s),
+                // Continuation in the field strength from the unloaded (flat or buckled) sheet,
+                // on the previous branch first, then on the mirrored buckle (snap-through).
+                Err(_) => p
+                    .solve_with_field_ramp(guess, sv.tolerance, 16)
+                    .or_else(|_| p.solve_with_field_ramp(None, sv.tolerance, 16))
+                    .or_else(|_| {
+                        let mirrored = p.mirrored_initial_guess();
+                        p.solve_with_field_ramp(Some(&mirrored), sv.tolerance, 16)
+                    }),
+            }
+            .map_err(|e| e.at(angle))?;
             let names = p.extras_names();
             let mut u = sol.theta.clone();
             u.extend(&sol.extras);
@@ -303,8 +315,15 @@ impl<'a> StaticsProblem<'a> {
     /// All directions of the scene ([`Scene::statics_directions`]) and the TWC analysis.
     pub fn sweep(&self) -> Result<StaticSweep, StaticsError> {
         let mut shapes: Vec<StaticShape> = Vec::new();
+        // A free submerged sheet that turns to balance the torque starts flat and unrotated in
+        // every field (seed 3.2.1: "initially flat and then deformed by a constant magnetic
+        // field"); everything else continues from the previous direction.
+        let restart = self.scene.boundary.kind == BoundaryKind::Free
+            && self.interface.is_none()
+            && self.scene.boundary.orientation == crate::scene::Orientation::TorqueBalance;
         for a in self.scene.statics_directions() {
-            let sh = self.solve_direction(a, shapes.last())?;
+            let prev = if restart { None } else { shapes.last() };
+            let sh = self.solve_direction(a, prev)?;
             shapes.push(sh);
         }
         let l = self.scene.sheet.length;

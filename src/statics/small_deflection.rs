@@ -407,11 +407,38 @@ impl SmallDeflection {
         let norm = |r: &[f64]| r.iter().fold(0.0f64, |a, x| a.max(x.abs()));
         let mut r = self.residual(&u);
         let scale_floor = 1e-14 * self.mesh.length;
+        // Newton with Jacobian reuse: the factorization is kept while the residual falls at
+        // least 4x per iteration, and refreshed otherwise (the nonlinearity is mild).
+        let mut factored: Option<dense::Factored> = None;
+        let mut last_r = f64::INFINITY;
         for it in 1..=60 {
-            let jac = self.jacobian(&u);
-            let du =
-                dense::solve(&jac, &r).ok_or(StaticsError::SingularJacobian { iteration: it })?;
             let r0 = norm(&r);
+            if factored.is_none() || r0 > 0.25 * last_r {
+                factored = Some(dense::Factored::new(&self.jacobian(&u)));
+            }
+            last_r = r0;
+            let du = factored
+                .as_ref()
+                .and_then(|f| f.solve(&r))
+                .ok_or(StaticsError::SingularJacobian { iteration: it })?;
+            // Converged when the full Newton step is below the tolerance (the residual may
+            // then sit at round-off, where a line search cannot reduce it).
+            let full_step = du[..=n].iter().fold(0.0f64, |a, x| a.max(x.abs()));
+            let wmax0 = u[..=n]
+                .iter()
+                .fold(0.0f64, |a, x| a.max(x.abs()))
+                .max(scale_floor);
+            if it > 1
+                && full_step <= tolerance * wmax0
+                && col_rotation_ok(&self.extras_names(), &du[n + 1..], 1.0, tolerance)
+            {
+                for (a, d) in u.iter_mut().zip(&du) {
+                    *a -= d;
+                }
+                let sol = self.package(&u, it, None);
+                self.check_stable(&sol)?;
+                return Ok(sol);
+            }
             let mut alpha = 1.0;
             let mut trial;
             loop {
@@ -652,6 +679,7 @@ impl SmallDeflection {
                 .fold(0.0f64, |a, x| a.max(x.abs()))
                 .max(scale_floor);
             if !change.is_finite()
+                || we.iter().any(|x| !x.is_finite())
                 || first_change.is_some_and(|f0: f64| change > 1e6 * f0.max(scale_floor))
             {
                 return Err(StaticsError::Diverged {
