@@ -34,6 +34,10 @@ enum Command {
     Field(cli::field::Args),
     /// Young's modulus from a cantilever force-displacement record (seed Eq. S5).
     Modulus(cli::modulus::Args),
+    /// Summarise a result file (HDF5): kind, complete flag, provenance, frames, analysis.
+    Inspect(cli::inspect::Args),
+    /// Make the PNG figures of a result file.
+    Plot(cli::plot::Args),
 }
 
 fn main() -> ExitCode {
@@ -45,6 +49,8 @@ fn main() -> ExitCode {
         Some(Command::Meniscus(a)) => cli::meniscus::run(a),
         Some(Command::Field(a)) => cli::field::run(a),
         Some(Command::Modulus(a)) => cli::modulus::run(a),
+        Some(Command::Inspect(a)) => cli::inspect::run(a),
+        Some(Command::Plot(a)) => cli::plot::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -5,6 +5,8 @@ pub mod meniscus;
 pub mod modulus;
 pub mod statics;
 pub mod table1;
+pub mod inspect;
+pub mod plot;
 
 /// What a subcommand returns: any library error, reported by `main` without a backtrace.
 pub type CliResult = Result<(), Box<dyn std::error::Error>>;
