@@ -30,6 +30,10 @@ enum Command {
     Table1(cli::table1::Args),
     /// Young-Laplace meniscus table and its linear fit against the seed's Eq. 16.
     Meniscus(cli::meniscus::Args),
+    /// Stray field of the programmed sheet on a plane (seed Fig. 3).
+    Field(cli::field::Args),
+    /// Young's modulus from a force-displacement record (seed Eq. S5).
+    Modulus(cli::modulus::Args),
     /// Summarise a result file (HDF5): kind, complete flag, provenance, frames, analysis.
     Inspect(cli::inspect::Args),
     /// Make the PNG figures of a result file.
@@ -38,10 +42,6 @@ enum Command {
     Mesh(cli::mesh::Args),
     /// Resistance of the flat sheet under the nonlocal fluid models, side by side.
     CompareFluids(cli::compare_fluids::Args),
-    /// Stray field Bz of the programmed sheet on a plane above it (seed Fig. 3).
-    Field(cli::field::Args),
-    /// Young's modulus from a cantilever force-displacement record (seed Eq. S5).
-    Modulus(cli::modulus::Args),
 }
 
 fn main() -> ExitCode {
@@ -51,12 +51,12 @@ fn main() -> ExitCode {
         Some(Command::Statics(a)) => cli::statics::run(a),
         Some(Command::Table1(a)) => cli::table1::run(a),
         Some(Command::Meniscus(a)) => cli::meniscus::run(a),
-        Some(Command::Inspect(a)) => cli::inspect::run(a),
-        Some(Command::Plot(a)) => cli::plot::run(a),
-        Some(Command::Mesh(args)) => cli::mesh::run(args),
-        Some(Command::CompareFluids(args)) => cli::compare_fluids::run(args),
         Some(Command::Field(a)) => cli::field::run(a),
         Some(Command::Modulus(a)) => cli::modulus::run(a),
+        Some(Command::Inspect(a)) => cli::inspect::run(a),
+        Some(Command::Plot(a)) => cli::plot::run(a),
+        Some(Command::Mesh(a)) => cli::mesh::run(a),
+        Some(Command::CompareFluids(a)) => cli::compare_fluids::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -9,6 +9,7 @@ use std::path::PathBuf;
 use serde_json::json;
 
 use super::CliResult;
+use magsheet::io::plot::plot_map_with_axes;
 use magsheet::physics::stray_field::{linspace, CellModel, Pattern, ProgrammedSheet, StrayField};
 use magsheet::scene::{parse_quantity, Dimension, MagnetizationProfile, Scene};
 
@@ -184,6 +185,19 @@ fn write_png(
     ys: &[f64],
     map: &[Vec<f64>],
 ) -> CliResult {
-    let _ = (path, sheet, height, xs, ys, map);
-    Err("--png needs the plotting module (io::plot::plot_map), not merged yet; use --csv".into())
+    let title = format!(
+        "Bz at {:.3} mm above the sheet ({:.2} x {:.2} mm)",
+        height * 1e3,
+        sheet.length * 1e3,
+        sheet.width * 1e3
+    );
+    let x_mm: Vec<f64> = xs.iter().map(|x| x * 1e3).collect();
+    let y_mm: Vec<f64> = ys.iter().map(|y| y * 1e3).collect();
+    let mt: Vec<Vec<f64>> = map
+        .iter()
+        .map(|r| r.iter().map(|v| v * 1e3).collect())
+        .collect();
+    plot_map_with_axes(path, &title, "x (mm)", "y (mm)", &x_mm, &y_mm, &mt, "mT")?;
+    eprintln!("field: wrote {}", path.display());
+    Ok(())
 }
