@@ -98,8 +98,16 @@ pub fn run(args: Args) -> CliResult {
         w.write_series("analysis", "centroid_x", &cx, "m")?;
         w.write_series("analysis", "centroid_z", &cz, "m")?;
         if run.frames[0].frame_force.is_some() {
-            let fx: Vec<f64> = run.frames.iter().map(|f| f.frame_force.unwrap()[0]).collect();
-            let fz: Vec<f64> = run.frames.iter().map(|f| f.frame_force.unwrap()[1]).collect();
+            let fx: Vec<f64> = run
+                .frames
+                .iter()
+                .map(|f| f.frame_force.unwrap()[0])
+                .collect();
+            let fz: Vec<f64> = run
+                .frames
+                .iter()
+                .map(|f| f.frame_force.unwrap()[1])
+                .collect();
             w.write_series("analysis", "frame_force_x", &fx, "N")?;
             w.write_series("analysis", "frame_force_z", &fz, "N")?;
         }
@@ -107,7 +115,12 @@ pub fn run(args: Args) -> CliResult {
         let ph: Vec<f64> = summary.twc_vectors.iter().map(|v| v.phase).collect();
         w.write_series("analysis", "twc_r", &r, "m")?;
         w.write_series("analysis", "twc_phase", &ph, "rad")?;
-        w.write_scalar("analysis", "swim_speed", summary.swim.speed_along_axis, "m/s")?;
+        w.write_scalar(
+            "analysis",
+            "swim_speed",
+            summary.swim.speed_along_axis,
+            "m/s",
+        )?;
         w.write_json("analysis", "summary", &json)?;
         written = Some(w.finish()?);
     }

@@ -422,6 +422,47 @@ impl RodModel {
         y
     }
 
+    /// Consistent initial conditions at time t for the differential state in `y` (r_0, theta):
+    /// the residual is linear in u = (differential y', algebraic y) once the positions follow
+    /// the kinematics, so a few Newton steps on u (dense LU) solve it to round-off.
+    /// Returns (y, y') with F(t, y, y') = 0.
+    pub fn consistent_initial_conditions(
+        &mut self,
+        t: f64,
+        y: &[f64],
+    ) -> Option<(Vec<f64>, Vec<f64>)> {
+        let size = self.size();
+        let diff = self.layout.differential();
+        let mut y = y.to_vec();
+        let mut yp = vec![0.0; size];
+        let mut r = vec![0.0; size];
+        for _ in 0..4 {
+            self.residual(t, &y, &yp, &mut r);
+            let mut j0 = nalgebra::DMatrix::<f64>::zeros(size, size);
+            let mut j1 = nalgebra::DMatrix::<f64>::zeros(size, size);
+            self.jacobian(t, 0.0, &y, &yp, &mut |row, col, v| j0[(row, col)] += v);
+            self.jacobian(t, 1.0, &y, &yp, &mut |row, col, v| j1[(row, col)] += v);
+            let mut a = j0.clone();
+            for (c, &d) in diff.iter().enumerate() {
+                if d {
+                    for row in 0..size {
+                        a[(row, c)] = j1[(row, c)] - j0[(row, c)];
+                    }
+                }
+            }
+            let du = a.lu().solve(&nalgebra::DVector::from_column_slice(&r))?;
+            for (c, &d) in diff.iter().enumerate() {
+                if d {
+                    yp[c] -= du[c];
+                } else {
+                    y[c] -= du[c];
+                }
+            }
+        }
+        self.residual(t, &y, &yp, &mut r);
+        r.iter().all(|v| v.is_finite()).then_some((y, yp))
+    }
+
     /// Force the sheet exerts on a fixed frame, -(R_0 + R_N), N (None without a frame).
     pub fn frame_force(&self, y: &[f64]) -> Option<[f64; 2]> {
         let l = self.layout;

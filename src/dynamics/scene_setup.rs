@@ -19,8 +19,8 @@ use crate::physics::field::FieldProgram;
 use crate::physics::fluid::rft::{RftDrag, RftError};
 use crate::physics::meniscus::Meniscus;
 use crate::scene::{
-    BoundaryKind, FieldKind, FluidModel, FrameMotion, MagnetizationProfile, MeniscusLaw as SceneMeniscus,
-    Medium as SceneMedium, Scene,
+    BoundaryKind, FieldKind, FluidModel, FrameMotion, MagnetizationProfile, Medium as SceneMedium,
+    MeniscusLaw as SceneMeniscus, Scene,
 };
 
 impl MeniscusLaw for Meniscus {
