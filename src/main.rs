@@ -22,8 +22,9 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Print version, linked libraries and build information.
-    Info,
+    /// Transient dynamics of a scene (IDA): swim speed, thrust, TWC, regime numbers.
+    /// Without a subcommand, `magsheet` runs this on the built-in default scene.
+    Run(cli::run::Args),
     /// Equilibrium shapes per field direction and their TWC analysis.
     Statics(cli::statics::Args),
     /// The seed's Table 1 recomputed beside the seed's values.
@@ -42,12 +43,16 @@ enum Command {
     Mesh(cli::mesh::Args),
     /// Resistance of the flat sheet under the nonlocal fluid models, side by side.
     CompareFluids(cli::compare_fluids::Args),
+    /// Print version, linked libraries and build information.
+    Info,
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Some(Command::Info) | None => cli::info::run(),
+        None => cli::run::run(cli::run::Args::default()),
+        Some(Command::Run(a)) => cli::run::run(a),
+        Some(Command::Info) => cli::info::run(),
         Some(Command::Statics(a)) => cli::statics::run(a),
         Some(Command::Table1(a)) => cli::table1::run(a),
         Some(Command::Meniscus(a)) => cli::meniscus::run(a),

@@ -7,6 +7,7 @@ pub mod meniscus;
 pub mod mesh;
 pub mod modulus;
 pub mod plot;
+pub mod run;
 pub mod statics;
 pub mod table1;
 

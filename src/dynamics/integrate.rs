@@ -171,8 +171,12 @@ pub fn integrate(
         )));
     }
     let (upper, lower) = model.bandwidths();
-    let y0 = model.state_from_angles(origin, theta0);
-    let yp0 = vec![0.0; y0.len()];
+    let guess = model.state_from_angles(origin, theta0);
+    let (y0, yp0) = model
+        .consistent_initial_conditions(0.0, &guess)
+        .ok_or_else(|| {
+            DynamicsError::Setup("consistent initial conditions: singular system".into())
+        })?;
     let opts = IdaOptions {
         rtol: settings.rtol,
         atol: Tolerance::Vector(atol_vector(&model, settings.atol, settings.time_scale)),
@@ -189,8 +193,15 @@ pub fn integrate(
     let ida_err = |t: f64| move |source: IdaError| DynamicsError::Ida { t, source };
     let mut ida = Ida::new(RodProblem { model }, 0.0, &y0, &yp0, opts).map_err(ida_err(0.0))?;
     let first = settings.frame_interval.min(settings.t_end);
-    ida.calc_ic(IcMode::AlgebraicAndDerivatives, first)
-        .map_err(ida_err(0.0))?;
+    // IDACalcIC polishes the (already consistent) start; when its damped Newton gives up on the
+    // badly scaled unknowns, the direct solve above stands and the run says so.
+    let mut ic_warnings = Vec::new();
+    if let Err(e) = ida.calc_ic(IcMode::AlgebraicAndDerivatives, first) {
+        ic_warnings.push(format!(
+            "IDACalcIC did not converge ({e}); using the directly solved consistent initial conditions"
+        ));
+        ida.reinit(0.0, &y0, &yp0).map_err(ida_err(0.0))?;
+    }
     let frames = (settings.t_end / settings.frame_interval).round() as usize;
     let (y, yp) = (ida.y().to_vec(), ida.yp().to_vec());
     let rec = snapshot(&mut ida.problem_mut().model, 0.0, &y, &yp, field(0.0));
@@ -231,6 +242,9 @@ pub fn integrate(
     Ok(IntegrationReport {
         stats: ida.stats(),
         wall_s: start.elapsed().as_secs_f64(),
-        warnings: ida.warnings().to_vec(),
+        warnings: ic_warnings
+            .into_iter()
+            .chain(ida.warnings().iter().cloned())
+            .collect(),
     })
 }

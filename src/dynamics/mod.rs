@@ -63,7 +63,9 @@ pub mod boundary;
 pub mod integrate;
 pub mod layout;
 pub mod rod;
+pub mod scene_setup;
 pub mod setup;
+pub mod summary;
 pub mod terms;
 
 pub use boundary::{Boundary, EndKind};

@@ -25,11 +25,16 @@ pub struct RunSummary {
 }
 
 /// Computes the summary of a finished run.
-pub fn summarize_run(setup: &DynamicsSetup, run: &DynamicsRun) -> Result<RunSummary, DynamicsError> {
+pub fn summarize_run(
+    setup: &DynamicsSetup,
+    run: &DynamicsRun,
+) -> Result<RunSummary, DynamicsError> {
     let fpp = setup.frames_per_period;
     let length = setup.sheet.length;
     let swim = summarize(&run.frames, fpp, setup.period, length).ok_or_else(|| {
-        DynamicsError::Setup("the run is shorter than one field period: nothing to summarize".into())
+        DynamicsError::Setup(
+            "the run is shorter than one field period: nothing to summarize".into(),
+        )
     })?;
     let mut warnings = run.report.warnings.clone();
     match swim.periodic_from {
@@ -136,7 +141,10 @@ impl RunSummary {
             s.displacement_per_period[1]
         ));
         if let Some(t) = s.thrust {
-            out.push_str(&format!("thrust on frame    ({:+.4e}, {:+.4e}) N\n", t[0], t[1]));
+            out.push_str(&format!(
+                "thrust on frame    ({:+.4e}, {:+.4e}) N\n",
+                t[0], t[1]
+            ));
         }
         out.push_str(&format!(
             "periodic           {}\n\
