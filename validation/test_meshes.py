@@ -19,7 +19,7 @@ def stated():
         r"--grid (\d+)x(\d+) -o meshes/(\S+\.msh)"
     )
     rows = [
-        (m[7], float(m[1]) * UNITS[m[2]], float(m[3]) * UNITS[m[4]], int(m[5]), int(m[6]))
+        (m[6], float(m[0]) * UNITS[m[1]], float(m[2]) * UNITS[m[3]], int(m[4]), int(m[5]))
         for m in pat.findall(text)
     ]
     assert rows, "no mesh commands found in meshes/README.md"

@@ -4,7 +4,8 @@
 //! and velocity for translation along the sheet (`xi_t = F_x / (U L)`), broadside
 //! (`xi_n = F_z / (U L)`), and the torque coefficient of rotation about the midpoint
 //! (`T / (Omega L^3)`), for slender-body theory (radius W/4), regularized Stokeslets in unbounded
-//! fluid, and regularized Stokeslets below a flat free surface (the floating sheet). Swim speeds
+//! fluid, the same halved (the one-sided floating-sheet model), and regularized Stokeslets one
+//! blob below a flat free-slip surface (image system; note its squeeze-film broadside drag). Swim speeds
 //! and frame thrust need the dynamics and are not computed here yet.
 use super::CliResult;
 use magsheet::physics::fluid::line_force::LineForce;

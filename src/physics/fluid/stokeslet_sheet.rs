@@ -21,6 +21,13 @@
 //! surface is modelled exactly as a flat free-slip surface allows (drag about half that of the
 //! same sheet deep under water); vertical motion of the surface itself (meniscus and waves) is not
 //! modelled by the fluid -- the interface terms (buoyancy, surface tension) carry it.
+//! Measured consequence (`magsheet compare-fluids`, 48x12): for broadside motion the sheet one
+//! blob below an impermeable flat surface squeezes the thin film above it, and the vertical drag
+//! is ~33 times the unbounded one (xi_n/mu = 278 vs 8.5 for the 2.2 x 2.1 mm sheet). That is the
+//! physics of a rigid lid, not of a sheet floating in a deformable surface. For the floating
+//! sheet use [`StokesletSheet::one_sided`] instead: the unbounded-fluid forces halved, exact for
+//! in-plane motion of a sheet lying in a flat free-slip surface (mirror symmetry) and the same
+//! one-sided estimate for normal motion as the half-space resistive-force theory.
 use faer::Mat;
 
 use super::line_force::{Centreline, CentrelineError, CentrelineRates, LineForce};
@@ -74,6 +81,7 @@ pub struct StokesletSheet {
     stations: Vec<f64>,
     station_ds: Vec<f64>,
     station_of: Vec<usize>,
+    force_scale: f64,
     geometry: Option<Geometry>,
 }
 
@@ -149,7 +157,7 @@ impl StokesletSheet {
         let mut station_of = vec![0; reference.len()];
         for &k in &order {
             let s = reference.points[k][0];
-            if stations.last().is_none_or(|&last| s - last > tol) {
+            if stations.last().map_or(true, |&last| s - last > tol) {
                 stations.push(s);
                 area.push(0.0);
             }
@@ -167,8 +175,17 @@ impl StokesletSheet {
             stations,
             station_ds,
             station_of,
+            force_scale: 1.0,
             geometry: None,
         })
+    }
+
+    /// The floating sheet as half of the unbounded problem: forces are halved (use with
+    /// [`Domain::Unbounded`]). Exact for motion in the plane of a flat free-slip surface that
+    /// the sheet lies in; a one-sided estimate for motion normal to it.
+    pub fn one_sided(mut self) -> Self {
+        self.force_scale = 0.5;
+        self
     }
 
     /// Sets the minimum depth below a free surface (default: the blob size).
@@ -273,8 +290,8 @@ impl StokesletSheet {
         let mut fz = vec![0.0; ns];
         for k in 0..self.reference.len() {
             let st = self.station_of[k];
-            fx[st] -= f[3 * k] / self.station_ds[st];
-            fz[st] -= f[3 * k + 2] / self.station_ds[st];
+            fx[st] -= self.force_scale * f[3 * k] / self.station_ds[st];
+            fz[st] -= self.force_scale * f[3 * k + 2] / self.station_ds[st];
         }
         LineForce {
             s: self.stations.clone(),
