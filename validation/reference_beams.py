@@ -259,7 +259,7 @@ class Beam:
 
     def converged(self, start: int = 32, rtol: float = 1e-9, max_elements: int = 256):
         """Doubles the mesh until the h^4 error estimate |w_2n - w_n| / 15 (relative to max |w|,
-        at the coarse nodes) is below ``rtol``; returns (finest solution, estimate).
+        on a grid 8x finer than the mesh) is below ``rtol``; returns (finest solution, estimate).
 
         The cap keeps the rounding of the n^4-conditioned system (see ``_solve_refined``) below
         the discretisation error."""
@@ -268,7 +268,10 @@ class Beam:
         while True:
             elements *= 2
             cur = self.solve(elements)
-            err = _rel_diff(cur.w_at(prev.s), prev.w) / 15.0
+            # compare the interpolants between the nodes too: at the nodes Hermite elements
+            # are superconvergent (exact for pure bending), so a nodal estimate would stop early
+            probe = np.linspace(0.0, self.length, 8 * elements + 1)
+            err = _rel_diff(cur.w_at(probe), prev.w_at(probe)) / 15.0
             if err < rtol or elements >= max_elements:
                 return cur, err
             prev = cur

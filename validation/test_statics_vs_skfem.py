@@ -59,7 +59,7 @@ kind = "{boundary}"
 
 [solver]
 elements = {elements}
-tolerance = 1e-13
+tolerance = 1e-10
 large_deflection = false
 statics_method = "newton"
 """

@@ -1,12 +1,12 @@
 //! Subcommands of the `magsheet` binary, one file each.
 pub mod field;
 pub mod info;
+pub mod inspect;
 pub mod meniscus;
 pub mod modulus;
+pub mod plot;
 pub mod statics;
 pub mod table1;
-pub mod inspect;
-pub mod plot;
 
 /// What a subcommand returns: any library error, reported by `main` without a backtrace.
 pub type CliResult = Result<(), Box<dyn std::error::Error>>;

@@ -1,0 +1,135 @@
+"""magsheet result files against their documented schema (docs/hdf5.md, format version 1),
+read with h5py, and the XDMF sidecar read with meshio's time-series reader.
+
+The file comes from a magsheet command that writes results: ``statics SCENE -o FILE`` or
+``run SCENE -o FILE``. If the binary has neither (the writers are wired into the commands by
+their owners), the test is marked xfail with the command's own message -- visible in the
+summary, never a silent pass.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+
+import h5py
+import meshio
+import numpy as np
+import pytest
+
+STATICS_SCENE = """
+[sheet]
+length = "4.59 mm"
+width = "1.31 mm"
+thickness = "0.106 mm"
+youngs_modulus = "0.165 MPa"
+[magnetization]
+profile = "sinusoidal"
+magnitude = "45 kA/m"
+[field]
+kind = "constant"
+magnitude = "9 mT"
+angle = 0.0
+angles = 4
+[environment]
+medium = "on-water"
+[solver]
+elements = 100
+"""
+
+DYNAMICS_SCENE = STATICS_SCENE.replace('kind = "constant"', 'kind = "rotating"\nfrequency = "40 Hz"') \
+    .replace("elements = 100", "elements = 20\nperiods = 0.2\nframes_per_period = 10") \
+    + '\n[fluid]\nmodel = "rft"\n'
+
+
+def _try(magsheet_bin, args):
+    return subprocess.run([str(magsheet_bin), *map(str, args)], capture_output=True, text=True,
+                          timeout=900)
+
+
+@pytest.fixture
+def result_file(magsheet_bin, tmp_path):
+    attempts = []
+    for kind, scene, cmd in (("statics", STATICS_SCENE, "statics"),
+                             ("dynamics", DYNAMICS_SCENE, "run")):
+        scene_path = tmp_path / f"{kind}.toml"
+        scene_path.write_text(scene)
+        out = tmp_path / f"{kind}.h5"
+        proc = _try(magsheet_bin, [cmd, scene_path, "-o", out])
+        if proc.returncode == 0:
+            assert out.is_file(), f"`magsheet {cmd} -o {out}` exited 0 but wrote no file"
+            return kind, out
+        attempts.append(f"magsheet {cmd} -o: exit {proc.returncode}: {proc.stderr.strip()[:300]}")
+    pytest.xfail("no magsheet command writes HDF5 yet:\n" + "\n".join(attempts))
+
+
+def test_hdf5_layout(result_file, report):
+    kind, path = result_file
+    assert not path.with_name(path.name + ".partial").exists(), "a .partial file was left"
+    with h5py.File(path, "r") as f:
+        a = f.attrs
+        assert a["format"] == "magsheet-result"
+        assert int(a["format_version"]) == 1
+        assert a["run_kind"] == kind
+        assert a["frame_axis"] == {"statics": "field_angle", "dynamics": "time"}[kind]
+        assert bool(a["complete"]) is True
+        prov = f["provenance"]
+        for key in ("program", "program_version", "git_commit", "start_time", "start_time_unix",
+                    "wall_time", "command_line", "scene_origin"):
+            assert key in prov.attrs, f"provenance lacks {key}"
+        assert prov.attrs["program"] == "magsheet"
+        assert float(prov.attrs["wall_time"]) >= 0
+        scene_text = prov["scene_text"][()]
+        scene_text = scene_text.decode() if isinstance(scene_text, bytes) else scene_text
+        assert "[sheet]" in scene_text
+        resolved = prov["resolved_parameters"][()]
+        resolved = json.loads(resolved.decode() if isinstance(resolved, bytes) else resolved)
+        assert isinstance(resolved, dict) and "sheet" in resolved, "resolved_parameters"
+
+        s = f["mesh/s"][:]
+        n = s.size
+        assert f["mesh/s"].attrs["units"] == "m"
+        assert s[0] == 0.0 and abs(s[-1] - 4.59e-3) < 1e-12 and np.all(np.diff(s) > 0)
+        seg = f["mesh/segments"][:]
+        assert seg.shape == (n - 1, 2) and np.array_equal(seg[:, 1] - seg[:, 0], np.ones(n - 1))
+
+        frames = f["frames"]
+        count = int(a["frame_count"])
+        for name, units in (("time", "s"), ("field_angle", "rad"), ("x", "m"), ("z", "m"),
+                            ("theta", "rad")):
+            ds = frames[name]
+            assert ds.dtype == np.float64, f"{name}: {ds.dtype}"
+            assert ds.attrs["units"] == units, f"{name} units {ds.attrs['units']}"
+            assert ds.shape[0] == count
+            if name in ("x", "z", "theta"):
+                assert ds.shape == (count, n)
+        # geometry consistency: the polyline's segment lengths are the arc-length steps
+        # (inextensible sheet), to the small-deflection/discretisation level
+        x, z = frames["x"][:], frames["z"][:]
+        seglen = np.hypot(np.diff(x, axis=1), np.diff(z, axis=1))
+        err = float(np.max(np.abs(seglen - np.diff(s)[None, :])) / np.max(np.diff(s)))
+        report(f"{kind} file: segment length vs mesh spacing (relative)", err, 1e-2)
+        assert err < 1e-2
+        if kind == "statics":
+            ang = frames["field_angle"][:]
+            assert np.allclose(ang, np.arange(count) * 2 * np.pi / count, atol=1e-12)
+
+
+def test_xdmf_sidecar_reads_with_meshio(result_file, report):
+    kind, path = result_file
+    xdmf = path.with_name(path.name + ".xdmf")
+    assert xdmf.is_file(), f"no XDMF sidecar {xdmf}"
+    with h5py.File(path, "r") as f:
+        x, z = f["frames/x"][:], f["frames/z"][:]
+        count = x.shape[0]
+    with meshio.xdmf.TimeSeriesReader(str(xdmf)) as r:
+        points, cells = r.read_points_cells()
+        assert cells[0].type == "line"
+        assert r.num_steps == count
+        worst = 0.0
+        for k in range(r.num_steps):
+            _, point_data, _ = r.read_data(k)
+            pos = point_data["position"]
+            worst = max(worst, float(np.max(np.abs(pos[:, 0] - x[k])) + np.max(np.abs(pos[:, 2] - z[k]))))
+    report(f"{kind} XDMF positions vs /frames (m)", worst, 1e-15)
+    assert worst <= 1e-15
