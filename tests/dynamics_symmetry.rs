@@ -69,10 +69,11 @@ fn uniformly_magnetized_free_rod_does_not_translate() {
     let mut turned: f64 = 0.0;
     for f in &run.frames {
         let c = centroid(&f.x, &f.z);
-        // 1e-7 L: far below any real drift (a swimming sheet moves ~1e-2 L per period) and
-        // above the integration error of positions (atol 1e-11 m = 2e-9 L).
+        // 1e-5 L: three orders below real swimming (the Table 1 sheet moves 1.7e-2 L per
+        // period) and above the global integration error of the positions at rtol 1e-7
+        // (observed ~ 5e-7 L, i.e. a few rtol times the turned angle times L).
         assert!(
-            ((c[0] - c0[0]).powi(2) + (c[1] - c0[1]).powi(2)).sqrt() < 1e-7 * setup.sheet.length,
+            ((c[0] - c0[0]).powi(2) + (c[1] - c0[1]).powi(2)).sqrt() < 1e-5 * setup.sheet.length,
             "centroid moved at t = {}: {:?} -> {:?}",
             f.time,
             c0,

@@ -5,8 +5,9 @@
 //! periodic at period p when (a) the body-frame shape repeats, max_j |theta_j(t_p) -
 //! theta_j(t_{p-1}) - <Delta theta>| < 1e-3 max_j |theta_j(t_p) - <theta(t_p)>| (the rigid
 //! rotation <Delta theta> removed), and (b) the displacement over period p differs from that over
-//! period p-1 by less than 1% of itself (or 1e-6 L). The summaries always use the last period; the
+//! period p-1 by less than 1% of itself (or of 1e-4 L, for sheets held on a frame). The summaries always use the last period; the
 //! report says whether and from which period the motion was periodic.
+#![allow(clippy::needless_range_loop)] // index loops mirror the equations (node k, segment j)
 use crate::dynamics::integrate::FrameRecord;
 
 /// Tolerance of the shape repetition test (relative to the shape's angular amplitude).
@@ -104,7 +105,7 @@ pub fn summarize(
         let (d1, d0) = (disp(p), disp(p - 1));
         let dn = (d1[0] * d1[0] + d1[1] * d1[1]).sqrt();
         let dd = ((d1[0] - d0[0]).powi(2) + (d1[1] - d0[1]).powi(2)).sqrt();
-        disp_change = dd / dn.max(1e-6 * length);
+        disp_change = dd / dn.max(1e-4 * length);
         let ok = shape_err < SHAPE_PERIODICITY_TOL && disp_change < DISPLACEMENT_PERIODICITY_TOL;
         if ok && periodic_from.is_none() {
             periodic_from = Some(p);

@@ -1,6 +1,7 @@
 //! The assembled rod DAE: residual F(t, y, y') and its analytic Jacobian dF/dy + cj dF/dy'.
 //! Equations and unknowns are derived in the module doc of [`crate::dynamics`]; their places in
 //! the vectors in [`crate::dynamics::layout`].
+#![allow(clippy::needless_range_loop)] // index loops mirror the equations (node k, segment j)
 use crate::dynamics::boundary::Boundary;
 use crate::dynamics::layout::Layout;
 use crate::dynamics::terms::{ForceJacobian, NodalForce, SegmentCouple, Var};

@@ -7,6 +7,7 @@
 //! balance, end position). The starting guess is the first buckling mode with its amplitude set
 //! by the span: pinned theta = A cos(pi s/L), clamped theta = A sin(2 pi s/L), with
 //! mean(cos theta) = span/L solved for A by bisection. It buckles towards +z.
+#![allow(clippy::needless_range_loop)] // index loops mirror the equations (node k, segment j)
 use std::sync::Arc;
 
 use crate::dynamics::boundary::{Boundary, EndKind};

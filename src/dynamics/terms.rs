@@ -13,6 +13,7 @@
 //!   vertically towards the surface.
 //! - [`MagneticTorque`] (seed Eq. 2): tau = A M |B| sin(beta), beta = angle(B) - (theta + phi(s)):
 //!   turns the local magnetization towards B.
+#![allow(clippy::needless_range_loop)] // index loops mirror the equations (node k, segment j)
 use crate::dynamics::rod::RodState;
 use crate::physics::fluid::rft::RftDrag;
 
