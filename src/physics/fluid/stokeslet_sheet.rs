@@ -157,7 +157,7 @@ impl StokesletSheet {
         let mut station_of = vec![0; reference.len()];
         for &k in &order {
             let s = reference.points[k][0];
-            if stations.last().map_or(true, |&last| s - last > tol) {
+            if stations.last().is_none_or(|&last| s - last > tol) {
                 stations.push(s);
                 area.push(0.0);
             }
