@@ -36,6 +36,8 @@ enum Command {
     Plot(cli::plot::Args),
     /// Transient dynamics of a scene (IDA): swim speed, thrust, TWC, regime numbers.
     Run(cli::run::Args),
+    /// Mesh and tolerance convergence of a dynamics scene (error against wall time).
+    Convergence(cli::convergence::Args),
 }
 
 fn main() -> ExitCode {
@@ -49,6 +51,7 @@ fn main() -> ExitCode {
         Some(Command::Inspect(a)) => cli::inspect::run(a),
         Some(Command::Plot(a)) => cli::plot::run(a),
         Some(Command::Run(a)) => cli::run::run(a),
+        Some(Command::Convergence(a)) => cli::convergence::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

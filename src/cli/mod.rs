@@ -1,4 +1,5 @@
 //! Subcommands of the `magsheet` binary, one file each.
+pub mod convergence;
 pub mod info;
 pub mod inspect;
 pub mod meniscus;

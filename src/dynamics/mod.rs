@@ -60,6 +60,7 @@
 //! [`terms::NodalForce`] / [`terms::SegmentCouple`] with its own analytic derivatives; a scene
 //! includes only the terms its physics needs.
 pub mod boundary;
+pub mod convergence;
 pub mod integrate;
 pub mod layout;
 pub mod rod;

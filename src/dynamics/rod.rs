@@ -437,7 +437,8 @@ impl RodModel {
         let mut y = y.to_vec();
         let mut yp = vec![0.0; size];
         let mut r = vec![0.0; size];
-        for _ in 0..4 {
+        // Linear in u: the second step only removes round-off.
+        for _ in 0..2 {
             self.residual(t, &y, &yp, &mut r);
             let mut j0 = nalgebra::DMatrix::<f64>::zeros(size, size);
             let mut j1 = nalgebra::DMatrix::<f64>::zeros(size, size);

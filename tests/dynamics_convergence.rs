@@ -1,0 +1,35 @@
+//! Observed convergence orders of the dynamics (floating Table 1 sheet, one field period):
+//! second order in the element size (the staggered scheme), about first order in rtol (IDA's
+//! local error control gives a global error roughly proportional to rtol).
+use magsheet::dynamics::convergence::study;
+use magsheet::scene::Scene;
+
+#[test]
+#[cfg_attr(debug_assertions, ignore = "heavy: run with --release")]
+fn orders_in_elements_and_rtol() {
+    let mut scene = Scene::from_file(std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenes/run_floating_table1.toml"
+    )))
+    .unwrap();
+    scene.solver.elements = 64;
+    let s = study(&scene, 1.0, &|| false).unwrap();
+    for r in &s.rows {
+        println!("{:?}", r);
+    }
+    println!("orders: {} (h), {} (rtol)", s.order_elements, s.order_rtol);
+    // Second order in h: 1.8..2.3 allows pre-asymptotic coarse meshes (N = 8) and the
+    // reference's own error (4x finer: 1/16 of the finest error).
+    assert!(
+        s.order_elements > 1.8 && s.order_elements < 2.3,
+        "order in h {}",
+        s.order_elements
+    );
+    // Tolerance proportionality: BDF error control is not exactly proportional (order changes),
+    // observed slopes 0.7..1.2 are the expected behaviour.
+    assert!(
+        s.order_rtol > 0.7 && s.order_rtol < 1.2,
+        "order in rtol {}",
+        s.order_rtol
+    );
+}
