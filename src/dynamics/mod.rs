@@ -59,6 +59,7 @@
 //! The model is assembled from terms ([`terms`]): each nodal force and each segment couple is a
 //! [`terms::NodalForce`] / [`terms::SegmentCouple`] with its own analytic derivatives; a scene
 //! includes only the terms its physics needs.
+pub mod band_solve;
 pub mod boundary;
 pub mod convergence;
 pub mod integrate;

@@ -425,7 +425,7 @@ impl RodModel {
 
     /// Consistent initial conditions at time t for the differential state in `y` (r_0, theta):
     /// the residual is linear in u = (differential y', algebraic y) once the positions follow
-    /// the kinematics, so a few Newton steps on u (dense LU) solve it to round-off.
+    /// the kinematics, so two Newton steps on u (banded elimination) solve it to round-off.
     /// Returns (y, y') with F(t, y, y') = 0.
     pub fn consistent_initial_conditions(
         &mut self,
@@ -438,21 +438,35 @@ impl RodModel {
         let mut yp = vec![0.0; size];
         let mut r = vec![0.0; size];
         // Linear in u: the second step only removes round-off.
+        let (ku, kl) = self.bandwidths();
         for _ in 0..2 {
             self.residual(t, &y, &yp, &mut r);
-            let mut j0 = nalgebra::DMatrix::<f64>::zeros(size, size);
-            let mut j1 = nalgebra::DMatrix::<f64>::zeros(size, size);
-            self.jacobian(t, 0.0, &y, &yp, &mut |row, col, v| j0[(row, col)] += v);
-            self.jacobian(t, 1.0, &y, &yp, &mut |row, col, v| j1[(row, col)] += v);
-            let mut a = j0.clone();
-            for (c, &d) in diff.iter().enumerate() {
-                if d {
-                    for row in 0..size {
-                        a[(row, c)] = j1[(row, c)] - j0[(row, c)];
-                    }
+            let mut a = vec![0.0; size * size];
+            // Columns of differential unknowns: dF/dy' (the cj = 1 part minus the cj = 0 part).
+            self.jacobian(t, 0.0, &y, &yp, &mut |row, col, v| {
+                if !diff[col] {
+                    a[row * size + col] += v
                 }
+            });
+            let mut with_cj = vec![0.0; size * size];
+            self.jacobian(t, 1.0, &y, &yp, &mut |row, col, v| {
+                if diff[col] {
+                    with_cj[row * size + col] += v
+                }
+            });
+            let mut without_cj = vec![0.0; size * size];
+            self.jacobian(t, 0.0, &y, &yp, &mut |row, col, v| {
+                if diff[col] {
+                    without_cj[row * size + col] += v
+                }
+            });
+            for i in 0..size * size {
+                a[i] += with_cj[i] - without_cj[i];
             }
-            let du = a.lu().solve(&nalgebra::DVector::from_column_slice(&r))?;
+            let mut du = r.clone();
+            if !crate::dynamics::band_solve::solve_banded(&mut a, &mut du, size, kl, ku) {
+                return None;
+            }
             for (c, &d) in diff.iter().enumerate() {
                 if d {
                     yp[c] -= du[c];
