@@ -45,6 +45,8 @@ enum Command {
     CompareFluids(cli::compare_fluids::Args),
     /// Print version, linked libraries and build information.
     Info,
+    /// Mesh and tolerance convergence of a dynamics scene (error against wall time).
+    Convergence(cli::convergence::Args),
 }
 
 fn main() -> ExitCode {
@@ -62,6 +64,7 @@ fn main() -> ExitCode {
         Some(Command::Plot(a)) => cli::plot::run(a),
         Some(Command::Mesh(a)) => cli::mesh::run(a),
         Some(Command::CompareFluids(a)) => cli::compare_fluids::run(a),
+        Some(Command::Convergence(a)) => cli::convergence::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

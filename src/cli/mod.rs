@@ -1,5 +1,6 @@
 //! Subcommands of the `magsheet` binary, one file each.
 pub mod compare_fluids;
+pub mod convergence;
 pub mod field;
 pub mod info;
 pub mod inspect;
