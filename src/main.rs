@@ -30,6 +30,10 @@ enum Command {
     Table1(cli::table1::Args),
     /// Young-Laplace meniscus table and its linear fit against the seed's Eq. 16.
     Meniscus(cli::meniscus::Args),
+    /// Summarise a result file (HDF5): kind, complete flag, provenance, frames, analysis.
+    Inspect(cli::inspect::Args),
+    /// Make the PNG figures of a result file.
+    Plot(cli::plot::Args),
 }
 
 fn main() -> ExitCode {
@@ -39,6 +43,8 @@ fn main() -> ExitCode {
         Some(Command::Statics(a)) => cli::statics::run(a),
         Some(Command::Table1(a)) => cli::table1::run(a),
         Some(Command::Meniscus(a)) => cli::meniscus::run(a),
+        Some(Command::Inspect(a)) => cli::inspect::run(a),
+        Some(Command::Plot(a)) => cli::plot::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

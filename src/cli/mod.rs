@@ -1,6 +1,8 @@
 //! Subcommands of the `magsheet` binary, one file each.
 pub mod info;
+pub mod inspect;
 pub mod meniscus;
+pub mod plot;
 pub mod statics;
 pub mod table1;
 
