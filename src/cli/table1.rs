@@ -88,6 +88,6 @@ pub fn run(args: Args) -> CliResult {
             g("difference", "psi"),
         );
     }
-    println!("travelling sinusoidal wave: epsilon 1, psi 0 by definition (tests/twc_*.rs)");
+    println!("travelling sinusoidal wave: epsilon 1, psi 0 by definition (unit test in src/analysis/twc.rs)");
     Ok(())
 }
