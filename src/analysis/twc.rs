@@ -128,6 +128,7 @@ pub fn twc_vector(s: &[f64], w: &[f64], length: f64) -> TwcVector {
     }
 }
 
+#[allow(clippy::needless_range_loop)] // Gaussian elimination reads clearer with indices.
 fn solve3(mut a: [[f64; 3]; 3], mut b: [f64; 3]) -> [f64; 3] {
     for col in 0..3 {
         let piv = (col..3)

@@ -81,15 +81,20 @@ pub fn sweep_json(scene: &Scene, sweep: &StaticSweep, shapes: bool) -> serde_jso
 
 pub fn run(args: Args) -> CliResult {
     let scene = Scene::from_file(&args.scene)?;
-    if args.output.is_some() || args.plot.is_some() {
-        return Err("`-o` and `--plot` are not yet available: the HDF5 writer and plots (io module, CONTRACTS.md 5) are not merged yet".into());
-    }
     if args.verbose {
         for k in scene.ignored_by_statics() {
             eprintln!("note: key `{k}` is not used by a statics run");
         }
     }
     let sweep = StaticsProblem::new(&scene)?.sweep()?;
+    if let Some(path) = &args.output {
+        write_hdf5(path, &scene, &sweep)?;
+        eprintln!("wrote {}", path.display());
+    }
+    if let Some(dir) = &args.plot {
+        write_plots(dir, &scene, &sweep)?;
+        eprintln!("wrote plots into {}", dir.display());
+    }
     if args.json {
         println!(
             "{}",
@@ -131,5 +136,74 @@ pub fn run(args: Args) -> CliResult {
         sweep.sense,
         t.winding
     );
+    Ok(())
+}
+
+/// The sweep as an HDF5 result (CONTRACTS.md 5): one frame per field direction (time 0),
+/// TWC series and summary, solver information.
+fn write_hdf5(path: &std::path::Path, scene: &Scene, sweep: &StaticSweep) -> CliResult {
+    use magsheet::io::hdf5::{Frame, Provenance, ResultWriter, RunKind};
+    let mut w = ResultWriter::create(path, RunKind::Statics, false)?;
+    let resolved = scene.resolved_json();
+    w.write_provenance(&Provenance {
+        scene_text: &scene.text,
+        scene_origin: &scene.origin,
+        resolved: &resolved,
+        command_line: std::env::args().collect::<Vec<_>>().join(" "),
+    })?;
+    if let Some(first) = sweep.shapes.first() {
+        w.write_mesh(&first.s)?;
+    }
+    for sh in &sweep.shapes {
+        w.append_frame(&Frame {
+            time: 0.0,
+            field_angle: sh.field_angle,
+            x: &sh.x,
+            z: &sh.w,
+            theta: &sh.theta,
+        })?;
+    }
+    let r: Vec<f64> = sweep.vectors.iter().map(|v| v.r).collect();
+    let ph: Vec<f64> = sweep.vectors.iter().map(|v| v.phase).collect();
+    let p2p: Vec<f64> = sweep.shapes.iter().map(|s| s.peak_to_peak()).collect();
+    w.write_series("analysis", "twc_r", &r, "m")?;
+    w.write_series("analysis", "twc_phase", &ph, "rad")?;
+    w.write_series("analysis", "peak_to_peak", &p2p, "m")?;
+    w.write_scalar("analysis", "R_nor", sweep.twc.r_nor, "1")?;
+    w.write_scalar("analysis", "epsilon", sweep.twc.epsilon, "1")?;
+    w.write_scalar("analysis", "psi", sweep.twc.psi, "1")?;
+    w.write_scalar("analysis", "R_e", sweep.twc.r_e, "m")?;
+    let summary = sweep_json(scene, sweep, false);
+    w.write_json("analysis", "statics_summary", &summary)?;
+    w.write_json("solver", "statics", &summary["solver"])?;
+    w.finish()?;
+    Ok(())
+}
+
+/// Fig. 7-like shapes per direction and the Fig. 8-like TWC polar plot.
+fn write_plots(dir: &std::path::Path, scene: &Scene, sweep: &StaticSweep) -> CliResult {
+    use magsheet::io::plot::{plot_polar, plot_shapes, Curve};
+    std::fs::create_dir_all(dir)?;
+    let curves: Vec<Curve> = sweep
+        .shapes
+        .iter()
+        .map(|sh| Curve {
+            label: format!("{:.0} deg", sh.field_angle.to_degrees()),
+            x: sh.x.clone(),
+            y: sh.w.clone(),
+        })
+        .collect();
+    plot_shapes(
+        &dir.join("statics_shapes.png"),
+        &format!("{}: equilibrium shapes", scene.origin),
+        &curves,
+    )?;
+    let pts: Vec<(f64, f64)> = sweep.vectors.iter().map(|v| (v.r, v.phase)).collect();
+    plot_polar(
+        &dir.join("statics_twc_polar.png"),
+        &format!("TWC vectors (R_e {:.1} um)", sweep.twc.r_e * 1e6),
+        &pts,
+        Some(sweep.twc.r_e),
+    )?;
     Ok(())
 }

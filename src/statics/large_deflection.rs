@@ -383,6 +383,7 @@ impl LargeDeflection {
         u
     }
 
+    #[allow(clippy::needless_range_loop)] // node index i gives s_i and u_i.
     fn initial_guess(&self) -> Vec<f64> {
         let n = self.n();
         let l = self.mesh.length;
