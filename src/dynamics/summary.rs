@@ -46,7 +46,7 @@ pub fn summarize_run(
         )),
     }
     let last_start = run.frames.len() - 1 - fpp;
-    let stride = if fpp % 10 == 0 { fpp / 10 } else { 1 };
+    let stride = if fpp.is_multiple_of(10) { fpp / 10 } else { 1 };
     let twc_vectors: Vec<TwcVector> = (0..fpp)
         .step_by(stride)
         .map(|i| {
