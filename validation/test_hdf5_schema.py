@@ -103,13 +103,20 @@ def test_hdf5_layout(result_file, report):
             assert ds.shape[0] == count
             if name in ("x", "z", "theta"):
                 assert ds.shape == (count, n)
-        # geometry consistency: the polyline's segment lengths are the arc-length steps
-        # (inextensible sheet), to the small-deflection/discretisation level
         x, z = frames["x"][:], frames["z"][:]
-        seglen = np.hypot(np.diff(x, axis=1), np.diff(z, axis=1))
-        err = float(np.max(np.abs(seglen - np.diff(s)[None, :])) / np.max(np.diff(s)))
-        report(f"{kind} file: segment length vs mesh spacing (relative)", err, 1e-2)
-        assert err < 1e-2
+        if kind == "statics" and not resolved["solver"]["large_deflection"]:
+            # Euler-Bernoulli convention (seed Eqs. 7-14): the deflection w(s) is stored over the
+            # material coordinate, x = s exactly; segment lengths then exceed ds by ~ w'^2/2.
+            err = float(np.max(np.abs(x - s[None, :])))
+            report(f"{kind} file: small-deflection x equals s", err, 0.0)
+            assert err == 0.0
+        else:
+            # geometrically exact shapes: the polyline's segment lengths are the arc-length
+            # steps (inextensible sheet), to the discretisation level
+            seglen = np.hypot(np.diff(x, axis=1), np.diff(z, axis=1))
+            err = float(np.max(np.abs(seglen - np.diff(s)[None, :])) / np.max(np.diff(s)))
+            report(f"{kind} file: segment length vs mesh spacing (relative)", err, 1e-2)
+            assert err < 1e-2
         if kind == "statics":
             ang = frames["field_angle"][:]
             assert np.allclose(ang, np.arange(count) * 2 * np.pi / count, atol=1e-12)
