@@ -22,6 +22,9 @@ pub struct Args {
     /// Write an HDF5 result file.
     #[arg(short = 'o', long = "output")]
     pub output: Option<PathBuf>,
+    /// Overwrite an existing output file.
+    #[arg(long)]
+    pub force: bool,
     /// Write PNG plots (shapes per direction, TWC polar plot) into this directory.
     #[arg(long)]
     pub plot: Option<PathBuf>,
@@ -88,7 +91,7 @@ pub fn run(args: Args) -> CliResult {
     }
     let sweep = StaticsProblem::new(&scene)?.sweep()?;
     if let Some(path) = &args.output {
-        write_hdf5(path, &scene, &sweep)?;
+        write_hdf5(path, &scene, &sweep, args.force)?;
         eprintln!("wrote {}", path.display());
     }
     if let Some(dir) = &args.plot {
@@ -141,9 +144,14 @@ pub fn run(args: Args) -> CliResult {
 
 /// The sweep as an HDF5 result (CONTRACTS.md 5): one frame per field direction (time 0),
 /// TWC series and summary, solver information.
-fn write_hdf5(path: &std::path::Path, scene: &Scene, sweep: &StaticSweep) -> CliResult {
+fn write_hdf5(
+    path: &std::path::Path,
+    scene: &Scene,
+    sweep: &StaticSweep,
+    force: bool,
+) -> CliResult {
     use magsheet::io::hdf5::{Frame, Provenance, ResultWriter, RunKind};
-    let mut w = ResultWriter::create(path, RunKind::Statics, false)?;
+    let mut w = ResultWriter::create(path, RunKind::Statics, force)?;
     let resolved = scene.resolved_json();
     w.write_provenance(&Provenance {
         scene_text: &scene.text,
