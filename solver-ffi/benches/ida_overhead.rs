@@ -17,56 +17,16 @@
 //! resolve (|difference| < ~3 % of a step, < ~100 ns/step).
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use solver_ffi::{CallbackError, DaeProblem, Ida, IdaOptions, JacobianMut, Tolerance};
+use solver_ffi::test_models::Robertson;
+use solver_ffi::{Ida, IdaOptions, Tolerance};
 use std::os::raw::{c_int, c_void};
 use std::time::Instant;
 use sundials_sys as sys;
 
-const RTOL: f64 = 1e-4;
-const ATOL: [f64; 3] = [1e-8, 1e-6, 1e-6];
-const Y0: [f64; 3] = [1.0, 0.0, 0.0];
-const YP0: [f64; 3] = [-0.04, 0.04, 0.0];
-
-struct Robertson;
-
-impl DaeProblem for Robertson {
-    fn size(&self) -> usize {
-        3
-    }
-    fn residual(
-        &mut self,
-        _t: f64,
-        y: &[f64],
-        yp: &[f64],
-        r: &mut [f64],
-    ) -> Result<(), CallbackError> {
-        r[0] = -0.04 * y[0] + 1.0e4 * y[1] * y[2];
-        r[1] = -r[0] - 3.0e7 * y[1] * y[1] - yp[1];
-        r[0] -= yp[0];
-        r[2] = y[0] + y[1] + y[2] - 1.0;
-        Ok(())
-    }
-    fn jacobian(
-        &mut self,
-        _t: f64,
-        cj: f64,
-        y: &[f64],
-        _yp: &[f64],
-        _r: &[f64],
-        jac: &mut dyn JacobianMut,
-    ) -> Result<bool, CallbackError> {
-        jac.set(0, 0, -0.04 - cj);
-        jac.set(1, 0, 0.04);
-        jac.set(2, 0, 1.0);
-        jac.set(0, 1, 1.0e4 * y[2]);
-        jac.set(1, 1, -1.0e4 * y[2] - 6.0e7 * y[1] - cj);
-        jac.set(2, 1, 1.0);
-        jac.set(0, 2, 1.0e4 * y[1]);
-        jac.set(1, 2, -1.0e4 * y[1]);
-        jac.set(2, 2, 1.0);
-        Ok(true)
-    }
-}
+const RTOL: f64 = Robertson::RTOL;
+const ATOL: [f64; 3] = Robertson::ATOL;
+const Y0: [f64; 3] = Robertson::Y0;
+const YP0: [f64; 3] = Robertson::YP0;
 
 /// Solve through the safe layer; returns (steps, residual evals, final y1).
 fn run_wrapped() -> (i64, i64, f64) {
@@ -75,7 +35,17 @@ fn run_wrapped() -> (i64, i64, f64) {
         atol: Tolerance::Vector(ATOL.to_vec()),
         ..IdaOptions::default()
     };
-    let mut ida = Ida::new(Robertson, 0.0, &Y0, &YP0, opts).expect("Ida::new");
+    let mut ida = Ida::new(
+        Robertson {
+            analytic_jacobian: true,
+            roots: false,
+        },
+        0.0,
+        &Y0,
+        &YP0,
+        opts,
+    )
+    .expect("Ida::new");
     let mut t = 0.4;
     for _ in 0..12 {
         ida.solve_to(t).expect("solve_to");

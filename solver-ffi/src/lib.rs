@@ -74,6 +74,7 @@ mod ida;
 mod jacobian;
 pub mod linear_solver;
 mod problem;
+pub mod test_models;
 
 pub use error::{return_code_info, CallbackError, IdaError};
 pub use ida::{

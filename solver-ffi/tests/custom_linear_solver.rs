@@ -4,9 +4,10 @@
 
 use faer::linalg::solvers::{PartialPivLu, Solve};
 use faer::{MatMut, MatRef};
+use solver_ffi::test_models::Robertson;
 use solver_ffi::{
-    CallbackError, DaeProblem, Ida, IdaError, IdaOptions, JacobianMut, LinearSolverKind,
-    OutcomeKind, RustLinearSolver, Tolerance,
+    CallbackError, Ida, IdaError, IdaOptions, LinearSolverKind, OutcomeKind, RustLinearSolver,
+    Tolerance,
 };
 use std::cell::Cell;
 use std::rc::Rc;
@@ -42,53 +43,6 @@ impl RustLinearSolver for FaerLu {
     }
 }
 
-/// Robertson kinetics as in tests/robertson.rs (idaRoberts_dns), with an optional Jacobian.
-struct Robertson {
-    analytic: bool,
-}
-
-impl DaeProblem for Robertson {
-    fn size(&self) -> usize {
-        3
-    }
-    fn residual(
-        &mut self,
-        _t: f64,
-        y: &[f64],
-        yp: &[f64],
-        r: &mut [f64],
-    ) -> Result<(), CallbackError> {
-        r[0] = -0.04 * y[0] + 1.0e4 * y[1] * y[2];
-        r[1] = -r[0] - 3.0e7 * y[1] * y[1] - yp[1];
-        r[0] -= yp[0];
-        r[2] = y[0] + y[1] + y[2] - 1.0;
-        Ok(())
-    }
-    fn jacobian(
-        &mut self,
-        _t: f64,
-        cj: f64,
-        y: &[f64],
-        _yp: &[f64],
-        _r: &[f64],
-        jac: &mut dyn JacobianMut,
-    ) -> Result<bool, CallbackError> {
-        if !self.analytic {
-            return Ok(false);
-        }
-        jac.set(0, 0, -0.04 - cj);
-        jac.set(1, 0, 0.04);
-        jac.set(2, 0, 1.0);
-        jac.set(0, 1, 1.0e4 * y[2]);
-        jac.set(1, 1, -1.0e4 * y[2] - 6.0e7 * y[1] - cj);
-        jac.set(2, 1, 1.0);
-        jac.set(0, 2, 1.0e4 * y[1]);
-        jac.set(1, 2, -1.0e4 * y[1]);
-        jac.set(2, 2, 1.0);
-        Ok(true)
-    }
-}
-
 fn robertson_outputs(
     analytic: bool,
     linear_solver: LinearSolverKind,
@@ -101,7 +55,10 @@ fn robertson_outputs(
         ..IdaOptions::default()
     };
     let mut ida = Ida::new(
-        Robertson { analytic },
+        Robertson {
+            analytic_jacobian: analytic,
+            roots: false,
+        },
         0.0,
         &[1.0, 0.0, 0.0],
         &[-0.04, 0.04, 0.0],
@@ -186,7 +143,10 @@ fn custom_solver_failures_are_typed_errors() {
             ..IdaOptions::default()
         };
         let mut ida = Ida::new(
-            Robertson { analytic: true },
+            Robertson {
+                analytic_jacobian: true,
+                roots: false,
+            },
             0.0,
             &[1.0, 0.0, 0.0],
             &[-0.04, 0.04, 0.0],

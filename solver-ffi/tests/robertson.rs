@@ -10,66 +10,8 @@
 
 #![allow(clippy::excessive_precision)] // reference digits copied verbatim from SUNDIALS
 
-use solver_ffi::{
-    CallbackError, DaeProblem, Ida, IdaOptions, JacobianMut, LinearSolverKind, OutcomeKind,
-    Tolerance,
-};
-
-struct Robertson;
-
-impl DaeProblem for Robertson {
-    fn size(&self) -> usize {
-        3
-    }
-    fn residual(
-        &mut self,
-        _t: f64,
-        y: &[f64],
-        yp: &[f64],
-        r: &mut [f64],
-    ) -> Result<(), CallbackError> {
-        // Same operation order as resrob() in idaRoberts_dns.c.
-        r[0] = -0.04 * y[0] + 1.0e4 * y[1] * y[2];
-        r[1] = -r[0] - 3.0e7 * y[1] * y[1] - yp[1];
-        r[0] -= yp[0];
-        r[2] = y[0] + y[1] + y[2] - 1.0;
-        Ok(())
-    }
-    fn jacobian(
-        &mut self,
-        _t: f64,
-        cj: f64,
-        y: &[f64],
-        _yp: &[f64],
-        _r: &[f64],
-        jac: &mut dyn JacobianMut,
-    ) -> Result<bool, CallbackError> {
-        jac.set(0, 0, -0.04 - cj);
-        jac.set(1, 0, 0.04);
-        jac.set(2, 0, 1.0);
-        jac.set(0, 1, 1.0e4 * y[2]);
-        jac.set(1, 1, -1.0e4 * y[2] - 6.0e7 * y[1] - cj);
-        jac.set(2, 1, 1.0);
-        jac.set(0, 2, 1.0e4 * y[1]);
-        jac.set(1, 2, -1.0e4 * y[1]);
-        jac.set(2, 2, 1.0);
-        Ok(true)
-    }
-    fn num_roots(&self) -> usize {
-        2
-    }
-    fn roots(
-        &mut self,
-        _t: f64,
-        y: &[f64],
-        _yp: &[f64],
-        g: &mut [f64],
-    ) -> Result<(), CallbackError> {
-        g[0] = y[0] - 1e-4;
-        g[1] = y[2] - 0.01;
-        Ok(())
-    }
-}
+use solver_ffi::test_models::Robertson;
+use solver_ffi::{Ida, IdaOptions, LinearSolverKind, OutcomeKind, Tolerance};
 
 /// (t, y1, y2, y3) at the output times, from idaRoberts_dns.out (SUNDIALS 6.4.1).
 const REFERENCE_OUTPUTS: [[f64; 4]; 12] = [
@@ -101,7 +43,14 @@ fn robertson_matches_sundials_published_output() {
         linear_solver: LinearSolverKind::Dense,
         ..IdaOptions::default()
     };
-    let mut ida = Ida::new(Robertson, 0.0, &[1.0, 0.0, 0.0], &[-0.04, 0.04, 0.0], opts).unwrap();
+    let mut ida = Ida::new(
+        Robertson::example(),
+        0.0,
+        &Robertson::Y0,
+        &Robertson::YP0,
+        opts,
+    )
+    .unwrap();
 
     let mut outputs = Vec::new();
     let mut roots = Vec::new();
