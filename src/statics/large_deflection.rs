@@ -21,6 +21,7 @@
 //!
 //! Newton's method with a finite-difference Jacobian (O(n^2) per Jacobian, dense LU).
 use super::dense;
+use super::line_search::{damped_step, max_norm, DampedStep};
 use super::mesh::Mesh;
 use super::StaticsError;
 use crate::physics::interface::{Edge, Interface};
@@ -259,7 +260,6 @@ impl LargeDeflection {
             _ => self.initial_guess(),
         };
         let scales = self.scales();
-        let norm = |r: &[f64]| r.iter().fold(0.0f64, |a, x| a.max(x.abs()));
         let mut r = self.residual(&u);
         for it in 1..=80 {
             // Forward-difference Jacobian, column by column.
@@ -275,7 +275,7 @@ impl LargeDeflection {
             }
             let du =
                 dense::solve(&jac, &r).ok_or(StaticsError::SingularJacobian { iteration: it })?;
-            let r0 = norm(&r);
+            let r0 = max_norm(&r);
             let full_step = du[..=n].iter().fold(0.0f64, |a, x| a.max(x.abs()));
             let tmax0 = u[..=n].iter().fold(0.0f64, |a, x| a.max(x.abs()));
             if it > 1 && full_step <= (tolerance * tmax0).max(1e-13) {
@@ -295,24 +295,15 @@ impl LargeDeflection {
                     z,
                     extras: u[n + 1..].to_vec(),
                     iterations: it,
-                    residual: norm(&r),
+                    residual: max_norm(&r),
                 });
             }
-            let mut alpha = 1.0;
-            let mut trial;
-            loop {
-                trial = u
-                    .iter()
-                    .zip(&du)
-                    .map(|(a, d)| a - alpha * d)
-                    .collect::<Vec<_>>();
-                let rt = self.residual(&trial);
-                if norm(&rt) < r0 || alpha < 1e-3 || r0 == 0.0 {
-                    r = rt;
-                    break;
-                }
-                alpha *= 0.5;
-            }
+            let DampedStep {
+                state: trial,
+                residual: rt,
+                alpha,
+            } = damped_step(&u, &du, r0, |v| self.residual(v));
+            r = rt;
             u = trial;
             let step = du[..=n]
                 .iter()
@@ -325,7 +316,7 @@ impl LargeDeflection {
                     hint: "non-finite state".into(),
                 });
             }
-            if alpha == 1.0 && step <= (tolerance * tmax).max(1e-13) && norm(&r) < 1e-9 {
+            if alpha == 1.0 && step <= (tolerance * tmax).max(1e-13) && max_norm(&r) < 1e-9 {
                 let names = self.extras_names();
                 let z0 = names
                     .iter()
@@ -338,7 +329,7 @@ impl LargeDeflection {
                     z,
                     extras: u[n + 1..].to_vec(),
                     iterations: it,
-                    residual: norm(&r),
+                    residual: max_norm(&r),
                 });
             }
         }

@@ -15,6 +15,7 @@
 //! previous orientation).
 pub mod dense;
 pub mod large_deflection;
+pub mod line_search;
 pub mod mesh;
 pub mod small_deflection;
 

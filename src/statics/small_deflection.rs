@@ -45,6 +45,7 @@
 //! [`SmallDeflection::solve_newton`] (analytic dense Jacobian, faer LU, damped) and
 //! [`SmallDeflection::solve_seed_relaxation`] (the seed's Algorithm 1).
 use super::dense;
+use super::line_search::{damped_step, max_norm, DampedStep};
 use super::mesh::Mesh;
 use super::StaticsError;
 use crate::physics::interface::{Edge, Interface};
@@ -404,7 +405,6 @@ impl SmallDeflection {
     ) -> Result<SmallSolution, StaticsError> {
         let n = self.n();
         let mut u = self.initial(guess);
-        let norm = |r: &[f64]| r.iter().fold(0.0f64, |a, x| a.max(x.abs()));
         let mut r = self.residual(&u);
         let scale_floor = 1e-14 * self.mesh.length;
         // Newton with Jacobian reuse: the factorization is kept while the residual falls at
@@ -412,7 +412,7 @@ impl SmallDeflection {
         let mut factored: Option<dense::Factored> = None;
         let mut last_r = f64::INFINITY;
         for it in 1..=60 {
-            let r0 = norm(&r);
+            let r0 = max_norm(&r);
             if factored.is_none() || r0 > 0.25 * last_r {
                 factored = Some(dense::Factored::new(&self.jacobian(&u)));
             }
@@ -439,21 +439,12 @@ impl SmallDeflection {
                 self.check_stable(&sol)?;
                 return Ok(sol);
             }
-            let mut alpha = 1.0;
-            let mut trial;
-            loop {
-                trial = u
-                    .iter()
-                    .zip(&du)
-                    .map(|(a, d)| a - alpha * d)
-                    .collect::<Vec<_>>();
-                let rt = self.residual(&trial);
-                if norm(&rt) < r0 || alpha < 1e-3 || r0 == 0.0 {
-                    r = rt;
-                    break;
-                }
-                alpha *= 0.5;
-            }
+            let DampedStep {
+                state: trial,
+                residual: rt,
+                alpha,
+            } = damped_step(&u, &du, r0, |v| self.residual(v));
+            r = rt;
             let step = du[..=n]
                 .iter()
                 .fold(0.0f64, |a, x| a.max((alpha * x).abs()));
