@@ -12,3 +12,4 @@ pub mod mesh;
 pub mod physics;
 pub mod scene;
 pub mod statics;
+pub mod study;

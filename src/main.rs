@@ -47,6 +47,10 @@ enum Command {
     Info,
     /// Mesh and tolerance convergence of a dynamics scene (error against wall time).
     Convergence(cli::convergence::Args),
+    /// A grid of runs over dotted scene keys, in parallel: HDF5 points table, CSV, figures.
+    Sweep(cli::sweep::Args),
+    /// Join the shard results of one sweep (`sweep --shard i/n`) into one result.
+    Merge(cli::merge::Args),
 }
 
 fn main() -> ExitCode {
@@ -65,6 +69,8 @@ fn main() -> ExitCode {
         Some(Command::Mesh(a)) => cli::mesh::run(a),
         Some(Command::CompareFluids(a)) => cli::compare_fluids::run(a),
         Some(Command::Convergence(a)) => cli::convergence::run(a),
+        Some(Command::Sweep(a)) => cli::sweep::run(a),
+        Some(Command::Merge(a)) => cli::merge::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -5,11 +5,13 @@ pub mod field;
 pub mod info;
 pub mod inspect;
 pub mod meniscus;
+pub mod merge;
 pub mod mesh;
 pub mod modulus;
 pub mod plot;
 pub mod run;
 pub mod statics;
+pub mod sweep;
 pub mod table1;
 
 /// What a subcommand returns: any library error, reported by `main` without a backtrace.

@@ -1,0 +1,364 @@
+//! A sweep's results as a file: the HDF5 points table (`run_kind = "sweep"`, layout in
+//! `docs/hdf5.md`, section "Sweeps"), the CSV summary beside it, reading a result back, and
+//! joining shards ([`merge`]).
+//!
+//! The JSON document `/analysis/sweep_points` (one [`PointOutcome`] per point) is the table of
+//! record; the numeric series under `/analysis/sweep/` are the same numbers as columns (NaN where
+//! a point has no value) for h5py and plotting.
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::io::hdf5::{OutputError, Provenance, ResultFile, ResultWriter, RunKind};
+use crate::scene::units::{parse_quantity, Dimension};
+use crate::study::sweep_run::PointOutcome;
+use crate::study::sweep_spec::{Shard, SweepSpec};
+
+/// What identifies a sweep and which of its points a file holds (`/analysis/sweep_definition`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SweepDefinition {
+    pub sweep_file: String,
+    pub sweep_text: String,
+    /// [`SweepSpec::hash`].
+    pub sweep_hash: String,
+    pub scene_file: String,
+    pub keys: Vec<String>,
+    pub grid: serde_json::Value,
+    /// Points of the whole grid.
+    pub point_count: usize,
+    /// The shards this file holds (empty: the whole sweep run at once).
+    pub shards: Vec<Shard>,
+    pub slicing: String,
+}
+
+/// Text of [`SweepDefinition::slicing`].
+pub const SLICING: &str =
+    "shard i/n holds the points k with k mod n = i - 1 (k = 0..point_count-1, \
+                           mixed radix over the keys in alphabetical order, last key fastest)";
+
+impl SweepDefinition {
+    pub fn new(spec: &SweepSpec, shard: Option<Shard>) -> SweepDefinition {
+        SweepDefinition {
+            sweep_file: spec.origin.clone(),
+            sweep_text: spec.text.clone(),
+            sweep_hash: spec.hash(),
+            scene_file: spec.scene_path.display().to_string(),
+            keys: spec.keys(),
+            grid: spec.grid_json(),
+            point_count: spec.point_count(),
+            shards: shard.into_iter().collect(),
+            slicing: SLICING.into(),
+        }
+    }
+}
+
+/// A sweep's definition and the outcomes of its points (sorted by index).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepResult {
+    pub definition: SweepDefinition,
+    pub points: Vec<PointOutcome>,
+}
+
+/// Errors of writing, reading or merging sweep results.
+#[derive(thiserror::Error, Debug)]
+pub enum SweepResultError {
+    #[error(transparent)]
+    Output(#[from] OutputError),
+    #[error("{path}: not a sweep result ({reason})")]
+    NotASweep { path: PathBuf, reason: String },
+    #[error("{path}: {action}")]
+    Csv {
+        path: PathBuf,
+        action: &'static str,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("{path} is from another sweep (hash {got}, {first} has {expected}: different sweep or scene text)")]
+    OtherSweep {
+        path: PathBuf,
+        first: PathBuf,
+        got: String,
+        expected: String,
+    },
+    #[error("{path}: point {index} is also in {other}: the shards overlap")]
+    Overlap {
+        path: PathBuf,
+        other: PathBuf,
+        index: usize,
+    },
+    #[error("nothing to merge: give at least one shard file")]
+    NoShards,
+}
+
+/// The SI value of a value as given: a number as is, a quantity string in the first dimension
+/// whose units accept it (NaN for a word such as "rft"), and its SI unit.
+pub fn si_value(v: &serde_json::Value) -> (f64, &'static str) {
+    use Dimension::*;
+    match v {
+        serde_json::Value::Number(n) => (n.as_f64().unwrap_or(f64::NAN), ""),
+        serde_json::Value::Bool(b) => (f64::from(u8::from(*b)), ""),
+        serde_json::Value::String(s) => [
+            Length,
+            Stress,
+            Magnetization,
+            FluxDensity,
+            Frequency,
+            KinematicViscosity,
+            DynamicViscosity,
+            Angle,
+            SurfaceTension,
+            Density,
+            Acceleration,
+            Time,
+        ]
+        .into_iter()
+        .find_map(|d| parse_quantity(s, d).ok().map(|x| (x, d.si_symbol())))
+        .unwrap_or((f64::NAN, "")),
+        _ => (f64::NAN, ""),
+    }
+}
+
+impl SweepResult {
+    /// Writes the HDF5 result (see the module doc) under `path`; `base` provides the provenance.
+    pub fn write_hdf5(
+        &self,
+        path: &Path,
+        force: bool,
+        scene_text: &str,
+        resolved: &serde_json::Value,
+        command_line: String,
+    ) -> Result<PathBuf, SweepResultError> {
+        let mut w = ResultWriter::create(path, RunKind::Sweep, force)?;
+        w.write_provenance(&Provenance {
+            scene_text,
+            scene_origin: &self.definition.scene_file,
+            resolved,
+            command_line,
+        })?;
+        let def = serde_json::to_value(&self.definition).map_err(|source| OutputError::Json {
+            path: path.to_path_buf(),
+            what: "the sweep definition".into(),
+            source,
+        })?;
+        w.write_json("analysis", "sweep_definition", &def)?;
+        let table = serde_json::to_value(&self.points).map_err(|source| OutputError::Json {
+            path: path.to_path_buf(),
+            what: "the points table".into(),
+            source,
+        })?;
+        w.write_json("analysis", "sweep_points", &table)?;
+        let col = |f: &dyn Fn(&PointOutcome) -> Option<f64>| -> Vec<f64> {
+            self.points
+                .iter()
+                .map(|p| f(p).unwrap_or(f64::NAN))
+                .collect()
+        };
+        let g = "analysis/sweep";
+        w.write_series(g, "index", &col(&|p| Some(p.index as f64)), "1")?;
+        w.write_series(g, "swim_speed", &col(&|p| p.swim_speed_m_s), "m/s")?;
+        w.write_series(g, "thrust_x", &col(&|p| p.thrust_n.map(|t| t[0])), "N")?;
+        w.write_series(g, "thrust_z", &col(&|p| p.thrust_n.map(|t| t[1])), "N")?;
+        w.write_series(
+            g,
+            "failed",
+            &col(&|p| Some(f64::from(u8::from(p.error.is_some())))),
+            "1",
+        )?;
+        w.write_series(g, "frequency", &col(&|p| p.frequency_hz), "Hz")?;
+        w.write_series(g, "viscosity", &col(&|p| Some(p.viscosity_m2_s)), "m^2/s")?;
+        w.write_series(
+            g,
+            "dynamic_viscosity",
+            &col(&|p| Some(p.dynamic_viscosity_pa_s)),
+            "Pa*s",
+        )?;
+        w.write_series(
+            g,
+            "periodic_from_period",
+            &col(&|p| p.periodic_from_period.map(|v| v as f64)),
+            "1",
+        )?;
+        w.write_series(g, "r_nor", &col(&|p| p.r_nor), "1")?;
+        w.write_series(g, "steps", &col(&|p| p.steps.map(|s| s as f64)), "1")?;
+        w.write_series(g, "wall_time", &col(&|p| Some(p.wall_s)), "s")?;
+        for key in &self.definition.keys {
+            let (mut values, mut unit) = (Vec::new(), "");
+            for p in &self.points {
+                let (x, u) = p.values.get(key).map(si_value).unwrap_or((f64::NAN, ""));
+                if !u.is_empty() {
+                    unit = u;
+                }
+                values.push(x);
+            }
+            w.write_series("analysis/sweep/values", key, &values, unit)?;
+        }
+        Ok(w.finish()?)
+    }
+
+    /// Reads a sweep result written by [`SweepResult::write_hdf5`].
+    pub fn read_hdf5(path: &Path) -> Result<SweepResult, SweepResultError> {
+        let f = ResultFile::open(path)?;
+        let not = |reason: String| SweepResultError::NotASweep {
+            path: path.to_path_buf(),
+            reason,
+        };
+        if f.kind() != RunKind::Sweep {
+            return Err(not(format!("run_kind is {:?}", f.kind().as_str())));
+        }
+        if !f.complete() {
+            return Err(not("the file is incomplete (complete = false)".into()));
+        }
+        let def: SweepDefinition =
+            serde_json::from_value(f.read_json("analysis/sweep_definition")?)
+                .map_err(|e| not(format!("/analysis/sweep_definition: {e}")))?;
+        let mut points: Vec<PointOutcome> =
+            serde_json::from_value(f.read_json("analysis/sweep_points")?)
+                .map_err(|e| not(format!("/analysis/sweep_points: {e}")))?;
+        points.sort_by_key(|p| p.index);
+        Ok(SweepResult {
+            definition: def,
+            points,
+        })
+    }
+
+    /// Writes the CSV summary: one row per point, the swept values as given, then the numbers
+    /// (SI; empty where a point has no value) and the error text.
+    pub fn write_csv(&self, path: &Path) -> Result<(), SweepResultError> {
+        let mut out = String::new();
+        let mut header: Vec<String> = vec!["index".into()];
+        header.extend(self.definition.keys.iter().cloned());
+        header.extend(
+            [
+                "frequency_hz",
+                "viscosity_m2_s",
+                "dynamic_viscosity_pa_s",
+                "swim_speed_m_s",
+                "thrust_x_n",
+                "thrust_z_n",
+                "periodic_from_period",
+                "r_nor",
+                "steps",
+                "wall_s",
+                "error",
+            ]
+            .map(String::from),
+        );
+        out.push_str(
+            &header
+                .iter()
+                .map(|h| csv_field(h))
+                .collect::<Vec<_>>()
+                .join(","),
+        );
+        out.push('\n');
+        let num = |v: Option<f64>| v.map(|x| format!("{x:e}")).unwrap_or_default();
+        for p in &self.points {
+            let mut row = vec![p.index.to_string()];
+            for k in &self.definition.keys {
+                row.push(csv_field(&match p.values.get(k) {
+                    Some(serde_json::Value::String(s)) => s.clone(),
+                    Some(v) => v.to_string(),
+                    None => String::new(),
+                }));
+            }
+            row.push(num(p.frequency_hz));
+            row.push(num(Some(p.viscosity_m2_s)));
+            row.push(num(Some(p.dynamic_viscosity_pa_s)));
+            row.push(num(p.swim_speed_m_s));
+            row.push(num(p.thrust_n.map(|t| t[0])));
+            row.push(num(p.thrust_n.map(|t| t[1])));
+            row.push(
+                p.periodic_from_period
+                    .map(|v| v.to_string())
+                    .unwrap_or_default(),
+            );
+            row.push(num(p.r_nor));
+            row.push(p.steps.map(|v| v.to_string()).unwrap_or_default());
+            row.push(format!("{:.4}", p.wall_s));
+            row.push(csv_field(p.error.as_deref().unwrap_or("")));
+            out.push_str(&row.join(","));
+            out.push('\n');
+        }
+        std::fs::write(path, out).map_err(|source| SweepResultError::Csv {
+            path: path.to_path_buf(),
+            action: "writing the CSV summary",
+            source,
+        })
+    }
+
+    /// Indices of the grid no shard of this result holds.
+    pub fn missing(&self) -> Vec<usize> {
+        let have: BTreeSet<usize> = self.points.iter().map(|p| p.index).collect();
+        (0..self.definition.point_count)
+            .filter(|k| !have.contains(k))
+            .collect()
+    }
+}
+
+/// Quotes a CSV field when it holds a comma, a quote or a line break (RFC 4180).
+fn csv_field(text: &str) -> String {
+    if text.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", text.replace('"', "\"\""))
+    } else {
+        text.to_string()
+    }
+}
+
+/// Joins shard results of one sweep: they must have the same sweep hash and no common point.
+pub fn merge(shards: &[(PathBuf, SweepResult)]) -> Result<SweepResult, SweepResultError> {
+    let (first_path, first) = shards.first().ok_or(SweepResultError::NoShards)?;
+    let mut owner: std::collections::BTreeMap<usize, &PathBuf> = Default::default();
+    let mut points = Vec::new();
+    let mut def = first.definition.clone();
+    def.shards.clear();
+    for (path, r) in shards {
+        if r.definition.sweep_hash != first.definition.sweep_hash {
+            return Err(SweepResultError::OtherSweep {
+                path: path.clone(),
+                first: first_path.clone(),
+                got: r.definition.sweep_hash.clone(),
+                expected: first.definition.sweep_hash.clone(),
+            });
+        }
+        for p in &r.points {
+            if let Some(other) = owner.insert(p.index, path) {
+                return Err(SweepResultError::Overlap {
+                    path: path.clone(),
+                    other: other.clone(),
+                    index: p.index,
+                });
+            }
+            points.push(p.clone());
+        }
+        def.shards.extend(r.definition.shards.iter().copied());
+    }
+    points.sort_by_key(|p| p.index);
+    def.shards.sort_by_key(|s| (s.count, s.index));
+    Ok(SweepResult {
+        definition: def,
+        points,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn si_values_of_given_values() {
+        let (f, u) = si_value(&serde_json::json!("40 Hz"));
+        assert_eq!((f, u), (40.0, "Hz"));
+        let (nu, u) = si_value(&serde_json::json!("3 cSt"));
+        assert!((nu - 3e-6).abs() < 1e-20 && u == "m^2/s");
+        assert!(si_value(&serde_json::json!("rft")).0.is_nan());
+        assert_eq!(si_value(&serde_json::json!(64)).0, 64.0);
+    }
+
+    #[test]
+    fn csv_fields_are_quoted_when_needed() {
+        assert_eq!(csv_field("a"), "a");
+        assert_eq!(csv_field("IDA failed, t = 1"), "\"IDA failed, t = 1\"");
+        assert_eq!(csv_field("say \"x\""), "\"say \"\"x\"\"\"");
+    }
+}
