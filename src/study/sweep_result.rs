@@ -215,6 +215,37 @@ impl SweepResult {
         let mut points: Vec<PointOutcome> =
             serde_json::from_value(f.read_json("analysis/sweep_points")?)
                 .map_err(|e| not(format!("/analysis/sweep_points: {e}")))?;
+        // JSON text does not round-trip every float to the last bit: the numbers come from the
+        // binary columns, which hold the same points in the same order.
+        let column = |name: &str| f.read_vec(&format!("analysis/sweep/{name}"));
+        let (index, speed) = (column("index")?, column("swim_speed")?);
+        let (tx, tz) = (column("thrust_x")?, column("thrust_z")?);
+        let (wall, r_nor) = (column("wall_time")?, column("r_nor")?);
+        let (mu, nu) = (column("dynamic_viscosity")?, column("viscosity")?);
+        let freq = column("frequency")?;
+        if index.len() != points.len() {
+            return Err(not(format!(
+                "/analysis/sweep/index has {} points, the points table {}",
+                index.len(),
+                points.len()
+            )));
+        }
+        let finite = |v: f64| Some(v).filter(|x| x.is_finite());
+        for (k, p) in points.iter_mut().enumerate() {
+            if index[k] != p.index as f64 {
+                return Err(not(format!(
+                    "point {} is not row {k} of the columns",
+                    p.index
+                )));
+            }
+            p.swim_speed_m_s = finite(speed[k]);
+            p.thrust_n = finite(tx[k]).zip(finite(tz[k])).map(|(x, z)| [x, z]);
+            p.wall_s = wall[k];
+            p.r_nor = finite(r_nor[k]);
+            p.dynamic_viscosity_pa_s = mu[k];
+            p.viscosity_m2_s = nu[k];
+            p.frequency_hz = finite(freq[k]);
+        }
         points.sort_by_key(|p| p.index);
         Ok(SweepResult {
             definition: def,
