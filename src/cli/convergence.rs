@@ -1,9 +1,12 @@
-//! `magsheet convergence SCENE [--periods P] [--json]`: error against wall time in elements and
-//! in rtol for a dynamics scene, with the observed orders (see `magsheet::dynamics::convergence`).
+//! `magsheet convergence SCENE [--periods P] [--fluid rft,sbt,stokeslet] [--plot FILE.png]
+//! [--json]`: a work-precision report of a dynamics scene: the error of the end shape and of the
+//! swim speed (thrust for a sheet on a fixed frame) against wall time over elements and rtol,
+//! with the observed orders, per fluid model (see `magsheet::dynamics::convergence`).
 use std::path::PathBuf;
 
-use magsheet::dynamics::convergence::study;
+use magsheet::dynamics::convergence::{work_precision, ConvergenceStudy};
 use magsheet::io::interrupt;
+use magsheet::io::plot::{plot_lines, Curve};
 use magsheet::scene::Scene;
 
 use super::CliResult;
@@ -15,33 +18,101 @@ pub struct Args {
     /// Field periods simulated by every run.
     #[arg(long, default_value_t = 1.0)]
     pub periods: f64,
+    /// Fluid models to compare, comma separated (set as the scene key fluid.model; default: the
+    /// scene's own).
+    #[arg(long, value_delimiter = ',')]
+    pub fluid: Vec<String>,
+    /// Write the error-against-wall-time plot (PNG) here.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
     /// Print JSON on stdout.
     #[arg(long)]
     pub json: bool,
+}
+
+fn plot(path: &std::path::Path, studies: &[ConvergenceStudy]) -> CliResult {
+    let mut curves = Vec::new();
+    for s in studies {
+        for series in ["elements", "rtol"] {
+            let rows: Vec<_> = s.rows.iter().filter(|r| r.series == series).collect();
+            let wall: Vec<f64> = rows.iter().map(|r| r.wall_s).collect();
+            curves.push(Curve {
+                label: format!("{} {series}: shape", s.fluid),
+                x: wall.clone(),
+                y: rows.iter().map(|r| r.error).collect(),
+            });
+            curves.push(Curve {
+                label: format!("{} {series}: {}", s.fluid, s.quantity),
+                x: wall,
+                y: rows.iter().map(|r| r.quantity_error).collect(),
+            });
+        }
+    }
+    plot_lines(
+        path,
+        "work-precision: error against wall time",
+        "wall time per run (s)",
+        "relative error",
+        &curves,
+        true,
+        true,
+    )?;
+    Ok(())
 }
 
 pub fn run(args: Args) -> CliResult {
     interrupt::install();
     let scene = Scene::from_file(&args.scene)?;
     eprintln!(
-        "convergence study of {} over {} period(s)...",
-        scene.origin, args.periods
+        "work-precision study of {} over {} period(s), fluid model(s): {}...",
+        scene.origin,
+        args.periods,
+        if args.fluid.is_empty() {
+            "the scene's".to_string()
+        } else {
+            args.fluid.join(", ")
+        }
     );
-    let s = study(&scene, args.periods, &interrupt::requested)?;
+    let studies = work_precision(&scene, &args.fluid, args.periods, &interrupt::requested)?;
+    if let Some(p) = &args.plot {
+        plot(p, &studies)?;
+    }
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&s)?);
+        let v = if studies.len() == 1 {
+            serde_json::to_value(&studies[0])?
+        } else {
+            serde_json::to_value(&studies)?
+        };
+        println!("{}", serde_json::to_string_pretty(&v)?);
         return Ok(());
     }
-    println!("series    elements  rtol      error(end shape)/L  wall_s    steps");
-    for r in &s.rows {
+    for s in &studies {
         println!(
-            "{:<9} {:>8}  {:<8.0e}  {:<18.3e}  {:<8.4}  {}",
-            r.series, r.elements, r.rtol, r.error, r.wall_s, r.steps
+            "fluid {}: {} reference {:.6e} (Richardson; finest run {:.6e})",
+            s.fluid, s.quantity, s.quantity_reference, s.quantity_finest
+        );
+        println!(
+            "series    elements  rtol      shape err/L  {:<12} wall_s    steps",
+            format!("{} err", s.quantity)
+        );
+        for r in &s.rows {
+            println!(
+                "{:<9} {:>8}  {:<8.0e}  {:<11.3e}  {:<12.3e}  {:<8.4}  {}",
+                r.series, r.elements, r.rtol, r.error, r.quantity_error, r.wall_s, r.steps
+            );
+        }
+        println!(
+            "observed order: shape {:.2} in h (reference {} elements), {:.2} in rtol; {} {:.2} in h, {:.2} in rtol",
+            s.order_elements,
+            s.reference_elements,
+            s.order_rtol,
+            s.quantity,
+            s.order_quantity_elements,
+            s.order_quantity_rtol
         );
     }
-    println!(
-        "observed order: {:.2} in the element size (reference {} elements), {:.2} in rtol",
-        s.order_elements, s.reference_elements, s.order_rtol
-    );
+    if let Some(p) = &args.plot {
+        println!("plot written to {}", p.display());
+    }
     Ok(())
 }
