@@ -42,7 +42,11 @@ fn plot(path: &std::path::Path, studies: &[ConvergenceStudy]) -> CliResult {
                 y: rows.iter().map(|r| r.error).collect(),
             });
             curves.push(Curve {
-                label: format!("{} {series}: {}", s.fluid, s.quantity.split('_').next().unwrap_or(s.quantity)),
+                label: format!(
+                    "{} {series}: {}",
+                    s.fluid,
+                    s.quantity.split('_').next().unwrap_or(s.quantity)
+                ),
                 x: wall,
                 y: rows.iter().map(|r| r.quantity_error).collect(),
             });
