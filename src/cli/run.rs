@@ -1,11 +1,16 @@
-//! `magsheet run [SCENE] [--json] [-o FILE.h5]`: a transient dynamics run (issue 4).
+//! `magsheet run [SCENE] [--json] [-o FILE.h5] [--restart FILE.h5]`: a transient dynamics run
+//! (issue 4).
 //!
 //! Without a scene, runs [`Scene::builtin_default`] (the floating Table 1 sheet at 9 mT, 40 Hz,
 //! 1 cSt). Frames go to HDF5 (`-o`, or `[output] file`); a failed or interrupted run leaves only
 //! `<file>.partial`, never the final name.
+//!
+//! `--restart FILE.h5` continues from the last frame of a dynamics result (complete or
+//! `.partial`): see [`magsheet::dynamics::restart`] for the semantics.
 use std::path::PathBuf;
 
 use magsheet::dynamics::integrate::DynamicsError;
+use magsheet::dynamics::restart::RestartSource;
 use magsheet::dynamics::scene_setup::setup_from_scene;
 use magsheet::dynamics::summary::summarize_run;
 use magsheet::io::hdf5::{Frame, Provenance, ResultWriter, RunKind};
@@ -15,9 +20,14 @@ use magsheet::scene::Scene;
 use super::CliResult;
 
 #[derive(clap::Args, Debug, Default)]
+#[command(after_long_help = RESTART_HELP)]
 pub struct Args {
-    /// Scene file (TOML); the built-in default scene when absent.
+    /// Scene file (TOML); the built-in default scene when absent (with --restart: the scene
+    /// stored in the restart file).
     pub scene: Option<PathBuf>,
+    /// Continue from the last frame of this dynamics result file (see below).
+    #[arg(long, value_name = "FILE.h5")]
+    pub restart: Option<PathBuf>,
     /// Print a machine-readable JSON summary on stdout.
     #[arg(long)]
     pub json: bool,
@@ -29,13 +39,34 @@ pub struct Args {
     pub force: bool,
 }
 
+const RESTART_HELP: &str = "Restart (--restart FILE.h5 [SCENE]):
+  The run starts at the time t0 of FILE's last frame (a complete result or an interrupted
+  FILE.partial) from its shape: reference node r_0 = (x_0, z_0) and the segment angles rebuilt
+  from the node positions, theta_j = atan2(z_{j+1} - z_j, x_{j+1} - x_j) (unwrapped). The field
+  program continues its phase (B is evaluated at t0, t0 + dt, ...); the run lasts the scene's
+  [solver] periods more periods, to t0 + periods T. The scene is SCENE when given, otherwise the
+  one stored in FILE (/provenance/scene_text); its element count and sheet length must match
+  FILE's. The new file records /provenance@restart_from (FILE) and @restart_time (t0); its
+  frames start with t0 and its analysis covers the restarted part only. IDA starts a fresh step
+  history, so the result equals an uninterrupted run to the integration tolerance (rtol), not
+  bit for bit.";
+
 pub fn run(args: Args) -> CliResult {
     interrupt::install();
-    let scene = match &args.scene {
-        Some(p) => Scene::from_file(p)?,
-        None => Scene::builtin_default(),
+    let restart = match &args.restart {
+        Some(p) => Some(RestartSource::read(p)?),
+        None => None,
+    };
+    let scene = match (&args.scene, &restart) {
+        (Some(p), _) => Scene::from_file(p)?,
+        (None, Some(r)) => r.stored_scene()?,
+        (None, None) => Scene::builtin_default(),
     };
     let (mut setup, warnings) = setup_from_scene(&scene)?;
+    let start = match &restart {
+        Some(r) => Some(r.initial_state(setup.elements, setup.sheet.length)?),
+        None => None,
+    };
     setup.progress = true;
     for w in &warnings {
         eprintln!("warning: {w}");
@@ -50,12 +81,25 @@ pub fn run(args: Args) -> CliResult {
                 resolved: &scene.resolved_json(),
                 command_line: std::env::args().collect::<Vec<_>>().join(" "),
             })?;
+            if let (Some(r), Some(st)) = (&restart, &start) {
+                w.write_restart_origin(&r.path, st.time)?;
+            }
             w.write_mesh(&setup.build_model().node_s())?;
             Some(w)
         }
         None => None,
     };
-    let run = setup.run(&interrupt::requested, &mut |f| {
+    if let Some(st) = &start {
+        eprintln!(
+            "restarting from {} at t = {} s",
+            args.restart
+                .as_ref()
+                .map(|p| p.display().to_string())
+                .unwrap_or_default(),
+            st.time
+        );
+    }
+    let run = setup.run_from(start.as_ref(), &interrupt::requested, &mut |f| {
         if let Some(w) = writer.as_mut() {
             let n = f.theta.len();
             let theta_node: Vec<f64> = (0..=n)
@@ -127,6 +171,10 @@ pub fn run(args: Args) -> CliResult {
     if args.json {
         let mut j = json;
         j["output_file"] = serde_json::json!(written.as_ref().map(|p| p.display().to_string()));
+        if let (Some(r), Some(st)) = (&restart, &start) {
+            j["restart_from"] =
+                serde_json::json!({"file": r.path.display().to_string(), "time_s": st.time});
+        }
         println!("{}", serde_json::to_string_pretty(&j)?);
     } else {
         println!("scene: {}", scene.origin);

@@ -74,6 +74,7 @@ pub struct IntegrationSettings {
     pub rtol: f64,
     /// Absolute tolerance on positions, m; scaled for the other unknowns (see [`atol_vector`]).
     pub atol: f64,
+    /// End time, s (absolute: a run started at t0 integrates over t0..t_end).
     pub t_end: f64,
     /// Time between stored frames, s.
     pub frame_interval: f64,
@@ -143,11 +144,15 @@ fn snapshot(model: &mut RodModel, t: f64, y: &[f64], yp: &[f64], field: [f64; 2]
     }
 }
 
-/// Integrates `model` from the shape (`origin`, `theta0`) at t = 0 to `settings.t_end`, calling
-/// `on_frame` at t = 0 and every `frame_interval`. `field` gives the field stored with each frame;
+/// Integrates `model` from the shape (`origin`, `theta0`) at time `t0` to `settings.t_end`
+/// (an absolute time, > t0), calling `on_frame` at t0 and at t0 + k `frame_interval`. A fresh run
+/// starts at t0 = 0; a restart (`magsheet run --restart`) at the time of the frame it continues,
+/// so the field program keeps its phase. `field` gives the field stored with each frame;
 /// `interrupted` is polled between output times.
+#[allow(clippy::too_many_arguments)]
 pub fn integrate(
     model: RodModel,
+    t0: f64,
     origin: [f64; 2],
     theta0: &[f64],
     settings: &IntegrationSettings,
@@ -164,16 +169,17 @@ pub fn integrate(
             model.segments()
         )));
     }
-    if !(settings.frame_interval > 0.0 && settings.t_end > 0.0) {
+    if !(settings.frame_interval > 0.0 && settings.t_end > t0 && t0.is_finite()) {
         return Err(DynamicsError::Setup(format!(
-            "need positive end time and frame interval (t_end = {}, interval = {})",
+            "need an end time after the start and a positive frame interval (t0 = {t0}, \
+             t_end = {}, interval = {})",
             settings.t_end, settings.frame_interval
         )));
     }
     let (upper, lower) = model.bandwidths();
     let guess = model.state_from_angles(origin, theta0);
     let (y0, yp0) = model
-        .consistent_initial_conditions(0.0, &guess)
+        .consistent_initial_conditions(t0, &guess)
         .ok_or_else(|| {
             DynamicsError::Setup("consistent initial conditions: singular system".into())
         })?;
@@ -191,8 +197,8 @@ pub fn integrate(
         ..IdaOptions::default()
     };
     let ida_err = |t: f64| move |source: IdaError| DynamicsError::Ida { t, source };
-    let mut ida = Ida::new(RodProblem { model }, 0.0, &y0, &yp0, opts).map_err(ida_err(0.0))?;
-    let first = settings.frame_interval.min(settings.t_end);
+    let mut ida = Ida::new(RodProblem { model }, t0, &y0, &yp0, opts).map_err(ida_err(t0))?;
+    let first = t0 + settings.frame_interval.min(settings.t_end - t0);
     // IDACalcIC polishes the (already consistent) start; when its damped Newton gives up on the
     // badly scaled unknowns, the direct solve above stands and the run says so.
     let mut ic_warnings = Vec::new();
@@ -200,18 +206,18 @@ pub fn integrate(
         ic_warnings.push(format!(
             "IDACalcIC did not converge ({e}); using the directly solved consistent initial conditions"
         ));
-        ida.reinit(0.0, &y0, &yp0).map_err(ida_err(0.0))?;
+        ida.reinit(t0, &y0, &yp0).map_err(ida_err(t0))?;
     }
-    let frames = (settings.t_end / settings.frame_interval).round() as usize;
+    let frames = ((settings.t_end - t0) / settings.frame_interval).round() as usize;
     let (y, yp) = (ida.y().to_vec(), ida.yp().to_vec());
-    let rec = snapshot(&mut ida.problem_mut().model, 0.0, &y, &yp, field(0.0));
+    let rec = snapshot(&mut ida.problem_mut().model, t0, &y, &yp, field(t0));
     on_frame(&rec)?;
     let mut last_progress = Instant::now();
     for i in 1..=frames {
         if interrupted() {
             return Err(DynamicsError::Interrupted { t: ida.t() });
         }
-        let t_out = i as f64 * settings.frame_interval;
+        let t_out = t0 + i as f64 * settings.frame_interval;
         let t_now = ida.t();
         ida.solve_to(t_out).map_err(|source| DynamicsError::Ida {
             t: match &source {
@@ -232,7 +238,7 @@ pub fn integrate(
                 "\r  t = {:.4e} s of {:.4e} s ({:.0}%)  ",
                 t_out,
                 settings.t_end,
-                100.0 * t_out / settings.t_end
+                100.0 * (t_out - t0) / (settings.t_end - t0)
             );
         }
     }

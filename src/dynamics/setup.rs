@@ -81,6 +81,18 @@ pub struct DynamicsSetup {
     pub progress: bool,
 }
 
+/// A given start of a run instead of [`DynamicsSetup::initial_shape`] at t = 0: the state a
+/// restart continues from (see [`crate::dynamics::restart`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct InitialState {
+    /// Position of the reference node r_0 (the s = 0 end), m.
+    pub origin: [f64; 2],
+    /// Segment tangent angles theta_j, j = 0..N-1 (continuous, not wrapped), rad.
+    pub theta: Vec<f64>,
+    /// Start time t0, s: the field program is evaluated at absolute times t0, t0 + dt, ...
+    pub time: f64,
+}
+
 /// A finished dynamics run.
 pub struct DynamicsRun {
     pub frames: Vec<FrameRecord>,
@@ -152,9 +164,22 @@ impl DynamicsSetup {
         }
     }
 
-    /// Integrates `periods` field periods, storing `frames_per_period` frames per period.
+    /// Integrates `periods` field periods from t = 0 and [`Self::initial_shape`], storing
+    /// `frames_per_period` frames per period.
     pub fn run(
         &self,
+        interrupted: &dyn Fn() -> bool,
+        on_frame: &mut dyn FnMut(&FrameRecord) -> Result<(), DynamicsError>,
+    ) -> Result<DynamicsRun, DynamicsError> {
+        self.run_from(None, interrupted, on_frame)
+    }
+
+    /// [`Self::run`] from a given state: `start = Some(s)` integrates `periods` field periods from
+    /// t = s.time (to s.time + periods T) starting from (s.origin, s.theta) instead of the
+    /// initial shape; `None` is [`Self::run`].
+    pub fn run_from(
+        &self,
+        start: Option<&InitialState>,
         interrupted: &dyn Fn() -> bool,
         on_frame: &mut dyn FnMut(&FrameRecord) -> Result<(), DynamicsError>,
     ) -> Result<DynamicsRun, DynamicsError> {
@@ -164,13 +189,19 @@ impl DynamicsSetup {
                 self.elements, self.frames_per_period
             )));
         }
-        let (origin, theta0) = self.initial_shape()?;
+        let (t0, origin, theta0) = match start {
+            Some(s) => (s.time, s.origin, s.theta.clone()),
+            None => {
+                let (origin, theta) = self.initial_shape()?;
+                (0.0, origin, theta)
+            }
+        };
         let model = self.build_model();
         let node_s = model.node_s();
         let settings = IntegrationSettings {
             rtol: self.rtol,
             atol: self.atol,
-            t_end: self.periods * self.period,
+            t_end: t0 + self.periods * self.period,
             frame_interval: self.period / self.frames_per_period as f64,
             time_scale: self.period,
             max_steps: None,
@@ -180,6 +211,7 @@ impl DynamicsSetup {
         let field = self.field.clone();
         let report = integrate(
             model,
+            t0,
             origin,
             &theta0,
             &settings,

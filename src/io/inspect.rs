@@ -150,6 +150,13 @@ impl Inspection {
         if p.get("scene_origin").is_some() {
             let _ = writeln!(out, "  scene: {}", s("scene_origin"));
         }
+        if p.get("restart_from").is_some() {
+            let t0 = p
+                .get("restart_time")
+                .and_then(Value::as_f64)
+                .unwrap_or(f64::NAN);
+            let _ = writeln!(out, "  restarted from: {} at t = {t0} s", s("restart_from"));
+        }
         for (title, entries) in [("analysis", &self.analysis), ("solver", &self.solver)] {
             if entries.is_empty() {
                 continue;

@@ -214,6 +214,23 @@ impl ResultWriter {
         self.flush()
     }
 
+    /// Records that this run continues another one (`magsheet run --restart`): attributes
+    /// `/provenance@restart_from` (the source file's path as given) and
+    /// `/provenance@restart_time` (s, the time of the source's last frame, where this run starts).
+    pub fn write_restart_origin(&mut self, source: &Path, time: f64) -> Result<(), OutputError> {
+        let path = self.partial.clone();
+        let prov = self.group("provenance")?;
+        if prov.attr("restart_from").is_ok() {
+            return Err(OutputError::AlreadyWritten {
+                path,
+                what: "/provenance@restart_from".into(),
+            });
+        }
+        set_str_attr(&prov, "restart_from", &source.display().to_string(), &path)?;
+        set_attr(&prov, "restart_time", &time, &path)?;
+        self.flush()
+    }
+
     /// Writes `/mesh/s` (arc-length of the nodes, m) and `/mesh/segments` (the polyline's node
     /// pairs, used by the XDMF sidecar).
     pub fn write_mesh(&mut self, s: &[f64]) -> Result<(), OutputError> {

@@ -1,0 +1,290 @@
+//! `magsheet run --restart FILE.h5`: a run of 2 periods continued for 2 more from its result file
+//! equals one run of 4 periods, and the error cases say what is wrong.
+//!
+//! Reference and tolerance: the uninterrupted 4-period run. IDA restarts its step history (order
+//! 1, new step sizes) at the restart, so the two runs are different discretizations of the same
+//! trajectory and differ by about their global integration errors, which IDA's local error test
+//! keeps at the order of rtol times the size of the state. The check is therefore two-sided in
+//! rtol: at rtol = 1e-6 and 1e-8 the final-frame difference, relative to the sheet length L, is
+//! below 20 rtol (the motion is damped -- overdamped Stokes dynamics forgets its start -- so the
+//! errors do not grow over the periods; measured 6.3e-7 and 2.1e-9 for the floating sheet, 5.9e-8
+//! and 2.6e-9 for the clamped one, printed with --nocapture), and it falls by at least a factor 10 when rtol falls by 100 (a restart
+//! from a wrong state or with a shifted field phase would leave an O(1)-rtol-independent gap).
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use magsheet::io::hdf5::{Provenance, ResultFile, ResultWriter, RunKind};
+
+/// The free floating Table 1 sheet (it swims and turns the whole time) in a rotating field.
+const FLOATING: &str = r#"
+[sheet]
+length = "4.59 mm"
+width = "1.31 mm"
+thickness = "0.106 mm"
+youngs_modulus = "0.165 MPa"
+[magnetization]
+profile = "sinusoidal"
+magnitude = "45 kA/m"
+[field]
+kind = "rotating"
+magnitude = "9 mT"
+frequency = "40 Hz"
+[environment]
+medium = "on-water"
+[fluid]
+model = "rft"
+[solver]
+elements = 24
+rtol = RTOL
+atol = 1e-12
+periods = PERIODS
+frames_per_period = 10
+"#;
+
+/// The under-water sheet clamped in a fixed frame shorter than itself: starts buckled, so the
+/// restart must skip the buckled-state solve and keep the end constraint.
+const CLAMPED: &str = r#"
+[sheet]
+length = "2.2 mm"
+width = "2.1 mm"
+thickness = "0.03 mm"
+youngs_modulus = "0.165 MPa"
+[magnetization]
+profile = "sinusoidal"
+magnitude = "45 kA/m"
+[field]
+kind = "rotating"
+magnitude = "9 mT"
+frequency = "40 Hz"
+[environment]
+medium = "submerged"
+viscosity = "1 cSt"
+[fluid]
+model = "rft"
+drag_normal = "0.02 Pa*s"
+drag_tangential = "0.01 Pa*s"
+[boundary]
+kind = "clamped"
+frame_span = "2.1 mm"
+frame = "fixed"
+[solver]
+elements = 24
+rtol = RTOL
+atol = 1e-12
+periods = PERIODS
+frames_per_period = 10
+"#;
+
+fn magsheet(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_magsheet"))
+        .args(args)
+        .output()
+        .expect("the magsheet binary runs")
+}
+
+fn ok(args: &[&str]) {
+    let out = magsheet(args);
+    assert!(
+        out.status.success(),
+        "magsheet {args:?} failed:\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+fn failure(args: &[&str]) -> String {
+    let out = magsheet(args);
+    assert!(!out.status.success(), "magsheet {args:?} should fail");
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+fn scene(dir: &Path, name: &str, template: &str, rtol: f64, periods: u32) -> PathBuf {
+    let p = dir.join(name);
+    let text = template
+        .replace("RTOL", &format!("{rtol:e}"))
+        .replace("PERIODS", &periods.to_string());
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// Max node-position difference of the last frames of two files, relative to the sheet length,
+/// and the two last times.
+fn final_difference(a: &Path, b: &Path, length: f64) -> (f64, f64, f64) {
+    let (fa, fb) = (ResultFile::open(a).unwrap(), ResultFile::open(b).unwrap());
+    let la = fa.frame(fa.frame_count() - 1).unwrap();
+    let lb = fb.frame(fb.frame_count() - 1).unwrap();
+    let d =
+        la.x.iter()
+            .zip(&lb.x)
+            .chain(la.z.iter().zip(&lb.z))
+            .map(|(p, q)| (p - q).abs())
+            .fold(0.0, f64::max);
+    (d / length, la.time, lb.time)
+}
+
+/// Restarted (2 + 2 periods) minus uninterrupted (4 periods), final frame, relative to L.
+fn restart_gap(dir: &Path, template: &str, length: f64, rtol: f64) -> f64 {
+    let tag = format!("{rtol:e}");
+    let two = scene(dir, &format!("two_{tag}.toml"), template, rtol, 2);
+    let four = scene(dir, &format!("four_{tag}.toml"), template, rtol, 4);
+    let (a, b, c) = (
+        dir.join(format!("a_{tag}.h5")),
+        dir.join(format!("b_{tag}.h5")),
+        dir.join(format!("c_{tag}.h5")),
+    );
+    ok(&["run", s(&two), "-o", s(&a)]);
+    // The scene defaults to the one stored in a.h5 (2 periods): 2 more periods.
+    ok(&["run", "--restart", s(&a), "-o", s(&b)]);
+    ok(&["run", s(&four), "-o", s(&c)]);
+
+    let fb = ResultFile::open(&b).unwrap();
+    let prov = fb.provenance().unwrap();
+    assert_eq!(prov["restart_from"].as_str(), Some(s(&a)));
+    let t0 = prov["restart_time"].as_f64().unwrap();
+    let times = fb.times().unwrap();
+    assert_eq!(times.len(), 21, "2 periods of 10 frames plus the start");
+    assert_eq!(
+        times[0], t0,
+        "the restart's first frame is the source's last"
+    );
+    let last_a = ResultFile::open(&a).unwrap().times().unwrap();
+    assert_eq!(t0, *last_a.last().unwrap());
+    // The restart's first frame is the source's last shape: the segment angles rebuilt from the
+    // node positions give the same nodes back to rounding (~1e-15 L), then IDACalcIC re-solves
+    // the algebraic unknowns (the nodes k >= 1 among them) to its Newton tolerance, a fraction of
+    // the error weights rtol |r| + atol: the start may move by up to ~ rtol L (measured 3e-11 L
+    // at rtol 1e-6).
+    let fa = ResultFile::open(&a).unwrap();
+    let (end_a, start_b) = (
+        fa.frame(fa.frame_count() - 1).unwrap(),
+        fb.frame(0).unwrap(),
+    );
+    let same = end_a
+        .x
+        .iter()
+        .zip(&start_b.x)
+        .chain(end_a.z.iter().zip(&start_b.z))
+        .map(|(p, q)| (p - q).abs())
+        .fold(0.0, f64::max);
+    assert!(
+        same < rtol * length,
+        "restart start moved by {same:e} m (rtol {rtol:e})"
+    );
+
+    let (gap, tb, tc) = final_difference(&b, &c, length);
+    assert!(
+        (tb - tc).abs() < 1e-12 * tc,
+        "final times differ: {tb} vs {tc}"
+    );
+    gap
+}
+
+fn restart_matches_uninterrupted(template: &str, length: f64, name: &str) {
+    let dir = tempfile::tempdir().unwrap();
+    let coarse = restart_gap(dir.path(), template, length, 1e-6);
+    let fine = restart_gap(dir.path(), template, length, 1e-8);
+    println!("{name}: restart gap |r_restart - r_uninterrupted|_max / L = {coarse:.3e} (rtol 1e-6), {fine:.3e} (rtol 1e-8)");
+    assert!(coarse < 20.0 * 1e-6, "{name}: gap {coarse:e} at rtol 1e-6");
+    assert!(fine < 20.0 * 1e-8, "{name}: gap {fine:e} at rtol 1e-8");
+    assert!(
+        fine < coarse / 10.0,
+        "{name}: the gap does not shrink with rtol ({coarse:e} -> {fine:e}): not an integration error"
+    );
+}
+
+#[test]
+fn floating_sheet_restart_matches_uninterrupted_run() {
+    restart_matches_uninterrupted(FLOATING, 4.59e-3, "floating free sheet");
+}
+
+#[test]
+#[cfg_attr(debug_assertions, ignore = "heavy: run with --release")]
+fn clamped_buckled_sheet_restart_matches_uninterrupted_run() {
+    restart_matches_uninterrupted(CLAMPED, 2.2e-3, "clamped buckled sheet");
+}
+
+#[test]
+fn wrong_element_count_names_both_counts() {
+    let dir = tempfile::tempdir().unwrap();
+    let two = scene(dir.path(), "two.toml", FLOATING, 1e-6, 1);
+    let a = dir.path().join("a.h5");
+    ok(&["run", s(&two), "-o", s(&a)]);
+    let finer = dir.path().join("finer.toml");
+    std::fs::write(
+        &finer,
+        std::fs::read_to_string(&two)
+            .unwrap()
+            .replace("elements = 24", "elements = 32"),
+    )
+    .unwrap();
+    let b = dir.path().join("b.h5");
+    let msg = failure(&["run", "--restart", s(&a), s(&finer), "-o", s(&b)]);
+    assert!(
+        msg.contains("24 elements") && msg.contains("32") && msg.contains(s(&a)),
+        "{msg}"
+    );
+    assert!(!b.exists());
+}
+
+#[test]
+fn file_without_frames_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("empty.h5");
+    let mut w = ResultWriter::create(&out, RunKind::Dynamics, false).unwrap();
+    w.write_provenance(&Provenance {
+        scene_text: FLOATING,
+        scene_origin: "test",
+        resolved: &serde_json::json!({}),
+        command_line: "test".into(),
+    })
+    .unwrap();
+    let path = w.finish().unwrap();
+    let msg = failure(&[
+        "run",
+        "--restart",
+        s(&path),
+        "-o",
+        s(&dir.path().join("b.h5")),
+    ]);
+    assert!(
+        msg.contains("has no frames") && msg.contains(s(&path)),
+        "{msg}"
+    );
+}
+
+#[test]
+fn statics_file_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("statics.h5");
+    let mut w = ResultWriter::create(&out, RunKind::Statics, false).unwrap();
+    let x: Vec<f64> = (0..5).map(|i| i as f64 * 1e-3).collect();
+    w.append_frame(&magsheet::io::hdf5::Frame {
+        time: 0.0,
+        field_angle: 0.0,
+        x: &x,
+        z: &[0.0; 5],
+        theta: &[0.0; 5],
+    })
+    .unwrap();
+    let path = w.finish().unwrap();
+    let msg = failure(&["run", "--restart", s(&path)]);
+    assert!(
+        msg.contains("statics result") && msg.contains("dynamics"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn missing_file_is_reported() {
+    let dir = tempfile::tempdir().unwrap();
+    let missing = dir.path().join("nope.h5");
+    let msg = failure(&["run", "--restart", s(&missing)]);
+    assert!(
+        msg.contains("cannot restart from") && msg.contains(s(&missing)),
+        "{msg}"
+    );
+    assert!(msg.to_lowercase().contains("no such file"), "{msg}");
+}
