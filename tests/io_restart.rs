@@ -12,6 +12,7 @@
 //! from a wrong state or with a shifted field phase would leave an O(1)-rtol-independent gap).
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
+use std::sync::{Mutex, MutexGuard};
 
 use magsheet::io::hdf5::{Provenance, ResultFile, ResultWriter, RunKind};
 
@@ -74,6 +75,15 @@ atol = 1e-12
 periods = PERIODS
 frames_per_period = 10
 "#;
+
+/// The tests run one at a time: the HDF5 library opens files without O_CLOEXEC, so a magsheet
+/// child spawned by one test would inherit (and keep locked) a file another test is writing in
+/// this process, and that test's own child then fails to open it ("unable to lock file").
+static SERIAL: Mutex<()> = Mutex::new(());
+
+fn serial() -> MutexGuard<'static, ()> {
+    SERIAL.lock().unwrap_or_else(|e| e.into_inner())
+}
 
 fn magsheet(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_magsheet"))
@@ -197,17 +207,20 @@ fn restart_matches_uninterrupted(template: &str, length: f64, name: &str) {
 
 #[test]
 fn floating_sheet_restart_matches_uninterrupted_run() {
+    let _serial = serial();
     restart_matches_uninterrupted(FLOATING, 4.59e-3, "floating free sheet");
 }
 
 #[test]
 #[cfg_attr(debug_assertions, ignore = "heavy: run with --release")]
 fn clamped_buckled_sheet_restart_matches_uninterrupted_run() {
+    let _serial = serial();
     restart_matches_uninterrupted(CLAMPED, 2.2e-3, "clamped buckled sheet");
 }
 
 #[test]
 fn wrong_element_count_names_both_counts() {
+    let _serial = serial();
     let dir = tempfile::tempdir().unwrap();
     let two = scene(dir.path(), "two.toml", FLOATING, 1e-6, 1);
     let a = dir.path().join("a.h5");
@@ -230,7 +243,30 @@ fn wrong_element_count_names_both_counts() {
 }
 
 #[test]
+fn other_sheet_length_is_refused() {
+    let _serial = serial();
+    let dir = tempfile::tempdir().unwrap();
+    let one = scene(dir.path(), "one.toml", FLOATING, 1e-6, 1);
+    let a = dir.path().join("a.h5");
+    ok(&["run", s(&one), "-o", s(&a)]);
+    let longer = dir.path().join("longer.toml");
+    std::fs::write(
+        &longer,
+        std::fs::read_to_string(&one)
+            .unwrap()
+            .replace("4.59 mm", "4.6 mm"),
+    )
+    .unwrap();
+    let msg = failure(&["run", "--restart", s(&a), s(&longer)]);
+    assert!(
+        msg.contains("4.59e-3 m") && msg.contains("4.6e-3 m") && msg.contains("lengths"),
+        "{msg}"
+    );
+}
+
+#[test]
 fn file_without_frames_is_refused() {
+    let _serial = serial();
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("empty.h5");
     let mut w = ResultWriter::create(&out, RunKind::Dynamics, false).unwrap();
@@ -257,6 +293,7 @@ fn file_without_frames_is_refused() {
 
 #[test]
 fn statics_file_is_refused() {
+    let _serial = serial();
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("statics.h5");
     let mut w = ResultWriter::create(&out, RunKind::Statics, false).unwrap();
@@ -279,6 +316,7 @@ fn statics_file_is_refused() {
 
 #[test]
 fn missing_file_is_reported() {
+    let _serial = serial();
     let dir = tempfile::tempdir().unwrap();
     let missing = dir.path().join("nope.h5");
     let msg = failure(&["run", "--restart", s(&missing)]);

@@ -1,10 +1,8 @@
 """magsheet result files against their documented schema (docs/hdf5.md, format version 1),
 read with h5py, and the XDMF sidecar read with meshio's time-series reader.
 
-The file comes from a magsheet command that writes results: ``statics SCENE -o FILE`` or
-``run SCENE -o FILE``. If the binary has neither (the writers are wired into the commands by
-their owners), the test is marked xfail with the command's own message -- visible in the
-summary, never a silent pass.
+The files come from both magsheet commands that write results: ``statics SCENE -o FILE`` and
+``run SCENE -o FILE`` (each test runs for both). A command that fails is a test failure with its own message.
 """
 
 from __future__ import annotations
@@ -38,7 +36,7 @@ elements = 100
 """
 
 DYNAMICS_SCENE = STATICS_SCENE.replace('kind = "constant"', 'kind = "rotating"\nfrequency = "40 Hz"') \
-    .replace("elements = 100", "elements = 20\nperiods = 0.2\nframes_per_period = 10") \
+    .replace("elements = 100", "elements = 20\nperiods = 1\nframes_per_period = 10") \
     + '\n[fluid]\nmodel = "rft"\n'
 
 
@@ -47,20 +45,20 @@ def _try(magsheet_bin, args):
                           timeout=900)
 
 
-@pytest.fixture
-def result_file(magsheet_bin, tmp_path):
-    attempts = []
-    for kind, scene, cmd in (("statics", STATICS_SCENE, "statics"),
-                             ("dynamics", DYNAMICS_SCENE, "run")):
-        scene_path = tmp_path / f"{kind}.toml"
-        scene_path.write_text(scene)
-        out = tmp_path / f"{kind}.h5"
-        proc = _try(magsheet_bin, [cmd, scene_path, "-o", out])
-        if proc.returncode == 0:
-            assert out.is_file(), f"`magsheet {cmd} -o {out}` exited 0 but wrote no file"
-            return kind, out
-        attempts.append(f"magsheet {cmd} -o: exit {proc.returncode}: {proc.stderr.strip()[:300]}")
-    pytest.xfail("no magsheet command writes HDF5 yet:\n" + "\n".join(attempts))
+@pytest.fixture(params=["statics", "dynamics"])
+def result_file(request, magsheet_bin, tmp_path):
+    """One file per writing command: ``statics -o`` and ``run -o`` (both are checked)."""
+    kind = request.param
+    scene, cmd = {"statics": (STATICS_SCENE, "statics"), "dynamics": (DYNAMICS_SCENE, "run")}[kind]
+    scene_path = tmp_path / f"{kind}.toml"
+    scene_path.write_text(scene)
+    out = tmp_path / f"{kind}.h5"
+    proc = _try(magsheet_bin, [cmd, scene_path, "-o", out])
+    if proc.returncode != 0:
+        pytest.fail(f"magsheet {cmd} -o: exit {proc.returncode}: {proc.stderr.strip()[:300]}",
+                    pytrace=False)
+    assert out.is_file(), f"`magsheet {cmd} -o {out}` exited 0 but wrote no file"
+    return kind, out
 
 
 def test_hdf5_layout(result_file, report):

@@ -31,10 +31,14 @@ use crate::dynamics::setup::InitialState;
 use crate::io::hdf5::{OutputError, ResultFile, RunKind};
 use crate::scene::{Scene, SceneError};
 
-/// Largest relative mismatch |segment length - L/N| / (L/N) accepted in a restart frame: the
-/// dynamics' kinematics hold to rounding (1e-12), a different sheet length or element layout
-/// shows up at O(1).
-const SEGMENT_LENGTH_TOL: f64 = 1e-6;
+/// Largest relative mismatch |segment length - L/N| / (L/N) accepted in a restart frame. The
+/// kinematics r_{k+1} - r_k = h t(theta_k) are algebraic equations of the DAE, held to IDA's
+/// Newton tolerance (measured 1.3e-7 relative at rtol 1e-6, larger at loose rtol); a frame off by
+/// more than 1 % is not a dynamics frame of this sheet.
+const SEGMENT_LENGTH_TOL: f64 = 1e-2;
+/// Relative tolerance of the sheet length check (`/mesh/s` last node against the scene's
+/// length): both are the same SI number when the scene is the file's.
+const LENGTH_TOL: f64 = 1e-9;
 
 /// Why a run cannot restart from a file.
 #[derive(thiserror::Error, Debug)]
@@ -73,6 +77,15 @@ pub enum RestartError {
         scene_elements: usize,
     },
     #[error(
+        "cannot restart from {path}: its sheet is {file_length:e} m long (/mesh/s), the scene's \
+         {scene_length:e} m ([sheet] length); the lengths must match"
+    )]
+    Length {
+        path: PathBuf,
+        file_length: f64,
+        scene_length: f64,
+    },
+    #[error(
         "cannot restart from {path}: its last frame (t = {time:e} s) has segments of length \
          {segment:e} m, the scene's sheet (length {length:e} m, {elements} elements) needs {expected:e} m"
     )]
@@ -97,6 +110,8 @@ pub struct RestartSource {
     pub z: Vec<f64>,
     /// Node angles of the last frame (segment means), rad.
     pub theta_nodes: Vec<f64>,
+    /// Arc length of the last node (`/mesh/s`), m, when the mesh is stored.
+    pub mesh_length: Option<f64>,
     /// `/provenance/scene_text` and `/provenance@scene_origin`, when stored.
     pub scene_text: Option<String>,
     pub scene_origin: Option<String>,
@@ -124,6 +139,10 @@ impl RestartSource {
         }
         let frame = file.frame(count - 1).map_err(read_err)?;
         let prov = file.provenance().map_err(read_err)?;
+        let mesh_length = file
+            .mesh_s()
+            .map_err(read_err)?
+            .and_then(|s| s.last().copied());
         let text = |key: &str| prov.get(key).and_then(|v| v.as_str()).map(str::to_owned);
         Ok(RestartSource {
             path: path.to_path_buf(),
@@ -131,6 +150,7 @@ impl RestartSource {
             x: frame.x,
             z: frame.z,
             theta_nodes: frame.theta,
+            mesh_length,
             scene_text: text("scene_text"),
             scene_origin: text("scene_origin"),
         })
@@ -175,6 +195,15 @@ impl RestartSource {
                 nodes: self.x.len(),
                 scene_elements: elements,
             });
+        }
+        if let Some(file_length) = self.mesh_length {
+            if file_length.is_nan() || (file_length - length).abs() > LENGTH_TOL * length {
+                return Err(RestartError::Length {
+                    path: self.path.clone(),
+                    file_length,
+                    scene_length: length,
+                });
+            }
         }
         let h = length / elements as f64;
         // The segment length farthest from h (NaN positions count as farthest).
