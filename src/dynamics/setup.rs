@@ -189,6 +189,19 @@ impl DynamicsSetup {
                 self.elements, self.frames_per_period
             )));
         }
+        if let Boundary::FixedFrame { span, .. } = self.boundary {
+            // r_N - r_0 = sum h t(theta_j) has length L only for the straight sheet: held at
+            // span = L the inextensible sheet cannot move, and at the flat state the end
+            // constraint's Jacobian loses rank (singular consistent initial conditions).
+            if span >= self.sheet.length * (1.0 - 1e-12) {
+                return Err(DynamicsError::Setup(format!(
+                    "frame span {span:e} m equals the sheet length {:e} m: an inextensible sheet \
+                     held at its own length cannot move; use a span shorter than the length (the \
+                     sheet then starts buckled)",
+                    self.sheet.length
+                )));
+            }
+        }
         let (t0, origin, theta0) = match start {
             Some(s) => (s.time, s.origin, s.theta.clone()),
             None => {
@@ -310,4 +323,50 @@ pub fn buckled_equilibrium(model: &mut RodModel) -> Result<Vec<f64>, DynamicsErr
     Err(DynamicsError::Setup(
         "buckled-state Newton did not converge in 50 iterations".into(),
     ))
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::dynamics::scene_setup::setup_from_scene;
+    use crate::scene::Scene;
+
+    #[test]
+    fn frame_as_long_as_the_sheet_is_refused_with_a_reason() {
+        let text = r#"
+[sheet]
+length = "2.2 mm"
+width = "2.1 mm"
+thickness = "0.03 mm"
+youngs_modulus = "0.165 MPa"
+[magnetization]
+profile = "sinusoidal"
+magnitude = "45 kA/m"
+[field]
+kind = "rotating"
+magnitude = "1 mT"
+frequency = "40 Hz"
+[environment]
+medium = "submerged"
+[fluid]
+model = "rft"
+[boundary]
+kind = "clamped"
+frame_span = "2.2 mm"
+frame = "fixed"
+[solver]
+elements = 8
+periods = 1
+"#;
+        let scene = Scene::from_toml_str(text, "test").unwrap();
+        let (setup, _) = setup_from_scene(&scene).unwrap();
+        let err = setup
+            .run(&|| false, &mut |_| Ok(()))
+            .err()
+            .expect("span = L cannot run")
+            .to_string();
+        assert!(
+            err.contains("equals the sheet length") && err.contains("shorter"),
+            "{err}"
+        );
+    }
 }
