@@ -99,7 +99,7 @@ pub fn run(args: Args) -> CliResult {
             st.time
         );
     }
-    let run = setup.run_from(start.as_ref(), &interrupt::requested, &mut |f| {
+    let outcome = setup.run_from(start.as_ref(), &interrupt::requested, &mut |f| {
         if let Some(w) = writer.as_mut() {
             let n = f.theta.len();
             let theta_node: Vec<f64> = (0..=n)
@@ -122,7 +122,20 @@ pub fn run(args: Args) -> CliResult {
             })?;
         }
         Ok(())
-    })?;
+    });
+    let run = match outcome {
+        Ok(run) => run,
+        Err(e) => {
+            // Keep the frames so far under `<file>.partial` with the reason (inspect shows it;
+            // `run --restart <file>.partial` continues from the last frame).
+            if let Some(w) = writer {
+                if let Ok(p) = w.abandon(&e.to_string()) {
+                    eprintln!("frames so far kept in {}", p.display());
+                }
+            }
+            return Err(e.into());
+        }
+    };
     let summary = summarize_run(&setup, &run)?;
     let json = summary.to_json();
     let mut written = None;
