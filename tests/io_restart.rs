@@ -326,3 +326,61 @@ fn missing_file_is_reported() {
     );
     assert!(msg.to_lowercase().contains("no such file"), "{msg}");
 }
+
+/// The resume case: a run stopped by SIGINT leaves `<file>.partial` (incomplete, with its frames
+/// so far); `run --restart <file>.partial` continues it, and one more period from there equals
+/// an uninterrupted run to the same end time within the rtol-scaled tolerance above.
+#[test]
+fn interrupted_run_resumes_from_its_partial_file() {
+    let _serial = serial();
+    let dir = tempfile::tempdir().unwrap();
+    let rtol = 1e-8;
+    let long = scene(dir.path(), "long.toml", FLOATING, rtol, 100_000);
+    let out = dir.path().join("long.h5");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_magsheet"))
+        .args(["run", s(&long), "-o", s(&out)])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(700));
+    let status = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    assert!(
+        !child.wait().unwrap().success(),
+        "an interrupted run exits non-zero"
+    );
+    assert!(
+        !out.exists(),
+        "the final name must not exist after an interrupt"
+    );
+    let partial = magsheet::io::hdf5::partial_path(&out);
+    let file = ResultFile::open(&partial).unwrap();
+    assert!(!file.complete());
+    assert!(file.incomplete_reason().unwrap().contains("interrupted"));
+    let k = file.frame_count() - 1;
+    drop(file);
+
+    let one = scene(dir.path(), "one.toml", FLOATING, rtol, 1);
+    let resumed = dir.path().join("resumed.h5");
+    ok(&["run", "--restart", s(&partial), s(&one), "-o", s(&resumed)]);
+    // The same end time, uninterrupted: (k + 10) frames of T/10.
+    let through = dir.path().join("through.toml");
+    std::fs::write(
+        &through,
+        std::fs::read_to_string(&one).unwrap().replace(
+            "periods = 1\n",
+            &format!("periods = {}\n", (k + 10) as f64 / 10.0),
+        ),
+    )
+    .unwrap();
+    let direct = dir.path().join("direct.h5");
+    ok(&["run", s(&through), "-o", s(&direct)]);
+    let (gap, tr, td) = final_difference(&resumed, &direct, 4.59e-3);
+    println!("resumed after {k} frames (t = {tr} s): gap / L = {gap:.3e} (rtol {rtol:e})");
+    assert!((tr - td).abs() < 1e-9 * td, "end times {tr} vs {td}");
+    assert!(gap < 20.0 * rtol, "gap {gap:e}");
+}
