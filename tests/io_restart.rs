@@ -1,5 +1,7 @@
 //! `magsheet run --restart FILE.h5`: a run of 2 periods continued for 2 more from its result file
-//! equals one run of 4 periods, and the error cases say what is wrong.
+//! equals one run of 4 periods (a free floating sheet, and a clamped buckled one), a run stopped
+//! by SIGINT resumes from its `.partial` file, and the error cases (other element count, other
+//! sheet length, no frames, a statics file, a missing file) say what is wrong.
 //!
 //! Reference and tolerance: the uninterrupted 4-period run. IDA restarts its step history (order
 //! 1, new step sizes) at the restart, so the two runs are different discretizations of the same

@@ -159,6 +159,16 @@ def test_magsheet_dynamics_vs_skfem_beam(run_magsheet, tmp_path, report):
     assert e64 < 4e-3 and e128 < 1e-3
     assert 1.7 < order < 2.3, f"observed order {order}"
     assert rich < theta_max**2
+    # The comparison discriminates: the opposite sign of d tau/ds is off by 2, and dropping the
+    # follower part of the couple (c w_s, O(theta) relative) is off by far more than the
+    # tolerance -- magsheet's couple follows the slope as the reference's does.
+    flipped = rel(z128, -ref)
+    _, w_dead = DrivenFreeBeam(**{**beam(b).__dict__, "follower": False}).solve(
+        REF_ELEMENTS, PERIOD / 2000, FRAMES)
+    dead = rel(z128, w_dead)
+    print(f"against the opposite sign: {flipped:.2f}; against the dead-couple model: {dead:.2e}")
+    assert flipped > 1.5
+    assert dead > 10 * e128
 
 
 def test_remaining_gap_is_the_quadratic_nonlinearity(run_magsheet, tmp_path, report):
