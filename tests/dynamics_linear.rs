@@ -90,6 +90,7 @@ fn driven_filament_matches_linear_hyperdiffusion() {
         periods: 4.0,
         frames_per_period: 20,
         progress: false,
+        mass_per_length: None,
     };
     let w_lin = linear_filament(ei, drag.xi_n, omega, tau, l);
     let run = setup.run(&no_interrupt, &mut |_| Ok(())).unwrap();

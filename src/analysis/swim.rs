@@ -128,8 +128,19 @@ pub fn summarize(
     let axis = [ax[0] / an, ax[1] / an];
     let rotation_rate =
         (mean_angle(&last[frames_per_period].theta) - mean_angle(&last[0].theta)) / period;
+    // Mean thrust: the frame impulse over the period when the frames carry it (sub-sampled
+    // between frames), else the mean of the frames' forces.
     let thrust = last[0].frame_force.map(|_| {
         let mut s = [0.0, 0.0];
+        if last[1..].iter().all(|f| f.frame_impulse.is_some()) {
+            for f in &last[1..] {
+                let j = f.frame_impulse.unwrap_or([0.0, 0.0]);
+                s[0] += j[0];
+                s[1] += j[1];
+            }
+            let dt = last[frames_per_period].time - last[0].time;
+            return [s[0] / dt, s[1] / dt];
+        }
         for f in &last[..frames_per_period] {
             let ff = f.frame_force.unwrap_or([0.0, 0.0]);
             s[0] += ff[0];
@@ -219,6 +230,7 @@ mod tests {
             theta: (0..n).map(|j| 0.1 * (j as f64 + t).sin()).collect(),
             x,
             frame_force: None,
+            frame_impulse: None,
         }
     }
 

@@ -24,6 +24,18 @@ pub enum Boundary {
         /// Baumgarte rate k_b (1/s) of the velocity-level end constraint.
         stabilization_rate: f64,
     },
+    /// Both ends on a rigid frame that swims with the sheet: node 0 is glued to the frame's
+    /// reference point and node N to the point `span` further along +x. The frame translates;
+    /// its orientation is held (the seed's Fig. 12 swimmer is kept upright by extra frames and
+    /// the surface; the torque that holds it is not modelled). Its own drag is that of a rigid
+    /// slender body moving with velocity V: `-diag(resistance) V`.
+    FreeFrame {
+        ends: EndKind,
+        span: f64,
+        stabilization_rate: f64,
+        /// Frame resistance [c_x, c_z], N s/m (force per velocity along and across the frame).
+        resistance: [f64; 2],
+    },
 }
 
 impl Boundary {
@@ -34,12 +46,25 @@ impl Boundary {
 
     /// True when the ends are clamped (moment boundary from the clamp angle).
     pub fn clamped(&self) -> bool {
-        matches!(
-            self,
+        self.frame()
+            .is_some_and(|(ends, _, _)| ends == EndKind::Clamped)
+    }
+
+    /// End kind, span and stabilization rate of a framed sheet (held or free frame).
+    pub fn frame(&self) -> Option<(EndKind, f64, f64)> {
+        match *self {
+            Boundary::Free => None,
             Boundary::FixedFrame {
-                ends: EndKind::Clamped,
-                ..
+                ends,
+                span,
+                stabilization_rate,
             }
-        )
+            | Boundary::FreeFrame {
+                ends,
+                span,
+                stabilization_rate,
+                ..
+            } => Some((ends, span, stabilization_rate)),
+        }
     }
 }

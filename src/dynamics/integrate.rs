@@ -66,7 +66,17 @@ pub struct FrameRecord {
     pub theta: Vec<f64>,
     /// Force the sheet exerts on a fixed frame, N.
     pub frame_force: Option<[f64; 2]>,
+    /// Time integral of `frame_force` since the previous frame, N s (None at t = 0 and without
+    /// a held frame): trapezoidal over [`THRUST_SUBSAMPLES`] points per frame interval read from
+    /// IDA's interpolant, so that the mean thrust is not aliased by sharp force peaks between
+    /// frames (the buckled sheet's snap between its convex and concave shapes).
+    pub frame_impulse: Option<[f64; 2]>,
 }
+
+/// Sub-samples per frame interval for the frame impulse. With 10 frames per period the mean of
+/// the frames alone was 7.5 % low on the under-water swimmer (3.358e-9 against 3.6305e-9 N);
+/// 16 sub-samples (160 per period) agree with 200 frames per period to 1e-4.
+pub const THRUST_SUBSAMPLES: usize = 16;
 
 /// Tolerances and output times of a run.
 #[derive(Debug, Clone)]
@@ -110,7 +120,8 @@ pub struct IntegrationReport {
 }
 
 /// Per-unknown absolute tolerances: `atol` (m) for positions, atol/L for angles, atol/T_s for
-/// velocities and (atol/L) EI/L^2 for forces (EI/L^2 is the rod's natural force scale).
+/// velocities, atol/T_s^2 for accelerations, atol/(L T_s) for angular rates and (atol/L) EI/L^2
+/// for forces (EI/L^2 is the rod's natural force scale).
 pub fn atol_vector(model: &RodModel, atol: f64, time_scale: f64) -> Vec<f64> {
     let l = model.layout;
     let len = model.length;
@@ -124,6 +135,15 @@ pub fn atol_vector(model: &RodModel, atol: f64, time_scale: f64) -> Vec<f64> {
     }
     for j in 0..l.segments {
         a[l.theta(j)] = atol / len;
+    }
+    if l.inertia {
+        for k in 0..=l.segments {
+            a[l.ax(k)] = atol / (time_scale * time_scale);
+            a[l.ax(k) + 1] = atol / (time_scale * time_scale);
+        }
+        for j in 0..l.segments {
+            a[l.omega(j)] = atol / (len * time_scale);
+        }
     }
     a
 }
@@ -140,6 +160,7 @@ fn snapshot(model: &mut RodModel, t: f64, y: &[f64], yp: &[f64], field: [f64; 2]
         vz: st.vz.clone(),
         theta: st.theta.clone(),
         frame_force,
+        frame_impulse: None,
     }
 }
 
@@ -180,7 +201,12 @@ pub fn integrate(
     let opts = IdaOptions {
         rtol: settings.rtol,
         atol: Tolerance::Vector(atol_vector(&model, settings.atol, settings.time_scale)),
-        linear_solver: LinearSolverKind::Band { upper, lower },
+        // A free frame couples both ends (its force balance holds R_0 and R_N): dense.
+        linear_solver: if upper + lower + 1 >= model.size() / 2 {
+            LinearSolverKind::Dense
+        } else {
+            LinearSolverKind::Band { upper, lower }
+        },
         max_steps: settings.max_steps.or(Some(100_000)),
         differential: Some(model.layout.differential()),
         // The algebraic unknowns (velocities, internal forces) are functions of the differential
@@ -205,6 +231,7 @@ pub fn integrate(
     let frames = (settings.t_end / settings.frame_interval).round() as usize;
     let (y, yp) = (ida.y().to_vec(), ida.yp().to_vec());
     let rec = snapshot(&mut ida.problem_mut().model, 0.0, &y, &yp, field(0.0));
+    let mut prev_force = rec.frame_force;
     on_frame(&rec)?;
     let mut last_progress = Instant::now();
     for i in 1..=frames {
@@ -212,16 +239,40 @@ pub fn integrate(
             return Err(DynamicsError::Interrupted { t: ida.t() });
         }
         let t_out = i as f64 * settings.frame_interval;
-        let t_now = ida.t();
-        ida.solve_to(t_out).map_err(|source| DynamicsError::Ida {
-            t: match &source {
-                IdaError::Ida { t, .. } => *t,
-                _ => t_now,
-            },
-            source,
-        })?;
+        let t_prev = t_out - settings.frame_interval;
+        let subsamples = if prev_force.is_some() {
+            THRUST_SUBSAMPLES
+        } else {
+            1
+        };
+        let mut impulse = [0.0, 0.0];
+        for q in 1..=subsamples {
+            let t_q = if q == subsamples {
+                t_out
+            } else {
+                t_prev + settings.frame_interval * q as f64 / subsamples as f64
+            };
+            let t_now = ida.t();
+            ida.solve_to(t_q).map_err(|source| DynamicsError::Ida {
+                t: match &source {
+                    IdaError::Ida { t, .. } => *t,
+                    _ => t_now,
+                },
+                source,
+            })?;
+            if let Some(f0) = prev_force {
+                let f1 = ida.problem().model.frame_force(ida.y()).unwrap_or(f0);
+                let dt = settings.frame_interval / subsamples as f64;
+                impulse[0] += 0.5 * dt * (f0[0] + f1[0]);
+                impulse[1] += 0.5 * dt * (f0[1] + f1[1]);
+                prev_force = Some(f1);
+            }
+        }
         let (y, yp) = (ida.y().to_vec(), ida.yp().to_vec());
-        let rec = snapshot(&mut ida.problem_mut().model, t_out, &y, &yp, field(t_out));
+        let mut rec = snapshot(&mut ida.problem_mut().model, t_out, &y, &yp, field(t_out));
+        if prev_force.is_some() {
+            rec.frame_impulse = Some(impulse);
+        }
         on_frame(&rec)?;
         if settings.progress
             && start.elapsed().as_secs_f64() > 1.0

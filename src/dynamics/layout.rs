@@ -1,13 +1,19 @@
 //! Where each unknown and each equation of the rod DAE lives in the vectors y, y', r.
 //!
-//! Blocks of 7 per segment, in order: the optional frame reactions R_0 (2), then for k = 0..N-1
-//! `[x_k, z_k, vx_k, vz_k, theta_k, nx_k, nz_k]`, then `[x_N, z_N, vx_N, vz_N]`, then the optional
-//! R_N (2). Equations share the slots so that the Jacobian is banded:
+//! Without inertia, blocks of 7 per segment, in order: the optional frame reactions R_0 (2), then
+//! for k = 0..N-1 `[x_k, z_k, vx_k, vz_k, theta_k, nx_k, nz_k]`, then `[x_N, z_N, vx_N, vz_N]`,
+//! then the optional R_N (2). With rod inertia every node also carries its acceleration
+//! `[ax_k, az_k]` (after `vz_k`) and every segment its angular rate `omega_k` (after `theta_k`):
+//! blocks of 10 and a tail of 6. Equations share the slots so that the Jacobian is banded
+//! (except for a free frame, whose force balance couples both ends):
 //! - slot x_k, z_k: kinematics r_k - r_{k-1} - h t_{k-1} (k >= 1), or r_0' - v_0 (k = 0);
-//! - slot vx_k, vz_k: velocity kinematics (k >= 1), or node 0's force balance (k = 0);
-//! - slot theta_k: moment balance of segment k;
+//! - slot vx_k, vz_k: velocity kinematics (k >= 1); for k = 0 node 0's force balance, or with
+//!   inertia v_0' - a_0;
+//! - slot ax_k, az_k (inertia): acceleration kinematics (k >= 1), node 0's force balance (k = 0);
+//! - slot theta_k: moment balance of segment k, or with inertia theta_k' - omega_k;
+//! - slot omega_k (inertia): moment balance of segment k;
 //! - slot nx_k, nz_k: force balance of node k + 1;
-//! - slots R_0, R_N: the frame constraints on v_0 and v_N.
+//! - slots R_0, R_N: the frame constraints.
 
 /// Index map of the rod DAE.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -16,6 +22,8 @@ pub struct Layout {
     pub segments: usize,
     /// Whether R_0 and R_N are unknowns.
     pub reactions: bool,
+    /// Whether node accelerations and segment angular rates are unknowns (rod inertia).
+    pub inertia: bool,
 }
 
 impl Layout {
@@ -26,12 +34,29 @@ impl Layout {
             0
         }
     }
+    fn block(&self) -> usize {
+        if self.inertia {
+            10
+        } else {
+            7
+        }
+    }
+    fn tail(&self) -> usize {
+        if self.inertia {
+            6
+        } else {
+            4
+        }
+    }
     /// Total number of unknowns.
     pub fn size(&self) -> usize {
-        self.base() + 7 * self.segments + 4 + if self.reactions { 2 } else { 0 }
+        self.base()
+            + self.block() * self.segments
+            + self.tail()
+            + if self.reactions { 2 } else { 0 }
     }
     pub fn x(&self, k: usize) -> usize {
-        self.base() + 7 * k
+        self.base() + self.block() * k
     }
     pub fn z(&self, k: usize) -> usize {
         self.x(k) + 1
@@ -42,14 +67,24 @@ impl Layout {
     pub fn vz(&self, k: usize) -> usize {
         self.x(k) + 3
     }
+    /// Acceleration of node k (x; z is the next index). Only with inertia.
+    pub fn ax(&self, k: usize) -> usize {
+        debug_assert!(self.inertia);
+        self.x(k) + 4
+    }
     pub fn theta(&self, j: usize) -> usize {
-        self.x(j) + 4
+        self.x(j) + if self.inertia { 6 } else { 4 }
+    }
+    /// Angular rate of segment j. Only with inertia.
+    pub fn omega(&self, j: usize) -> usize {
+        debug_assert!(self.inertia);
+        self.x(j) + 7
     }
     pub fn nx(&self, j: usize) -> usize {
-        self.x(j) + 5
+        self.x(j) + if self.inertia { 8 } else { 5 }
     }
     pub fn nz(&self, j: usize) -> usize {
-        self.x(j) + 6
+        self.nx(j) + 1
     }
     /// R_0 (x component; z is the next index). Only with reactions.
     pub fn r0(&self) -> usize {
@@ -57,23 +92,42 @@ impl Layout {
     }
     /// R_N (x component; z is the next index). Only with reactions.
     pub fn rn(&self) -> usize {
-        self.base() + 7 * self.segments + 4
+        self.base() + self.block() * self.segments + self.tail()
     }
     /// Row of node k's force balance, component c (0 = x, 1 = z).
     pub fn force_row(&self, k: usize, c: usize) -> usize {
         if k == 0 {
-            self.vx(0) + c
+            if self.inertia {
+                self.ax(0) + c
+            } else {
+                self.vx(0) + c
+            }
         } else {
             self.nx(k - 1) + c
         }
     }
-    /// Which unknowns are differential (r_0 and the theta_j).
+    /// Row of segment j's moment balance.
+    pub fn moment_row(&self, j: usize) -> usize {
+        if self.inertia {
+            self.omega(j)
+        } else {
+            self.theta(j)
+        }
+    }
+    /// Which unknowns are differential: r_0 and the theta_j, and with inertia v_0 and omega_j.
     pub fn differential(&self) -> Vec<bool> {
         let mut d = vec![false; self.size()];
         d[self.x(0)] = true;
         d[self.z(0)] = true;
         for j in 0..self.segments {
             d[self.theta(j)] = true;
+        }
+        if self.inertia {
+            d[self.vx(0)] = true;
+            d[self.vz(0)] = true;
+            for j in 0..self.segments {
+                d[self.omega(j)] = true;
+            }
         }
         d
     }
@@ -85,10 +139,11 @@ mod tests {
 
     #[test]
     fn every_slot_is_used_once() {
-        for reactions in [false, true] {
+        for (reactions, inertia) in [(false, false), (true, false), (false, true), (true, true)] {
             let l = Layout {
                 segments: 5,
                 reactions,
+                inertia,
             };
             let mut seen = vec![0; l.size()];
             for k in 0..=5 {
@@ -97,7 +152,16 @@ mod tests {
                 seen[l.vx(k)] += 1;
                 seen[l.vz(k)] += 1;
             }
+            if inertia {
+                for k in 0..=5 {
+                    seen[l.ax(k)] += 1;
+                    seen[l.ax(k) + 1] += 1;
+                }
+            }
             for j in 0..5 {
+                if inertia {
+                    seen[l.omega(j)] += 1;
+                }
                 seen[l.theta(j)] += 1;
                 seen[l.nx(j)] += 1;
                 seen[l.nz(j)] += 1;

@@ -56,6 +56,33 @@
 //!   initial buckled state) from drifting; R_0, R_N are the frame's reactions, and the thrust the
 //!   frame feels is -(R_0 + R_N).
 //!
+//! - free frame (`[boundary] frame = "free"`, seed Fig. 12): the frame translates with the
+//!   sheet, its orientation held; its velocity is v_0 (node 0 is glued to it) and its drag that
+//!   of a rigid slender body, -C v_0 with C = diag(xi_t L_f, xi_n L_f) from RFT for the frame's
+//!   length L_f and radius a_f. Rows: -C v_0 - R_0 - R_N = 0 (the frame's force balance) and
+//!   (v_N - v_0) + k_b (r_N - r_0 - (span, 0)) = 0. Its force balance couples both ends, so
+//!   IDA uses the dense solver. Check (`tests/dynamics_frame.rs`): as C grows, C V tends to
+//!   the held frame's thrust.
+//!
+//! # Rod inertia (`[solver] inertia = true`, `[sheet] density`)
+//! Node masses m_k = rho A h_k lumped on the dual cells; the node force balance gains -m_k a_k.
+//! Written with velocity-level kinematics only, the internal forces would be Lagrange
+//! multipliers of an index-2 constraint; the acceleration level keeps the DAE index 1:
+//!
+//! ```text
+//!   v_0' - a_0 = 0,  theta_j' - omega_j = 0                        (differential: v_0, omega_j)
+//!   v_{k+1} - v_k - h omega_k n(theta_k) = 0                       (velocity kinematics)
+//!   a_{k+1} - a_k - h (omega_k' n(theta_k) - omega_k^2 t(theta_k)) = 0   (its time derivative)
+//!   F_k + n_k - n_{k-1} (+ R_k) - m_k a_k = 0
+//! ```
+//!
+//! Frame rows move to the acceleration level too (a_0 + 2 k_b v_0 + k_b^2 r_0 = 0 and
+//! a_N + 2 k_b v_N + k_b^2 (r_N - P_N) = 0 on a held frame; relative to node 0 on a free one).
+//! The segments' rotational inertia rho I omega' (I = W T^3 / 12) is neglected against the
+//! translational one: their ratio is T^2 / (12 h^2). Checks (`tests/dynamics_inertia.rs`): a
+//! stiff uniformly magnetized rod in a constant field rings as the damped rigid rotor
+//! I theta'' + c theta' = A M B L sin(alpha - theta); a very light sheet swims as the massless.
+//!
 //! The model is assembled from terms ([`terms`]): each nodal force and each segment couple is a
 //! [`terms::NodalForce`] / [`terms::SegmentCouple`] with its own analytic derivatives; a scene
 //! includes only the terms its physics needs.

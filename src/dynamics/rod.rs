@@ -89,6 +89,8 @@ pub struct RodModel {
     pub couples: Vec<Box<dyn SegmentCouple>>,
     pub boundary: Boundary,
     pub layout: Layout,
+    /// Lumped node masses rho A h_k, kg (rod inertia); None in Stokes flow without inertia.
+    pub node_mass: Option<Vec<f64>>,
     state: RodState,
     fx: Vec<f64>,
     fz: Vec<f64>,
@@ -120,6 +122,7 @@ impl RodModel {
         let layout = Layout {
             segments,
             reactions: boundary.has_reactions(),
+            inertia: false,
         };
         RodModel {
             length,
@@ -129,11 +132,27 @@ impl RodModel {
             couples: Vec::new(),
             boundary,
             layout,
+            node_mass: None,
             state: RodState::new(segments, length / segments as f64),
             fx: vec![0.0; segments + 1],
             fz: vec![0.0; segments + 1],
             tau: vec![0.0; segments],
         }
+    }
+
+    /// The same rod held differently (the layout follows).
+    pub fn with_boundary(mut self, boundary: Boundary) -> RodModel {
+        self.boundary = boundary;
+        self.layout.reactions = boundary.has_reactions();
+        self
+    }
+
+    /// Adds rod inertia with mass per length `rho A` (kg/m), or removes it with None: node masses
+    /// rho A h_k lumped on the dual cells, so the node force balance gains -m_k a_k.
+    pub fn with_inertia(mut self, mass_per_length: Option<f64>) -> RodModel {
+        self.node_mass = mass_per_length.map(|m| self.state.weight.iter().map(|w| m * w).collect());
+        self.layout.inertia = self.node_mass.is_some();
+        self
     }
 
     pub fn with_force(mut self, term: Box<dyn NodalForce>) -> RodModel {
@@ -187,7 +206,12 @@ impl RodModel {
         }
         for j in 0..l.segments {
             st.theta[j] = y[l.theta(j)];
-            st.theta_dot[j] = yp[l.theta(j)];
+            // The segment's angular rate: its own unknown with inertia, theta' without.
+            st.theta_dot[j] = if l.inertia {
+                y[l.omega(j)]
+            } else {
+                yp[l.theta(j)]
+            };
             st.nx[j] = y[l.nx(j)];
             st.nz[j] = y[l.nz(j)];
         }
@@ -250,6 +274,26 @@ impl RodModel {
             r[l.vx(k)] = st.vx[k] - st.vx[j] + h * st.theta_dot[j] * sn;
             r[l.vz(k)] = st.vz[k] - st.vz[j] - h * st.theta_dot[j] * cs;
         }
+        if let Some(mass) = &self.node_mass {
+            // a_0 = v_0', theta_j' = omega_j, and the time derivative of the velocity
+            // kinematics: a_{k} - a_{k-1} - h (omega_j' n(theta_j) - omega_j^2 t(theta_j)) = 0.
+            r[l.vx(0)] = yp[l.vx(0)] - y[l.ax(0)];
+            r[l.vz(0)] = yp[l.vz(0)] - y[l.ax(0) + 1];
+            for j in 0..n {
+                let w = st.theta_dot[j];
+                let wp = yp[l.omega(j)];
+                let (sn, cs) = st.theta[j].sin_cos();
+                r[l.theta(j)] = yp[l.theta(j)] - w;
+                r[l.ax(j + 1)] = y[l.ax(j + 1)] - y[l.ax(j)] + h * (wp * sn + w * w * cs);
+                r[l.ax(j + 1) + 1] =
+                    y[l.ax(j + 1) + 1] - y[l.ax(j) + 1] - h * (wp * cs - w * w * sn);
+            }
+            for k in 0..=n {
+                self.fx[k] -= mass[k] * y[l.ax(k)];
+                self.fz[k] -= mass[k] * y[l.ax(k) + 1];
+            }
+        }
+        let st = &self.state;
         // Node force balance.
         for k in 0..=n {
             let mut bx = self.fx[k];
@@ -277,20 +321,54 @@ impl RodModel {
             let m1 = self.moment(j + 1).0;
             let m0 = self.moment(j).0;
             let st = &self.state;
-            r[l.theta(j)] = m1 - m0 + h * (cs * st.nz[j] - sn * st.nx[j]) + h * self.tau[j];
+            r[l.moment_row(j)] = m1 - m0 + h * (cs * st.nz[j] - sn * st.nx[j]) + h * self.tau[j];
         }
-        // Frame constraints.
-        if let Boundary::FixedFrame {
-            span,
-            stabilization_rate: kb,
-            ..
-        } = self.boundary
-        {
-            let st = &self.state;
-            r[l.r0()] = st.vx[0];
-            r[l.r0() + 1] = st.vz[0];
-            r[l.rn()] = st.vx[n] - kb * (span - st.x[n]);
-            r[l.rn() + 1] = st.vz[n] - kb * (0.0 - st.z[n]);
+        self.frame_residual(y, r);
+    }
+
+    /// The frame rows (see [`crate::dynamics::boundary`]). With P_N = (span, 0) the far
+    /// attachment point (plus r_0 on a free frame), e = r_N - P_N its drift, and k_b the
+    /// stabilization rate:
+    /// - held frame: v_0 = 0 and v_N + k_b e = 0; with inertia (acceleration level)
+    ///   a_0 + 2 k_b v_0 + k_b^2 r_0 = 0 and a_N + 2 k_b v_N + k_b^2 e = 0;
+    /// - free frame: the frame's force balance -C v_0 - R_0 - R_N = 0 (its velocity is v_0;
+    ///   C = diag(c_x, c_z)) and (v_N - v_0) + k_b e = 0; with inertia
+    ///   (a_N - a_0) + 2 k_b (v_N - v_0) + k_b^2 e = 0.
+    fn frame_residual(&self, y: &[f64], r: &mut [f64]) {
+        let Some((_, span, kb)) = self.boundary.frame() else {
+            return;
+        };
+        let l = self.layout;
+        let n = l.segments;
+        let st = &self.state;
+        let free = matches!(self.boundary, Boundary::FreeFrame { .. });
+        let (ox, oz, ux, uz) = if free {
+            (st.x[0], st.z[0], st.vx[0], st.vz[0])
+        } else {
+            (0.0, 0.0, 0.0, 0.0)
+        };
+        let e = [st.x[n] - ox - span, st.z[n] - oz];
+        let dv = [st.vx[n] - ux, st.vz[n] - uz];
+        if let Boundary::FreeFrame { resistance, .. } = self.boundary {
+            r[l.r0()] = -resistance[0] * st.vx[0] - y[l.r0()] - y[l.rn()];
+            r[l.r0() + 1] = -resistance[1] * st.vz[0] - y[l.r0() + 1] - y[l.rn() + 1];
+        }
+        if l.inertia {
+            let (a0x, a0z) = (y[l.ax(0)], y[l.ax(0) + 1]);
+            if !free {
+                r[l.r0()] = a0x + 2.0 * kb * st.vx[0] + kb * kb * st.x[0];
+                r[l.r0() + 1] = a0z + 2.0 * kb * st.vz[0] + kb * kb * st.z[0];
+            }
+            let (bx, bz) = if free { (a0x, a0z) } else { (0.0, 0.0) };
+            r[l.rn()] = y[l.ax(n)] - bx + 2.0 * kb * dv[0] + kb * kb * e[0];
+            r[l.rn() + 1] = y[l.ax(n) + 1] - bz + 2.0 * kb * dv[1] + kb * kb * e[1];
+        } else {
+            if !free {
+                r[l.r0()] = st.vx[0];
+                r[l.r0() + 1] = st.vz[0];
+            }
+            r[l.rn()] = dv[0] + kb * e[0];
+            r[l.rn() + 1] = dv[1] + kb * e[1];
         }
     }
 
@@ -312,10 +390,20 @@ impl RodModel {
         add(l.x(0), l.vx(0), -1.0);
         add(l.z(0), l.z(0), cj);
         add(l.z(0), l.vz(0), -1.0);
+        // Column of segment j's rate and its factor: omega_j (1) with inertia, theta_j' (cj)
+        // without.
+        let rate = |j: usize| {
+            if l.inertia {
+                (l.omega(j), 1.0)
+            } else {
+                (l.theta(j), cj)
+            }
+        };
         for k in 1..=n {
             let j = k - 1;
             let (sn, cs) = st.theta[j].sin_cos();
             let td = st.theta_dot[j];
+            let (rc, rf) = rate(j);
             add(l.x(k), l.x(k), 1.0);
             add(l.x(k), l.x(j), -1.0);
             add(l.x(k), l.theta(j), h * sn);
@@ -324,10 +412,38 @@ impl RodModel {
             add(l.z(k), l.theta(j), -h * cs);
             add(l.vx(k), l.vx(k), 1.0);
             add(l.vx(k), l.vx(j), -1.0);
-            add(l.vx(k), l.theta(j), h * td * cs + cj * h * sn);
+            add(l.vx(k), l.theta(j), h * td * cs);
+            add(l.vx(k), rc, rf * h * sn);
             add(l.vz(k), l.vz(k), 1.0);
             add(l.vz(k), l.vz(j), -1.0);
-            add(l.vz(k), l.theta(j), h * td * sn - cj * h * cs);
+            add(l.vz(k), l.theta(j), h * td * sn);
+            add(l.vz(k), rc, -rf * h * cs);
+        }
+        if let Some(mass) = &self.node_mass {
+            add(l.vx(0), l.vx(0), cj);
+            add(l.vx(0), l.ax(0), -1.0);
+            add(l.vz(0), l.vz(0), cj);
+            add(l.vz(0), l.ax(0) + 1, -1.0);
+            for j in 0..n {
+                let (sn, cs) = st.theta[j].sin_cos();
+                let w = st.theta_dot[j];
+                let wp = yp[l.omega(j)];
+                add(l.theta(j), l.theta(j), cj);
+                add(l.theta(j), l.omega(j), -1.0);
+                let (ax, az) = (l.ax(j + 1), l.ax(j + 1) + 1);
+                add(ax, ax, 1.0);
+                add(ax, l.ax(j), -1.0);
+                add(ax, l.omega(j), h * (cj * sn + 2.0 * w * cs));
+                add(ax, l.theta(j), h * (wp * cs - w * w * sn));
+                add(az, az, 1.0);
+                add(az, l.ax(j) + 1, -1.0);
+                add(az, l.omega(j), -h * (cj * cs - 2.0 * w * sn));
+                add(az, l.theta(j), h * (wp * sn + w * w * cs));
+            }
+            for k in 0..=n {
+                add(l.force_row(k, 0), l.ax(k), -mass[k]);
+                add(l.force_row(k, 1), l.ax(k) + 1, -mass[k]);
+            }
         }
         for k in 0..=n {
             for c in 0..2 {
@@ -360,7 +476,7 @@ impl RodModel {
             term.add_derivatives(t, &self.state.theta, &mut self.tau);
         }
         for j in 0..n {
-            let row = l.theta(j);
+            let row = l.moment_row(j);
             let st = &self.state;
             let (sn, cs) = st.theta[j].sin_cos();
             add(
@@ -377,17 +493,52 @@ impl RodModel {
                 add(row, l.theta(i), -c);
             }
         }
-        if let Boundary::FixedFrame {
-            stabilization_rate: kb,
-            ..
-        } = self.boundary
-        {
-            add(l.r0(), l.vx(0), 1.0);
-            add(l.r0() + 1, l.vz(0), 1.0);
-            add(l.rn(), l.vx(n), 1.0);
-            add(l.rn(), l.x(n), kb);
-            add(l.rn() + 1, l.vz(n), 1.0);
-            add(l.rn() + 1, l.z(n), kb);
+        self.frame_jacobian(add);
+    }
+
+    /// Derivatives of [`Self::frame_residual`].
+    fn frame_jacobian(&self, add: &mut impl FnMut(usize, usize, f64)) {
+        let Some((_, _, kb)) = self.boundary.frame() else {
+            return;
+        };
+        let l = self.layout;
+        let n = l.segments;
+        let free = matches!(self.boundary, Boundary::FreeFrame { .. });
+        if let Boundary::FreeFrame { resistance, .. } = self.boundary {
+            for c in 0..2 {
+                add(l.r0() + c, l.vx(0) + c, -resistance[c]);
+                add(l.r0() + c, l.r0() + c, -1.0);
+                add(l.r0() + c, l.rn() + c, -1.0);
+            }
+        }
+        for c in 0..2 {
+            let (xn, vn, rn) = (l.x(n) + c, l.vx(n) + c, l.rn() + c);
+            let (x0, v0, r0) = (l.x(0) + c, l.vx(0) + c, l.r0() + c);
+            if l.inertia {
+                if !free {
+                    add(r0, l.ax(0) + c, 1.0);
+                    add(r0, v0, 2.0 * kb);
+                    add(r0, x0, kb * kb);
+                }
+                add(rn, l.ax(n) + c, 1.0);
+                add(rn, vn, 2.0 * kb);
+                add(rn, xn, kb * kb);
+                if free {
+                    add(rn, l.ax(0) + c, -1.0);
+                    add(rn, v0, -2.0 * kb);
+                    add(rn, x0, -kb * kb);
+                }
+            } else {
+                if !free {
+                    add(r0, v0, 1.0);
+                }
+                add(rn, vn, 1.0);
+                add(rn, xn, kb);
+                if free {
+                    add(rn, v0, -1.0);
+                    add(rn, x0, -kb);
+                }
+            }
         }
     }
 
@@ -479,10 +630,11 @@ impl RodModel {
         r.iter().all(|v| v.is_finite()).then_some((y, yp))
     }
 
-    /// Force the sheet exerts on a fixed frame, -(R_0 + R_N), N (None without a frame).
+    /// Force the sheet exerts on a held frame, -(R_0 + R_N), N: the thrust (None without a frame
+    /// and on a free frame, where it only balances the frame's own drag).
     pub fn frame_force(&self, y: &[f64]) -> Option<[f64; 2]> {
         let l = self.layout;
-        l.reactions
+        matches!(self.boundary, Boundary::FixedFrame { .. })
             .then(|| [-(y[l.r0()] + y[l.rn()]), -(y[l.r0() + 1] + y[l.rn() + 1])])
     }
 }
@@ -587,6 +739,64 @@ mod tests {
                 },
                 false,
             ));
+        }
+    }
+
+    fn free_frame(ends: EndKind) -> Boundary {
+        Boundary::FreeFrame {
+            ends,
+            span: 4e-3,
+            stabilization_rate: 100.0,
+            resistance: [2e-5, 3e-5],
+        }
+    }
+
+    #[test]
+    fn jacobian_matches_finite_differences_free_frame() {
+        for ends in [EndKind::Clamped, EndKind::Pinned] {
+            check_jacobian(model(free_frame(ends), false));
+        }
+    }
+
+    #[test]
+    fn jacobian_matches_finite_differences_with_inertia() {
+        // rho A of the Table 1 sheet (~1.8e3 kg/m^3 x 1.5 mm x 0.1 mm), on every boundary.
+        let rho_a = 2.7e-4;
+        check_jacobian(model(Boundary::Free, true).with_inertia(Some(rho_a)));
+        check_jacobian(model(Boundary::Free, false).with_inertia(Some(rho_a)));
+        for ends in [EndKind::Clamped, EndKind::Pinned] {
+            let held = Boundary::FixedFrame {
+                ends,
+                span: 4e-3,
+                stabilization_rate: 100.0,
+            };
+            check_jacobian(model(held, false).with_inertia(Some(rho_a)));
+            check_jacobian(model(free_frame(ends), false).with_inertia(Some(rho_a)));
+        }
+    }
+
+    /// Every equation row is written exactly once by the residual: a row left out would keep
+    /// the sentinel, a row written twice is caught by the slot map of the layout test.
+    #[test]
+    fn residual_writes_every_row() {
+        for inertia in [None, Some(2.7e-4)] {
+            for b in [
+                Boundary::Free,
+                free_frame(EndKind::Clamped),
+                Boundary::FixedFrame {
+                    ends: EndKind::Pinned,
+                    span: 4e-3,
+                    stabilization_rate: 100.0,
+                },
+            ] {
+                let mut m = model(b, true).with_inertia(inertia);
+                let size = m.size();
+                let y = vec![0.01; size];
+                let yp = vec![0.02; size];
+                let mut r = vec![f64::NAN; size];
+                m.residual(0.0, &y, &yp, &mut r);
+                assert!(r.iter().all(|v| v.is_finite()), "{b:?} {inertia:?}: {r:?}");
+            }
         }
     }
 

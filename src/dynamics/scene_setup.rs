@@ -5,7 +5,10 @@
 //! - `[fluid] model = "rft"`: xi_t, xi_n from mu = rho nu, L and the effective radius
 //!   (`effective_radius`, default W/4); `drag_normal` / `drag_tangential` (Pa*s) override them.
 //! - `[boundary] kind = "free"`: free swimmer; `"pinned"`/`"clamped"` with `frame_span` (default
-//!   L) and `frame = "fixed"`: sheet on a frame held still.
+//!   L) and `frame = "fixed"`: sheet on a frame held still; `frame = "free"`: the frame swims
+//!   with the sheet, its drag from `frame_length` (default the span) and `frame_radius`
+//!   (default W/4) by RFT for a rigid rod.
+//! - `[solver] inertia = true` with `[sheet] density`: rod inertia, mass per length rho W T.
 //! - `[field]`: the statics' [`FieldProgram`] (rotating either sense or constant, steering field
 //!   along +x, optional ramp). The time unit of `[solver] periods` is 1/f for a rotating field;
 //!   for a constant field it is the relaxation time of the lowest free-free bending mode,
@@ -43,11 +46,23 @@ pub enum SceneSetupError {
         #[source]
         source: RftError,
     },
+    #[error("{origin}: [boundary] frame_length / frame_radius (the free frame's drag): {source}")]
+    FrameDrag {
+        origin: String,
+        #[source]
+        source: RftError,
+    },
     #[error("{origin}: [boundary] frame_span = {span} m must be in (0, length = {length} m]")]
     Span {
         origin: String,
         span: f64,
         length: f64,
+    },
+    #[error("{origin}: missing key `{key}`: {why}")]
+    MissingKey {
+        origin: String,
+        key: &'static str,
+        why: &'static str,
     },
     #[error("{origin}: {what} is not implemented in the dynamics")]
     Unsupported { origin: String, what: String },
@@ -69,12 +84,18 @@ pub fn setup_from_scene(scene: &Scene) -> Result<(DynamicsSetup, Vec<String>), S
             MagnetizationProfile::Uniform => None,
         },
     };
-    if scene.solver.inertia {
-        return Err(SceneSetupError::Unsupported {
-            origin,
-            what: "[solver] inertia = true (rod inertia)".into(),
-        });
-    }
+    let mass_per_length = if scene.solver.inertia {
+        let Some(rho) = sh.density else {
+            return Err(SceneSetupError::MissingKey {
+                origin,
+                key: "sheet.density",
+                why: "[solver] inertia = true needs the sheet's density",
+            });
+        };
+        Some(rho * sh.width * sh.thickness)
+    } else {
+        None
+    };
     let fl = &scene.fluid;
     match fl.model {
         FluidModel::Rft => {}
@@ -127,12 +148,6 @@ pub fn setup_from_scene(scene: &Scene) -> Result<(DynamicsSetup, Vec<String>), S
     let boundary = match scene.boundary.kind {
         BoundaryKind::Free => Boundary::Free,
         kind @ (BoundaryKind::Pinned | BoundaryKind::Clamped) => {
-            if scene.boundary.frame == FrameMotion::Free {
-                return Err(SceneSetupError::Unsupported {
-                    origin,
-                    what: "[boundary] frame = \"free\" (a frame swimming with the sheet)".into(),
-                });
-            }
             let span = scene.boundary.frame_span.unwrap_or(sh.length);
             if !(span > 0.0 && span <= sh.length) {
                 return Err(SceneSetupError::Span {
@@ -141,14 +156,39 @@ pub fn setup_from_scene(scene: &Scene) -> Result<(DynamicsSetup, Vec<String>), S
                     length: sh.length,
                 });
             }
-            Boundary::FixedFrame {
-                ends: if kind == BoundaryKind::Pinned {
-                    EndKind::Pinned
-                } else {
-                    EndKind::Clamped
+            let ends = if kind == BoundaryKind::Pinned {
+                EndKind::Pinned
+            } else {
+                EndKind::Clamped
+            };
+            let stabilization_rate = 20.0 / period;
+            match scene.boundary.frame {
+                FrameMotion::Fixed => Boundary::FixedFrame {
+                    ends,
+                    span,
+                    stabilization_rate,
                 },
-                span,
-                stabilization_rate: 20.0 / period,
+                FrameMotion::Free => {
+                    // The frame's drag: a rigid slender body along x (RFT coefficients of a
+                    // rod of the frame's length and radius, times that length).
+                    let frame_length = scene.boundary.frame_length.unwrap_or(span);
+                    let frame_radius = scene
+                        .boundary
+                        .frame_radius
+                        .unwrap_or_else(|| RftDrag::ribbon_radius(sh.width));
+                    let fd = RftDrag::from_geometry(mu, frame_length, frame_radius).map_err(
+                        |source| SceneSetupError::FrameDrag {
+                            origin: origin.clone(),
+                            source,
+                        },
+                    )?;
+                    Boundary::FreeFrame {
+                        ends,
+                        span,
+                        stabilization_rate,
+                        resistance: [fd.xi_t * frame_length, fd.xi_n * frame_length],
+                    }
+                }
             }
         }
     };
@@ -167,6 +207,50 @@ pub fn setup_from_scene(scene: &Scene) -> Result<(DynamicsSetup, Vec<String>), S
         periods: scene.solver.periods,
         frames_per_period: scene.solver.frames_per_period,
         progress: true,
+        mass_per_length,
     };
     Ok((setup, warnings))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scene(extra: &str) -> Scene {
+        let text = format!(
+            "[sheet]\nlength = \"2.2 mm\"\nwidth = \"2.1 mm\"\nthickness = \"0.03 mm\"\n\
+             youngs_modulus = \"0.165 MPa\"\n[magnetization]\nmagnitude = \"45 kA/m\"\n\
+             [field]\nkind = \"rotating\"\nmagnitude = \"9 mT\"\nfrequency = \"40 Hz\"\n\
+             [environment]\nmedium = \"submerged\"\nviscosity = \"1 cSt\"\n[fluid]\nmodel = \"rft\"\n{extra}"
+        );
+        let table: toml::Table = text.parse().unwrap();
+        Scene::from_table(table, text, "t.toml").unwrap()
+    }
+
+    #[test]
+    fn inertia_without_density_names_the_key() {
+        let err = setup_from_scene(&scene("[solver]\ninertia = true\n"))
+            .err()
+            .expect("must fail");
+        let msg = err.to_string();
+        assert!(
+            msg.contains("t.toml") && msg.contains("sheet.density"),
+            "{msg}"
+        );
+    }
+
+    #[test]
+    fn free_frame_drag_is_rft_of_the_frame_rod() {
+        let (setup, _) = setup_from_scene(&scene(
+            "[boundary]\nkind = \"clamped\"\nframe_span = \"2.1 mm\"\nframe = \"free\"\n\
+             frame_length = \"2.2 mm\"\nframe_radius = \"0.1 mm\"\n[solver]\nlarge_deflection = true\n",
+        ))
+        .unwrap();
+        let Boundary::FreeFrame { resistance, .. } = setup.boundary else {
+            panic!("free frame expected");
+        };
+        let rod = RftDrag::from_geometry(1e-3, 2.2e-3, 1e-4).unwrap();
+        assert!((resistance[0] / (rod.xi_t * 2.2e-3) - 1.0).abs() < 1e-12);
+        assert!((resistance[1] / (rod.xi_n * 2.2e-3) - 1.0).abs() < 1e-12);
+    }
 }

@@ -79,6 +79,9 @@ pub struct DynamicsSetup {
     pub periods: f64,
     pub frames_per_period: usize,
     pub progress: bool,
+    /// Mass per length rho A of the sheet, kg/m, when rod inertia is on (None: Stokes flow
+    /// without inertia, the default).
+    pub mass_per_length: Option<f64>,
 }
 
 /// A finished dynamics run.
@@ -101,11 +104,11 @@ impl DynamicsSetup {
     pub fn build_model(&self) -> RodModel {
         let n = self.elements;
         let sh = &self.sheet;
-        let mut m = RodModel::new(n, sh.length, sh.bending_stiffness(), self.boundary).with_force(
-            Box::new(NodalRftDrag {
+        let mut m = RodModel::new(n, sh.length, sh.bending_stiffness(), self.boundary)
+            .with_inertia(self.mass_per_length)
+            .with_force(Box::new(NodalRftDrag {
                 drag: self.effective_drag(),
-            }),
-        );
+            }));
         let h = sh.length / n as f64;
         let field = self.field.clone();
         m = m.with_couple(Box::new(MagneticTorque {
@@ -143,8 +146,18 @@ impl DynamicsSetup {
         let n = self.elements;
         match self.boundary {
             Boundary::Free => Ok(([0.0, 0.0], vec![0.0; n])),
-            Boundary::FixedFrame { .. } => {
+            Boundary::FixedFrame { .. } | Boundary::FreeFrame { .. } => {
                 let mut model = self.build_model();
+                // The buckled state is the same whether the frame is held or free (no rates, no
+                // frame drag): solve it on the held frame, without inertia.
+                if let Some((ends, span, stabilization_rate)) = self.boundary.frame() {
+                    model = model.with_boundary(Boundary::FixedFrame {
+                        ends,
+                        span,
+                        stabilization_rate,
+                    });
+                }
+                model = model.with_inertia(None);
                 // No field while finding the buckled state.
                 model.couples.clear();
                 buckled_equilibrium(&mut model).map(|th| ([0.0, 0.0], th))
@@ -220,7 +233,7 @@ fn mode_amplitude(shape: &dyn Fn(f64) -> f64, n: usize, ratio: f64) -> f64 {
 
 /// Newton solve of the static elastica of a framed sheet (see the module doc).
 pub fn buckled_equilibrium(model: &mut RodModel) -> Result<Vec<f64>, DynamicsError> {
-    let Boundary::FixedFrame { ends, span, .. } = model.boundary else {
+    let Some((ends, span, _)) = model.boundary.frame() else {
         return Err(DynamicsError::Setup("buckling needs a frame".into()));
     };
     let n = model.segments();

@@ -169,6 +169,11 @@ pub struct BoundarySpec {
     /// Distance between the frame's attachment points, m (pinned/clamped). Default: length.
     pub frame_span: Option<f64>,
     pub frame: FrameMotion,
+    /// Free frame: length of the rigid slender body that models the frame's drag, m (default:
+    /// the span).
+    pub frame_length: Option<f64>,
+    /// Free frame: its effective radius, m (default: a quarter of the sheet width, as the sheet).
+    pub frame_radius: Option<f64>,
     /// Free sheets only: how the rigid rotation is fixed (an addition to the contract).
     pub orientation: Orientation,
 }
@@ -320,7 +325,17 @@ const KNOWN: &[(&str, &[&str])] = &[
             "meniscus",
         ],
     ),
-    ("boundary", &["kind", "frame_span", "frame", "orientation"]),
+    (
+        "boundary",
+        &[
+            "kind",
+            "frame_span",
+            "frame",
+            "frame_length",
+            "frame_radius",
+            "orientation",
+        ],
+    ),
     (
         "fluid",
         &[
@@ -654,6 +669,8 @@ impl Scene {
                     &[("fixed", FrameMotion::Fixed), ("free", FrameMotion::Free)],
                 )?
                 .unwrap_or(FrameMotion::Fixed),
+            frame_length: r.quantity("boundary.frame_length", D::Length, Positive)?,
+            frame_radius: r.quantity("boundary.frame_radius", D::Length, Positive)?,
             orientation: r
                 .choice(
                     "boundary.orientation",
@@ -751,9 +768,17 @@ impl Scene {
             ]);
         }
         if bkind == BoundaryKind::Free {
-            unused.extend(["boundary.frame_span", "boundary.frame"]);
+            unused.extend([
+                "boundary.frame_span",
+                "boundary.frame",
+                "boundary.frame_length",
+                "boundary.frame_radius",
+            ]);
         } else {
             unused.push("boundary.orientation");
+            if boundary.frame == FrameMotion::Fixed {
+                unused.extend(["boundary.frame_length", "boundary.frame_radius"]);
+            }
         }
         if kind == 0 {
             unused.extend(["field.frequency", "field.sense"]);
@@ -827,6 +852,8 @@ impl Scene {
             "fluid.mesh",
             "fluid.blob",
             "boundary.frame",
+            "boundary.frame_length",
+            "boundary.frame_radius",
             "solver.rtol",
             "solver.atol",
             "solver.periods",
@@ -873,6 +900,7 @@ impl Scene {
                             "meniscus": match e.meniscus { MeniscusLaw::SeedLinear => "seed-linear", MeniscusLaw::YoungLaplace => "young-laplace" }},
             "boundary": {"kind": format!("{:?}", b.kind).to_lowercase(), "frame_span_m": b.frame_span,
                          "frame": format!("{:?}", b.frame).to_lowercase(),
+                         "frame_length_m": b.frame_length, "frame_radius_m": b.frame_radius,
                          "orientation": match b.orientation { Orientation::TorqueBalance => "torque-balance", Orientation::Held => "held" }},
             "fluid": {"model": format!("{:?}", f.model).to_lowercase(), "drag_normal_pa_s": f.drag_normal,
                       "drag_tangential_pa_s": f.drag_tangential, "effective_radius_m": f.effective_radius,

@@ -51,6 +51,7 @@ pub fn floating(b: f64, f: f64, sense: f64, elements: usize) -> DynamicsSetup {
         periods: 4.0,
         frames_per_period: 20,
         progress: false,
+        mass_per_length: None,
     }
 }
 
