@@ -386,3 +386,29 @@ fn interrupted_run_resumes_from_its_partial_file() {
     assert!((tr - td).abs() < 1e-9 * td, "end times {tr} vs {td}");
     assert!(gap < 20.0 * rtol, "gap {gap:e}");
 }
+
+#[test]
+fn run_with_rod_inertia_is_refused() {
+    let _serial = serial();
+    let dir = tempfile::tempdir().unwrap();
+    let text = FLOATING
+        .replace("RTOL", "1e-6")
+        .replace("PERIODS", "1")
+        .replace(
+            "youngs_modulus = \"0.165 MPa\"",
+            "youngs_modulus = \"0.165 MPa\"\ndensity = \"1876 kg/m^3\"",
+        )
+        .replace(
+            "frames_per_period = 10",
+            "frames_per_period = 10\ninertia = true",
+        );
+    let scene = dir.path().join("inertia.toml");
+    std::fs::write(&scene, text).unwrap();
+    let a = dir.path().join("a.h5");
+    ok(&["run", s(&scene), "-o", s(&a)]);
+    let msg = failure(&["run", "--restart", s(&a), "-o", s(&dir.path().join("b.h5"))]);
+    assert!(
+        msg.contains("inertia") && msg.contains("velocities"),
+        "{msg}"
+    );
+}

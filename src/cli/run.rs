@@ -46,7 +46,7 @@ const RESTART_HELP: &str = "Restart (--restart FILE.h5 [SCENE]):
   program continues its phase (B is evaluated at t0, t0 + dt, ...); the run lasts the scene's
   [solver] periods more periods, to t0 + periods T. The scene is SCENE when given, otherwise the
   one stored in FILE (/provenance/scene_text); its element count and sheet length must match
-  FILE's. The new file records /provenance@restart_from (FILE) and @restart_time (t0); its
+  FILE's (a scene with rod inertia cannot restart: frames store no velocities). The new file records /provenance@restart_from (FILE) and @restart_time (t0); its
   frames start with t0 and its analysis covers the restarted part only. IDA starts a fresh step
   history, so the result equals an uninterrupted run to the integration tolerance (rtol), not
   bit for bit.";
@@ -128,8 +128,13 @@ pub fn run(args: Args) -> CliResult {
         Err(e) => {
             // Keep the frames so far under `<file>.partial` with the reason (inspect shows it;
             // `run --restart <file>.partial` continues from the last frame).
+            // A run that stopped before its first frame (a setup error) leaves nothing.
             if let Some(w) = writer {
-                if let Ok(p) = w.abandon(&e.to_string()) {
+                if w.frame_count() == 0 {
+                    let partial = w.partial_path().to_path_buf();
+                    drop(w);
+                    let _ = std::fs::remove_file(partial);
+                } else if let Ok(p) = w.abandon(&e.to_string()) {
                     eprintln!("frames so far kept in {}", p.display());
                 }
             }

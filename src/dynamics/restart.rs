@@ -18,6 +18,10 @@
 //! its winding), each next theta_j nearest theta_{j-1}. The rounding of the stored positions
 //! costs about eps |r| / h in the angles (1e-14 rad at 64 elements of a 5 mm sheet).
 //!
+//! With rod inertia (`[solver] inertia = true`) the velocities and angular rates are
+//! differential unknowns too; frames do not store them, so such a run cannot be restarted
+//! ([`crate::dynamics::setup::DynamicsSetup::run_from`] refuses it).
+//!
 //! The restart begins at the frame's time t0 (the field program keeps its phase: B(t) is evaluated
 //! at absolute times t0, t0 + dt, ...) and runs the scene's `[solver] periods` more periods. The
 //! scene defaults to the one stored in the file's `/provenance/scene_text`; its element count

@@ -79,6 +79,9 @@ pub struct DynamicsSetup {
     pub periods: f64,
     pub frames_per_period: usize,
     pub progress: bool,
+    /// Mass per length rho A of the sheet, kg/m, when rod inertia is on (None: Stokes flow
+    /// without inertia, the default).
+    pub mass_per_length: Option<f64>,
 }
 
 /// A given start of a run instead of [`DynamicsSetup::initial_shape`] at t = 0: the state a
@@ -113,11 +116,11 @@ impl DynamicsSetup {
     pub fn build_model(&self) -> RodModel {
         let n = self.elements;
         let sh = &self.sheet;
-        let mut m = RodModel::new(n, sh.length, sh.bending_stiffness(), self.boundary).with_force(
-            Box::new(NodalRftDrag {
+        let mut m = RodModel::new(n, sh.length, sh.bending_stiffness(), self.boundary)
+            .with_inertia(self.mass_per_length)
+            .with_force(Box::new(NodalRftDrag {
                 drag: self.effective_drag(),
-            }),
-        );
+            }));
         let h = sh.length / n as f64;
         let field = self.field.clone();
         m = m.with_couple(Box::new(MagneticTorque {
@@ -155,8 +158,18 @@ impl DynamicsSetup {
         let n = self.elements;
         match self.boundary {
             Boundary::Free => Ok(([0.0, 0.0], vec![0.0; n])),
-            Boundary::FixedFrame { .. } => {
+            Boundary::FixedFrame { .. } | Boundary::FreeFrame { .. } => {
                 let mut model = self.build_model();
+                // The buckled state is the same whether the frame is held or free (no rates, no
+                // frame drag): solve it on the held frame, without inertia.
+                if let Some((ends, span, stabilization_rate)) = self.boundary.frame() {
+                    model = model.with_boundary(Boundary::FixedFrame {
+                        ends,
+                        span,
+                        stabilization_rate,
+                    });
+                }
+                model = model.with_inertia(None);
                 // No field while finding the buckled state.
                 model.couples.clear();
                 buckled_equilibrium(&mut model).map(|th| ([0.0, 0.0], th))
@@ -189,7 +202,7 @@ impl DynamicsSetup {
                 self.elements, self.frames_per_period
             )));
         }
-        if let Boundary::FixedFrame { span, .. } = self.boundary {
+        if let Some((_, span, _)) = self.boundary.frame() {
             // r_N - r_0 = sum h t(theta_j) has length L only for the straight sheet: held at
             // span = L the inextensible sheet cannot move, and at the flat state the end
             // constraint's Jacobian loses rank (singular consistent initial conditions).
@@ -201,6 +214,13 @@ impl DynamicsSetup {
                     self.sheet.length
                 )));
             }
+        }
+        if start.is_some() && self.mass_per_length.is_some() {
+            return Err(DynamicsError::Setup(
+                "a restart of a run with rod inertia ([solver] inertia = true) would need the \
+                 node velocities and angular rates, which result frames do not store"
+                    .into(),
+            ));
         }
         let (t0, origin, theta0) = match start {
             Some(s) => (s.time, s.origin, s.theta.clone()),
@@ -265,7 +285,7 @@ fn mode_amplitude(shape: &dyn Fn(f64) -> f64, n: usize, ratio: f64) -> f64 {
 
 /// Newton solve of the static elastica of a framed sheet (see the module doc).
 pub fn buckled_equilibrium(model: &mut RodModel) -> Result<Vec<f64>, DynamicsError> {
-    let Boundary::FixedFrame { ends, span, .. } = model.boundary else {
+    let Some((ends, span, _)) = model.boundary.frame() else {
         return Err(DynamicsError::Setup("buckling needs a frame".into()));
     };
     let n = model.segments();
