@@ -8,8 +8,9 @@
 //! trajectory and differ by about their global integration errors, which IDA's local error test
 //! keeps at the order of rtol times the size of the state. The check is therefore two-sided in
 //! rtol: at rtol = 1e-6 and 1e-8 the final-frame difference, relative to the sheet length L, is
-//! below 20 rtol (the motion is damped -- overdamped Stokes dynamics forgets its start -- so the
-//! errors do not grow over the periods; measured 6.3e-7 and 2.1e-9 for the floating sheet, 5.9e-8
+//! below 20 rtol (the shape is damped -- overdamped Stokes dynamics forgets its start -- so its
+//! errors do not grow over the periods; the free sheet's position is a neutral mode whose error
+//! grows like rtol times the distance swum, 0.07 L in these 4 periods; measured 6.3e-7 and 2.1e-9 for the floating sheet, 5.9e-8
 //! and 2.6e-9 for the clamped one, printed with --nocapture), and it falls by at least a factor 10 when rtol falls by 100 (a restart
 //! from a wrong state or with a shifted field phase would leave an O(1)-rtol-independent gap).
 use std::path::{Path, PathBuf};
@@ -381,10 +382,46 @@ fn interrupted_run_resumes_from_its_partial_file() {
     .unwrap();
     let direct = dir.path().join("direct.h5");
     ok(&["run", s(&through), "-o", s(&direct)]);
-    let (gap, tr, td) = final_difference(&resumed, &direct, 4.59e-3);
-    println!("resumed after {k} frames (t = {tr} s): gap / L = {gap:.3e} (rtol {rtol:e})");
-    assert!((tr - td).abs() < 1e-9 * td, "end times {tr} vs {td}");
-    assert!(gap < 20.0 * rtol, "gap {gap:e}");
+    // Shape (positions relative to the centroid) and position (the centroid) apart: the shape is
+    // damped and keeps the rtol-level gap, but the position of a free swimmer is a neutral mode
+    // whose error grows like rtol times the distance swum -- and how far this run got before the
+    // signal depends on the machine (about 50 periods here, 0.9 L).
+    let last = |p: &Path| {
+        let f = ResultFile::open(p).unwrap();
+        let fr = f.frame(f.frame_count() - 1).unwrap();
+        let first = f.frame(0).unwrap();
+        (fr, magsheet::analysis::swim::centroid(&first.x, &first.z))
+    };
+    let ((fr, _), (fd, c0)) = (last(&resumed), last(&direct));
+    assert!(
+        (fr.time - fd.time).abs() < 1e-9 * fd.time,
+        "end times {} vs {}",
+        fr.time,
+        fd.time
+    );
+    let (cr, cd) = (
+        magsheet::analysis::swim::centroid(&fr.x, &fr.z),
+        magsheet::analysis::swim::centroid(&fd.x, &fd.z),
+    );
+    let length = 4.59e-3;
+    let shape_gap = (0..fr.x.len())
+        .map(|k| {
+            let dx = (fr.x[k] - cr[0]) - (fd.x[k] - cd[0]);
+            let dz = (fr.z[k] - cr[1]) - (fd.z[k] - cd[1]);
+            dx.abs().max(dz.abs())
+        })
+        .fold(0.0, f64::max)
+        / length;
+    let swum = (cd[0] - c0[0]).hypot(cd[1] - c0[1]);
+    let position_gap = (cr[0] - cd[0]).hypot(cr[1] - cd[1]) / length.max(swum);
+    println!(
+        "resumed after {k} frames (t = {} s, swum {:.2} L): shape gap / L = {shape_gap:.3e}, \
+         centroid gap / max(L, distance) = {position_gap:.3e} (rtol {rtol:e})",
+        fr.time,
+        swum / length
+    );
+    assert!(shape_gap < 20.0 * rtol, "shape gap {shape_gap:e}");
+    assert!(position_gap < 20.0 * rtol, "position gap {position_gap:e}");
 }
 
 #[test]
