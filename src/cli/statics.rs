@@ -89,6 +89,10 @@ pub fn run(args: Args) -> CliResult {
             eprintln!("note: key `{k}` is not used by a statics run");
         }
     }
+    if let Some(path) = &args.output {
+        // Refuse an existing output before the sweep, not after it.
+        magsheet::io::hdf5::ResultWriter::check_target(path, args.force)?;
+    }
     let sweep = StaticsProblem::new(&scene)?.sweep()?;
     if let Some(path) = &args.output {
         write_hdf5(path, &scene, &sweep, args.force)?;

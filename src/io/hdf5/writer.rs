@@ -73,14 +73,9 @@ pub struct ResultWriter {
 }
 
 impl ResultWriter {
-    /// Starts a result file for `final_path`, writing to `"<final>.partial"` (root attribute
-    /// `complete = false`). Refuses, without touching anything, when the final file or a stale
-    /// partial file exists and `force` is false.
-    pub fn create(
-        final_path: &Path,
-        kind: RunKind,
-        force: bool,
-    ) -> Result<ResultWriter, OutputError> {
+    /// Checks, before any work, that a result can be written to `final_path`: its directory
+    /// exists, and neither it nor its `.partial` exists unless `force`.
+    pub fn check_target(final_path: &Path, force: bool) -> Result<(), OutputError> {
         let partial = partial_path(final_path);
         if !force {
             for existing in [final_path, partial.as_path()] {
@@ -100,6 +95,19 @@ impl ResultWriter {
                 });
             }
         }
+        Ok(())
+    }
+
+    /// Starts a result file for `final_path`, writing to `"<final>.partial"` (root attribute
+    /// `complete = false`). Refuses, without touching anything, when the final file or a stale
+    /// partial file exists and `force` is false.
+    pub fn create(
+        final_path: &Path,
+        kind: RunKind,
+        force: bool,
+    ) -> Result<ResultWriter, OutputError> {
+        let partial = partial_path(final_path);
+        Self::check_target(final_path, force)?;
         let file = File::create(&partial).ctx(&partial, || "creating the file".into())?;
         let now = Instant::now();
         let writer = ResultWriter {
