@@ -49,7 +49,26 @@ enum Command {
     Convergence(cli::convergence::Args),
 }
 
+/// `magsheet ... | head` closes stdout early: Rust's print macros then panic with EPIPE. Exit
+/// quietly with the shell's SIGPIPE status instead of printing a panic message.
+fn quiet_broken_pipe() {
+    let default = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let msg = info
+            .payload()
+            .downcast_ref::<String>()
+            .map(String::as_str)
+            .or_else(|| info.payload().downcast_ref::<&str>().copied())
+            .unwrap_or("");
+        if msg.contains("failed printing to stdout") && msg.contains("Broken pipe") {
+            std::process::exit(141);
+        }
+        default(info);
+    }));
+}
+
 fn main() -> ExitCode {
+    quiet_broken_pipe();
     let cli = Cli::parse();
     let result = match cli.command {
         None => cli::run::run(cli::run::Args::default()),
