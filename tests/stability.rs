@@ -38,7 +38,7 @@ fn scene(base: &str, overrides: &[(&str, &str)]) -> Scene {
     Scene::from_table(table, text, &path.display().to_string()).unwrap()
 }
 
-/// `DynamicsSetup::run` with a step cap.
+/// `DynamicsSetup::run` (from the initial shape at t = 0) with a step cap.
 fn run_capped(setup: &DynamicsSetup) -> Result<DynamicsRun, DynamicsError> {
     let (origin, theta0) = setup.initial_shape()?;
     let model = setup.build_model();
@@ -56,6 +56,7 @@ fn run_capped(setup: &DynamicsSetup) -> Result<DynamicsRun, DynamicsError> {
     let field = setup.field.clone();
     let report = integrate(
         model,
+        0.0,
         origin,
         &theta0,
         &settings,

@@ -79,6 +79,21 @@ pub struct DynamicsSetup {
     pub periods: f64,
     pub frames_per_period: usize,
     pub progress: bool,
+    /// Mass per length rho A of the sheet, kg/m, when rod inertia is on (None: Stokes flow
+    /// without inertia, the default).
+    pub mass_per_length: Option<f64>,
+}
+
+/// A given start of a run instead of [`DynamicsSetup::initial_shape`] at t = 0: the state a
+/// restart continues from (see [`crate::dynamics::restart`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct InitialState {
+    /// Position of the reference node r_0 (the s = 0 end), m.
+    pub origin: [f64; 2],
+    /// Segment tangent angles theta_j, j = 0..N-1 (continuous, not wrapped), rad.
+    pub theta: Vec<f64>,
+    /// Start time t0, s: the field program is evaluated at absolute times t0, t0 + dt, ...
+    pub time: f64,
 }
 
 /// A finished dynamics run.
@@ -101,11 +116,11 @@ impl DynamicsSetup {
     pub fn build_model(&self) -> RodModel {
         let n = self.elements;
         let sh = &self.sheet;
-        let mut m = RodModel::new(n, sh.length, sh.bending_stiffness(), self.boundary).with_force(
-            Box::new(NodalRftDrag {
+        let mut m = RodModel::new(n, sh.length, sh.bending_stiffness(), self.boundary)
+            .with_inertia(self.mass_per_length)
+            .with_force(Box::new(NodalRftDrag {
                 drag: self.effective_drag(),
-            }),
-        );
+            }));
         let h = sh.length / n as f64;
         let field = self.field.clone();
         m = m.with_couple(Box::new(MagneticTorque {
@@ -143,8 +158,18 @@ impl DynamicsSetup {
         let n = self.elements;
         match self.boundary {
             Boundary::Free => Ok(([0.0, 0.0], vec![0.0; n])),
-            Boundary::FixedFrame { .. } => {
+            Boundary::FixedFrame { .. } | Boundary::FreeFrame { .. } => {
                 let mut model = self.build_model();
+                // The buckled state is the same whether the frame is held or free (no rates, no
+                // frame drag): solve it on the held frame, without inertia.
+                if let Some((ends, span, stabilization_rate)) = self.boundary.frame() {
+                    model = model.with_boundary(Boundary::FixedFrame {
+                        ends,
+                        span,
+                        stabilization_rate,
+                    });
+                }
+                model = model.with_inertia(None);
                 // No field while finding the buckled state.
                 model.couples.clear();
                 buckled_equilibrium(&mut model).map(|th| ([0.0, 0.0], th))
@@ -152,9 +177,22 @@ impl DynamicsSetup {
         }
     }
 
-    /// Integrates `periods` field periods, storing `frames_per_period` frames per period.
+    /// Integrates `periods` field periods from t = 0 and [`Self::initial_shape`], storing
+    /// `frames_per_period` frames per period.
     pub fn run(
         &self,
+        interrupted: &dyn Fn() -> bool,
+        on_frame: &mut dyn FnMut(&FrameRecord) -> Result<(), DynamicsError>,
+    ) -> Result<DynamicsRun, DynamicsError> {
+        self.run_from(None, interrupted, on_frame)
+    }
+
+    /// [`Self::run`] from a given state: `start = Some(s)` integrates `periods` field periods from
+    /// t = s.time (to s.time + periods T) starting from (s.origin, s.theta) instead of the
+    /// initial shape; `None` is [`Self::run`].
+    pub fn run_from(
+        &self,
+        start: Option<&InitialState>,
         interrupted: &dyn Fn() -> bool,
         on_frame: &mut dyn FnMut(&FrameRecord) -> Result<(), DynamicsError>,
     ) -> Result<DynamicsRun, DynamicsError> {
@@ -164,13 +202,39 @@ impl DynamicsSetup {
                 self.elements, self.frames_per_period
             )));
         }
-        let (origin, theta0) = self.initial_shape()?;
+        if let Some((_, span, _)) = self.boundary.frame() {
+            // r_N - r_0 = sum h t(theta_j) has length L only for the straight sheet: held at
+            // span = L the inextensible sheet cannot move, and at the flat state the end
+            // constraint's Jacobian loses rank (singular consistent initial conditions).
+            if span >= self.sheet.length * (1.0 - 1e-12) {
+                return Err(DynamicsError::Setup(format!(
+                    "frame span {span:e} m equals the sheet length {:e} m: an inextensible sheet \
+                     held at its own length cannot move; use a span shorter than the length (the \
+                     sheet then starts buckled)",
+                    self.sheet.length
+                )));
+            }
+        }
+        if start.is_some() && self.mass_per_length.is_some() {
+            return Err(DynamicsError::Setup(
+                "a restart of a run with rod inertia ([solver] inertia = true) would need the \
+                 node velocities and angular rates, which result frames do not store"
+                    .into(),
+            ));
+        }
+        let (t0, origin, theta0) = match start {
+            Some(s) => (s.time, s.origin, s.theta.clone()),
+            None => {
+                let (origin, theta) = self.initial_shape()?;
+                (0.0, origin, theta)
+            }
+        };
         let model = self.build_model();
         let node_s = model.node_s();
         let settings = IntegrationSettings {
             rtol: self.rtol,
             atol: self.atol,
-            t_end: self.periods * self.period,
+            t_end: t0 + self.periods * self.period,
             frame_interval: self.period / self.frames_per_period as f64,
             time_scale: self.period,
             max_steps: None,
@@ -180,6 +244,7 @@ impl DynamicsSetup {
         let field = self.field.clone();
         let report = integrate(
             model,
+            t0,
             origin,
             &theta0,
             &settings,
@@ -220,7 +285,7 @@ fn mode_amplitude(shape: &dyn Fn(f64) -> f64, n: usize, ratio: f64) -> f64 {
 
 /// Newton solve of the static elastica of a framed sheet (see the module doc).
 pub fn buckled_equilibrium(model: &mut RodModel) -> Result<Vec<f64>, DynamicsError> {
-    let Boundary::FixedFrame { ends, span, .. } = model.boundary else {
+    let Some((ends, span, _)) = model.boundary.frame() else {
         return Err(DynamicsError::Setup("buckling needs a frame".into()));
     };
     let n = model.segments();
@@ -278,4 +343,50 @@ pub fn buckled_equilibrium(model: &mut RodModel) -> Result<Vec<f64>, DynamicsErr
     Err(DynamicsError::Setup(
         "buckled-state Newton did not converge in 50 iterations".into(),
     ))
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::dynamics::scene_setup::setup_from_scene;
+    use crate::scene::Scene;
+
+    #[test]
+    fn frame_as_long_as_the_sheet_is_refused_with_a_reason() {
+        let text = r#"
+[sheet]
+length = "2.2 mm"
+width = "2.1 mm"
+thickness = "0.03 mm"
+youngs_modulus = "0.165 MPa"
+[magnetization]
+profile = "sinusoidal"
+magnitude = "45 kA/m"
+[field]
+kind = "rotating"
+magnitude = "1 mT"
+frequency = "40 Hz"
+[environment]
+medium = "submerged"
+[fluid]
+model = "rft"
+[boundary]
+kind = "clamped"
+frame_span = "2.2 mm"
+frame = "fixed"
+[solver]
+elements = 8
+periods = 1
+"#;
+        let scene = Scene::from_toml_str(text, "test").unwrap();
+        let (setup, _) = setup_from_scene(&scene).unwrap();
+        let err = setup
+            .run(&|| false, &mut |_| Ok(()))
+            .err()
+            .expect("span = L cannot run")
+            .to_string();
+        assert!(
+            err.contains("equals the sheet length") && err.contains("shorter"),
+            "{err}"
+        );
+    }
 }
