@@ -145,3 +145,41 @@ fn shards_merge_into_the_whole_sweep_and_merging_checks_identity() {
     merged.write_csv(&csv).unwrap();
     assert_eq!(std::fs::read_to_string(&csv).unwrap().lines().count(), 4);
 }
+
+#[test]
+fn bad_sweep_files_fail_before_any_run_with_named_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("base.toml"), BASE).unwrap();
+    let cases = [
+        ("scene = \"base.toml\"\n[grid]\n", None, "[grid] is empty"),
+        (
+            "scene = \"base.toml\"\n[grid]\n\"field.frequncy\" = [\"1 Hz\"]\n",
+            None,
+            "unknown key `field.frequncy`",
+        ),
+        (
+            "scene = \"base.toml\"\n[grid]\n\"field.frequency\" = [\"1 Hz\"]\n",
+            Some("0/2"),
+            "bad shard `0/2`",
+        ),
+        (
+            "scene = \"missing.toml\"\n[grid]\n\"field.frequency\" = [\"1 Hz\"]\n",
+            None,
+            "missing.toml",
+        ),
+    ];
+    for (text, shard, expected) in cases {
+        let sweep = dir.path().join("s.toml");
+        std::fs::write(&sweep, text).unwrap();
+        let mut cmd = std::process::Command::new(env!("CARGO_BIN_EXE_magsheet"));
+        cmd.current_dir(dir.path()).arg("sweep").arg(&sweep);
+        if let Some(s) = shard {
+            cmd.arg("--shard").arg(s);
+        }
+        let o = cmd.output().unwrap();
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success(), "{text}: must fail");
+        assert!(stderr.contains(expected), "{text}: {stderr}");
+        assert!(!dir.path().join("s.h5").exists(), "nothing written");
+    }
+}

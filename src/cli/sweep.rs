@@ -2,7 +2,8 @@
 //! over dotted scene keys run in parallel (issue 7; file format in
 //! `magsheet::study::sweep_spec`). Writes the HDF5 points table, a CSV summary beside it and
 //! (for a whole sweep, not a shard) the PNG figures beside it; `--json` prints one object per
-//! point on stdout. Progress and ETA on stderr.
+//! point on stdout. Progress and ETA on stderr. An interrupted sweep (SIGINT/SIGTERM) stops
+//! starting points, reports how many finished and writes nothing.
 use std::path::{Path, PathBuf};
 
 use magsheet::io::interrupt;
@@ -69,7 +70,9 @@ pub fn run(args: Args) -> CliResult {
         _ => h5.with_extension("csv"),
     };
     if !args.force {
-        for p in [&h5, &csv] {
+        // Checked before the runs (the writer checks again at the end).
+        let partial = magsheet::io::hdf5::partial_path(&h5);
+        for p in [&h5, &partial, &csv] {
             if p.exists() {
                 return Err(format!(
                     "output file {} already exists (use --force to overwrite it)",
