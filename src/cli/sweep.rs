@@ -171,7 +171,12 @@ pub fn report(
             println!(
                 "{:>5}  {vals}  {:>14}  {:>12}  {:>8}  {:>6}  {:>8.3}{}",
                 p.index,
-                num(p.swim_speed_m_s, 1e3, 4),
+                // A sheet on a fixed frame does not swim: its number is the thrust.
+                if p.thrust_n.is_some() {
+                    "-".into()
+                } else {
+                    num(p.swim_speed_m_s, 1e3, 4)
+                },
                 p.thrust_n
                     .map(|t| format!("{:.3e}", t[0]))
                     .unwrap_or_else(|| "-".into()),
