@@ -6,8 +6,10 @@
 //! mean swim speed along the axis over the last period (for a sheet on a fixed frame, which does
 //! not swim, the mean thrust along x instead), relative to its reference. The element series'
 //! swim-quantity reference is the Richardson extrapolation (4 q(4 N_0) - q(2 N_0)) / 3 of the two
-//! finest runs (the scheme is second order in h); the shape reference is the finest run. Element series N = N_0/8 .. N_0 (N_0 the scene's
-//! elements rounded to a power of two times 8) at rtol 1e-9, against a reference at 4 N_0 and
+//! finest runs (the scheme is second order in h); the shape reference is the finest run.
+//!
+//! Element series N = N_0/8 .. N_0 (N_0 the scene's elements rounded to a power of two times 8;
+//! runs with fewer than 4 elements are left out) at rtol 1e-9, against a reference at 4 N_0 and
 //! rtol 1e-10 (its nodes contain every coarser mesh's nodes); tolerance series rtol = 1e-3 ..
 //! 1e-7 at N_0/2, against N_0/2 at rtol 1e-10 (time-integration error only). Observed orders are
 //! least-squares slopes of log(error) against log(h) and log(rtol).
@@ -161,7 +163,8 @@ pub fn study(
     let rel = |q: f64, r: f64| ((q - r) / r).abs();
     let mut rows = Vec::new();
     let (mut h, mut e, mut eq) = (Vec::new(), Vec::new(), Vec::new());
-    for n in [n0 / 8, n0 / 4, n0 / 2, n0] {
+    // At least 4 elements: fewer do not resolve the wave (and the nonlocal fluids fail there).
+    for n in [n0 / 8, n0 / 4, n0 / 2, n0].into_iter().filter(|&n| n >= 4) {
         let f = sample(scene, n, 1e-9, periods, interrupted)?;
         let err = error(&f.end, &reference.end, length);
         h.push(length / n as f64);
