@@ -80,6 +80,7 @@ fn driven_filament_matches_linear_hyperdiffusion() {
         sheet,
         medium: Medium::Submerged,
         drag,
+        nonlocal: None,
         kinematic_viscosity: 1e-6,
         boundary: Boundary::Free,
         field: Arc::new(move |t: f64| [0.0, b * (omega * t).cos()]),

@@ -53,6 +53,7 @@ fn uniformly_magnetized_free_rod_does_not_translate() {
         sheet,
         medium: Medium::Submerged,
         drag,
+        nonlocal: None,
         kinematic_viscosity: 1e-6,
         boundary: Boundary::Free,
         field: rotating(0.4e-3, 40.0, 1.0),

@@ -28,6 +28,13 @@ impl DaeProblem for RodProblem {
         r: &mut [f64],
     ) -> Result<(), CallbackError> {
         self.model.residual(t, y, yp, r);
+        if let Some(e) = self.model.take_term_error() {
+            return Err(if e.recoverable {
+                CallbackError::Recoverable(e.to_string())
+            } else {
+                CallbackError::Fatal(e.to_string())
+            });
+        }
         if r.iter().all(|v| v.is_finite()) {
             Ok(())
         } else {
@@ -97,6 +104,8 @@ pub enum DynamicsError {
     Interrupted { t: f64 },
     #[error("dynamics setup: {0}")]
     Setup(String),
+    #[error("{0}")]
+    Term(#[from] crate::dynamics::terms::TermError),
     #[error("frame output at t = {t:.6e} s failed: {message}")]
     Output { t: f64, message: String },
 }
@@ -172,15 +181,23 @@ pub fn integrate(
     }
     let (upper, lower) = model.bandwidths();
     let guess = model.state_from_angles(origin, theta0);
-    let (y0, yp0) = model
-        .consistent_initial_conditions(0.0, &guess)
-        .ok_or_else(|| {
-            DynamicsError::Setup("consistent initial conditions: singular system".into())
-        })?;
+    let ic = model.consistent_initial_conditions(0.0, &guess);
+    if let Some(e) = model.take_term_error() {
+        return Err(e.into());
+    }
+    let (y0, yp0) = ic.ok_or_else(|| {
+        DynamicsError::Setup("consistent initial conditions: singular system".into())
+    })?;
+    // A nonlocal fluid couples every node to every other: dense Jacobian.
+    let linear_solver = if model.is_banded() {
+        LinearSolverKind::Band { upper, lower }
+    } else {
+        LinearSolverKind::Dense
+    };
     let opts = IdaOptions {
         rtol: settings.rtol,
         atol: Tolerance::Vector(atol_vector(&model, settings.atol, settings.time_scale)),
-        linear_solver: LinearSolverKind::Band { upper, lower },
+        linear_solver,
         max_steps: settings.max_steps.or(Some(100_000)),
         differential: Some(model.layout.differential()),
         // The algebraic unknowns (velocities, internal forces) are functions of the differential

@@ -64,6 +64,7 @@ pub mod boundary;
 pub mod convergence;
 pub mod integrate;
 pub mod layout;
+pub mod nonlocal_drag;
 pub mod rod;
 pub mod scene_setup;
 pub mod setup;

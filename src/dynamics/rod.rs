@@ -4,7 +4,7 @@
 #![allow(clippy::needless_range_loop)] // index loops mirror the equations (node k, segment j)
 use crate::dynamics::boundary::Boundary;
 use crate::dynamics::layout::Layout;
-use crate::dynamics::terms::{ForceJacobian, NodalForce, SegmentCouple, Var};
+use crate::dynamics::terms::{ForceJacobian, NodalForce, SegmentCouple, TermError, Var};
 
 /// The rod's unknowns unpacked from y, y' (what the terms see).
 #[derive(Debug, Clone)]
@@ -93,10 +93,15 @@ pub struct RodModel {
     fx: Vec<f64>,
     fz: Vec<f64>,
     tau: Vec<f64>,
+    /// The first failure of a term's [`NodalForce::refresh`] since the last
+    /// [`RodModel::take_term_error`].
+    term_error: Option<TermError>,
 }
 
 struct RowMap<'a, F: FnMut(usize, usize, f64)> {
     layout: Layout,
+    /// d y' / d y of the BDF method (columns of rates are scaled by it).
+    cj: f64,
     sink: &'a mut F,
 }
 
@@ -109,6 +114,10 @@ impl<F: FnMut(usize, usize, f64)> ForceJacobian for RowMap<'_, F> {
             Var::Vx(k) => l.vx(k),
             Var::Vz(k) => l.vz(k),
             Var::Theta(j) => l.theta(j),
+            Var::ThetaDot(j) => {
+                (self.sink)(l.force_row(node, component), l.theta(j), self.cj * value);
+                return;
+            }
         };
         (self.sink)(l.force_row(node, component), col, value);
     }
@@ -133,7 +142,31 @@ impl RodModel {
             fx: vec![0.0; segments + 1],
             fz: vec![0.0; segments + 1],
             tau: vec![0.0; segments],
+            term_error: None,
         }
+    }
+
+    /// Lets every nodal term update its own state at the unpacked state; keeps the first
+    /// failure (see [`RodModel::take_term_error`]).
+    fn refresh_terms(&mut self, t: f64) -> bool {
+        for term in &mut self.nodal {
+            if let Err(e) = term.refresh(t, &self.state) {
+                self.term_error.get_or_insert(e);
+                return false;
+            }
+        }
+        true
+    }
+
+    /// The failure of a term's state update in the last residual (the residual was then filled
+    /// with NaN), if any.
+    pub fn take_term_error(&mut self) -> Option<TermError> {
+        self.term_error.take()
+    }
+
+    /// Whether every nodal term is local (banded Jacobian); false with a nonlocal fluid model.
+    pub fn is_banded(&self) -> bool {
+        self.nodal.iter().all(|t| t.is_local())
     }
 
     pub fn with_force(mut self, term: Box<dyn NodalForce>) -> RodModel {
@@ -226,6 +259,10 @@ impl RodModel {
     /// r = F(t, y, y').
     pub fn residual(&mut self, t: f64, y: &[f64], yp: &[f64], r: &mut [f64]) {
         self.unpack(y, yp);
+        if !self.refresh_terms(t) {
+            r.iter_mut().for_each(|v| *v = f64::NAN);
+            return;
+        }
         let l = self.layout;
         let n = l.segments;
         let h = self.h();
@@ -349,6 +386,7 @@ impl RodModel {
         {
             let mut map = RowMap {
                 layout: l,
+                cj,
                 sink: add,
             };
             for term in &self.nodal {
@@ -394,6 +432,9 @@ impl RodModel {
     /// Upper and lower bandwidths of the Jacobian (from its sparsity pattern).
     pub fn bandwidths(&mut self) -> (usize, usize) {
         let size = self.size();
+        if !self.is_banded() {
+            return (size - 1, size - 1);
+        }
         let y: Vec<f64> = (0..size).map(|i| 0.1 + 0.01 * i as f64).collect();
         let yp = vec![0.3; size];
         let (mut upper, mut lower) = (0, 0);

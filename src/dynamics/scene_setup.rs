@@ -4,6 +4,17 @@
 //!   law, half-space RFT drag (see [`crate::physics::fluid::rft`]); `"submerged"`: full-space drag.
 //! - `[fluid] model = "rft"`: xi_t, xi_n from mu = rho nu, L and the effective radius
 //!   (`effective_radius`, default W/4); `drag_normal` / `drag_tangential` (Pa*s) override them.
+//! - `[fluid] model = "sbt"`: slender-body theory ([`crate::physics::fluid::sbt`]) for a filament
+//!   of the same effective radius, one panel per rod element; `"stokeslet"`: regularized
+//!   Stokeslets on the sheet surface, `mesh` (a Gmsh file, flat, x = arc length) or `grid =
+//!   [n_length, n_width]` (default 48 x 12 cells), blob `blob` (m) or the default rule
+//!   eps = 0.5 x spacing ([`BlobRule`]). Both go through
+//!   [`crate::dynamics::nonlocal_drag::NonlocalDrag`]
+//!   (`geometry_tolerance`, default [`DEFAULT_GEOMETRY_TOLERANCE`], rebuilds the resistance when
+//!   the shape has moved that fraction of L). On water, both are halved (the one-sided
+//!   convention of the half-space RFT; see [`crate::dynamics::nonlocal_drag`]). The RFT
+//!   coefficients are still computed: they set the time unit of constant-field runs and the
+//!   regime numbers.
 //! - `[boundary] kind = "free"`: free swimmer; `"pinned"`/`"clamped"` with `frame_span` (default
 //!   L) and `frame = "fixed"`: sheet on a frame held still.
 //! - `[field]`: the statics' [`FieldProgram`] (rotating either sense or constant, steering field
@@ -13,10 +24,14 @@
 use std::sync::Arc;
 
 use crate::dynamics::boundary::{Boundary, EndKind};
+use crate::dynamics::nonlocal_drag::NonlocalFluid;
 use crate::dynamics::setup::{DynamicsSetup, Medium, SheetParams};
 use crate::dynamics::terms::MeniscusLaw;
+use crate::mesh::{gmsh, SurfaceMesh};
 use crate::physics::field::FieldProgram;
 use crate::physics::fluid::rft::{RftDrag, RftError};
+use crate::physics::fluid::sbt::SlenderBody;
+use crate::physics::fluid::surface_grid::{BlobRule, SurfaceGrid};
 use crate::physics::meniscus::Meniscus;
 use crate::scene::{
     BoundaryKind, FieldKind, FluidModel, FrameMotion, MagnetizationProfile, Medium as SceneMedium,
@@ -35,7 +50,7 @@ impl MeniscusLaw for Meniscus {
 /// Why a scene cannot be run by the dynamics.
 #[derive(thiserror::Error, Debug)]
 pub enum SceneSetupError {
-    #[error("{origin}: [fluid] model = \"{model}\" is not available for dynamics (use \"rft\")")]
+    #[error("{origin}: [fluid] model = \"{model}\" is not available for dynamics (use \"rft\", \"sbt\" or \"stokeslet\")")]
     FluidModel { origin: String, model: String },
     #[error("{origin}: [fluid]: {source}")]
     Drag {
@@ -48,6 +63,12 @@ pub enum SceneSetupError {
         origin: String,
         span: f64,
         length: f64,
+    },
+    #[error("{origin}: [fluid] {key}: {message}")]
+    Nonlocal {
+        origin: String,
+        key: &'static str,
+        message: String,
     },
     #[error("{origin}: {what} is not implemented in the dynamics")]
     Unsupported { origin: String, what: String },
@@ -77,7 +98,7 @@ pub fn setup_from_scene(scene: &Scene) -> Result<(DynamicsSetup, Vec<String>), S
     }
     let fl = &scene.fluid;
     match fl.model {
-        FluidModel::Rft => {}
+        FluidModel::Rft | FluidModel::Sbt | FluidModel::Stokeslet => {}
         other => {
             return Err(SceneSetupError::FluidModel {
                 origin,
@@ -152,11 +173,80 @@ pub fn setup_from_scene(scene: &Scene) -> Result<(DynamicsSetup, Vec<String>), S
             }
         }
     };
+    let floating = matches!(env.medium, SceneMedium::OnWater);
+    let tolerance = fl.geometry_tolerance.unwrap_or(DEFAULT_GEOMETRY_TOLERANCE);
+    let nonlocal = match fl.model {
+        FluidModel::Sbt => {
+            let sb = SlenderBody {
+                viscosity: mu,
+                radius,
+                panels_per_interval: 1,
+            };
+            if sbt_panels(sh.length, radius) < 2 {
+                return Err(SceneSetupError::Nonlocal {
+                    origin,
+                    key: "effective_radius",
+                    message: format!(
+                        "slender-body theory dissipates only with force panels at least {SBT_PANEL_RADII} \
+                         radii long, and a wave needs at least 2 of them: L/a = {:.3} < {}; use \
+                         model = \"stokeslet\" for this stubby sheet",
+                        sh.length / radius,
+                        2.0 * SBT_PANEL_RADII
+                    ),
+                });
+            }
+            Some(NonlocalFluid::slender_body(
+                sb,
+                sbt_panels(sh.length, radius),
+                floating,
+                tolerance,
+            ))
+        }
+        FluidModel::Stokeslet => {
+            let mesh = match &fl.mesh {
+                Some(path) => {
+                    let full = resolve_mesh_path(&scene.origin, path);
+                    gmsh::read_msh22(&full).map_err(|e| SceneSetupError::Nonlocal {
+                        origin: origin.clone(),
+                        key: "mesh",
+                        message: e.to_string(),
+                    })?
+                }
+                None => {
+                    let (a, b) = fl.grid.unwrap_or(DEFAULT_STOKESLET_GRID);
+                    SurfaceMesh::rectangle(sh.length, sh.width, a, b)
+                }
+            };
+            let blob = match fl.blob {
+                Some(eps) => BlobRule {
+                    ratio: eps / SurfaceGrid::from_mesh(&mesh).spacing(),
+                },
+                None => BlobRule::default(),
+            };
+            Some(
+                NonlocalFluid::stokeslet(mesh, sh.length, mu, blob, floating, tolerance).map_err(
+                    |e| SceneSetupError::Nonlocal {
+                        origin: origin.clone(),
+                        key: if fl.mesh.is_some() { "mesh" } else { "grid" },
+                        message: e.to_string(),
+                    },
+                )?,
+            )
+        }
+        _ => None,
+    };
+    let sub_xi = if floating {
+        drag.half_space().xi_n
+    } else {
+        drag.xi_n
+    };
+    let nonlocal = nonlocal.map(|f| f.with_subgrid_drag(sub_xi));
     let program = FieldProgram::from_spec(&scene.field);
     let setup = DynamicsSetup {
         sheet,
         medium,
         drag,
+        nonlocal,
         kinematic_viscosity: env.viscosity,
         boundary,
         field: Arc::new(move |t| program.b(t)),
@@ -170,3 +260,32 @@ pub fn setup_from_scene(scene: &Scene) -> Result<(DynamicsSetup, Vec<String>), S
     };
     Ok((setup, warnings))
 }
+
+/// Default `[fluid] geometry_tolerance` (fraction of L): chosen from the tolerance study in
+/// `tests/fluid_dynamics.rs` (swim-speed error against the every-residual rebuild).
+pub const DEFAULT_GEOMETRY_TOLERANCE: f64 = 0.01;
+
+/// Default Stokeslet grid (cells along the length, across the width).
+pub const DEFAULT_STOKESLET_GRID: (usize, usize) = (48, 12);
+
+/// A relative mesh path is taken relative to the scene file's directory (then the working
+/// directory, if the file is not there).
+fn resolve_mesh_path(origin: &str, path: &std::path::Path) -> std::path::PathBuf {
+    if path.is_absolute() {
+        return path.to_path_buf();
+    }
+    let beside = std::path::Path::new(origin)
+        .parent()
+        .map(|d| d.join(path))
+        .filter(|p| p.exists());
+    beside.unwrap_or_else(|| path.to_path_buf())
+}
+
+/// Force panels of slender-body theory: as many as fit with each at least
+/// [`SBT_PANEL_RADII`] radii long (at least 1).
+pub fn sbt_panels(length: f64, radius: f64) -> usize {
+    ((length / (SBT_PANEL_RADII * radius)).floor() as usize).max(1)
+}
+
+/// Minimum SBT panel length in radii (dissipativity study in `tests/fluid_dynamics.rs`).
+pub const SBT_PANEL_RADII: f64 = 3.0;

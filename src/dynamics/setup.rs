@@ -14,6 +14,7 @@ use crate::dynamics::boundary::{Boundary, EndKind};
 use crate::dynamics::integrate::{
     integrate, DynamicsError, FrameRecord, IntegrationReport, IntegrationSettings,
 };
+use crate::dynamics::nonlocal_drag::NonlocalFluid;
 use crate::dynamics::rod::RodModel;
 use crate::dynamics::terms::{
     Buoyancy, LongEdgeTension, MagneticTorque, MeniscusLaw, NodalRftDrag, ShortEdgeTension,
@@ -67,6 +68,9 @@ pub struct DynamicsSetup {
     pub medium: Medium,
     /// Full-space drag coefficients (halved here for a floating sheet).
     pub drag: RftDrag,
+    /// A nonlocal fluid model (slender-body theory or Stokeslets) used instead of the RFT drag;
+    /// None: RFT.
+    pub nonlocal: Option<NonlocalFluid>,
     /// Kinematic viscosity nu of the liquid, m^2/s (regime numbers).
     pub kinematic_viscosity: f64,
     pub boundary: Boundary,
@@ -99,13 +103,22 @@ impl DynamicsSetup {
 
     /// Assembles the rod model from the terms this physics needs.
     pub fn build_model(&self) -> RodModel {
+        self.build_model_with(true)
+    }
+
+    /// [`DynamicsSetup::build_model`]; with `nonlocal = false` the RFT drag stands in for a
+    /// nonlocal fluid (for states at rest, where any drag vanishes).
+    fn build_model_with(&self, nonlocal: bool) -> RodModel {
         let n = self.elements;
         let sh = &self.sheet;
-        let mut m = RodModel::new(n, sh.length, sh.bending_stiffness(), self.boundary).with_force(
-            Box::new(NodalRftDrag {
+        let drag: Box<dyn crate::dynamics::terms::NodalForce> = match (&self.nonlocal, nonlocal) {
+            (Some(fluid), true) => Box::new(fluid.drag(sh.length)),
+            _ => Box::new(NodalRftDrag {
                 drag: self.effective_drag(),
             }),
-        );
+        };
+        let mut m =
+            RodModel::new(n, sh.length, sh.bending_stiffness(), self.boundary).with_force(drag);
         let h = sh.length / n as f64;
         let field = self.field.clone();
         m = m.with_couple(Box::new(MagneticTorque {
@@ -144,7 +157,8 @@ impl DynamicsSetup {
         match self.boundary {
             Boundary::Free => Ok(([0.0, 0.0], vec![0.0; n])),
             Boundary::FixedFrame { .. } => {
-                let mut model = self.build_model();
+                // At rest the drag vanishes: the RFT term stands in for a nonlocal one.
+                let mut model = self.build_model_with(false);
                 // No field while finding the buckled state.
                 model.couples.clear();
                 buckled_equilibrium(&mut model).map(|th| ([0.0, 0.0], th))

@@ -25,6 +25,8 @@ pub enum Var {
     Vx(usize),
     Vz(usize),
     Theta(usize),
+    /// The rate theta_j' of segment j (its column is theta_j's, times cj).
+    ThetaDot(usize),
 }
 
 /// Receives d F_{node, component} / d var.
@@ -32,9 +34,32 @@ pub trait ForceJacobian {
     fn add(&mut self, node: usize, component: usize, var: Var, value: f64);
 }
 
-/// A force lumped on the nodes (N/node), function of positions, velocities and angles.
+/// A failure of a term's own state update (e.g. a fluid model's mobility), at time t.
+#[derive(thiserror::Error, Debug, Clone, PartialEq)]
+#[error("{term} at t = {t:.6e} s: {message}")]
+pub struct TermError {
+    /// The term's [`NodalForce::name`].
+    pub term: &'static str,
+    pub t: f64,
+    pub message: String,
+    /// Whether a smaller time step may cure it (a bad trial state) or not (bad parameters).
+    pub recoverable: bool,
+}
+
+/// A force lumped on the nodes (N/node), function of positions, velocities and angles (and, for
+/// nonlocal fluid models, of the rates theta').
 pub trait NodalForce: Send {
     fn name(&self) -> &'static str;
+    /// Updates the term's own state (e.g. the geometry a nonlocal fluid model was assembled
+    /// at) before forces or derivatives are asked for at `rod`. Default: nothing to update.
+    fn refresh(&mut self, _t: f64, _rod: &RodState) -> Result<(), TermError> {
+        Ok(())
+    }
+    /// Whether the force on node k depends only on node k and its adjacent segments (the
+    /// Jacobian stays banded). Nonlocal fluid models return false.
+    fn is_local(&self) -> bool {
+        true
+    }
     /// Adds this term's force on every node to (fx, fz).
     fn add_forces(&self, t: f64, rod: &RodState, fx: &mut [f64], fz: &mut [f64]);
     /// Adds its derivatives.

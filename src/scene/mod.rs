@@ -212,6 +212,9 @@ pub struct FluidSpec {
     pub mesh: Option<PathBuf>,
     /// Regularization blob size, m.
     pub blob: Option<f64>,
+    /// Nonlocal models: rebuild the resistance when the shape has moved by more than this
+    /// fraction of the length (dimensionless; default in `dynamics::scene_setup`).
+    pub geometry_tolerance: Option<f64>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -331,6 +334,7 @@ const KNOWN: &[(&str, &[&str])] = &[
             "grid",
             "mesh",
             "blob",
+            "geometry_tolerance",
         ],
     ),
     (
@@ -697,6 +701,11 @@ impl Scene {
             grid,
             mesh: r.path("fluid.mesh")?,
             blob: r.quantity("fluid.blob", D::Length, Positive)?,
+            geometry_tolerance: r.quantity(
+                "fluid.geometry_tolerance",
+                D::Dimensionless,
+                Bound::NonNegative,
+            )?,
         };
 
         let span_short = frame_span.is_some_and(|s| s < sheet.length * (1.0 - 1e-12))
@@ -772,6 +781,7 @@ impl Scene {
                 "fluid.grid",
                 "fluid.mesh",
                 "fluid.blob",
+                "fluid.geometry_tolerance",
             ]);
         }
         if !solver.inertia {
@@ -826,6 +836,7 @@ impl Scene {
             "fluid.grid",
             "fluid.mesh",
             "fluid.blob",
+            "fluid.geometry_tolerance",
             "boundary.frame",
             "solver.rtol",
             "solver.atol",
@@ -877,7 +888,7 @@ impl Scene {
             "fluid": {"model": format!("{:?}", f.model).to_lowercase(), "drag_normal_pa_s": f.drag_normal,
                       "drag_tangential_pa_s": f.drag_tangential, "effective_radius_m": f.effective_radius,
                       "grid": f.grid.map(|(a, b)| vec![a, b]), "mesh": f.mesh.as_ref().map(|p| p.display().to_string()),
-                      "blob_m": f.blob},
+                      "blob_m": f.blob, "geometry_tolerance": f.geometry_tolerance},
             "solver": {"elements": v.elements, "rtol": v.rtol, "atol": v.atol, "periods": v.periods,
                        "frames_per_period": v.frames_per_period,
                        "statics_method": match v.statics_method { StaticsMethod::Newton => "newton", StaticsMethod::SeedRelaxation => "seed-relaxation" },

@@ -41,6 +41,7 @@ pub fn floating(b: f64, f: f64, sense: f64, elements: usize) -> DynamicsSetup {
             meniscus: Arc::new(|| Box::new(SeedLinearMeniscus) as Box<dyn MeniscusLaw>),
         },
         drag,
+        nonlocal: None,
         kinematic_viscosity: 1e-6,
         boundary: Boundary::Free,
         field: rotating(b, f, sense),

@@ -196,6 +196,84 @@ impl SlenderBody {
     }
 }
 
+/// Node indices of the panel edges of [`SlenderBody::galerkin_resistance`]: `panels` rounded
+/// down to a divisor of the number of node intervals `intervals`, equal panels.
+pub fn panel_edges(intervals: usize, panels: usize) -> Vec<usize> {
+    let np = (1..=panels.clamp(1, intervals.max(1)))
+        .rev()
+        .find(|p| intervals.is_multiple_of(*p))
+        .unwrap_or(1);
+    let m = intervals / np;
+    (0..=np).map(|p| p * m).collect()
+}
+
+impl SlenderBody {
+    /// The Galerkin nodal resistance of the rod nodes of `c` with the force resolved on
+    /// `panels` panels (the largest divisor of the number of node intervals not above
+    /// `panels`; panel edges on nodes), independently of the rod's own resolution: the
+    /// velocity is linear between nodes (hat functions phi_k), each panel is collocated with its
+    /// mean velocity `u_p = (1/ds_p) int_p v ds`, and the nodal loads are
+    /// `F_k = -int phi_k f ds`, so `R = -D^T M^-1 diag(1/ds) D` with `D_pk = int_p phi_k ds`.
+    /// Why coarse panels: the Keller-Rubinow operator is not positive for force modes shorter
+    /// than a few radii (its symbol ~ 2 ln(2 / (k a)) turns negative near k a ~ 1), so panels
+    /// must be several radii long for the fluid to dissipate (see `tests/fluid_dynamics.rs`).
+    /// Layout as [`SlenderBodyRod::nodal_resistance`] (`2n x 3n`, omega columns zero).
+    pub fn galerkin_resistance(
+        &self,
+        c: &Centreline<'_>,
+        panels: usize,
+    ) -> Result<Mat<f64>, SlenderBodyError> {
+        c.validate()?;
+        let n = c.s.len();
+        let idx = panel_edges(n - 1, panels);
+        let np = idx.len() - 1;
+        let sub = |v: &[f64]| idx.iter().map(|&i| v[i]).collect::<Vec<f64>>();
+        let (cs, cx, cz, ct) = (sub(c.s), sub(c.x), sub(c.z), sub(c.theta));
+        let coarse = Centreline {
+            s: &cs,
+            x: &cx,
+            z: &cz,
+            theta: &ct,
+        };
+        let one = SlenderBody {
+            panels_per_interval: 1,
+            ..*self
+        };
+        let (mob, _mid, ds) = one.mobility(&coarse)?;
+        let factor = mob.factorize()?;
+        let mut d = Mat::<f64>::zeros(2 * np, 2 * n);
+        for p in 0..np {
+            for k in idx[p]..idx[p + 1] {
+                let h = c.s[k + 1] - c.s[k];
+                for q in 0..2 {
+                    d[(2 * p + q, q * n + k)] += 0.5 * h;
+                    d[(2 * p + q, q * n + k + 1)] += 0.5 * h;
+                }
+            }
+        }
+        let mut x = d.clone();
+        for p in 0..np {
+            for q in 0..2 {
+                for col in 0..2 * n {
+                    x[(2 * p + q, col)] /= ds[p];
+                }
+            }
+        }
+        factor.solve_columns_in_place(&mut x)?;
+        let mut out = Mat::<f64>::zeros(2 * n, 3 * n);
+        for row in 0..2 * n {
+            for col in 0..2 * n {
+                let mut v = 0.0;
+                for i in 0..2 * np {
+                    v += d[(i, row)] * x[(i, col)];
+                }
+                out[(row, col)] = -v;
+            }
+        }
+        Ok(out)
+    }
+}
+
 /// Unit tangent of the Hermite interpolant at `s`.
 fn tangent(c: &Centreline<'_>, s: f64) -> [f64; 2] {
     let hw = c.weights(s);

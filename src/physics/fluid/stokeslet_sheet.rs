@@ -199,6 +199,11 @@ impl StokesletSheet {
         self.kernel
     }
 
+    /// Arc lengths of the stations (distinct point arc lengths, from 0), m.
+    pub fn stations(&self) -> &[f64] {
+        &self.stations
+    }
+
     /// Number of surface points.
     pub fn points(&self) -> usize {
         self.reference.len()
@@ -346,6 +351,52 @@ impl StokesletSheet {
             for (i, l) in lf.nodal_loads(&g.s_nodes).iter().enumerate() {
                 out[(i, col)] = l[0];
                 out[(n + i, col)] = l[1];
+            }
+        }
+        Ok(out)
+    }
+
+    /// The symmetric (Galerkin) nodal resistance: surface velocities interpolated LINEARLY
+    /// between the nodes (hat functions phi_k, no tangent-rate term) and the point forces
+    /// lumped on the nodes by the same hat functions, so `R = -c H^T M^-1 H` (c = 1, or 1/2
+    /// one-sided) with `H` the hat-function interpolation. As `M` is symmetric positive
+    /// definite, `R` is symmetric negative semi-definite: the fluid only dissipates (the
+    /// Hermite form of [`StokesletSheet::nodal_resistance`] is not symmetric and has slightly
+    /// non-dissipative modes on fine rods). Same `2n x 3n` layout; the omega columns are zero.
+    pub fn galerkin_resistance(&self) -> Result<Mat<f64>, StokesletSheetError> {
+        let g = self
+            .geometry
+            .as_ref()
+            .ok_or(StokesletSheetError::NoGeometry)?;
+        let sn = &g.s_nodes;
+        let n = sn.len();
+        let np = self.reference.len();
+        let hats: Vec<(usize, f64)> = self
+            .reference
+            .points
+            .iter()
+            .map(|p| {
+                let sk = (sn[0] + p[0]).clamp(sn[0], sn[n - 1]);
+                let i = (sn.partition_point(|&v| v <= sk).max(1) - 1).min(n - 2);
+                (i, (sk - sn[i]) / (sn[i + 1] - sn[i]))
+            })
+            .collect();
+        let mut rhs = Mat::<f64>::zeros(3 * np, 2 * n);
+        for (k, &(i, u)) in hats.iter().enumerate() {
+            for q in 0..2 {
+                rhs[(3 * k + 2 * q, q * n + i)] += 1.0 - u;
+                rhs[(3 * k + 2 * q, q * n + i + 1)] += u;
+            }
+        }
+        g.factor.solve_columns_in_place(&mut rhs)?;
+        let mut out = Mat::<f64>::zeros(2 * n, 3 * n);
+        for col in 0..2 * n {
+            for (k, &(i, u)) in hats.iter().enumerate() {
+                for q in 0..2 {
+                    let f = self.force_scale * rhs[(3 * k + 2 * q, col)];
+                    out[(q * n + i, col)] -= (1.0 - u) * f;
+                    out[(q * n + i + 1, col)] -= u * f;
+                }
             }
         }
         Ok(out)

@@ -1,0 +1,509 @@
+//! Nonlocal fluid drag in the rod DAE: slender-body theory ([`SlenderBodyRod`]) or regularized
+//! Stokeslets over the sheet surface ([`StokesletSheet`]) as a [`NodalForce`].
+//!
+//! # Equations
+//! Both models are linear in the centreline rates at a given geometry G (node positions r_k and
+//! node tangent angles theta_bar_k, see [`crate::physics::fluid::line_force`]): the nodal loads
+//! the fluid exerts on the N + 1 rod nodes are
+//!
+//! ```text
+//!   [Fx_0..Fx_N, Fz_0..Fz_N] = R(G) [vx_0..vx_N, vz_0..vz_N, omega_0..omega_N]
+//!   omega_k = sum_j c_kj theta_j'        (theta_bar_k = sum_j c_kj theta_j, RodState::node_angle_weights)
+//! ```
+//!
+//! with R the `2(N+1) x 3(N+1)` nodal resistance of the model (`nodal_resistance()`: the
+//! line force of each unit rate, lumped on the nodes by hat functions). R is dissipative
+//! (it opposes motion), so the sign is the one of RFT's F = -xi v; the test
+//! `tests/fluid_dynamics.rs` checks it and its size on a rigid rod turned by a magnetic couple.
+//! For a floating sheet the forces are halved (the one-sided convention of
+//! [`StokesletSheet::one_sided`] and of RFT's `half_space()`: exact for motion in the plane of a
+//! flat free-slip surface the sheet lies in, a one-sided estimate for motion normal to it).
+//!
+//! # Geometry policy
+//! Assembling and factorizing R costs O(P^3) for P panels or surface points (0.1-1 s for the
+//! Stokeslet sheet at 48 x 12), far too much for every residual. R is kept and rebuilt only when
+//! the shape has moved: with c and c_ref the node centroids now and when R was built,
+//!
+//! ```text
+//!   drift = max_k |(r_k - c) - (r_k,ref - c_ref)| / L  >  geometry_tolerance   ->   rebuild
+//! ```
+//!
+//! checked at every residual evaluation (IDA evaluates the residual at each Newton iterate and
+//! before every Jacobian update, so the Jacobian always uses the R of its own state's
+//! neighbourhood). Translation is removed because both models are exactly invariant under it
+//! (unbounded fluid, or the halved unbounded fluid of a floating sheet); rotation is not, so a
+//! rotating sheet rebuilds. Between rebuilds the residual uses R(G_ref) at the current rates: the
+//! fluid force is in error by O(drift) relative, a jump of that size at each rebuild, which the
+//! BDF error control absorbs. `tests/fluid_dynamics.rs` measures swim speed against tolerance
+//! with the every-residual rebuild (tolerance 0) as the reference.
+//!
+//! # Jacobian
+//! Exact with respect to the rates: dF/dv = the R blocks, dF/dtheta_j' = sum_k R_(.,omega_k)
+//! c_kj (times cj, through [`Var::ThetaDot`]). The derivative of R with respect to the geometry
+//! is neglected: a modified Newton iteration whose convergence rate is set by
+//! |dR/dG . rates| / |R| (the fluid force changes by O(its own size) when the shape moves by
+//! O(L)), the same approximation IDA makes when it reuses an old Jacobian.
+//!
+//! # Failures
+//! A failed rebuild is a [`TermError`] naming the model and t: recoverable when the trial state
+//! is bad (non-finite positions, a singular or non-finite mobility at a wild Newton iterate: IDA
+//! cuts the step), fatal when the parameters are (a radius not small against the length, a
+//! surface mesh of another length).
+#![allow(clippy::needless_range_loop)] // index loops mirror the equations (node k, segment j)
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Arc;
+
+use faer::Mat;
+
+use crate::dynamics::rod::RodState;
+use crate::dynamics::terms::{ForceJacobian, NodalForce, TermError, Var};
+use crate::mesh::SurfaceMesh;
+use crate::physics::fluid::line_force::{Centreline, CentrelineError};
+use crate::physics::fluid::mobility::MobilityError;
+use crate::physics::fluid::sbt::{panel_edges, SlenderBody, SlenderBodyError};
+use crate::physics::fluid::stokeslet::Domain;
+use crate::physics::fluid::stokeslet_sheet::{StokesletSheet, StokesletSheetError};
+use crate::physics::fluid::surface_grid::BlobRule;
+
+/// The nonlocal model behind a [`NonlocalDrag`].
+pub enum NonlocalModel {
+    /// Slender-body theory with the force on `panels` panels
+    /// ([`SlenderBody::galerkin_resistance`]); `scale` multiplies its forces (0.5 for a
+    /// floating sheet).
+    SlenderBody {
+        model: SlenderBody,
+        panels: usize,
+        scale: f64,
+    },
+    /// Regularized Stokeslets over the sheet surface (halving, if any, is inside the sheet:
+    /// [`StokesletSheet::one_sided`]).
+    Stokeslet(Box<StokesletSheet>),
+}
+
+fn mobility_recoverable(e: &MobilityError) -> bool {
+    matches!(
+        e,
+        MobilityError::NotFinite { .. } | MobilityError::Singular { .. }
+    )
+}
+
+fn centreline_recoverable(e: &CentrelineError) -> bool {
+    matches!(e, CentrelineError::NotFinite { .. })
+}
+
+impl NonlocalModel {
+    /// Term name, as in error messages.
+    pub fn name(&self) -> &'static str {
+        match self {
+            NonlocalModel::SlenderBody { .. } => "sbt fluid",
+            NonlocalModel::Stokeslet(_) => "stokeslet fluid",
+        }
+    }
+
+    /// Assembles and factorizes at `c`, returns the nodal resistance R, or (message,
+    /// recoverable).
+    fn resistance(&mut self, c: &Centreline<'_>) -> Result<Mat<f64>, (String, bool)> {
+        match self {
+            NonlocalModel::SlenderBody {
+                model,
+                panels,
+                scale,
+            } => {
+                let classify = |e: SlenderBodyError| {
+                    let rec = match &e {
+                        SlenderBodyError::Centreline(c) => centreline_recoverable(c),
+                        SlenderBodyError::Mobility(m) => mobility_recoverable(m),
+                        _ => false,
+                    };
+                    (error_chain(&e), rec)
+                };
+                let mut r = model.galerkin_resistance(c, *panels).map_err(classify)?;
+                r *= faer::Scale(*scale);
+                Ok(r)
+            }
+            NonlocalModel::Stokeslet(sheet) => {
+                let classify = |e: StokesletSheetError| {
+                    let rec = match &e {
+                        StokesletSheetError::Centreline(c) => centreline_recoverable(c),
+                        StokesletSheetError::Mobility(m) => mobility_recoverable(m),
+                        _ => false,
+                    };
+                    (error_chain(&e), rec)
+                };
+                sheet.update_geometry(c).map_err(classify)?;
+                sheet.galerkin_resistance().map_err(classify)
+            }
+        }
+    }
+}
+
+impl NonlocalModel {
+    /// The map B (m x (N+1), per velocity component) from node velocities to what the model
+    /// sees of them: panel integrals `int_p phi_k ds` (SBT) or hat-function values at the
+    /// stations (Stokeslets). Depends on the arc lengths only.
+    fn seen_map(&self, s: &[f64]) -> nalgebra::DMatrix<f64> {
+        let n1 = s.len();
+        match self {
+            NonlocalModel::SlenderBody { panels, .. } => {
+                let idx = panel_edges(n1 - 1, *panels);
+                let mut b = nalgebra::DMatrix::zeros(idx.len() - 1, n1);
+                for p in 0..idx.len() - 1 {
+                    for k in idx[p]..idx[p + 1] {
+                        let h = s[k + 1] - s[k];
+                        b[(p, k)] += 0.5 * h;
+                        b[(p, k + 1)] += 0.5 * h;
+                    }
+                }
+                b
+            }
+            NonlocalModel::Stokeslet(sheet) => {
+                let st = sheet.stations();
+                let mut b = nalgebra::DMatrix::zeros(st.len(), n1);
+                for (r, &sr) in st.iter().enumerate() {
+                    let sk = (s[0] + sr).clamp(s[0], s[n1 - 1]);
+                    let i = (s.partition_point(|&v| v <= sk).max(1) - 1).min(n1 - 2);
+                    let u = (sk - s[i]) / (s[i + 1] - s[i]);
+                    b[(r, i)] += 1.0 - u;
+                    b[(r, i + 1)] += u;
+                }
+                b
+            }
+        }
+    }
+}
+
+/// The subgrid drag block `-xi W Q (Q^T W Q)^-1 Q^T W` ((N+1) x (N+1), the same for x and
+/// z), Q a basis of the null space of the seen map B, W the nodal weights: local drag xi on
+/// the W-orthogonal projection of the velocity onto what the model cannot see.
+fn subgrid_block(b: &nalgebra::DMatrix<f64>, weight: &[f64], xi: f64) -> nalgebra::DMatrix<f64> {
+    let n1 = weight.len();
+    let btb = b.transpose() * b;
+    let eig = btb.symmetric_eigen();
+    let top = eig.eigenvalues.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    let null: Vec<usize> = (0..n1)
+        .filter(|&i| eig.eigenvalues[i].abs() <= 1e-10 * top)
+        .collect();
+    if null.is_empty() {
+        return nalgebra::DMatrix::zeros(n1, n1);
+    }
+    let q = nalgebra::DMatrix::from_fn(n1, null.len(), |r, c| eig.eigenvectors[(r, null[c])]);
+    let w = nalgebra::DMatrix::from_diagonal(&nalgebra::DVector::from_column_slice(weight));
+    let wq = &w * &q;
+    let gram = q.transpose() * &wq;
+    let inv = gram
+        .try_inverse()
+        .unwrap_or_else(|| nalgebra::DMatrix::zeros(null.len(), null.len()));
+    -(&wq * inv * wq.transpose()) * xi
+}
+
+/// "error: cause: cause" of an error and its sources.
+fn error_chain(e: &dyn std::error::Error) -> String {
+    let mut s = e.to_string();
+    let mut src = e.source();
+    while let Some(c) = src {
+        s.push_str(": ");
+        s.push_str(&c.to_string());
+        src = c.source();
+    }
+    s
+}
+
+/// A nonlocal fluid model as a nodal force of the rod DAE (see the module doc).
+pub struct NonlocalDrag {
+    model: NonlocalModel,
+    /// Rebuild threshold on the shape drift, relative to the length.
+    tolerance: f64,
+    length: f64,
+    /// Nodal resistance at the reference geometry, 2(N+1) x 3(N+1).
+    resistance: Option<Mat<f64>>,
+    /// Node positions relative to their centroid when R was built.
+    reference: Vec<[f64; 2]>,
+    rebuilds: Arc<AtomicUsize>,
+    /// Subgrid drag coefficient xi (Pa s) and its block, built at the first refresh.
+    subgrid_drag: f64,
+    subgrid: Option<nalgebra::DMatrix<f64>>,
+}
+
+impl NonlocalDrag {
+    /// Wraps `model` for a rod of length `length`; R is rebuilt when the shape drifts by more
+    /// than `tolerance * length` (0: at every residual whose shape differs at all).
+    pub fn new(model: NonlocalModel, length: f64, tolerance: f64) -> NonlocalDrag {
+        NonlocalDrag {
+            model,
+            tolerance,
+            length,
+            resistance: None,
+            reference: Vec::new(),
+            rebuilds: Arc::new(AtomicUsize::new(0)),
+            subgrid_drag: 0.0,
+            subgrid: None,
+        }
+    }
+
+    /// Local drag `xi` (Pa s) on the velocity modes the model cannot see (module doc).
+    pub fn with_subgrid_drag(mut self, xi: f64) -> NonlocalDrag {
+        self.subgrid_drag = xi;
+        self
+    }
+
+    /// Counts the rebuilds into `counter` (shared, readable while the term is inside a solver).
+    pub fn with_rebuild_counter(mut self, counter: Arc<AtomicUsize>) -> NonlocalDrag {
+        self.rebuilds = counter;
+        self
+    }
+
+    /// Number of rebuilds of R so far.
+    pub fn rebuilds(&self) -> usize {
+        self.rebuilds.load(Ordering::Relaxed)
+    }
+
+    /// The nodal resistance R in use (None before the first refresh).
+    pub fn resistance(&self) -> Option<&Mat<f64>> {
+        self.resistance.as_ref()
+    }
+
+    fn centred(rod: &RodState) -> Vec<[f64; 2]> {
+        let n = rod.x.len() as f64;
+        let cx = rod.x.iter().sum::<f64>() / n;
+        let cz = rod.z.iter().sum::<f64>() / n;
+        rod.x
+            .iter()
+            .zip(&rod.z)
+            .map(|(x, z)| [x - cx, z - cz])
+            .collect()
+    }
+
+    /// Shape drift since R was built, relative to the length (infinite before the first build).
+    pub fn drift(&self, rod: &RodState) -> f64 {
+        if self.resistance.is_none() || self.reference.len() != rod.x.len() {
+            return f64::INFINITY;
+        }
+        let now = Self::centred(rod);
+        let d = now
+            .iter()
+            .zip(&self.reference)
+            .map(|(a, b)| (a[0] - b[0]).hypot(a[1] - b[1]))
+            .fold(0.0, f64::max);
+        // A NaN drift (bad trial state) forces a rebuild, which reports it.
+        if d.is_nan() {
+            f64::INFINITY
+        } else {
+            d / self.length
+        }
+    }
+}
+
+impl NodalForce for NonlocalDrag {
+    fn name(&self) -> &'static str {
+        self.model.name()
+    }
+
+    fn is_local(&self) -> bool {
+        false
+    }
+
+    fn refresh(&mut self, t: f64, rod: &RodState) -> Result<(), TermError> {
+        let drift = self.drift(rod);
+        if self.resistance.is_some() && drift <= self.tolerance {
+            return Ok(());
+        }
+        let s: Vec<f64> = (0..rod.x.len()).map(|k| k as f64 * rod.h).collect();
+        let c = Centreline {
+            s: &s,
+            x: &rod.x,
+            z: &rod.z,
+            theta: &rod.theta_node,
+        };
+        let mut r = self
+            .model
+            .resistance(&c)
+            .map_err(|(message, recoverable)| TermError {
+                term: self.model.name(),
+                t,
+                message,
+                recoverable,
+            })?;
+        let n1 = s.len();
+        if self.subgrid.as_ref().is_none_or(|b| b.nrows() != n1) {
+            let b = self.model.seen_map(&s);
+            self.subgrid = Some(subgrid_block(&b, &rod.weight, self.subgrid_drag));
+        }
+        if let Some(sub) = &self.subgrid {
+            for i in 0..n1 {
+                for j in 0..n1 {
+                    r[(i, j)] += sub[(i, j)];
+                    r[(n1 + i, n1 + j)] += sub[(i, j)];
+                }
+            }
+        }
+        self.resistance = Some(r);
+        self.reference = Self::centred(rod);
+        self.rebuilds.fetch_add(1, Ordering::Relaxed);
+        Ok(())
+    }
+
+    fn add_forces(&self, _t: f64, rod: &RodState, fx: &mut [f64], fz: &mut [f64]) {
+        let Some(r) = &self.resistance else {
+            return;
+        };
+        let n1 = rod.x.len();
+        // Rates computed here (add_forces takes &self): omega_k = sum_j c_kj theta_j'.
+        let mut rates = vec![0.0; 3 * n1];
+        for k in 0..n1 {
+            rates[k] = rod.vx[k];
+            rates[n1 + k] = rod.vz[k];
+            rates[2 * n1 + k] = rod
+                .node_angle_weights(k)
+                .iter()
+                .flatten()
+                .map(|&(j, c)| c * rod.theta_dot[j])
+                .sum();
+        }
+        for row in 0..2 * n1 {
+            let mut f = 0.0;
+            for col in 0..3 * n1 {
+                f += r[(row, col)] * rates[col];
+            }
+            if row < n1 {
+                fx[row] += f;
+            } else {
+                fz[row - n1] += f;
+            }
+        }
+    }
+
+    fn add_jacobian(&self, _t: f64, rod: &RodState, jac: &mut dyn ForceJacobian) {
+        let Some(r) = &self.resistance else {
+            return;
+        };
+        let n1 = rod.x.len();
+        for row in 0..2 * n1 {
+            let (node, comp) = if row < n1 { (row, 0) } else { (row - n1, 1) };
+            for m in 0..n1 {
+                jac.add(node, comp, Var::Vx(m), r[(row, m)]);
+                jac.add(node, comp, Var::Vz(m), r[(row, n1 + m)]);
+                let ro = r[(row, 2 * n1 + m)];
+                for &(j, c) in rod.node_angle_weights(m).iter().flatten() {
+                    jac.add(node, comp, Var::ThetaDot(j), c * ro);
+                }
+            }
+        }
+    }
+}
+
+/// Which nonlocal model a [`NonlocalFluid`] builds.
+#[derive(Debug, Clone)]
+pub enum NonlocalKind {
+    /// Slender-body theory with the ribbon's effective radius, force on `panels` panels.
+    SlenderBody { model: SlenderBody, panels: usize },
+    /// Regularized Stokeslets on a reference surface mesh of the sheet (checked on creation).
+    Stokeslet {
+        mesh: SurfaceMesh,
+        viscosity: f64,
+        blob: BlobRule,
+    },
+}
+
+/// A recipe for [`NonlocalDrag`] terms (a dynamics setup builds a fresh term per model).
+#[derive(Debug, Clone)]
+pub struct NonlocalFluid {
+    pub kind: NonlocalKind,
+    /// Halve the forces (floating sheet, one-sided convention).
+    pub floating: bool,
+    /// Rebuild threshold of the geometry policy (module doc), relative to the length.
+    pub geometry_tolerance: f64,
+    /// Rebuilds of every term built from this recipe.
+    pub rebuilds: Arc<AtomicUsize>,
+    /// Local drag on the modes the model cannot resolve (Pa s, module doc); the scene uses the
+    /// RFT normal coefficient (halved on water).
+    pub subgrid_drag: f64,
+}
+
+impl NonlocalFluid {
+    /// Slender-body theory (a [`SlenderBody`] whose slenderness is checked at the first
+    /// rebuild).
+    pub fn slender_body(
+        model: SlenderBody,
+        panels: usize,
+        floating: bool,
+        geometry_tolerance: f64,
+    ) -> Self {
+        NonlocalFluid {
+            kind: NonlocalKind::SlenderBody { model, panels },
+            floating,
+            geometry_tolerance,
+            rebuilds: Arc::new(AtomicUsize::new(0)),
+            subgrid_drag: 0.0,
+        }
+    }
+
+    /// Sets [`NonlocalFluid::subgrid_drag`].
+    pub fn with_subgrid_drag(mut self, xi: f64) -> Self {
+        self.subgrid_drag = xi;
+        self
+    }
+
+    /// Regularized Stokeslets on `mesh` (flat, x = arc length from 0, length `length`).
+    pub fn stokeslet(
+        mesh: SurfaceMesh,
+        length: f64,
+        viscosity: f64,
+        blob: BlobRule,
+        floating: bool,
+        geometry_tolerance: f64,
+    ) -> Result<Self, StokesletSheetError> {
+        let sheet = StokesletSheet::from_mesh(&mesh, viscosity, blob, Domain::Unbounded)?;
+        if (sheet.length() - length).abs() > 1e-6 * length {
+            return Err(StokesletSheetError::LengthMismatch {
+                sheet: sheet.length(),
+                centreline: length,
+            });
+        }
+        Ok(NonlocalFluid {
+            kind: NonlocalKind::Stokeslet {
+                mesh,
+                viscosity,
+                blob,
+            },
+            floating,
+            geometry_tolerance,
+            rebuilds: Arc::new(AtomicUsize::new(0)),
+            subgrid_drag: 0.0,
+        })
+    }
+
+    /// Model name for tables ("sbt" or "stokeslet").
+    pub fn label(&self) -> &'static str {
+        match self.kind {
+            NonlocalKind::SlenderBody { .. } => "sbt",
+            NonlocalKind::Stokeslet { .. } => "stokeslet",
+        }
+    }
+
+    /// A fresh term for a rod of length `length`.
+    pub fn drag(&self, length: f64) -> NonlocalDrag {
+        let model = match &self.kind {
+            NonlocalKind::SlenderBody { model, panels } => NonlocalModel::SlenderBody {
+                model: *model,
+                panels: *panels,
+                scale: if self.floating { 0.5 } else { 1.0 },
+            },
+            NonlocalKind::Stokeslet {
+                mesh,
+                viscosity,
+                blob,
+            } => {
+                let sheet = StokesletSheet::from_mesh(mesh, *viscosity, *blob, Domain::Unbounded)
+                    .expect("the mesh was checked by NonlocalFluid::stokeslet");
+                NonlocalModel::Stokeslet(Box::new(if self.floating {
+                    sheet.one_sided()
+                } else {
+                    sheet
+                }))
+            }
+        };
+        NonlocalDrag::new(model, length, self.geometry_tolerance)
+            .with_rebuild_counter(self.rebuilds.clone())
+            .with_subgrid_drag(self.subgrid_drag)
+    }
+}
