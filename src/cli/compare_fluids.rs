@@ -5,18 +5,40 @@
 //! (`xi_n = F_z / (U L)`), and the torque coefficient of rotation about the midpoint
 //! (`T / (Omega L^3)`), for slender-body theory (radius W/4), regularized Stokeslets in unbounded
 //! fluid, the same halved (the one-sided floating-sheet model), and regularized Stokeslets one
-//! blob below a flat free-slip surface (image system; note its squeeze-film broadside drag). Swim speeds
-//! and frame thrust need the dynamics and are not computed here yet.
+//! blob below a flat free-slip surface (image system; note its squeeze-film broadside drag).
+//!
+//! With a scene (`magsheet compare-fluids SCENE`) it also runs the scene's dynamics with
+//! `[fluid] model` = rft, sbt and stokeslet (everything else as in the scene; the coefficient
+//! table then uses the scene's sheet and viscosity) for `--periods` field periods (default 3) and
+//! prints, side by side, the swim speed along the mean axis (mm/s and body lengths/s) and the
+//! period-mean thrust on a fixed frame (N), from the last whole period. Periodicity: the last
+//! period's shape-repeat error is printed with each row; from rest the free-swimmer and
+//! clamped-sheet transients of these scenes decay within about one period (bending relaxation
+//! time xi_n L^4 / (EI 4.73^4) well below 1/f for the under-water sheet; the floating sheet is
+//! held by the interface), so 3 periods measure the settled motion; pass more with --periods.
+//! A model the scene cannot use (e.g. slender-body theory for the stubby under-water sheet) gets
+//! a row saying why.
+use std::path::PathBuf;
+use std::sync::atomic::Ordering;
+
 use super::CliResult;
+use magsheet::dynamics::scene_setup::setup_from_scene;
+use magsheet::dynamics::summary::summarize_run;
 use magsheet::physics::fluid::line_force::LineForce;
 use magsheet::physics::fluid::sbt::{SlenderBody, SlenderBodyRod};
 use magsheet::physics::fluid::stokeslet::Domain;
 use magsheet::physics::fluid::stokeslet_sheet::StokesletSheet;
 use magsheet::physics::fluid::surface_grid::BlobRule;
+use magsheet::scene::{FluidModel, Scene};
 
 /// Arguments of `magsheet compare-fluids`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
+    /// A scene: also compare swim speed and thrust of its dynamics under rft, sbt, stokeslet.
+    pub scene: Option<PathBuf>,
+    /// Field periods of each dynamics run (with a scene).
+    #[arg(long, default_value_t = 3.0)]
+    pub periods: f64,
     /// Sheet length ("2.2mm" or metres).
     #[arg(long, default_value = "2.2mm")]
     pub length: String,
@@ -76,12 +98,70 @@ fn coefficients(
     })
 }
 
+/// One dynamics run of the comparison.
+struct DynamicsRow {
+    model: &'static str,
+    outcome: Result<DynamicsNumbers, String>,
+}
+
+struct DynamicsNumbers {
+    speed: f64,
+    thrust: Option<[f64; 2]>,
+    shape_error: f64,
+    wall_s: f64,
+    rebuilds: Option<usize>,
+}
+
+fn run_dynamics(scene: &Scene, model: FluidModel, periods: f64) -> Result<DynamicsNumbers, String> {
+    let mut sc = scene.clone();
+    sc.fluid.model = model;
+    sc.solver.periods = periods;
+    let (mut setup, _warnings) = setup_from_scene(&sc).map_err(|e| e.to_string())?;
+    setup.progress = false;
+    let counter = setup.nonlocal.as_ref().map(|f| f.rebuilds.clone());
+    let run = setup
+        .run(&|| false, &mut |_| Ok(()))
+        .map_err(|e| error_chain(&e))?;
+    let summary = summarize_run(&setup, &run).map_err(|e| e.to_string())?;
+    Ok(DynamicsNumbers {
+        speed: summary.swim.speed_along_axis,
+        thrust: summary.swim.thrust,
+        shape_error: summary.swim.shape_error,
+        wall_s: summary.wall_s,
+        rebuilds: counter.map(|c| c.load(Ordering::Relaxed)),
+    })
+}
+
+fn error_chain(e: &dyn std::error::Error) -> String {
+    let mut s = e.to_string();
+    let mut src = e.source();
+    while let Some(c) = src {
+        s.push_str(": ");
+        s.push_str(&c.to_string());
+        src = c.source();
+    }
+    s
+}
+
 /// Runs the command.
 pub fn run(args: Args) -> CliResult {
-    let length = super::mesh::parse_length("length", &args.length)?;
-    let width = super::mesh::parse_length("width", &args.width)?;
+    let scene = match &args.scene {
+        Some(p) => Some(Scene::from_file(p)?),
+        None => None,
+    };
+    let (length, width, mu) = match &scene {
+        Some(sc) => (
+            sc.sheet.length,
+            sc.sheet.width,
+            sc.environment.dynamic_viscosity(),
+        ),
+        None => (
+            super::mesh::parse_length("length", &args.length)?,
+            super::mesh::parse_length("width", &args.width)?,
+            args.viscosity,
+        ),
+    };
     let (nl, nw) = super::mesh::parse_grid(&args.grid)?;
-    let mu = args.viscosity;
     let n = args.nodes.max(3);
     let mut rows: Vec<(String, Coefficients)> = Vec::new();
     eprintln!("slender-body theory ...");
@@ -114,14 +194,38 @@ pub fn run(args: Args) -> CliResult {
         })?;
         rows.push((name.into(), c));
     }
+    let mut dynamics: Vec<DynamicsRow> = Vec::new();
+    if let Some(sc) = &scene {
+        for (name, model) in [
+            ("rft", FluidModel::Rft),
+            ("sbt", FluidModel::Sbt),
+            ("stokeslet", FluidModel::Stokeslet),
+        ] {
+            eprintln!("dynamics with {name} ({} periods) ...", args.periods);
+            dynamics.push(DynamicsRow {
+                model: name,
+                outcome: run_dynamics(sc, model, args.periods),
+            });
+        }
+    }
     if args.json {
+        let dyn_json: Vec<_> = dynamics
+            .iter()
+            .map(|r| match &r.outcome {
+                Ok(d) => serde_json::json!({"model": r.model, "swim_speed_m_s": d.speed,
+                    "swim_speed_body_lengths_s": d.speed / length, "thrust_N": d.thrust,
+                    "shape_error": d.shape_error, "wall_s": d.wall_s, "resistance_rebuilds": d.rebuilds}),
+                Err(e) => serde_json::json!({"model": r.model, "error": e}),
+            })
+            .collect();
         let v: Vec<_> = rows
             .iter()
             .map(|(m, c)| serde_json::json!({"model": m, "xi_t_Pa_s": c.xi_t, "xi_n_Pa_s": c.xi_n, "rotation_Pa_s": c.rot}))
             .collect();
         println!(
             "{}",
-            serde_json::json!({"length_m": length, "width_m": width, "viscosity_Pa_s": mu, "grid": [nl, nw], "models": v})
+            serde_json::json!({"length_m": length, "width_m": width, "viscosity_Pa_s": mu, "grid": [nl, nw], "models": v,
+                "scene": scene.as_ref().map(|s| s.origin.clone()), "periods": args.periods, "dynamics": dyn_json})
         );
     } else {
         println!("flat sheet {length} m x {width} m, mu = {mu} Pa s (coefficients / mu)");
@@ -136,6 +240,44 @@ pub fn run(args: Args) -> CliResult {
                 c.xi_n / mu,
                 c.rot / mu
             );
+        }
+        if let Some(sc) = &scene {
+            println!(
+                "\ndynamics of {} ({} periods, last period):",
+                sc.origin, args.periods
+            );
+            println!(
+                "{:<10} {:>12} {:>10} {:>13} {:>13} {:>9} {:>8} {:>8}",
+                "model",
+                "speed mm/s",
+                "BL/s",
+                "thrust_x N",
+                "thrust_z N",
+                "shape err",
+                "wall s",
+                "rebuilds"
+            );
+            for r in &dynamics {
+                match &r.outcome {
+                    Ok(d) => {
+                        let (tx, tz) = d.thrust.map_or(("-".to_string(), "-".to_string()), |t| {
+                            (format!("{:.4e}", t[0]), format!("{:.4e}", t[1]))
+                        });
+                        println!(
+                            "{:<10} {:>12.4} {:>10.4} {:>13} {:>13} {:>9.1e} {:>8.2} {:>8}",
+                            r.model,
+                            d.speed * 1e3,
+                            d.speed / length,
+                            tx,
+                            tz,
+                            d.shape_error,
+                            d.wall_s,
+                            d.rebuilds.map_or("-".into(), |n| n.to_string())
+                        );
+                    }
+                    Err(e) => println!("{:<10} not available: {e}", r.model),
+                }
+            }
         }
     }
     Ok(())
