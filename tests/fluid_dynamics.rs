@@ -13,15 +13,14 @@ use magsheet::physics::fluid::sbt::SlenderBody;
 use magsheet::physics::fluid::surface_grid::BlobRule;
 
 const MU: f64 = 1e-3;
-thread_local!(static PANELS: std::cell::Cell<usize> = const { std::cell::Cell::new(4) });
 
 fn sbt_fluid(width: f64, floating: bool, tolerance: f64) -> NonlocalFluid {
-    NonlocalFluid::slender_body(
-        SlenderBody::ribbon(MU, width),
-        PANELS.with(|p| p.get()),
-        floating,
-        tolerance,
-    )
+    sbt_fluid_panels(width, 4, floating, tolerance)
+}
+
+fn sbt_fluid_panels(width: f64, panels: usize, floating: bool, tolerance: f64) -> NonlocalFluid {
+    NonlocalFluid::slender_body(SlenderBody::ribbon(MU, width), panels, floating, tolerance)
+        .with_subgrid_drag(5e-3)
 }
 
 fn stokeslet_fluid(length: f64, width: f64, grid: (usize, usize), tol: f64) -> NonlocalFluid {
@@ -34,6 +33,7 @@ fn stokeslet_fluid(length: f64, width: f64, grid: (usize, usize), tol: f64) -> N
         tol,
     )
     .unwrap()
+    .with_subgrid_drag(5e-3)
 }
 
 /// A rod of `n` elements with the nonlocal drag and a sinusoidal magnetic couple.
@@ -130,55 +130,103 @@ fn rate_jacobian_matches_finite_differences() {
     }
 }
 
+/// Largest eigenvalue of the symmetric part of the velocity block of the fluid Jacobian of a
+/// straight rod of `n` elements, relative to the most negative one (> 0: a mode the fluid
+/// feeds energy into).
+fn worst_dissipation(fluid: &NonlocalFluid, n: usize, length: f64) -> f64 {
+    let mut m = rod_with(fluid, n, length, Boundary::Free);
+    let size = m.size();
+    let y = m.state_from_angles([0.0, 0.0], &vec![0.0; n]);
+    let yp = vec![0.0; size];
+    let mut r = vec![0.0; size];
+    m.residual(0.0, &y, &yp, &mut r);
+    let mut jac = vec![0.0; size * size];
+    m.jacobian(0.0, 0.0, &y, &yp, &mut |a, b, v| jac[a * size + b] += v);
+    let l = m.layout;
+    let idx: Vec<(usize, usize)> = (0..=n)
+        .flat_map(|k| [(l.force_row(k, 0), l.vx(k)), (l.force_row(k, 1), l.vz(k))])
+        .collect();
+    let d = idx.len();
+    let a = nalgebra::DMatrix::from_fn(d, d, |i, j| {
+        0.5 * (jac[idx[i].0 * size + idx[j].1] + jac[idx[j].0 * size + idx[i].1])
+    });
+    let e = a.symmetric_eigen().eigenvalues;
+    let mx = e.iter().cloned().fold(f64::MIN, f64::max);
+    let mn = e.iter().cloned().fold(f64::MAX, f64::min);
+    mx / mn.abs()
+}
+
+/// The coupled fluid only dissipates: the velocity block of its Jacobian is negative definite
+/// (Galerkin Stokeslets, SBT with panels of >= 3 radii, plus the subgrid drag on what the
+/// model cannot see), while SBT with panels shorter than about 3 radii is not (the reason for
+/// `scene_setup::SBT_PANEL_RADII`: measured here, 4 panels of 3.5 a dissipate, 8 of 1.75 a do
+/// not).
 #[test]
-fn debug_resistance_sign() {
+fn coupled_fluid_is_dissipative() {
     let (l, w) = (4.59e-3, 1.31e-3);
-    for pan in [1, 2, 4, 8, 16, 32, 64] {
-        PANELS.with(|p| p.set(pan));
-        for (name, fluid) in [
-            ("sbt", sbt_fluid(w, false, 1.0)),
-            ("sbtuw", sbt_fluid(2.1e-3, false, 1.0)),
-            ("st", stokeslet_fluid(l, w, (24, 6), 1.0)),
-        ] {
-            if name == "st" && pan > 1 {
-                continue;
-            }
-            for n in [64] {
-                let mut m = rod_with(
-                    &fluid,
-                    n,
-                    if name == "sbtuw" { 2.2e-3 } else { l },
-                    Boundary::Free,
-                );
-                let size = m.size();
-                let y = m.state_from_angles([0.0, 0.0], &vec![0.0; n]);
-                let yp = vec![0.0; size];
-                let mut r = vec![0.0; size];
-                m.residual(0.0, &y, &yp, &mut r);
-                let mut jac = vec![0.0; size * size];
-                m.jacobian(0.0, 0.0, &y, &yp, &mut |a, b, v| jac[a * size + b] += v);
-                let l_ = m.layout;
-                let idx: Vec<(usize, usize)> = (0..=n)
-                    .flat_map(|k| {
-                        [
-                            (l_.force_row(k, 0), l_.vx(k)),
-                            (l_.force_row(k, 1), l_.vz(k)),
-                        ]
-                    })
-                    .collect();
-                let d = idx.len();
-                let mut a = nalgebra::DMatrix::<f64>::zeros(d, d);
-                for i in 0..d {
-                    for j in 0..d {
-                        a[(i, j)] = 0.5
-                            * (jac[idx[i].0 * size + idx[j].1] + jac[idx[j].0 * size + idx[i].1]);
-                    }
-                }
-                let e = a.symmetric_eigen().eigenvalues;
-                let mx = e.iter().cloned().fold(f64::MIN, f64::max);
-                let mn = e.iter().cloned().fold(f64::MAX, f64::min);
-                println!("{name} panels={pan} n={n}: eig sym v-block in [{mn:e}, {mx:e}]");
-            }
-        }
+    let n = 64;
+    // Every eigenvalue negative: the largest at most round-off (1e-12) of the scale.
+    for (name, fluid) in [
+        ("sbt 4 panels", sbt_fluid_panels(w, 4, false, 1.0)),
+        ("stokeslet 24x6", stokeslet_fluid(l, w, (24, 6), 1.0)),
+    ] {
+        let worst = worst_dissipation(&fluid, n, l);
+        assert!(worst < -1e-6, "{name}: largest eigenvalue ratio {worst:e}");
     }
+    let worst = worst_dissipation(&sbt_fluid_panels(w, 8, false, 1.0), n, l);
+    assert!(worst > 0.0, "SBT with 8 panels of 1.75 a: {worst:e}");
+}
+
+/// (e) A fluid failure reaches the caller as a typed error naming the model and the time, and
+/// reaches IDA as a recoverable callback error (bad trial state) or a fatal one.
+#[test]
+fn fluid_failure_is_a_typed_error_naming_model_and_time() {
+    use magsheet::dynamics::integrate::RodProblem;
+    use solver_ffi::{CallbackError, DaeProblem};
+    let (l, w) = (4.59e-3, 1.31e-3);
+    // Non-finite positions at a trial state: recoverable, named.
+    let fluid = sbt_fluid(w, false, 0.01);
+    let m = rod_with(&fluid, 8, l, Boundary::Free);
+    let (mut y, yp) = wavy_state(&m, l);
+    let lay = m.layout;
+    y[lay.x(3)] = f64::NAN;
+    let mut p = RodProblem { model: m };
+    let mut r = vec![0.0; y.len()];
+    match p.residual(1.5e-3, &y, &yp, &mut r) {
+        Err(CallbackError::Recoverable(msg)) => {
+            assert!(
+                msg.contains("sbt fluid") && msg.contains("t = 1.5"),
+                "{msg}"
+            );
+        }
+        other => panic!("expected a recoverable error, got {other:?}"),
+    }
+    // A slender-body radius not small against the length: fatal, and a typed error out of
+    // integrate() at t = 0.
+    let stubby = NonlocalFluid::slender_body(SlenderBody::ribbon(MU, 4.0 * l), 2, false, 0.01);
+    let m = rod_with(&stubby, 8, l, Boundary::Free);
+    let settings = magsheet::dynamics::integrate::IntegrationSettings {
+        rtol: 1e-6,
+        atol: 1e-10,
+        t_end: 1e-3,
+        frame_interval: 1e-3,
+        time_scale: 0.025,
+        max_steps: None,
+        progress: false,
+    };
+    let err = magsheet::dynamics::integrate::integrate(
+        m,
+        [0.0, 0.0],
+        &[0.0; 8],
+        &settings,
+        &|_| [0.0, 0.0],
+        &|| false,
+        &mut |_| Ok(()),
+    )
+    .unwrap_err();
+    let text = err.to_string();
+    assert!(
+        text.contains("sbt fluid at t = 0") && text.contains("not small"),
+        "{text}"
+    );
 }

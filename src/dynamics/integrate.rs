@@ -188,11 +188,12 @@ pub fn integrate(
     let (y0, yp0) = ic.ok_or_else(|| {
         DynamicsError::Setup("consistent initial conditions: singular system".into())
     })?;
-    // A nonlocal fluid couples every node to every other: dense Jacobian.
+    // A nonlocal fluid couples every node to every other: dense Jacobian, factorized by faer
+    // (crate::dynamics::dense_lu; measured faster than SUNDIALS' dense LU, see benches/fluids.rs).
     let linear_solver = if model.is_banded() {
         LinearSolverKind::Band { upper, lower }
     } else {
-        LinearSolverKind::Dense
+        LinearSolverKind::Custom(Box::new(crate::dynamics::dense_lu::FaerDenseLu::default()))
     };
     let opts = IdaOptions {
         rtol: settings.rtol,

@@ -62,6 +62,7 @@
 pub mod band_solve;
 pub mod boundary;
 pub mod convergence;
+pub mod dense_lu;
 pub mod integrate;
 pub mod layout;
 pub mod nonlocal_drag;
