@@ -9,6 +9,7 @@ use magsheet::dynamics::rod::RodModel;
 use magsheet::dynamics::terms::MagneticTorque;
 use magsheet::dynamics::Boundary;
 use magsheet::mesh::SurfaceMesh;
+use magsheet::physics::fluid::rft::RftDrag;
 use magsheet::physics::fluid::sbt::SlenderBody;
 use magsheet::physics::fluid::surface_grid::BlobRule;
 
@@ -20,7 +21,7 @@ fn sbt_fluid(width: f64, floating: bool, tolerance: f64) -> NonlocalFluid {
 
 fn sbt_fluid_panels(width: f64, panels: usize, floating: bool, tolerance: f64) -> NonlocalFluid {
     NonlocalFluid::slender_body(SlenderBody::ribbon(MU, width), panels, floating, tolerance)
-        .with_subgrid_drag(5e-3)
+        .with_subgrid_drag(RftDrag::from_geometry(MU, 4.59e-3, 1.31e-3 / 4.0).unwrap())
 }
 
 fn stokeslet_fluid(length: f64, width: f64, grid: (usize, usize), tol: f64) -> NonlocalFluid {
@@ -33,7 +34,7 @@ fn stokeslet_fluid(length: f64, width: f64, grid: (usize, usize), tol: f64) -> N
         tol,
     )
     .unwrap()
-    .with_subgrid_drag(5e-3)
+    .with_subgrid_drag(RftDrag::from_geometry(MU, 4.59e-3, 1.31e-3 / 4.0).unwrap())
 }
 
 /// A rod of `n` elements with the nonlocal drag and a sinusoidal magnetic couple.
@@ -229,4 +230,215 @@ fn fluid_failure_is_a_typed_error_naming_model_and_time() {
         text.contains("sbt fluid at t = 0") && text.contains("not small"),
         "{text}"
     );
+}
+
+/// (a) A stiff straight rod, uniformly magnetized along its tangent, turned by a uniform field
+/// normal to it: the couple A M B L is balanced by the fluid torque alone, so the DAE's
+/// rotation rate must be Omega = A M B L / zeta, with zeta the rotational resistance computed
+/// directly from the term's own nodal resistance R for the rigid rotation field
+/// v = Omega x (r - c), omega = Omega. Independent of the DAE's assembly (signs, the omega and
+/// velocity columns, node lumping, the integrator).
+#[test]
+fn rigid_rod_turned_by_a_couple_rotates_at_couple_over_resistance() {
+    use magsheet::dynamics::integrate::{integrate, IntegrationSettings};
+    use magsheet::dynamics::rod::RodState;
+    use magsheet::dynamics::terms::NodalForce;
+    let (l, w) = (4.59e-3, 1.31e-3);
+    let n = 16;
+    let am = 6.2e-3; // A M, N/T
+    let b = 1e-4; // T, along +z
+    for fluid in [
+        sbt_fluid(w, false, 1e-3),
+        stokeslet_fluid(l, w, (24, 6), 1e-3),
+    ] {
+        // zeta from R at the straight rod.
+        let mut st = RodState::new(n, l / n as f64);
+        for k in 0..=n {
+            st.x[k] = k as f64 * l / n as f64;
+        }
+        st.update_node_angles();
+        let mut term = fluid.drag(l);
+        term.refresh(0.0, &st).unwrap();
+        for k in 0..=n {
+            st.vx[k] = 0.0;
+            st.vz[k] = st.x[k] - 0.5 * l;
+        }
+        st.theta_dot.iter_mut().for_each(|v| *v = 1.0);
+        let mut fx = vec![0.0; n + 1];
+        let mut fz = vec![0.0; n + 1];
+        term.add_forces(0.0, &st, &mut fx, &mut fz);
+        let zeta: f64 = -(0..=n).map(|k| (st.x[k] - 0.5 * l) * fz[k]).sum::<f64>();
+        let omega = am * b * l / zeta;
+        // The DAE run.
+        let model = RodModel::new(n, l, 1e-6, Boundary::Free)
+            .with_force(Box::new(fluid.drag(l)))
+            .with_couple(Box::new(MagneticTorque {
+                area_times_m: vec![am; n],
+                material_angle: vec![0.0; n],
+                field: Box::new(move |_t: f64| [0.0, b]),
+            }));
+        let t_end = 0.01 / omega; // 0.01 rad: the couple falls by cos(0.01) - 1 = 5e-5
+        let mut frames = Vec::new();
+        let settings = IntegrationSettings {
+            rtol: 1e-9,
+            atol: 1e-14,
+            t_end,
+            frame_interval: t_end / 10.0,
+            time_scale: t_end,
+            max_steps: None,
+            progress: false,
+        };
+        integrate(
+            model,
+            [0.0, 0.0],
+            &vec![0.0; n],
+            &settings,
+            &|_| [0.0, b],
+            &|| false,
+            &mut |f| {
+                frames.push(f.clone());
+                Ok(())
+            },
+        )
+        .unwrap();
+        let mean = |i: usize| frames[i].theta.iter().sum::<f64>() / n as f64;
+        // Over the second half (the bending transient, EI/zeta_n L^4 ~ 1e-6 s, is long gone):
+        let rate = (mean(10) - mean(5)) / (frames[10].time - frames[5].time);
+        let expect = omega * (0.0075f64).cos(); // couple at the mean angle of that half
+        println!(
+            "{}: zeta/mu = {:.4e} m^3, Omega = {omega:.4} rad/s, DAE {rate:.4} rad/s",
+            fluid.label(),
+            zeta / MU
+        );
+        // Residual straight-rod bending ~ A M B L^2 / EI ~ 1e-6 rad and the cos variation
+        // within the half (< 3e-5) bound the difference: 1e-4 relative.
+        assert!(
+            ((rate - expect) / expect).abs() < 1e-4,
+            "{}: rate {rate} vs {expect}",
+            fluid.label()
+        );
+        // And SBT's own asymptotics for a rotating spheroid, 2 pi mu L^3 / (3 (2 ln(L/a) - 1)).
+        if fluid.label() == "sbt" {
+            let a = w / 4.0;
+            let asym = 2.0 * PI * MU * l.powi(3) / (3.0 * (2.0 * (l / a).ln() - 1.0));
+            println!("  SBT asymptotic zeta/mu = {:.4e}", asym / MU);
+            // 4 force panels (O(h^2) error of the piecewise-constant force, (1/4)^2 ~ 6 %
+            // at most) and the spheroid-vs-ribbon profile: 5 %.
+            assert!(((zeta - asym) / asym).abs() < 0.05, "zeta {zeta} vs {asym}");
+        }
+    }
+}
+
+/// Swim speed (along the mean axis, last period) and frame thrust of `scene` run with
+/// `[fluid]` overrides, and the number of resistance rebuilds.
+fn scene_run(
+    path: &str,
+    edit: impl Fn(&mut magsheet::scene::Scene),
+) -> (f64, Option<[f64; 2]>, usize) {
+    use magsheet::dynamics::scene_setup::setup_from_scene;
+    use magsheet::dynamics::summary::summarize_run;
+    let mut sc = magsheet::scene::Scene::from_file(std::path::Path::new(path)).unwrap();
+    edit(&mut sc);
+    let (mut setup, _) = setup_from_scene(&sc).unwrap();
+    setup.progress = false;
+    let run = setup.run(&|| false, &mut |_| Ok(())).unwrap();
+    let s = summarize_run(&setup, &run).unwrap();
+    let rebuilds = setup
+        .nonlocal
+        .as_ref()
+        .map_or(0, |f| f.rebuilds.load(std::sync::atomic::Ordering::Relaxed));
+    (s.swim.speed_along_axis, s.swim.thrust, rebuilds)
+}
+
+/// (c) The geometry policy: swim speed of the floating sheet under SBT against the rebuild
+/// tolerance, the reference being tolerance 0 (R rebuilt at every residual with a new shape).
+#[test]
+#[cfg_attr(debug_assertions, ignore = "heavy: run with --release")]
+fn geometry_tolerance_converges_to_every_residual_rebuild() {
+    use magsheet::scene::FluidModel;
+    let run = |tol: f64| {
+        scene_run("scenes/run_floating_table1.toml", |sc| {
+            sc.fluid.model = FluidModel::Sbt;
+            sc.fluid.geometry_tolerance = Some(tol);
+            sc.solver.periods = 2.0;
+            sc.solver.elements = 32;
+        })
+    };
+    let (reference, _, rebuilds_ref) = run(0.0);
+    println!("tolerance 0: U = {reference:.6e} m/s ({rebuilds_ref} rebuilds)");
+    let mut errors = Vec::new();
+    for tol in [0.03, 0.01, 0.003] {
+        let (u, _, rebuilds) = run(tol);
+        let err = ((u - reference) / reference).abs();
+        println!("tolerance {tol}: U = {u:.6e} m/s, error {err:.2e} ({rebuilds} rebuilds)");
+        errors.push(err);
+    }
+    // The force error between rebuilds is O(drift) relative and enters the speed with
+    // alternating sign over a period: at the default 0.01 the speed must be within 2 %, and
+    // the error must fall with the tolerance.
+    assert!(errors[1] < 0.02, "{errors:?}");
+    assert!(errors[2] <= errors[0], "{errors:?}");
+}
+
+/// (b) Small amplitude: the free submerged sheet (seed Fig. 10 sheet, 0.4 mT) under SBT against
+/// the small-amplitude formula U = (xi_n - xi_t)/(xi_t L) <int w_t w_s ds> for the same run's
+/// last-period frames with SBT's own translation coefficients (xi_t, xi_n from its resistance
+/// to uniform tangential and broadside motion of the flat sheet). See the bound below: SBT at
+/// the resolution it allows swims about 3 times slower than the formula.
+#[test]
+#[cfg_attr(debug_assertions, ignore = "heavy: run with --release")]
+fn sbt_free_swimmer_matches_small_amplitude_formula_with_its_own_coefficients() {
+    use magsheet::analysis::swim::{rft_small_amplitude_speed, summarize};
+    use magsheet::dynamics::rod::RodState;
+    use magsheet::dynamics::scene_setup::setup_from_scene;
+    use magsheet::dynamics::terms::NodalForce;
+    use magsheet::scene::{FluidModel, Scene};
+    let mut sc = Scene::from_file(std::path::Path::new("scenes/run_submerged_fig10.toml")).unwrap();
+    sc.fluid.model = FluidModel::Sbt;
+    sc.solver.periods = 3.0;
+    sc.solver.elements = 32;
+    sc.solver.frames_per_period = 20;
+    let (mut setup, _) = setup_from_scene(&sc).unwrap();
+    setup.progress = false;
+    let run = setup.run(&|| false, &mut |_| Ok(())).unwrap();
+    let fpp = setup.frames_per_period;
+    let l = setup.sheet.length;
+    let swim = summarize(&run.frames, fpp, setup.period, l).unwrap();
+    // SBT's own coefficients on the flat sheet.
+    let n = setup.elements;
+    let mut st = RodState::new(n, l / n as f64);
+    for k in 0..=n {
+        st.x[k] = k as f64 * l / n as f64;
+    }
+    st.update_node_angles();
+    let fluid = setup.nonlocal.as_ref().unwrap();
+    let mut term = fluid.drag(l);
+    term.refresh(0.0, &st).unwrap();
+    let coeff = |vx: f64, vz: f64| {
+        let mut s2 = st.clone();
+        s2.vx.iter_mut().for_each(|v| *v = vx);
+        s2.vz.iter_mut().for_each(|v| *v = vz);
+        let mut fx = vec![0.0; n + 1];
+        let mut fz = vec![0.0; n + 1];
+        term.add_forces(0.0, &s2, &mut fx, &mut fz);
+        (-fx.iter().sum::<f64>() / l, -fz.iter().sum::<f64>() / l)
+    };
+    let xi_t = coeff(1.0, 0.0).0;
+    let xi_n = coeff(0.0, 1.0).1;
+    let last = &run.frames[run.frames.len() - 1 - fpp..run.frames.len() - 1];
+    let formula = rft_small_amplitude_speed(last, swim.axis, xi_t, xi_n, l);
+    let u = swim.speed_along_axis;
+    println!(
+        "SBT xi_t = {xi_t:.4e}, xi_n = {xi_n:.4e} Pa s; U = {u:.4e} m/s, formula {formula:.4e} m/s, ratio {:.3}",
+        u / formula
+    );
+    // Measured: ratio 0.37 (U = -0.39 mm/s against -1.05 mm/s; RFT -1.0 mm/s and Stokeslets
+    // -1.4 mm/s on the same scene, `magsheet compare-fluids`). The formula is local and SBT's
+    // force here lives on 4 panels of L/4 (the dissipativity limit of 3 radii,
+    // `coupled_fluid_is_dissipative`): a wave of wavelength L is resolved by 4 force values,
+    // and the slender-body swimmer comes out ~3x slow. This test pins that known limitation:
+    // same direction, and between 0.2 and 1 of the formula; anything outside is a regression.
+    assert!(u * formula > 0.0, "direction: U = {u}, formula {formula}");
+    let ratio = u / formula;
+    assert!(ratio > 0.2 && ratio < 1.0, "U = {u}, formula {formula}");
 }

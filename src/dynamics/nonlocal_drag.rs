@@ -60,6 +60,7 @@ use crate::dynamics::terms::{ForceJacobian, NodalForce, TermError, Var};
 use crate::mesh::SurfaceMesh;
 use crate::physics::fluid::line_force::{Centreline, CentrelineError};
 use crate::physics::fluid::mobility::MobilityError;
+use crate::physics::fluid::rft::RftDrag;
 use crate::physics::fluid::sbt::{panel_edges, SlenderBody, SlenderBodyError};
 use crate::physics::fluid::stokeslet::Domain;
 use crate::physics::fluid::stokeslet_sheet::{StokesletSheet, StokesletSheetError};
@@ -119,6 +120,17 @@ impl NonlocalModel {
                 };
                 let mut r = model.galerkin_resistance(c, *panels).map_err(classify)?;
                 r *= faer::Scale(*scale);
+                // The Stokes resistance is symmetric (Lorentz reciprocity); the collocated
+                // slender-body operator is not, by discretization error only: keep its
+                // symmetric part (the velocity block; the omega columns are zero).
+                let n2 = r.nrows();
+                for i in 0..n2 {
+                    for j in 0..i {
+                        let m = 0.5 * (r[(i, j)] + r[(j, i)]);
+                        r[(i, j)] = m;
+                        r[(j, i)] = m;
+                    }
+                }
                 Ok(r)
             }
             NonlocalModel::Stokeslet(sheet) => {
@@ -172,10 +184,10 @@ impl NonlocalModel {
     }
 }
 
-/// The subgrid drag block `-xi W Q (Q^T W Q)^-1 Q^T W` ((N+1) x (N+1), the same for x and
-/// z), Q a basis of the null space of the seen map B, W the nodal weights: local drag xi on
-/// the W-orthogonal projection of the velocity onto what the model cannot see.
-fn subgrid_block(b: &nalgebra::DMatrix<f64>, weight: &[f64], xi: f64) -> nalgebra::DMatrix<f64> {
+/// The W-orthogonal projector `P = Q (Q^T W Q)^-1 Q^T W` ((N+1) x (N+1), per velocity
+/// component) onto the null space (basis Q) of the seen map B, W the nodal weights: the part of
+/// a nodal velocity field the model cannot see.
+fn unseen_projector(b: &nalgebra::DMatrix<f64>, weight: &[f64]) -> nalgebra::DMatrix<f64> {
     let n1 = weight.len();
     let btb = b.transpose() * b;
     let eig = btb.symmetric_eigen();
@@ -193,7 +205,7 @@ fn subgrid_block(b: &nalgebra::DMatrix<f64>, weight: &[f64], xi: f64) -> nalgebr
     let inv = gram
         .try_inverse()
         .unwrap_or_else(|| nalgebra::DMatrix::zeros(null.len(), null.len()));
-    -(&wq * inv * wq.transpose()) * xi
+    &q * inv * wq.transpose()
 }
 
 /// "error: cause: cause" of an error and its sources.
@@ -219,9 +231,10 @@ pub struct NonlocalDrag {
     /// Node positions relative to their centroid when R was built.
     reference: Vec<[f64; 2]>,
     rebuilds: Arc<AtomicUsize>,
-    /// Subgrid drag coefficient xi (Pa s) and its block, built at the first refresh.
-    subgrid_drag: f64,
-    subgrid: Option<nalgebra::DMatrix<f64>>,
+    /// Local RFT drag on the unseen part of the velocity, and the projector onto that part
+    /// (built at the first refresh; depends on the arc lengths only).
+    subgrid_drag: Option<RftDrag>,
+    unseen: Option<nalgebra::DMatrix<f64>>,
 }
 
 impl NonlocalDrag {
@@ -235,14 +248,14 @@ impl NonlocalDrag {
             resistance: None,
             reference: Vec::new(),
             rebuilds: Arc::new(AtomicUsize::new(0)),
-            subgrid_drag: 0.0,
-            subgrid: None,
+            subgrid_drag: None,
+            unseen: None,
         }
     }
 
-    /// Local drag `xi` (Pa s) on the velocity modes the model cannot see (module doc).
-    pub fn with_subgrid_drag(mut self, xi: f64) -> NonlocalDrag {
-        self.subgrid_drag = xi;
+    /// Local RFT drag on the velocity modes the model cannot see (module doc).
+    pub fn with_subgrid_drag(mut self, drag: Option<RftDrag>) -> NonlocalDrag {
+        self.subgrid_drag = drag;
         self
     }
 
@@ -324,15 +337,27 @@ impl NodalForce for NonlocalDrag {
                 recoverable,
             })?;
         let n1 = s.len();
-        if self.subgrid.as_ref().is_none_or(|b| b.nrows() != n1) {
-            let b = self.model.seen_map(&s);
-            self.subgrid = Some(subgrid_block(&b, &rod.weight, self.subgrid_drag));
-        }
-        if let Some(sub) = &self.subgrid {
-            for i in 0..n1 {
-                for j in 0..n1 {
-                    r[(i, j)] += sub[(i, j)];
-                    r[(n1 + i, n1 + j)] += sub[(i, j)];
+        if let Some(drag) = self.subgrid_drag {
+            if self.unseen.as_ref().is_none_or(|b| b.nrows() != n1) {
+                let b = self.model.seen_map(&s);
+                self.unseen = Some(unseen_projector(&b, &rod.weight));
+            }
+            let p = self.unseen.as_ref().expect("built above");
+            // R_sub = -P^T K P, K_k = w_k (xi_t t t^T + xi_n n n^T) at the node tangents.
+            let d = drag.xi_t - drag.xi_n;
+            for (c, e) in [(0, 0), (0, 1), (1, 0), (1, 1)] {
+                let kdiag: Vec<f64> = (0..n1)
+                    .map(|k| {
+                        let t = [rod.theta_node[k].cos(), rod.theta_node[k].sin()];
+                        rod.weight[k] * (drag.xi_n * ((c == e) as u8 as f64) + d * t[c] * t[e])
+                    })
+                    .collect();
+                let kp = nalgebra::DMatrix::from_fn(n1, n1, |k, j| kdiag[k] * p[(k, j)]);
+                let block = p.transpose() * kp;
+                for i in 0..n1 {
+                    for j in 0..n1 {
+                        r[(c * n1 + i, e * n1 + j)] -= block[(i, j)];
+                    }
                 }
             }
         }
@@ -414,9 +439,9 @@ pub struct NonlocalFluid {
     pub geometry_tolerance: f64,
     /// Rebuilds of every term built from this recipe.
     pub rebuilds: Arc<AtomicUsize>,
-    /// Local drag on the modes the model cannot resolve (Pa s, module doc); the scene uses the
-    /// RFT normal coefficient (halved on water).
-    pub subgrid_drag: f64,
+    /// Local RFT drag on the modes the model cannot resolve (module doc); the scene uses its
+    /// RFT coefficients (halved on water).
+    pub subgrid_drag: Option<RftDrag>,
 }
 
 impl NonlocalFluid {
@@ -433,13 +458,13 @@ impl NonlocalFluid {
             floating,
             geometry_tolerance,
             rebuilds: Arc::new(AtomicUsize::new(0)),
-            subgrid_drag: 0.0,
+            subgrid_drag: None,
         }
     }
 
     /// Sets [`NonlocalFluid::subgrid_drag`].
-    pub fn with_subgrid_drag(mut self, xi: f64) -> Self {
-        self.subgrid_drag = xi;
+    pub fn with_subgrid_drag(mut self, drag: RftDrag) -> Self {
+        self.subgrid_drag = Some(drag);
         self
     }
 
@@ -468,7 +493,7 @@ impl NonlocalFluid {
             floating,
             geometry_tolerance,
             rebuilds: Arc::new(AtomicUsize::new(0)),
-            subgrid_drag: 0.0,
+            subgrid_drag: None,
         })
     }
 

@@ -235,11 +235,7 @@ pub fn setup_from_scene(scene: &Scene) -> Result<(DynamicsSetup, Vec<String>), S
         }
         _ => None,
     };
-    let sub_xi = if floating {
-        drag.half_space().xi_n
-    } else {
-        drag.xi_n
-    };
+    let sub_xi = if floating { drag.half_space() } else { drag };
     let nonlocal = nonlocal.map(|f| f.with_subgrid_drag(sub_xi));
     let program = FieldProgram::from_spec(&scene.field);
     let setup = DynamicsSetup {
