@@ -1,4 +1,4 @@
-//! Nonlocal fluid drag in the rod DAE: slender-body theory ([`SlenderBodyRod`]) or regularized
+//! Nonlocal fluid drag in the rod DAE: slender-body theory (SBT, [`SlenderBody`]) or regularized
 //! Stokeslets over the sheet surface ([`StokesletSheet`]) as a [`NodalForce`].
 //!
 //! # Equations
@@ -9,15 +9,38 @@
 //! ```text
 //!   [Fx_0..Fx_N, Fz_0..Fz_N] = R(G) [vx_0..vx_N, vz_0..vz_N, omega_0..omega_N]
 //!   omega_k = sum_j c_kj theta_j'        (theta_bar_k = sum_j c_kj theta_j, RodState::node_angle_weights)
+//!   R = R_fluid + R_sub
 //! ```
 //!
-//! with R the `2(N+1) x 3(N+1)` nodal resistance of the model (`nodal_resistance()`: the
-//! line force of each unit rate, lumped on the nodes by hat functions). R is dissipative
-//! (it opposes motion), so the sign is the one of RFT's F = -xi v; the test
-//! `tests/fluid_dynamics.rs` checks it and its size on a rigid rod turned by a magnetic couple.
-//! For a floating sheet the forces are halved (the one-sided convention of
-//! [`StokesletSheet::one_sided`] and of RFT's `half_space()`: exact for motion in the plane of a
-//! flat free-slip surface the sheet lies in, a one-sided estimate for motion normal to it).
+//! **R_fluid, Galerkin form.** The velocity along the sheet is the hat-function (linear)
+//! interpolant of the node velocities, and the loads are the same hat functions integrated
+//! against the model's force density, F_k = -int phi_k f ds (virtual work). With B the map from
+//! node velocities to what the model sees (Stokeslets: the velocities at the surface points;
+//! SBT: the mean velocity of each force panel) this gives `R_fluid = -B^T M^-1 B` (times the
+//! quadrature weights): symmetric and negative semi-definite because the regularized-Stokeslet
+//! mobility M is symmetric positive definite ([`StokesletSheet::galerkin_resistance`]). The
+//! Hermite-interpolated form with the tangent rates (`nodal_resistance()` of both models) is
+//! not symmetric and was measured to have non-dissipative modes, so the omega columns are zero
+//! here (the tangent-rate term is a higher-order correction of the interpolation).
+//! SBT ([`SlenderBody::galerkin_resistance`]): its collocated operator is not symmetric, and
+//! the Keller-Rubinow operator is not positive for force modes shorter than a few radii, so the
+//! force lives on panels at least `scene_setup::SBT_PANEL_RADII` = 3 radii long (4 panels for the
+//! floating Table 1 sheet; the under-water sheet, L/a = 4.2, cannot have 2 and SBT is refused)
+//! and the symmetric part of R is kept (the Stokes resistance is symmetric by reciprocity).
+//!
+//! **R_sub, subgrid drag.** The rod has 2(N+1) velocity unknowns, the model sees only rank(B)
+//! combinations of them (48 stations or 4 panels against 65 nodes); the unseen ones would feel
+//! no drag and make the DAE singular. With P the W-orthogonal projector onto null(B) (W the
+//! nodal weights), `R_sub = -P^T K P`, K_k = w_k (xi_t t t^T + xi_n n n^T) the local RFT
+//! drag of the scene at the node tangents: local drag on exactly the part of the velocity the
+//! model cannot see, none on the part it sees (B P = 0, so R_fluid P = 0). R is then negative
+//! definite (`tests/fluid_dynamics.rs::coupled_fluid_is_dissipative`).
+//!
+//! The sign is the one of RFT's F = -xi v, checked with its size on a rigid rod turned by a
+//! magnetic couple (`tests/fluid_dynamics.rs`). For a floating sheet the forces are halved
+//! (the one-sided convention of [`StokesletSheet::one_sided`] and of RFT's `half_space()`:
+//! exact for motion in the plane of a flat free-slip surface the sheet lies in, a one-sided
+//! estimate for motion normal to it).
 //!
 //! # Geometry policy
 //! Assembling and factorizing R costs O(P^3) for P panels or surface points (0.1-1 s for the
@@ -39,7 +62,8 @@
 //!
 //! # Jacobian
 //! Exact with respect to the rates: dF/dv = the R blocks, dF/dtheta_j' = sum_k R_(.,omega_k)
-//! c_kj (times cj, through [`Var::ThetaDot`]). The derivative of R with respect to the geometry
+//! c_kj (times cj, through [`Var::ThetaDot`]; zero in the Galerkin form, kept for models with
+//! tangent-rate columns). The derivative of R with respect to the geometry
 //! is neglected: a modified Newton iteration whose convergence rate is set by
 //! |dR/dG . rates| / |R| (the fluid force changes by O(its own size) when the shape moves by
 //! O(L)), the same approximation IDA makes when it reuses an old Jacobian.
@@ -49,6 +73,10 @@
 //! is bad (non-finite positions, a singular or non-finite mobility at a wild Newton iterate: IDA
 //! cuts the step), fatal when the parameters are (a radius not small against the length, a
 //! surface mesh of another length).
+//!
+//! # Linear solver
+//! With a nonlocal term the Jacobian is dense: `integrate` then factorizes it with faer's LU
+//! ([`crate::dynamics::dense_lu`]) instead of the banded solver.
 #![allow(clippy::needless_range_loop)] // index loops mirror the equations (node k, segment j)
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
