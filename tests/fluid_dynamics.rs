@@ -239,6 +239,7 @@ fn fluid_failure_is_a_typed_error_naming_model_and_time() {
 /// v = Omega x (r - c), omega = Omega. Independent of the DAE's assembly (signs, the omega and
 /// velocity columns, node lumping, the integrator).
 #[test]
+#[cfg_attr(debug_assertions, ignore = "heavy: run with --release")]
 fn rigid_rod_turned_by_a_couple_rotates_at_couple_over_resistance() {
     use magsheet::dynamics::integrate::{integrate, IntegrationSettings};
     use magsheet::dynamics::rod::RodState;
@@ -441,4 +442,46 @@ fn sbt_free_swimmer_matches_small_amplitude_formula_with_its_own_coefficients() 
     assert!(u * formula > 0.0, "direction: U = {u}, formula {formula}");
     let ratio = u / formula;
     assert!(ratio > 0.2 && ratio < 1.0, "U = {u}, formula {formula}");
+}
+
+/// Scenes choose the fluid: "sbt" and "stokeslet" (grid or mesh file) are accepted, SBT is
+/// refused with a message naming the key for the stubby under-water sheet, "none" is refused.
+#[test]
+fn scenes_choose_the_nonlocal_fluid() {
+    use magsheet::dynamics::scene_setup::{setup_from_scene, SceneSetupError};
+    use magsheet::scene::{FluidModel, Scene};
+    let uw = Scene::from_file(std::path::Path::new("scenes/run_underwater_clamped.toml")).unwrap();
+    let mut sc = uw.clone();
+    sc.fluid.model = FluidModel::Sbt;
+    match setup_from_scene(&sc) {
+        Err(e @ SceneSetupError::Nonlocal { .. }) => {
+            let text = e.to_string();
+            assert!(
+                text.contains("effective_radius") && text.contains("4.190"),
+                "{text}"
+            );
+        }
+        Err(e) => panic!("wrong error {e}"),
+        Ok(_) => panic!("SBT accepted for L/a = 4.2"),
+    }
+    let mut sc = uw.clone();
+    sc.fluid.model = FluidModel::None;
+    assert!(matches!(
+        setup_from_scene(&sc),
+        Err(SceneSetupError::FluidModel { .. })
+    ));
+    let mut sc = uw.clone();
+    sc.fluid.model = FluidModel::Stokeslet;
+    sc.fluid.mesh = Some("meshes/underwater_32x8.msh".into());
+    let (setup, _) = setup_from_scene(&sc).unwrap();
+    let f = setup.nonlocal.as_ref().unwrap();
+    assert_eq!(f.label(), "stokeslet");
+    assert!(!f.floating);
+    let fl = Scene::from_file(std::path::Path::new("scenes/run_floating_table1.toml")).unwrap();
+    let mut sc = fl.clone();
+    sc.fluid.model = FluidModel::Sbt;
+    let (setup, _) = setup_from_scene(&sc).unwrap();
+    let f = setup.nonlocal.as_ref().unwrap();
+    assert!(f.floating && f.label() == "sbt");
+    assert!(!setup.build_model().is_banded());
 }
