@@ -485,3 +485,25 @@ fn scenes_choose_the_nonlocal_fluid() {
     assert!(f.floating && f.label() == "sbt");
     assert!(!setup.build_model().is_banded());
 }
+
+/// `[fluid] grid` takes "48x12" or [48, 12]; a bad one names the key.
+#[test]
+fn stokeslet_grid_key_forms() {
+    use magsheet::scene::Scene;
+    let base = std::fs::read_to_string("scenes/run_underwater_clamped.toml").unwrap();
+    for (grid, expect) in [
+        ("\"32x8\"", Some((32, 8))),
+        ("[32, 8]", Some((32, 8))),
+        ("\"32x\"", None),
+    ] {
+        let text = base.replace(
+            "model = \"rft\"",
+            &format!("model = \"stokeslet\"\ngrid = {grid}"),
+        );
+        match (Scene::from_toml_str(&text, "t.toml"), expect) {
+            (Ok(sc), Some(g)) => assert_eq!(sc.fluid.grid, Some(g)),
+            (Err(e), None) => assert!(e.to_string().contains("fluid.grid"), "{e}"),
+            (r, _) => panic!("{grid}: {r:?}"),
+        }
+    }
+}

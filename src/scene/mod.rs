@@ -671,6 +671,14 @@ impl Scene {
 
         let grid = match r.get("fluid.grid") {
             None => None,
+            // "48x12" as well as [48, 12].
+            Some(v @ toml::Value::String(text)) => {
+                let mut it = text.split(['x', 'X']).map(|p| p.trim().parse::<usize>());
+                match (it.next(), it.next(), it.next()) {
+                    (Some(Ok(a)), Some(Ok(b)), None) if a > 0 && b > 0 => Some((a, b)),
+                    _ => return Err(r.bad("fluid.grid", v, "\"NxM\" or [N, M], positive")),
+                }
+            }
             Some(v) => {
                 let a = v
                     .as_array()
