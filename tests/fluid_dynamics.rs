@@ -217,6 +217,7 @@ fn fluid_failure_is_a_typed_error_naming_model_and_time() {
     };
     let err = magsheet::dynamics::integrate::integrate(
         m,
+        0.0,
         [0.0, 0.0],
         &[0.0; 8],
         &settings,
@@ -291,6 +292,7 @@ fn rigid_rod_turned_by_a_couple_rotates_at_couple_over_resistance() {
         };
         integrate(
             model,
+            0.0,
             [0.0, 0.0],
             &vec![0.0; n],
             &settings,

@@ -73,14 +73,9 @@ pub struct ResultWriter {
 }
 
 impl ResultWriter {
-    /// Starts a result file for `final_path`, writing to `"<final>.partial"` (root attribute
-    /// `complete = false`). Refuses, without touching anything, when the final file or a stale
-    /// partial file exists and `force` is false.
-    pub fn create(
-        final_path: &Path,
-        kind: RunKind,
-        force: bool,
-    ) -> Result<ResultWriter, OutputError> {
+    /// Checks, before any work, that a result can be written to `final_path`: its directory
+    /// exists, and neither it nor its `.partial` exists unless `force`.
+    pub fn check_target(final_path: &Path, force: bool) -> Result<(), OutputError> {
         let partial = partial_path(final_path);
         if !force {
             for existing in [final_path, partial.as_path()] {
@@ -100,6 +95,19 @@ impl ResultWriter {
                 });
             }
         }
+        Ok(())
+    }
+
+    /// Starts a result file for `final_path`, writing to `"<final>.partial"` (root attribute
+    /// `complete = false`). Refuses, without touching anything, when the final file or a stale
+    /// partial file exists and `force` is false.
+    pub fn create(
+        final_path: &Path,
+        kind: RunKind,
+        force: bool,
+    ) -> Result<ResultWriter, OutputError> {
+        let partial = partial_path(final_path);
+        Self::check_target(final_path, force)?;
         let file = File::create(&partial).ctx(&partial, || "creating the file".into())?;
         let now = Instant::now();
         let writer = ResultWriter {
@@ -211,6 +219,23 @@ impl ResultWriter {
         set_str_attr(&ds, "content_type", "application/json", &path)?;
         set_str_attr(&ds, "units", "SI", &path)?;
         self.provenance_written = true;
+        self.flush()
+    }
+
+    /// Records that this run continues another one (`magsheet run --restart`): attributes
+    /// `/provenance@restart_from` (the source file's path as given) and
+    /// `/provenance@restart_time` (s, the time of the source's last frame, where this run starts).
+    pub fn write_restart_origin(&mut self, source: &Path, time: f64) -> Result<(), OutputError> {
+        let path = self.partial.clone();
+        let prov = self.group("provenance")?;
+        if prov.attr("restart_from").is_ok() {
+            return Err(OutputError::AlreadyWritten {
+                path,
+                what: "/provenance@restart_from".into(),
+            });
+        }
+        set_str_attr(&prov, "restart_from", &source.display().to_string(), &path)?;
+        set_attr(&prov, "restart_time", &time, &path)?;
         self.flush()
     }
 
