@@ -73,8 +73,8 @@ fn wavy_state(m: &RodModel, length: f64) -> (Vec<f64>, Vec<f64>) {
     (y, yp)
 }
 
-/// Max relative difference between the analytic Jacobian and central differences of the
-/// residual, over the columns `cols`.
+/// Max entry-wise relative difference between the analytic Jacobian and central differences of
+/// the residual, over the columns `cols`.
 fn jacobian_error(m: &mut RodModel, y: &[f64], yp: &[f64], cols: &[usize]) -> f64 {
     let size = y.len();
     let (t, cj) = (1.3e-3, 7.5e3);
@@ -99,7 +99,9 @@ fn jacobian_error(m: &mut RodModel, y: &[f64], yp: &[f64], cols: &[usize]) -> f6
         for row in 0..size {
             let fd = (rp[row] - rm[row]) / (2.0 * eps);
             let an = analytic[row * size + c];
-            worst = worst.max((fd - an).abs() / scale);
+            // Entry-wise relative, with a floor of 1e-9 of the largest entry for the rounding of
+            // tiny entries (~1e-16 |F| / eps).
+            worst = worst.max((fd - an).abs() / (fd.abs().max(an.abs()) + 1e-9 * scale));
         }
     }
     worst
@@ -507,5 +509,76 @@ fn stokeslet_grid_key_forms() {
             (Err(e), None) => assert!(e.to_string().contains("fluid.grid"), "{e}"),
             (r, _) => panic!("{grid}: {r:?}"),
         }
+    }
+}
+
+/// A test force depending on the segment rates only, F_k = -c (k+1) [theta'_k-ish, ...]:
+/// exercises the `Var::ThetaDot` path of the Jacobian (the Galerkin resistances have zero
+/// omega columns), with and without rod inertia (rate unknown omega_j).
+struct RateForce;
+
+impl magsheet::dynamics::terms::NodalForce for RateForce {
+    fn name(&self) -> &'static str {
+        "rate_force"
+    }
+    fn is_local(&self) -> bool {
+        false
+    }
+    fn add_forces(
+        &self,
+        _t: f64,
+        rod: &magsheet::dynamics::rod::RodState,
+        fx: &mut [f64],
+        fz: &mut [f64],
+    ) {
+        let n = rod.theta_dot.len();
+        for k in 0..=n {
+            let j = k.min(n - 1);
+            fx[k] -= 1e-4 * (k as f64 + 1.0) * rod.theta_dot[j];
+            fz[k] -= 2e-4 * rod.theta_dot[n - 1 - j];
+        }
+    }
+    fn add_jacobian(
+        &self,
+        _t: f64,
+        rod: &magsheet::dynamics::rod::RodState,
+        jac: &mut dyn magsheet::dynamics::terms::ForceJacobian,
+    ) {
+        use magsheet::dynamics::terms::Var;
+        let n = rod.theta_dot.len();
+        for k in 0..=n {
+            let j = k.min(n - 1);
+            jac.add(k, 0, Var::ThetaDot(j), -1e-4 * (k as f64 + 1.0));
+            jac.add(k, 1, Var::ThetaDot(n - 1 - j), -2e-4);
+        }
+    }
+}
+
+#[test]
+fn theta_dot_columns_match_finite_differences_with_and_without_inertia() {
+    let (l, w) = (4.59e-3, 1.31e-3);
+    for inertia in [None, Some(1e-4)] {
+        let fluid = sbt_fluid(w, false, 1.0);
+        let mut m = rod_with(&fluid, 8, l, Boundary::Free)
+            .with_force(Box::new(RateForce))
+            .with_inertia(inertia);
+        let (mut y, yp) = wavy_state(&m, l);
+        let lay = m.layout;
+        let n = m.segments();
+        y.resize(m.size(), 0.0);
+        let mut yp = yp;
+        yp.resize(m.size(), 0.1);
+        let cols: Vec<usize> = (0..n)
+            .map(|j| {
+                if lay.inertia {
+                    lay.omega(j)
+                } else {
+                    lay.theta(j)
+                }
+            })
+            .collect();
+        let err = jacobian_error(&mut m, &y, &yp, &cols);
+        // As in rate_jacobian_matches_finite_differences.
+        assert!(err < 1e-6, "inertia {inertia:?}: Jacobian error {err:e}");
     }
 }
