@@ -51,7 +51,10 @@
 //!   drift = max_k |(r_k - c) - (r_k,ref - c_ref)| / L  >  geometry_tolerance   ->   rebuild
 //! ```
 //!
-//! checked at every residual evaluation (IDA evaluates the residual at each Newton iterate and
+//! checked at every residual evaluation; before rebuilding, the resistances built so far (the
+//! last 128) are searched for one whose reference shape is within the same tolerance of the
+//! current shape, and that one is reused: a periodic motion comes back to its shapes, so after
+//! the first period a run mostly reuses (IDA evaluates the residual at each Newton iterate and
 //! before every Jacobian update, so the Jacobian always uses the R of its own state's
 //! neighbourhood). Translation is removed because both models are exactly invariant under it
 //! (unbounded fluid, or the halved unbounded fluid of a floating sheet); rotation is not, so a
@@ -263,7 +266,12 @@ pub struct NonlocalDrag {
     /// (built at the first refresh; depends on the arc lengths only).
     subgrid_drag: Option<RftDrag>,
     unseen: Option<nalgebra::DMatrix<f64>>,
+    /// Resistances built so far with their centred reference shapes (oldest first).
+    cache: Vec<(Vec<[f64; 2]>, Mat<f64>)>,
 }
+
+/// Resistances kept for reuse: 128 x 2(N+1) x 3(N+1) doubles, 26 MB at 64 elements.
+const CACHE_CAPACITY: usize = 128;
 
 impl NonlocalDrag {
     /// Wraps `model` for a rod of length `length`; R is rebuilt when the shape drifts by more
@@ -278,6 +286,7 @@ impl NonlocalDrag {
             rebuilds: Arc::new(AtomicUsize::new(0)),
             subgrid_drag: None,
             unseen: None,
+            cache: Vec::new(),
         }
     }
 
@@ -319,17 +328,24 @@ impl NonlocalDrag {
         if self.resistance.is_none() || self.reference.len() != rod.x.len() {
             return f64::INFINITY;
         }
-        let now = Self::centred(rod);
+        Self::shape_distance(&Self::centred(rod), &self.reference, self.length)
+    }
+
+    /// max_k |a_k - b_k| / L of two centred shapes (infinite when NaN or of other sizes).
+    fn shape_distance(now: &[[f64; 2]], reference: &[[f64; 2]], length: f64) -> f64 {
+        if now.len() != reference.len() {
+            return f64::INFINITY;
+        }
         let d = now
             .iter()
-            .zip(&self.reference)
+            .zip(reference)
             .map(|(a, b)| (a[0] - b[0]).hypot(a[1] - b[1]))
             .fold(0.0, f64::max);
         // A NaN drift (bad trial state) forces a rebuild, which reports it.
         if d.is_nan() {
             f64::INFINITY
         } else {
-            d / self.length
+            d / length
         }
     }
 }
@@ -346,6 +362,18 @@ impl NodalForce for NonlocalDrag {
     fn refresh(&mut self, t: f64, rod: &RodState) -> Result<(), TermError> {
         let drift = self.drift(rod);
         if self.resistance.is_some() && drift <= self.tolerance {
+            return Ok(());
+        }
+        // A shape seen before (a periodic motion comes back to its shapes): reuse its R.
+        let now = Self::centred(rod);
+        if let Some(i) = self
+            .cache
+            .iter()
+            .position(|(shape, _)| Self::shape_distance(&now, shape, self.length) <= self.tolerance)
+        {
+            let (shape, r) = &self.cache[i];
+            self.reference = shape.clone();
+            self.resistance = Some(r.clone());
             return Ok(());
         }
         let s: Vec<f64> = (0..rod.x.len()).map(|k| k as f64 * rod.h).collect();
@@ -389,8 +417,12 @@ impl NodalForce for NonlocalDrag {
                 }
             }
         }
+        if self.cache.len() >= CACHE_CAPACITY {
+            self.cache.remove(0);
+        }
+        self.cache.push((now.clone(), r.clone()));
         self.resistance = Some(r);
-        self.reference = Self::centred(rod);
+        self.reference = now;
         self.rebuilds.fetch_add(1, Ordering::Relaxed);
         Ok(())
     }
