@@ -582,3 +582,30 @@ fn theta_dot_columns_match_finite_differences_with_and_without_inertia() {
         assert!(err < 1e-6, "inertia {inertia:?}: Jacobian error {err:e}");
     }
 }
+
+/// Stokeslet keys under SBT, and the geometry tolerance under RFT, are accepted and listed as
+/// ignored.
+#[test]
+fn unused_fluid_keys_are_listed_as_ignored() {
+    use magsheet::scene::Scene;
+    let base = std::fs::read_to_string("scenes/run_underwater_clamped.toml").unwrap();
+    let sbt = base.replace(
+        "model = \"rft\"",
+        "model = \"sbt\"\ngrid = [32, 8]\ngeometry_tolerance = 0.02",
+    );
+    let sc = Scene::from_toml_str(&sbt, "t.toml").unwrap();
+    assert!(sc.ignored_keys.iter().any(|k| k == "fluid.grid"));
+    assert!(!sc
+        .ignored_keys
+        .iter()
+        .any(|k| k == "fluid.geometry_tolerance"));
+    let rft = base.replace(
+        "model = \"rft\"",
+        "model = \"rft\"\ngeometry_tolerance = 0.02",
+    );
+    let sc = Scene::from_toml_str(&rft, "t.toml").unwrap();
+    assert!(sc
+        .ignored_keys
+        .iter()
+        .any(|k| k == "fluid.geometry_tolerance"));
+}

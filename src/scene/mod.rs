@@ -817,6 +817,12 @@ impl Scene {
                 "fluid.geometry_tolerance",
             ]);
         }
+        if !matches!(fluid.model, FluidModel::Stokeslet | FluidModel::None) {
+            unused.extend(["fluid.grid", "fluid.mesh", "fluid.blob"]);
+        }
+        if matches!(fluid.model, FluidModel::Rft) {
+            unused.push("fluid.geometry_tolerance");
+        }
         if !solver.inertia {
             unused.push("sheet.density");
         }
