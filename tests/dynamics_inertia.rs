@@ -27,6 +27,7 @@ fn rotor(elements: usize, youngs_scale: f64) -> (DynamicsSetup, f64, f64, f64) {
     let setup = DynamicsSetup {
         medium: Medium::Submerged,
         drag,
+        nonlocal: None,
         kinematic_viscosity: 1e-6,
         boundary: Boundary::Free,
         field: Arc::new(move |_| [b * alpha0.cos(), b * alpha0.sin()]),

@@ -89,8 +89,10 @@
 pub mod band_solve;
 pub mod boundary;
 pub mod convergence;
+pub mod dense_lu;
 pub mod integrate;
 pub mod layout;
+pub mod nonlocal_drag;
 pub mod restart;
 pub mod rod;
 pub mod scene_setup;

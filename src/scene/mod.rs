@@ -217,6 +217,9 @@ pub struct FluidSpec {
     pub mesh: Option<PathBuf>,
     /// Regularization blob size, m.
     pub blob: Option<f64>,
+    /// Nonlocal models: rebuild the resistance when the shape has moved by more than this
+    /// fraction of the length (dimensionless; default in `dynamics::scene_setup`).
+    pub geometry_tolerance: Option<f64>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -346,6 +349,7 @@ const KNOWN: &[(&str, &[&str])] = &[
             "grid",
             "mesh",
             "blob",
+            "geometry_tolerance",
         ],
     ),
     (
@@ -684,6 +688,14 @@ impl Scene {
 
         let grid = match r.get("fluid.grid") {
             None => None,
+            // "48x12" as well as [48, 12].
+            Some(v @ toml::Value::String(text)) => {
+                let mut it = text.split(['x', 'X']).map(|p| p.trim().parse::<usize>());
+                match (it.next(), it.next(), it.next()) {
+                    (Some(Ok(a)), Some(Ok(b)), None) if a > 0 && b > 0 => Some((a, b)),
+                    _ => return Err(r.bad("fluid.grid", v, "\"NxM\" or [N, M], positive")),
+                }
+            }
             Some(v) => {
                 let a = v
                     .as_array()
@@ -714,6 +726,11 @@ impl Scene {
             grid,
             mesh: r.path("fluid.mesh")?,
             blob: r.quantity("fluid.blob", D::Length, Positive)?,
+            geometry_tolerance: r.quantity(
+                "fluid.geometry_tolerance",
+                D::Dimensionless,
+                Bound::NonNegative,
+            )?,
         };
 
         let span_short = frame_span.is_some_and(|s| s < sheet.length * (1.0 - 1e-12))
@@ -797,7 +814,14 @@ impl Scene {
                 "fluid.grid",
                 "fluid.mesh",
                 "fluid.blob",
+                "fluid.geometry_tolerance",
             ]);
+        }
+        if !matches!(fluid.model, FluidModel::Stokeslet | FluidModel::None) {
+            unused.extend(["fluid.grid", "fluid.mesh", "fluid.blob"]);
+        }
+        if matches!(fluid.model, FluidModel::Rft) {
+            unused.push("fluid.geometry_tolerance");
         }
         if !solver.inertia {
             unused.push("sheet.density");
@@ -851,6 +875,7 @@ impl Scene {
             "fluid.grid",
             "fluid.mesh",
             "fluid.blob",
+            "fluid.geometry_tolerance",
             "boundary.frame",
             "boundary.frame_length",
             "boundary.frame_radius",
@@ -905,7 +930,7 @@ impl Scene {
             "fluid": {"model": format!("{:?}", f.model).to_lowercase(), "drag_normal_pa_s": f.drag_normal,
                       "drag_tangential_pa_s": f.drag_tangential, "effective_radius_m": f.effective_radius,
                       "grid": f.grid.map(|(a, b)| vec![a, b]), "mesh": f.mesh.as_ref().map(|p| p.display().to_string()),
-                      "blob_m": f.blob},
+                      "blob_m": f.blob, "geometry_tolerance": f.geometry_tolerance},
             "solver": {"elements": v.elements, "rtol": v.rtol, "atol": v.atol, "periods": v.periods,
                        "frames_per_period": v.frames_per_period,
                        "statics_method": match v.statics_method { StaticsMethod::Newton => "newton", StaticsMethod::SeedRelaxation => "seed-relaxation" },
