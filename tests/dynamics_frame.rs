@@ -50,6 +50,9 @@ fn draggy_free_frame_feels_the_held_frame_thrust() {
     let (v, thrust_free) = swim(&free);
     assert!(thrust_free.is_none(), "a free frame has no thrust output");
     let ratio = c * v[0] / t0;
+    eprintln!(
+        "held-frame thrust T_0 = {t0:e} N; free frame with C = 200 R: C V / T_0 = {ratio:.5}"
+    );
     // 0.5 % from C/(C + R), the rest from the shapes' dependence on V (O(R/C)) and the rtol
     // 1e-6 of both runs: 2 % is tight against a wrong sign or a missing reaction (factor 2).
     assert!(
@@ -70,12 +73,17 @@ fn free_frame_speed_follows_thrust_over_total_resistance() {
     let r = free.drag.xi_t * free.sheet.length;
     let (v, _) = swim(&free);
     let predicted = t0 / (resistance[0] + r);
+    eprintln!(
+        "free frame: V = {:e} m/s, T_0/(C+R) = {predicted:e} m/s, ratio {:.4}",
+        v[0],
+        v[0] / predicted
+    );
     // The sheet's resistance to sliding along x is xi_t L only for a flat sheet; its slopes
-    // (|theta| up to ~0.5 rad in this buckled sheet) mix in xi_n sin^2 theta, and the drag of
-    // V changes the shapes: 15 % covers both, and still catches a frame drag that is ignored
-    // (V would be T_0 / R, 2-3 times larger) or doubled.
+    // mix in xi_n sin^2 theta, and the drag of V changes the shapes (measured together: 0.3 %).
+    // 5 % still catches a frame drag that is ignored (V would be T_0 / R, 2-3 times larger) or
+    // doubled.
     assert!(
-        (v[0] / predicted - 1.0).abs() < 0.15,
+        (v[0] / predicted - 1.0).abs() < 0.05,
         "V = {:e} m/s, T_0/(C+R) = {predicted:e} m/s (C = {:e}, R = {r:e} N s/m)",
         v[0],
         resistance[0]
