@@ -144,6 +144,15 @@ pub fn setup_from_scene(scene: &Scene) -> Result<(DynamicsSetup, Vec<String>), S
         }
     };
     warnings.extend(drag.warnings());
+    // IDA weighs each local error by 1 / (rtol |y| + atol): a relative tolerance below round-off
+    // cannot be met and leaves the absolute one in charge (the run may still succeed).
+    let round_off = 100.0 * f64::EPSILON;
+    if scene.solver.rtol < round_off {
+        warnings.push(format!(
+            "[solver] rtol = {:e} is below round-off ({round_off:.1e}): only atol = {:e} controls the error",
+            scene.solver.rtol, scene.solver.atol
+        ));
+    }
     let medium = match env.medium {
         SceneMedium::Submerged => Medium::Submerged,
         SceneMedium::OnWater => {
@@ -340,6 +349,22 @@ mod tests {
         );
         let table: toml::Table = text.parse().unwrap();
         Scene::from_table(table, text, "t.toml").unwrap()
+    }
+
+    #[test]
+    fn relative_tolerance_below_round_off_is_a_warning() {
+        let (_, warnings) = setup_from_scene(&scene("[solver]\nrtol = 1e-30\n")).unwrap();
+        assert!(
+            warnings
+                .iter()
+                .any(|w| w.contains("rtol = 1e-30") && w.contains("round-off")),
+            "{warnings:?}"
+        );
+        let (_, warnings) = setup_from_scene(&scene("[solver]\nrtol = 1e-8\n")).unwrap();
+        assert!(
+            !warnings.iter().any(|w| w.contains("round-off")),
+            "{warnings:?}"
+        );
     }
 
     #[test]
