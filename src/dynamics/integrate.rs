@@ -215,13 +215,11 @@ pub fn integrate(
     let (y0, yp0) = ic.ok_or_else(|| {
         DynamicsError::Setup("consistent initial conditions: singular system".into())
     })?;
-    // A nonlocal fluid couples every node to every other: dense Jacobian, factorized by faer
-    // (crate::dynamics::dense_lu, blocked LU: faster than SUNDIALS' unblocked dense LU). A free
-    // frame couples both ends (its force balance holds R_0 and R_N): dense.
-    let linear_solver = if !model.is_banded() {
+    // A nonlocal fluid couples every node to every other, and a free frame couples both ends
+    // (its force balance holds R_0 and R_N): then the Jacobian is dense and faer factorizes it
+    // (crate::dynamics::dense_lu, blocked LU: faster than SUNDIALS' unblocked dense LU).
+    let linear_solver = if !model.is_banded() || upper + lower + 1 >= model.size() / 2 {
         LinearSolverKind::Custom(Box::new(crate::dynamics::dense_lu::FaerDenseLu::default()))
-    } else if upper + lower + 1 >= model.size() / 2 {
-        LinearSolverKind::Dense
     } else {
         LinearSolverKind::Band { upper, lower }
     };

@@ -61,7 +61,7 @@
 //!   of a rigid slender body, -C v_0 with C = diag(xi_t L_f, xi_n L_f) from RFT for the frame's
 //!   length L_f and radius a_f. Rows: -C v_0 - R_0 - R_N = 0 (the frame's force balance) and
 //!   (v_N - v_0) + k_b (r_N - r_0 - (span, 0)) = 0. Its force balance couples both ends, so
-//!   IDA uses the dense solver. Check (`tests/dynamics_frame.rs`): as C grows, C V tends to
+//!   IDA uses the dense LU of faer. Check (`tests/dynamics_frame.rs`): as C grows, C V tends to
 //!   the held frame's thrust.
 //!
 //! # Rod inertia (`[solver] inertia = true`, `[sheet] density`)
