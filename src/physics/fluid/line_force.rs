@@ -249,6 +249,47 @@ impl LineForce {
     }
 }
 
+/// Velocity weights of one point of a fluid model: for each of the (at most two) rod nodes it
+/// depends on, d(u_x, u_z)/d(vx, vz, omega) of that node ([`Centreline::velocity_derivatives`]).
+pub type PointWeights = [(usize, [[f64; 2]; 3]); 2];
+
+/// The `2n x 3n` map from node rates `[vx.., vz.., omega..]` to nodal loads `[Fx.., Fz..]` shared
+/// by the slender-body and Stokeslet models, which differ only in how their unknowns are laid
+/// out: point k's x and z velocity sit at rows `stride k` and `stride k + z_offset` of the
+/// mobility problem (2-D panels: stride 2, offset 1; 3-D surface points: stride 3, offset 2).
+/// `solve` turns the right-hand-side columns (point velocities) into the forces on the fluid;
+/// `line_force` collects one column of forces into the line force on the rod.
+pub fn rate_to_load_matrix<E>(
+    interp: &[PointWeights],
+    s_nodes: &[f64],
+    stride: usize,
+    z_offset: usize,
+    solve: impl FnOnce(&mut faer::Mat<f64>) -> Result<(), E>,
+    line_force: impl Fn(&[f64]) -> LineForce,
+) -> Result<faer::Mat<f64>, E> {
+    let n = s_nodes.len();
+    let rows = stride * interp.len();
+    let mut rhs = faer::Mat::<f64>::zeros(rows, 3 * n);
+    for (k, w) in interp.iter().enumerate() {
+        for (node, d) in w {
+            for q in 0..3 {
+                rhs[(stride * k, q * n + node)] += d[q][0];
+                rhs[(stride * k + z_offset, q * n + node)] += d[q][1];
+            }
+        }
+    }
+    solve(&mut rhs)?;
+    let mut out = faer::Mat::<f64>::zeros(2 * n, 3 * n);
+    for col in 0..3 * n {
+        let f: Vec<f64> = (0..rows).map(|i| rhs[(i, col)]).collect();
+        for (i, l) in line_force(&f).nodal_loads(s_nodes).iter().enumerate() {
+            out[(i, col)] = l[0];
+            out[(n + i, col)] = l[1];
+        }
+    }
+    Ok(out)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -407,27 +407,17 @@ impl SlenderBodyRod {
     /// [`super::stokeslet_sheet::StokesletSheet::nodal_resistance`]).
     pub fn nodal_resistance(&self) -> Result<Mat<f64>, SlenderBodyError> {
         let g = self.geometry.as_ref().ok_or(SlenderBodyError::NoGeometry)?;
-        let n = g.s_nodes.len();
-        let np = g.mid.len();
-        let mut rhs = Mat::<f64>::zeros(2 * np, 3 * n);
-        for (k, w) in g.interp.iter().enumerate() {
-            for (node, d) in w {
-                for q in 0..3 {
-                    rhs[(2 * k, q * n + node)] += d[q][0];
-                    rhs[(2 * k + 1, q * n + node)] += d[q][1];
-                }
-            }
-        }
-        g.factor.solve_columns_in_place(&mut rhs)?;
-        let mut out = Mat::<f64>::zeros(2 * n, 3 * n);
-        for col in 0..3 * n {
-            let f: Vec<f64> = (0..2 * np).map(|i| rhs[(i, col)]).collect();
-            let lf = Self::to_line_force(g, &f);
-            for (i, l) in lf.nodal_loads(&g.s_nodes).iter().enumerate() {
-                out[(i, col)] = l[0];
-                out[(n + i, col)] = l[1];
-            }
-        }
-        Ok(out)
+        super::line_force::rate_to_load_matrix(
+            &g.interp,
+            &g.s_nodes,
+            2,
+            1,
+            |rhs| {
+                g.factor
+                    .solve_columns_in_place(rhs)
+                    .map_err(SlenderBodyError::from)
+            },
+            |f| Self::to_line_force(g, f),
+        )
     }
 }

@@ -332,28 +332,18 @@ impl StokesletSheet {
             .geometry
             .as_ref()
             .ok_or(StokesletSheetError::NoGeometry)?;
-        let n = g.s_nodes.len();
-        let np = self.reference.len();
-        let mut rhs = Mat::<f64>::zeros(3 * np, 3 * n);
-        for (k, w) in g.interp.iter().enumerate() {
-            for (node, d) in w {
-                for q in 0..3 {
-                    rhs[(3 * k, q * n + node)] += d[q][0];
-                    rhs[(3 * k + 2, q * n + node)] += d[q][1];
-                }
-            }
-        }
-        g.factor.solve_columns_in_place(&mut rhs)?;
-        let mut out = Mat::<f64>::zeros(2 * n, 3 * n);
-        for col in 0..3 * n {
-            let f: Vec<f64> = (0..3 * np).map(|i| rhs[(i, col)]).collect();
-            let lf = self.collect(&f);
-            for (i, l) in lf.nodal_loads(&g.s_nodes).iter().enumerate() {
-                out[(i, col)] = l[0];
-                out[(n + i, col)] = l[1];
-            }
-        }
-        Ok(out)
+        super::line_force::rate_to_load_matrix(
+            &g.interp,
+            &g.s_nodes,
+            3,
+            2,
+            |rhs| {
+                g.factor
+                    .solve_columns_in_place(rhs)
+                    .map_err(StokesletSheetError::from)
+            },
+            |f| self.collect(f),
+        )
     }
 
     /// The symmetric (Galerkin) nodal resistance: surface velocities interpolated LINEARLY
