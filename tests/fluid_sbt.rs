@@ -156,3 +156,51 @@ fn reverse_problem_and_panels() {
         );
     }
 }
+
+/// The operator's symbol for a wave far from the ends (module doc of `sbt`): a force density
+/// cos(k (s - s_m)) on a straight rod of L/a = 1000 carrying 10 wavelengths gives, at s_m (the
+/// middle), 8 pi mu u = [2 ln(2/(k a)) - 2 gamma + 1] f normal to the rod and
+/// [4 (ln(2/(k a)) - gamma) - 2] f along it; the symbols behind Lighthill's coefficients
+/// (measured: 0.08 % and 0.05 % low).
+/// Error sources: the end tails Ci(k L / 2) ~ 1/(k L/2)^2 = 1e-3 at the middle, and the
+/// piecewise-constant panels (k h = 0.079 at 800 panels: O((k h)^2) = 0.6 %), so 1 %.
+#[test]
+#[cfg_attr(debug_assertions, ignore = "heavy: run with --release")]
+fn travelling_wave_symbol_matches_lighthill_derivation() {
+    let (l, a) = (2e-3, 2e-6);
+    let n = 801;
+    let s: Vec<f64> = (0..n).map(|i| l * i as f64 / (n - 1) as f64).collect();
+    let z = vec![0.0; n];
+    let th = vec![0.0; n];
+    let sb = SlenderBody {
+        viscosity: MU,
+        radius: a,
+        panels_per_interval: 1,
+    };
+    let c = magsheet::physics::fluid::line_force::Centreline {
+        s: &s,
+        x: &s,
+        z: &z,
+        theta: &th,
+    };
+    let (mob, mid, _) = sb.mobility(&c).unwrap();
+    let k = 2.0 * PI * 10.0 / l;
+    let m = mid.len() / 2;
+    let (sym_t, sym_n) = sb.wave_symbols(k);
+    for (comp, symbol) in [(0, sym_t), (1, sym_n)] {
+        let mut f = vec![0.0; 2 * mid.len()];
+        for (p, sp) in mid.iter().enumerate() {
+            f[2 * p + comp] = (k * (sp - mid[m])).cos();
+        }
+        let u = mob.apply(&f).unwrap();
+        let got = 8.0 * PI * MU * u[2 * m + comp];
+        println!("component {comp}: 8 pi mu u / f = {got:.5}, symbol {symbol:.5}");
+        assert!((got / symbol - 1.0).abs() < 0.01, "{got} vs {symbol}");
+        assert!(u[2 * m + 1 - comp].abs() < 1e-9 * u[2 * m + comp].abs());
+    }
+    // Lighthill's coefficients are these symbols: with l = ln(2q/a) = ln(2/(k a)) - gamma,
+    // 8 pi mu / xi_n = 2 l + 1 = symbol_n and 8 pi mu / xi_t = 4 l = symbol_t + 2.
+    let lh = sb.lighthill_drag(2.0 * PI / k).unwrap();
+    assert!((lh.xi_n * sym_n / (8.0 * PI * MU) - 1.0).abs() < 1e-12);
+    assert!((lh.xi_t * (sym_t + 2.0) / (8.0 * PI * MU) - 1.0).abs() < 1e-12);
+}

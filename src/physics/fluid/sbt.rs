@@ -29,12 +29,50 @@
 //! rod with uniform `f`. Motion is planar (x-z), so only in-plane force components are unknown:
 //! `2 P` unknowns for `P` panels, ordered `[f_0x, f_0z, f_1x, ...]`; the matrix is not symmetric
 //! and is factorized by LU.
+//!
+//! **Travelling waves and Lighthill's coefficients.** On a straight stretch of filament far
+//! (many wavelengths) from its ends, a force density `f e^{i k s}` of wavenumber `k` meets the
+//! symbol of the operator (the finite-part integral gives
+//! `int (cos k sigma - 1) / |sigma| d sigma = -2 (ln(k L / 2) + gamma)`, gamma = 0.5772, which
+//! cancels the `ln L` of `L_c`):
+//!
+//! ```text
+//! 8 pi mu u_n = [ 2 ln(2 / (k a)) - 2 gamma + 1 ] f_n,
+//! 8 pi mu u_t = [ 4 (ln(2 / (k a)) - gamma) - 2 ] f_t.
+//! ```
+//!
+//! Expanding the operator to first order in the slope `w_s` of a small-amplitude wave and
+//! taking the mean of the second-order x-force gives the swimming speed of a free filament,
+//! `U = (xi_n / xi_t - 1) <w_t w_s>`, with exactly Lighthill's (1976) coefficients
+//! ([`SlenderBody::lighthill_drag`]):
+//!
+//! ```text
+//! xi_t = 2 pi mu / ln(2 q / a),  xi_n = 4 pi mu / (ln(2 q / a) + 1/2),  2 q = 2 e^-gamma / k = 0.179 lambda
+//! ```
+//!
+//! (Lighthill's 2q = 0.18 lambda). The length of the body drops out: thrust and drag both come
+//! from the wave, not from the uniform-translation drag `F_par` above. This is the independent
+//! reference of `tests/fluid_sbt_swimmer.rs`: the coupled SBT (through
+//! `dynamics::nonlocal_drag`) converges to it with the force-panel count on slender filaments
+//! (4 wavelengths, L/a = 640: 0.88, 0.979, 1.002, 1.007 of the formula at 16, 32, 64, 128
+//! panels; the converged excess 3.2 %, 1.4 %, 0.7 %, 0.4 % at L/a = 160, 320, 640, 1280 is the
+//! theory's O(a / lambda) error).
+//!
+//! **Where the theory stops.** Both symbols turn negative at short waves: the normal one at
+//! `k a > 2 e^(1/2 - gamma) = 1.85`, the tangential one already at
+//! `k a > 2 e^(-1/2 - gamma) = 0.68` (force panels of `h` carry waves up to `k = pi / h`, hence the
+//! minimum panel length `scene_setup::SBT_PANEL_RADII`). For the seed's stubby sheets
+//! (L / a = 14 with a = W/4 and one wavelength over the length) `k a = 0.45` and
+//! `ln(2 q / a) = 0.92`: the expansion parameter `1 / ln` is about 1 and the theory has no
+//! asymptotic standing there; together with the 4 force panels the panel rule allows, its swim
+//! speed is a fraction of the local theories' (README, "SBT on stubby sheets").
 use std::f64::consts::PI;
 
 use faer::Mat;
 
 use super::line_force::{Centreline, CentrelineError, CentrelineRates, LineForce};
 use super::mobility::{DenseMobility, FactorizedMobility, MobilityError};
+use super::rft::{RftDrag, RftError};
 
 /// Why slender-body theory could not produce forces.
 #[derive(thiserror::Error, Debug, Clone, PartialEq)]
@@ -85,7 +123,31 @@ struct Panels {
     tan: Vec<[f64; 2]>,
 }
 
+/// Euler's constant gamma.
+const EULER_GAMMA: f64 = 0.577_215_664_901_532_9;
+
 impl SlenderBody {
+    /// Lighthill's (1976) resistive-force coefficients for a travelling wave of wavelength
+    /// `wavelength` on this filament: `xi_t = 2 pi mu / ln(2q/a)`, `xi_n = 4 pi mu / (ln(2q/a) +
+    /// 1/2)` with `2 q = e^-gamma lambda / pi` (= 0.179 lambda), the local coefficients that
+    /// reproduce this operator's small-amplitude swimming (module doc). Fails (non-positive
+    /// coefficients) when `2q <= a`: no wave that short is slender.
+    pub fn lighthill_drag(&self, wavelength: f64) -> Result<RftDrag, RftError> {
+        let two_q = (-EULER_GAMMA).exp() * wavelength / PI;
+        let lg = (two_q / self.radius).ln();
+        RftDrag::new(
+            2.0 * PI * self.viscosity / lg,
+            4.0 * PI * self.viscosity / (lg + 0.5),
+        )
+    }
+
+    /// The symbols of the operator for a wave of wavenumber `k` far from the ends (module
+    /// doc): `(8 pi mu u_t / f_t, 8 pi mu u_n / f_n)`.
+    pub fn wave_symbols(&self, k: f64) -> (f64, f64) {
+        let lg = (2.0 / (k * self.radius)).ln() - EULER_GAMMA;
+        (4.0 * lg - 2.0, 2.0 * lg + 1.0)
+    }
+
     /// A ribbon of width `width` as a filament of radius `width / 4`, one panel per interval.
     pub fn ribbon(viscosity: f64, width: f64) -> Self {
         Self {
