@@ -5,7 +5,11 @@
 //! - `[fluid] model = "rft"`: xi_t, xi_n from mu = rho nu, L and the effective radius
 //!   (`effective_radius`, default W/4); `drag_normal` / `drag_tangential` (Pa*s) override them.
 //! - `[fluid] model = "sbt"`: slender-body theory ([`crate::physics::fluid::sbt`]) for a filament
-//!   of the same effective radius, one panel per rod element; `"stokeslet"`: regularized
+//!   of the same effective radius, the force on [`sbt_panels`] panels (each at least
+//!   [`SBT_PANEL_RADII`] radii long: the operator's symbols turn negative for shorter force
+//!   modes, see [`crate::physics::fluid::sbt`]; on the seed's stubby sheets this, and L/a = 14,
+//!   make SBT swim at a fraction of the local theories, README "SBT on stubby sheets");
+//!   `"stokeslet"`: regularized
 //!   Stokeslets on the sheet surface, `mesh` (a Gmsh file, flat, x = arc length) or `grid =
 //!   [n_length, n_width]` (default 48 x 12 cells), blob `blob` (m) or the default rule
 //!   eps = 0.5 x spacing ([`BlobRule`]). Both go through
