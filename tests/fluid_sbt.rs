@@ -204,3 +204,81 @@ fn travelling_wave_symbol_matches_lighthill_derivation() {
     assert!((lh.xi_n * sym_n / (8.0 * PI * MU) - 1.0).abs() < 1e-12);
     assert!((lh.xi_t * (sym_t + 2.0) / (8.0 * PI * MU) - 1.0).abs() < 1e-12);
 }
+
+/// Regularized line, straight rod along x of `n` panels: force and torque (on the fluid) for
+/// rigid motion (vx, vz, omega about the midpoint).
+fn regularized_rod(length: f64, a: f64, n: usize, v: [f64; 2], omega: f64) -> ([f64; 2], f64) {
+    use magsheet::physics::fluid::sbt::RegularizedSlenderBody;
+    let s: Vec<f64> = (0..=n).map(|i| length * i as f64 / n as f64).collect();
+    let x: Vec<f64> = s.iter().map(|v| v - length / 2.0).collect();
+    let z = vec![0.0; n + 1];
+    let c = magsheet::physics::fluid::line_force::Centreline {
+        s: &s,
+        x: &x,
+        z: &z,
+        theta: &z,
+    };
+    let model = RegularizedSlenderBody {
+        viscosity: MU,
+        radius: a,
+        chords: 1,
+    };
+    let (mob, mid, ds) = model.mobility(&c).unwrap();
+    let mut u = vec![0.0; 2 * n];
+    for p in 0..n {
+        u[2 * p] = v[0];
+        u[2 * p + 1] = v[1] + omega * (mid[p] - length / 2.0);
+    }
+    mob.factorize().unwrap().solve_in_place(&mut u).unwrap();
+    let mut f = [0.0; 2];
+    let mut t = 0.0;
+    for p in 0..n {
+        f[0] += u[2 * p] * ds[p];
+        f[1] += u[2 * p + 1] * ds[p];
+        t += (mid[p] - length / 2.0) * u[2 * p + 1] * ds[p];
+    }
+    (f, t)
+}
+
+/// The regularized line (eps = a e^(1/2)) is Keller-Rubinow for a uniform cylinder: against
+/// that theory's two-term asymptotics (uniform-force expansion, relative error O(1/ln^2(L/a))),
+/// F_perp = 4 pi mu U L / (ln(2L/a) - 1/2), F_par = 2 pi mu U L / (ln(2L/a) - 3/2),
+/// T = pi mu Omega L^3 / (3 (ln(2L/a) - 11/6)). The gap must shrink as L/a grows (1e2 to 1e4)
+/// and be within 2 % at L/a = 1e4 (1/ln^2(2e4) = 1 %); the panels are 4 radii at L/a = 1e4
+/// (panel count converged: 800 against 1600 panels below 0.3 %).
+#[test]
+#[cfg_attr(debug_assertions, ignore = "heavy: run with --release")]
+fn regularized_line_rod_matches_cylinder_asymptotics() {
+    let l = 2e-3;
+    let mut gaps = Vec::new();
+    for (l_over_a, n) in [(1e2f64, 200), (1e3, 400), (1e4, 800)] {
+        let a = l / l_over_a;
+        let lg = (2.0 * l_over_a).ln();
+        let (u, om) = (1e-3, 10.0);
+        let perp = 4.0 * PI * MU * u * l / (lg - 0.5);
+        let par = 2.0 * PI * MU * u * l / (lg - 1.5);
+        let torque = PI * MU * om * l.powi(3) / (3.0 * (lg - 11.0 / 6.0));
+        let (fp, _) = regularized_rod(l, a, n, [0.0, u], 0.0);
+        let (fa, _) = regularized_rod(l, a, n, [u, 0.0], 0.0);
+        let (ft, t) = regularized_rod(l, a, n, [0.0, 0.0], om);
+        let g = [fp[1] / perp - 1.0, fa[0] / par - 1.0, t / torque - 1.0];
+        println!(
+            "regularized line L/a {l_over_a:.0}: perp {:+.4}, par {:+.4}, torque {:+.4}",
+            g[0], g[1], g[2]
+        );
+        assert!(
+            fp[0].abs() < 1e-9 * fp[1] && fa[1].abs() < 1e-9 * fa[0] && ft[1].abs() < 1e-9 * t / l
+        );
+        gaps.push(g);
+    }
+    for c in 0..3 {
+        assert!(
+            gaps[1][c].abs() < gaps[0][c].abs() && gaps[2][c].abs() < gaps[1][c].abs(),
+            "{gaps:?}"
+        );
+        assert!(gaps[2][c].abs() < 0.02, "{gaps:?}");
+    }
+    let (f1600, _) = regularized_rod(l, l / 1e4, 1600, [0.0, 1e-3], 0.0);
+    let (f800, _) = regularized_rod(l, l / 1e4, 800, [0.0, 1e-3], 0.0);
+    assert!((f1600[1] / f800[1] - 1.0).abs() < 3e-3);
+}

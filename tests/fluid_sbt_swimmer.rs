@@ -196,7 +196,7 @@ fn quasi_static_rft_swimmer_matches_small_amplitude_formula() {
 
 /// (a) Slender filament, 4 wavelengths (L/a = 640, lambda/a = 160): the coupled SBT converges
 /// with the panel count to Lighthill's formula (measured 0.880, 0.979, 1.002, 1.007 at 16, 32,
-/// 64, 128 panels), and what is left is the theory's own O(a/lambda) error, which halves as
+/// 64, 128 panels), and what is left falls as the filament gets slender, about halving as
 /// L/a doubles (at 128 panels: 1.032, 1.014, 1.007 at L/a = 160, 320, 640). Bounds: within
 /// 1.5 % at 64 and 128 panels (twice the measured 0.7 %), the panel increments shrinking, and
 /// the excess falling with L/a.
@@ -272,20 +272,13 @@ fn table1_speed(edit: impl Fn(&mut magsheet::scene::Scene)) -> f64 {
     summarize_run(&setup, &run).unwrap().swim.speed_along_axis
 }
 
-/// Coupled SBT and RFT with Lighthill's coefficients for the sheet's wavelength (L) and
-/// effective radius `radius` on the Table 1 scene of width `width`: (U_sbt, U_lighthill).
-fn table1_sbt_and_lighthill(width: f64, radius: f64) -> (f64, f64) {
+/// RFT with Lighthill's coefficients for the sheet's wavelength (L) and effective radius
+/// `radius` on the Table 1 scene of width `width`.
+fn table1_lighthill_speed(width: f64, radius: f64) -> f64 {
     use magsheet::scene::FluidModel;
-    let set = |sc: &mut magsheet::scene::Scene| {
+    table1_speed(|sc| {
         sc.sheet.width = width;
         sc.fluid.effective_radius = Some(radius);
-    };
-    let u_sbt = table1_speed(|sc| {
-        set(sc);
-        sc.fluid.model = FluidModel::Sbt;
-    });
-    let u_lh = table1_speed(|sc| {
-        set(sc);
         let mu = sc.environment.dynamic_viscosity();
         let lh = SlenderBody::ribbon(mu, 4.0 * radius)
             .lighthill_drag(sc.sheet.length)
@@ -293,8 +286,18 @@ fn table1_sbt_and_lighthill(width: f64, radius: f64) -> (f64, f64) {
         sc.fluid.model = FluidModel::Rft;
         sc.fluid.drag_tangential = Some(lh.xi_t);
         sc.fluid.drag_normal = Some(lh.xi_n);
+    })
+}
+
+/// Coupled SBT and RFT with Lighthill's coefficients for the sheet's wavelength (L) and
+/// effective radius `radius` on the Table 1 scene of width `width`: (U_sbt, U_lighthill).
+fn table1_sbt_and_lighthill(width: f64, radius: f64) -> (f64, f64) {
+    let u_sbt = table1_speed(|sc| {
+        sc.sheet.width = width;
+        sc.fluid.effective_radius = Some(radius);
+        sc.fluid.model = magsheet::scene::FluidModel::Sbt;
     });
-    (u_sbt, u_lh)
+    (u_sbt, table1_lighthill_speed(width, radius))
 }
 
 /// (c) The coupling in the DAE: a slender floating ribbon (the Table 1 sheet at W = L/40, so
@@ -347,4 +350,162 @@ fn table1_sheet_sbt_approaches_lighthill_as_it_gets_slender() {
     println!("SBT / Lighthill-RFT at L/a 14, 28, 56, 112: {ratios:.4?}");
     assert!(ratios.windows(2).all(|w| w[1] > w[0]), "{ratios:?}");
     assert!((ratios[3] - 1.0).abs() < 0.06, "{ratios:?}");
+}
+
+/// The regularized line of Stokeslets (`RegularizedSlenderBody`, uniform filament of radius
+/// `radius`), Galerkin on `panels` panels, symmetric part; no subgrid drag (the studies below
+/// resolve the rod with panels = elements, where only one zigzag mode is unseen).
+fn regularized(radius: f64, panels: usize) -> impl Fn(&RodState) -> Loads {
+    use magsheet::physics::fluid::sbt::RegularizedSlenderBody;
+    let model = RegularizedSlenderBody {
+        viscosity: MU,
+        radius,
+        chords: 4,
+    };
+    move |st: &RodState| {
+        let s: Vec<f64> = (0..st.x.len()).map(|k| k as f64 * st.h).collect();
+        let c = magsheet::physics::fluid::line_force::Centreline {
+            s: &s,
+            x: &st.x,
+            z: &st.z,
+            theta: &st.theta_node,
+        };
+        let r = model.galerkin_resistance(&c, panels).unwrap();
+        let n1 = st.x.len();
+        let sym = nalgebra::DMatrix::from_fn(2 * n1, 2 * n1, |i, j| 0.5 * (r[(i, j)] + r[(j, i)]));
+        Box::new(move |s2: &RodState| {
+            let v = nalgebra::DVector::from_iterator(2 * n1, s2.vx.iter().chain(&s2.vz).copied());
+            let f = &sym * v;
+            (
+                f.rows(0, n1).iter().copied().collect(),
+                f.rows(n1, n1).iter().copied().collect(),
+            )
+        })
+    }
+}
+
+fn regularized_over_lighthill(l_over_a: f64, waves: f64, panels: usize) -> f64 {
+    let a = LENGTH / l_over_a;
+    let lh = SlenderBody::ribbon(MU, 4.0 * a)
+        .lighthill_drag(LENGTH / waves)
+        .unwrap();
+    let (u, wtws) = swim(waves, &regularized(a, panels));
+    u / ((lh.ratio() - 1.0) * wtws)
+}
+
+/// Swim speed of the floating Table 1 scene (3 periods, 64 elements) under the regularized line
+/// on `panels` panels, effective radius `radius`.
+fn table1_regularized_speed(width: f64, radius: f64, panels: usize) -> f64 {
+    use magsheet::dynamics::scene_setup::setup_from_scene;
+    use magsheet::dynamics::summary::summarize_run;
+    use magsheet::physics::fluid::sbt::RegularizedSlenderBody;
+    let path = std::path::Path::new("scenes/run_floating_table1.toml");
+    let mut sc = magsheet::scene::Scene::from_file(path).unwrap();
+    sc.solver.periods = 3.0;
+    sc.solver.elements = 64;
+    sc.sheet.width = width;
+    sc.fluid.effective_radius = Some(radius);
+    let (mut setup, _) = setup_from_scene(&sc).unwrap();
+    let model = RegularizedSlenderBody {
+        viscosity: sc.environment.dynamic_viscosity(),
+        radius,
+        chords: 4,
+    };
+    setup.nonlocal = Some(
+        NonlocalFluid::regularized_line(model, panels, true, 0.01)
+            .with_subgrid_drag(setup.drag.half_space()),
+    );
+    setup.progress = false;
+    let run = setup.run(&|| false, &mut |_| Ok(())).unwrap();
+    summarize_run(&setup, &run).unwrap().swim.speed_along_axis
+}
+
+/// (e) The regularized line of Stokeslets (`RegularizedSlenderBody`, eps = a e^(1/2)) as the
+/// better-conditioned SBT: its Galerkin resistance dissipates at every panel count (straight
+/// rod, L/a = 14, 64 elements: every eigenvalue of the symmetric velocity block negative at 4 to
+/// 64 panels, down to 0.2 a, where Keller-Rubinow has energy-producing modes below 3 a), so it
+/// can be resolved. As a swimmer (prescribed wave) it converges with the panel count: 4
+/// wavelengths at L/a = 640, 0.942, 0.965, 0.969 of Lighthill's formula at 32, 64, 128 panels
+/// (a uniform filament; Keller-Rubinow's spheroid 1.007; the 3 % gap falls slowly with L/a,
+/// 0.981 at L/a = 2560), and the stubby one-wavelength sheet at L/a = 14 settles near the
+/// formula (0.995, 1.016, 1.026, 1.034 at 8 to 64 panels) where Keller-Rubinow's allowed 4
+/// panels give 0.33. Bounds: 64 and 128 panels within 1 % of each other and within 5 % of the
+/// formula (slender); 16 to 64 panels within 3 % (stubby). Panels much shorter than the blob
+/// make the smooth kernel ill-conditioned (128 panels of 0.07 eps on the stubby sheet fail).
+#[test]
+#[cfg_attr(debug_assertions, ignore = "heavy: run with --release")]
+fn regularized_line_dissipates_and_converges_at_any_panel_count() {
+    let n = 64;
+    let a = LENGTH / 14.0;
+    let st = {
+        let mut st = RodState::new(n, LENGTH / n as f64);
+        for k in 0..=n {
+            st.x[k] = k as f64 * st.h;
+        }
+        st.update_node_angles();
+        st
+    };
+    for panels in [4, 8, 16, 32, 64] {
+        let fluid = regularized(a, panels);
+        let loads = fluid(&st);
+        // velocity block of R, column by column
+        let n1 = n + 1;
+        let mut r = nalgebra::DMatrix::zeros(2 * n1, 2 * n1);
+        for col in 0..2 * n1 {
+            let mut s2 = st.clone();
+            if col < n1 {
+                s2.vx[col] = 1.0;
+            } else {
+                s2.vz[col - n1] = 1.0;
+            }
+            let (fx, fz) = loads(&s2);
+            for row in 0..n1 {
+                r[(row, col)] = fx[row];
+                r[(n1 + row, col)] = fz[row];
+            }
+        }
+        let e = r.symmetric_eigen().eigenvalues;
+        let mx = e.iter().cloned().fold(f64::MIN, f64::max);
+        let mn = e.iter().cloned().fold(f64::MAX, f64::min);
+        println!(
+            "regularized line, L/a 14, {panels} panels: eigenvalue range {mn:.3e} .. {mx:.3e}"
+        );
+        // null modes (unseen by the panels) are zero to round-off; none positive
+        assert!(mx < 1e-9 * mn.abs(), "{panels} panels: {mx:e} vs {mn:e}");
+    }
+    let slender: Vec<f64> = [32, 64, 128]
+        .iter()
+        .map(|&p| regularized_over_lighthill(640.0, 4.0, p))
+        .collect();
+    let stubby: Vec<f64> = [8, 16, 32, 64]
+        .iter()
+        .map(|&p| regularized_over_lighthill(14.0, 1.0, p))
+        .collect();
+    println!("regularized line / Lighthill: L/a 640, 4 waves, 32, 64, 128 panels {slender:.4?}");
+    println!("regularized line / Lighthill: L/a 14, 1 wave, 8, 16, 32, 64 panels {stubby:.4?}");
+    assert!((slender[2] / slender[1] - 1.0).abs() < 0.01);
+    assert!((slender[2] - 1.0).abs() < 0.05);
+    let (lo, hi) = stubby[1..]
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(l, h), v| (l.min(*v), h.max(*v)));
+    assert!(hi / lo - 1.0 < 0.03, "{stubby:?}");
+}
+
+/// (f) The Table 1 sheet (L/a = 14) in the DAE under the regularized line: -2.54, -2.60, -2.49,
+/// -2.38 mm/s at 4, 16, 32, 64 panels (measured; 64 panels are 0.13 eps long, near the
+/// ill-conditioned end), against -2.53 mm/s for RFT with Lighthill's coefficients and -1.73
+/// mm/s for Keller-Rubinow on its 4 panels. Bound: 16 and 32 panels within 10 % of the
+/// Lighthill run (a stubby sheet: the theories agree only to O(1/ln(2q/a)), but they agree).
+#[test]
+#[cfg_attr(debug_assertions, ignore = "heavy: run with --release")]
+fn regularized_line_on_the_table1_sheet_swims_near_lighthill() {
+    let w = 1.31e-3;
+    let u_lh = table1_lighthill_speed(w, w / 4.0);
+    for p in [16, 32] {
+        let u = table1_regularized_speed(w, w / 4.0, p);
+        println!(
+            "Table 1, regularized line, {p} panels: {u:.4e} m/s; Lighthill RFT {u_lh:.4e} m/s"
+        );
+        assert!((u / u_lh - 1.0).abs() < 0.1, "{u} vs {u_lh}");
+    }
 }

@@ -27,6 +27,8 @@
 //! force lives on panels at least `scene_setup::SBT_PANEL_RADII` = 3 radii long (4 panels for the
 //! floating Table 1 sheet; the under-water sheet, L/a = 4.2, cannot have 2 and SBT is refused)
 //! and the symmetric part of R is kept (the Stokes resistance is symmetric by reciprocity).
+//! The regularized line of Stokeslets ([`RegularizedSlenderBody`], [`NonlocalFluid::regularized_line`])
+//! is treated the same way but dissipates at any panel count.
 //!
 //! **R_sub, subgrid drag.** The rod has 2(N+1) velocity unknowns, the model sees only rank(B)
 //! combinations of them (48 stations or 4 panels against 65 nodes); the unseen ones would feel
@@ -92,7 +94,9 @@ use crate::mesh::SurfaceMesh;
 use crate::physics::fluid::line_force::{Centreline, CentrelineError};
 use crate::physics::fluid::mobility::MobilityError;
 use crate::physics::fluid::rft::RftDrag;
-use crate::physics::fluid::sbt::{panel_edges, SlenderBody, SlenderBodyError};
+use crate::physics::fluid::sbt::{
+    panel_edges, RegularizedSlenderBody, SlenderBody, SlenderBodyError,
+};
 use crate::physics::fluid::stokeslet::Domain;
 use crate::physics::fluid::stokeslet_sheet::{StokesletSheet, StokesletSheetError};
 use crate::physics::fluid::surface_grid::BlobRule;
@@ -110,6 +114,13 @@ pub enum NonlocalModel {
     /// Regularized Stokeslets over the sheet surface (halving, if any, is inside the sheet:
     /// [`StokesletSheet::one_sided`]).
     Stokeslet(Box<StokesletSheet>),
+    /// Slender-body theory as a line of regularized Stokeslets
+    /// ([`RegularizedSlenderBody::galerkin_resistance`]), as `SlenderBody` otherwise.
+    RegularizedLine {
+        model: RegularizedSlenderBody,
+        panels: usize,
+        scale: f64,
+    },
 }
 
 fn mobility_recoverable(e: &MobilityError) -> bool {
@@ -129,6 +140,7 @@ impl NonlocalModel {
         match self {
             NonlocalModel::SlenderBody { .. } => "sbt fluid",
             NonlocalModel::Stokeslet(_) => "stokeslet fluid",
+            NonlocalModel::RegularizedLine { .. } => "regularized sbt fluid",
         }
     }
 
@@ -136,11 +148,7 @@ impl NonlocalModel {
     /// recoverable).
     fn resistance(&mut self, c: &Centreline<'_>) -> Result<Mat<f64>, (String, bool)> {
         match self {
-            NonlocalModel::SlenderBody {
-                model,
-                panels,
-                scale,
-            } => {
+            NonlocalModel::SlenderBody { .. } | NonlocalModel::RegularizedLine { .. } => {
                 let classify = |e: SlenderBodyError| {
                     let rec = match &e {
                         SlenderBodyError::Centreline(c) => centreline_recoverable(c),
@@ -149,8 +157,21 @@ impl NonlocalModel {
                     };
                     (error_chain(&e), rec)
                 };
-                let mut r = model.galerkin_resistance(c, *panels).map_err(classify)?;
-                r *= faer::Scale(*scale);
+                let (r, scale) = match self {
+                    NonlocalModel::SlenderBody {
+                        model,
+                        panels,
+                        scale,
+                    } => (model.galerkin_resistance(c, *panels), *scale),
+                    NonlocalModel::RegularizedLine {
+                        model,
+                        panels,
+                        scale,
+                    } => (model.galerkin_resistance(c, *panels), *scale),
+                    NonlocalModel::Stokeslet(_) => unreachable!("matched above"),
+                };
+                let mut r = r.map_err(classify)?;
+                r *= faer::Scale(scale);
                 // The Stokes resistance is symmetric (Lorentz reciprocity); the collocated
                 // slender-body operator is not, by discretization error only: keep its
                 // symmetric part (the velocity block; the omega columns are zero).
@@ -187,7 +208,8 @@ impl NonlocalModel {
     fn seen_map(&self, s: &[f64]) -> nalgebra::DMatrix<f64> {
         let n1 = s.len();
         match self {
-            NonlocalModel::SlenderBody { panels, .. } => {
+            NonlocalModel::SlenderBody { panels, .. }
+            | NonlocalModel::RegularizedLine { panels, .. } => {
                 let idx = panel_edges(n1 - 1, *panels);
                 let mut b = nalgebra::DMatrix::zeros(idx.len() - 1, n1);
                 for p in 0..idx.len() - 1 {
@@ -481,6 +503,11 @@ impl NodalForce for NonlocalDrag {
 pub enum NonlocalKind {
     /// Slender-body theory with the ribbon's effective radius, force on `panels` panels.
     SlenderBody { model: SlenderBody, panels: usize },
+    /// Slender-body theory as a line of regularized Stokeslets, force on `panels` panels.
+    RegularizedLine {
+        model: RegularizedSlenderBody,
+        panels: usize,
+    },
     /// Regularized Stokeslets on a reference surface mesh of the sheet (checked on creation).
     Stokeslet {
         mesh: SurfaceMesh,
@@ -515,6 +542,22 @@ impl NonlocalFluid {
     ) -> Self {
         NonlocalFluid {
             kind: NonlocalKind::SlenderBody { model, panels },
+            floating,
+            geometry_tolerance,
+            rebuilds: Arc::new(AtomicUsize::new(0)),
+            subgrid_drag: None,
+        }
+    }
+
+    /// Slender-body theory as a line of regularized Stokeslets (positive for any panel count).
+    pub fn regularized_line(
+        model: RegularizedSlenderBody,
+        panels: usize,
+        floating: bool,
+        geometry_tolerance: f64,
+    ) -> Self {
+        NonlocalFluid {
+            kind: NonlocalKind::RegularizedLine { model, panels },
             floating,
             geometry_tolerance,
             rebuilds: Arc::new(AtomicUsize::new(0)),
@@ -562,6 +605,7 @@ impl NonlocalFluid {
         match self.kind {
             NonlocalKind::SlenderBody { .. } => "sbt",
             NonlocalKind::Stokeslet { .. } => "stokeslet",
+            NonlocalKind::RegularizedLine { .. } => "sbt-regularized",
         }
     }
 
@@ -569,6 +613,11 @@ impl NonlocalFluid {
     pub fn drag(&self, length: f64) -> NonlocalDrag {
         let model = match &self.kind {
             NonlocalKind::SlenderBody { model, panels } => NonlocalModel::SlenderBody {
+                model: *model,
+                panels: *panels,
+                scale: if self.floating { 0.5 } else { 1.0 },
+            },
+            NonlocalKind::RegularizedLine { model, panels } => NonlocalModel::RegularizedLine {
                 model: *model,
                 panels: *panels,
                 scale: if self.floating { 0.5 } else { 1.0 },

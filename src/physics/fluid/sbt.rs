@@ -55,8 +55,10 @@
 //! reference of `tests/fluid_sbt_swimmer.rs`: the coupled SBT (through
 //! `dynamics::nonlocal_drag`) converges to it with the force-panel count on slender filaments
 //! (4 wavelengths, L/a = 640: 0.88, 0.979, 1.002, 1.007 of the formula at 16, 32, 64, 128
-//! panels; the converged excess 3.2 %, 1.4 %, 0.7 %, 0.4 % at L/a = 160, 320, 640, 1280 is the
-//! theory's O(a / lambda) error).
+//! panels; the converged excess, 3.2 %, 1.4 %, 0.7 %, 0.4 % at L/a = 160, 320, 640, 1280, falls
+//! with slenderness: the formula keeps only the leading terms in 1/ln, and the spheroid's
+//! local radius r(s) < a away from the middle). [`RegularizedSlenderBody`] (a uniform filament)
+//! converges to 0.97-0.98 of the same formula.
 //!
 //! **Where the theory stops.** Both symbols turn negative at short waves: the normal one at
 //! `k a > 2 e^(1/2 - gamma) = 1.85`, the tangential one already at
@@ -66,6 +68,8 @@
 //! `ln(2 q / a) = 0.92`: the expansion parameter `1 / ln` is about 1 and the theory has no
 //! asymptotic standing there; together with the 4 force panels the panel rule allows, its swim
 //! speed is a fraction of the local theories' (README, "SBT on stubby sheets").
+//! [`RegularizedSlenderBody`] replaces the local log by a regularized kernel that is positive
+//! for every mode, so it can be resolved on such sheets (its speed there is near Lighthill's).
 use std::f64::consts::PI;
 
 use faer::Mat;
@@ -285,54 +289,196 @@ impl SlenderBody {
         c: &Centreline<'_>,
         panels: usize,
     ) -> Result<Mat<f64>, SlenderBodyError> {
-        c.validate()?;
-        let n = c.s.len();
-        let idx = panel_edges(n - 1, panels);
-        let np = idx.len() - 1;
-        let sub = |v: &[f64]| idx.iter().map(|&i| v[i]).collect::<Vec<f64>>();
-        let (cs, cx, cz, ct) = (sub(c.s), sub(c.x), sub(c.z), sub(c.theta));
-        let coarse = Centreline {
-            s: &cs,
-            x: &cx,
-            z: &cz,
-            theta: &ct,
-        };
         let one = SlenderBody {
             panels_per_interval: 1,
             ..*self
         };
-        let (mob, _mid, ds) = one.mobility(&coarse)?;
-        let factor = mob.factorize()?;
-        let mut d = Mat::<f64>::zeros(2 * np, 2 * n);
-        for p in 0..np {
-            for k in idx[p]..idx[p + 1] {
-                let h = c.s[k + 1] - c.s[k];
-                for q in 0..2 {
-                    d[(2 * p + q, q * n + k)] += 0.5 * h;
-                    d[(2 * p + q, q * n + k + 1)] += 0.5 * h;
-                }
-            }
-        }
-        let mut x = d.clone();
-        for p in 0..np {
+        galerkin_resistance_of(c, panels, |coarse| one.mobility(coarse))
+    }
+}
+
+/// The Galerkin nodal resistance of [`SlenderBody::galerkin_resistance`] for any panel mobility:
+/// `mobility(coarse)` gives `u = M f` at the midpoints of the panels of the coarse centreline
+/// (one panel per coarse interval) and the panel lengths.
+fn galerkin_resistance_of(
+    c: &Centreline<'_>,
+    panels: usize,
+    mobility: impl Fn(&Centreline<'_>) -> Result<(DenseMobility, Vec<f64>, Vec<f64>), SlenderBodyError>,
+) -> Result<Mat<f64>, SlenderBodyError> {
+    c.validate()?;
+    let n = c.s.len();
+    let idx = panel_edges(n - 1, panels);
+    let np = idx.len() - 1;
+    let sub = |v: &[f64]| idx.iter().map(|&i| v[i]).collect::<Vec<f64>>();
+    let (cs, cx, cz, ct) = (sub(c.s), sub(c.x), sub(c.z), sub(c.theta));
+    let coarse = Centreline {
+        s: &cs,
+        x: &cx,
+        z: &cz,
+        theta: &ct,
+    };
+    let (mob, _mid, ds) = mobility(&coarse)?;
+    let factor = mob.factorize()?;
+    let mut d = Mat::<f64>::zeros(2 * np, 2 * n);
+    for p in 0..np {
+        for k in idx[p]..idx[p + 1] {
+            let h = c.s[k + 1] - c.s[k];
             for q in 0..2 {
-                for col in 0..2 * n {
-                    x[(2 * p + q, col)] /= ds[p];
-                }
+                d[(2 * p + q, q * n + k)] += 0.5 * h;
+                d[(2 * p + q, q * n + k + 1)] += 0.5 * h;
             }
         }
-        factor.solve_columns_in_place(&mut x)?;
-        let mut out = Mat::<f64>::zeros(2 * n, 3 * n);
-        for row in 0..2 * n {
+    }
+    let mut x = d.clone();
+    for p in 0..np {
+        for q in 0..2 {
             for col in 0..2 * n {
-                let mut v = 0.0;
-                for i in 0..2 * np {
-                    v += d[(i, row)] * x[(i, col)];
-                }
-                out[(row, col)] = -v;
+                x[(2 * p + q, col)] /= ds[p];
             }
         }
-        Ok(out)
+    }
+    factor.solve_columns_in_place(&mut x)?;
+    let mut out = Mat::<f64>::zeros(2 * n, 3 * n);
+    for row in 0..2 * n {
+        for col in 0..2 * n {
+            let mut v = 0.0;
+            for i in 0..2 * np {
+                v += d[(i, row)] * x[(i, col)];
+            }
+            out[(row, col)] = -v;
+        }
+    }
+    Ok(out)
+}
+
+/// Slender-body theory as a line of regularized Stokeslets along the centreline (Cortez 2001,
+/// blob `phi = 15 eps^4 / (8 pi (r^2 + eps^2)^(7/2))` of Cortez, Fauci & Medovikov 2005; the
+/// slender-body reading is Cortez & Nicholas 2012): a filament of uniform radius `radius`.
+///
+/// ```text
+/// 8 pi mu u(s) = int_0^L S_eps(X(s) - X(s')) f(s') ds',
+/// S_eps(r) = [ (|r|^2 + 2 eps^2) I + r r ] / (|r|^2 + eps^2)^(3/2),      eps = a e^(1/2).
+/// ```
+///
+/// **Blob from radius.** On a straight rod the line integral of `S_eps` near `s` gives
+/// `[ln(4 s (L - s) / eps^2) + 2]` normal and `2 ln(4 s (L - s) / eps^2)` tangential to the rod
+/// (for `eps << s, L - s`), the local terms of Keller-Rubinow for a uniform filament of radius
+/// `a`, `ln(4 s (L - s) / a^2) + 1` and `2 ln(4 s (L - s) / a^2) - 2`, for both components at
+/// once when `eps = a e^(1/2)`; away from `s` the kernels agree. The operator is that of
+/// Keller-Rubinow for a uniform cylinder up to O(eps / L) at the rod and O(k eps) for waves.
+///
+/// **Why.** `S_eps` is the Stokeslet convolved with a blob whose Fourier transform is positive,
+/// so the operator is positive for every force mode: unlike [`SlenderBody`] (whose symbols turn
+/// negative at `k a ~ 0.7`) it can be resolved with panels of any length. The price is
+/// conditioning: the symbol decays for `k eps >> 1`, so panels much shorter than `eps` give
+/// zigzag modes of enormous resistance (largest eigenvalue of R up 1e8 times from 4 to 64
+/// panels on the Table 1 sheet, where 64 panels are 0.13 eps long); keep panels above about
+/// `eps / 4`. Validation: `tests/fluid_sbt.rs` (rods against the uniform cylinder's
+/// asymptotics), `tests/fluid_sbt_swimmer.rs` (swimmers).
+///
+/// **Discretization.** Force constant on panels (one per node interval), collocation at panel
+/// midpoints (Hermite interpolant), each panel integrated exactly over `chords` straight chords
+/// of the interpolant (closed-form integrals in the chord's own frame, so the kernel's scale
+/// `eps` needs no quadrature resolution). Coupled to the dynamics by
+/// `NonlocalFluid::regularized_line`; no scene key chooses it yet.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RegularizedSlenderBody {
+    /// Dynamic viscosity, Pa s.
+    pub viscosity: f64,
+    /// Radius of the uniform filament, m (a ribbon of width W: W/4).
+    pub radius: f64,
+    /// Straight chords per panel for the geometry (>= 1).
+    pub chords: usize,
+}
+
+impl RegularizedSlenderBody {
+    /// The blob size `eps = a e^(1/2)`.
+    pub fn blob(&self) -> f64 {
+        self.radius * 0.5f64.exp()
+    }
+
+    /// The mobility `u = M f` at the panel midpoints of `c` (one panel per node interval), the
+    /// midpoints and the panel lengths.
+    pub fn mobility(
+        &self,
+        c: &Centreline<'_>,
+    ) -> Result<(DenseMobility, Vec<f64>, Vec<f64>), SlenderBodyError> {
+        c.validate()?;
+        let np = c.s.len() - 1;
+        let eps = self.blob();
+        let e2 = eps * eps;
+        let chords = self.chords.max(1);
+        let mid: Vec<f64> = (0..np).map(|i| 0.5 * (c.s[i] + c.s[i + 1])).collect();
+        let ds: Vec<f64> = (0..np).map(|i| c.s[i + 1] - c.s[i]).collect();
+        let pos: Vec<[f64; 2]> = mid.iter().map(|&s| c.position(s)).collect();
+        // chord end points of every panel
+        let ends: Vec<Vec<[f64; 2]>> = (0..np)
+            .map(|j| {
+                (0..=chords)
+                    .map(|q| c.position(c.s[j] + ds[j] * q as f64 / chords as f64))
+                    .collect()
+            })
+            .collect();
+        let scale = 1.0 / (8.0 * PI * self.viscosity);
+        let mut m = Mat::<f64>::zeros(2 * np, 2 * np);
+        for i in 0..np {
+            for j in 0..np {
+                let mut g = [[0.0; 2]; 2];
+                for q in 0..chords {
+                    let (p0, p1) = (ends[j][q], ends[j][q + 1]);
+                    let chord = [p1[0] - p0[0], p1[1] - p0[1]];
+                    let h = chord[0].hypot(chord[1]);
+                    let e = [chord[0] / h, chord[1] / h];
+                    // arc length per chord length (force is per arc length)
+                    let stretch = ds[j] / chords as f64 / h;
+                    let d = [pos[i][0] - p0[0], pos[i][1] - p0[1]];
+                    let b = d[0] * e[0] + d[1] * e[1];
+                    let rho = [d[0] - b * e[0], d[1] - b * e[1]];
+                    let c2 = rho[0] * rho[0] + rho[1] * rho[1] + e2;
+                    // r = rho - tau e with tau = sigma - b over sigma in [0, h]
+                    let prim = |t: f64| {
+                        let q = (t * t + c2).sqrt();
+                        let i0 = (t / c2.sqrt()).asinh();
+                        let i1 = -1.0 / q;
+                        let i2 = i0 - t / q;
+                        let jj = t / (c2 * q);
+                        [i0, i1, i2, jj]
+                    };
+                    let (hi, lo) = (prim(h - b), prim(-b));
+                    let [i0, i1, i2, jj] = [0, 1, 2, 3].map(|k| hi[k] - lo[k]);
+                    for a in 0..2 {
+                        for bb in 0..2 {
+                            let delta = (a == bb) as u8 as f64;
+                            // sign: r = rho - tau e, so r r = rho rho - tau (rho e + e rho) + tau^2 e e
+                            g[a][bb] += stretch
+                                * (delta * (i0 + e2 * jj) + rho[a] * rho[bb] * jj
+                                    - (rho[a] * e[bb] + e[a] * rho[bb]) * i1
+                                    + e[a] * e[bb] * i2);
+                        }
+                    }
+                }
+                for a in 0..2 {
+                    for bb in 0..2 {
+                        m[(2 * i + a, 2 * j + bb)] = scale * g[a][bb];
+                    }
+                }
+            }
+        }
+        Ok((
+            DenseMobility::from_matrix(m, false, "regularized slender body")?,
+            mid,
+            ds,
+        ))
+    }
+
+    /// The Galerkin nodal resistance with the force on `panels` panels, as
+    /// [`SlenderBody::galerkin_resistance`] (`2n x 3n`, omega columns zero).
+    pub fn galerkin_resistance(
+        &self,
+        c: &Centreline<'_>,
+        panels: usize,
+    ) -> Result<Mat<f64>, SlenderBodyError> {
+        galerkin_resistance_of(c, panels, |coarse| self.mobility(coarse))
     }
 }
 
