@@ -328,7 +328,7 @@ fn coupled_sbt_on_a_slender_ribbon_swims_as_the_quasi_static_theory() {
 }
 
 /// (d) The Table 1 sheet against L/a (a = W/4, W/8, W/16, W/32 at the real width; panels by the
-/// rule: 4, 8, 16, 32): the shape is locked to the field (TWC unchanged to 1e-5), so only the
+/// rule: 4, 8, 16, 32): the shape is locked to the field (TWC unchanged to 3e-5), so only the
 /// fluid changes. SBT over Lighthill-RFT (both coupled, both halved on water): measured 0.683,
 /// 0.888, 0.940, 0.957 (SBT -1.73, -3.88, -4.97, -5.58 mm/s). Bounds: rising, and within 6 %
 /// of Lighthill at L/a = 112.
