@@ -27,8 +27,8 @@
 //! force lives on panels at least `scene_setup::SBT_PANEL_RADII` = 3 radii long (4 panels for the
 //! floating Table 1 sheet; the under-water sheet, L/a = 4.2, cannot have 2 and SBT is refused)
 //! and the symmetric part of R is kept (the Stokes resistance is symmetric by reciprocity).
-//! The regularized line of Stokeslets ([`RegularizedSlenderBody`], [`NonlocalFluid::regularized_line`])
-//! is treated the same way but dissipates at any panel count.
+//! The regularized line of Stokeslets ([`RegularizedSlenderBody`], through
+//! [`NonlocalFluid::regularized_line`]) is coupled the same way and dissipates at any panel count.
 //!
 //! **R_sub, subgrid drag.** The rod has 2(N+1) velocity unknowns, the model sees only rank(B)
 //! combinations of them (48 stations or 4 panels against 65 nodes); the unseen ones would feel
@@ -95,7 +95,7 @@ use crate::physics::fluid::line_force::{Centreline, CentrelineError};
 use crate::physics::fluid::mobility::MobilityError;
 use crate::physics::fluid::rft::RftDrag;
 use crate::physics::fluid::sbt::{
-    panel_edges, RegularizedSlenderBody, SlenderBody, SlenderBodyError,
+    panel_edges, RegularizedSlenderBody, SlenderBody, SlenderBodyError, SlenderKernel,
 };
 use crate::physics::fluid::stokeslet::Domain;
 use crate::physics::fluid::stokeslet_sheet::{StokesletSheet, StokesletSheetError};
@@ -104,23 +104,16 @@ use crate::physics::fluid::surface_grid::BlobRule;
 /// The nonlocal model behind a [`NonlocalDrag`].
 pub enum NonlocalModel {
     /// Slender-body theory with the force on `panels` panels
-    /// ([`SlenderBody::galerkin_resistance`]); `scale` multiplies its forces (0.5 for a
-    /// floating sheet).
+    /// ([`SlenderBody::galerkin_resistance`], or the regularized line's); `scale` multiplies its
+    /// forces (0.5 for a floating sheet).
     SlenderBody {
-        model: SlenderBody,
+        model: SlenderKernel,
         panels: usize,
         scale: f64,
     },
     /// Regularized Stokeslets over the sheet surface (halving, if any, is inside the sheet:
     /// [`StokesletSheet::one_sided`]).
     Stokeslet(Box<StokesletSheet>),
-    /// Slender-body theory as a line of regularized Stokeslets
-    /// ([`RegularizedSlenderBody::galerkin_resistance`]), as `SlenderBody` otherwise.
-    RegularizedLine {
-        model: RegularizedSlenderBody,
-        panels: usize,
-        scale: f64,
-    },
 }
 
 fn mobility_recoverable(e: &MobilityError) -> bool {
@@ -140,7 +133,6 @@ impl NonlocalModel {
         match self {
             NonlocalModel::SlenderBody { .. } => "sbt fluid",
             NonlocalModel::Stokeslet(_) => "stokeslet fluid",
-            NonlocalModel::RegularizedLine { .. } => "regularized sbt fluid",
         }
     }
 
@@ -148,7 +140,11 @@ impl NonlocalModel {
     /// recoverable).
     fn resistance(&mut self, c: &Centreline<'_>) -> Result<Mat<f64>, (String, bool)> {
         match self {
-            NonlocalModel::SlenderBody { .. } | NonlocalModel::RegularizedLine { .. } => {
+            NonlocalModel::SlenderBody {
+                model,
+                panels,
+                scale,
+            } => {
                 let classify = |e: SlenderBodyError| {
                     let rec = match &e {
                         SlenderBodyError::Centreline(c) => centreline_recoverable(c),
@@ -157,21 +153,8 @@ impl NonlocalModel {
                     };
                     (error_chain(&e), rec)
                 };
-                let (r, scale) = match self {
-                    NonlocalModel::SlenderBody {
-                        model,
-                        panels,
-                        scale,
-                    } => (model.galerkin_resistance(c, *panels), *scale),
-                    NonlocalModel::RegularizedLine {
-                        model,
-                        panels,
-                        scale,
-                    } => (model.galerkin_resistance(c, *panels), *scale),
-                    NonlocalModel::Stokeslet(_) => unreachable!("matched above"),
-                };
-                let mut r = r.map_err(classify)?;
-                r *= faer::Scale(scale);
+                let mut r = model.galerkin_resistance(c, *panels).map_err(classify)?;
+                r *= faer::Scale(*scale);
                 // The Stokes resistance is symmetric (Lorentz reciprocity); the collocated
                 // slender-body operator is not, by discretization error only: keep its
                 // symmetric part (the velocity block; the omega columns are zero).
@@ -208,8 +191,7 @@ impl NonlocalModel {
     fn seen_map(&self, s: &[f64]) -> nalgebra::DMatrix<f64> {
         let n1 = s.len();
         match self {
-            NonlocalModel::SlenderBody { panels, .. }
-            | NonlocalModel::RegularizedLine { panels, .. } => {
+            NonlocalModel::SlenderBody { panels, .. } => {
                 let idx = panel_edges(n1 - 1, *panels);
                 let mut b = nalgebra::DMatrix::zeros(idx.len() - 1, n1);
                 for p in 0..idx.len() - 1 {
@@ -502,12 +484,7 @@ impl NodalForce for NonlocalDrag {
 #[derive(Debug, Clone)]
 pub enum NonlocalKind {
     /// Slender-body theory with the ribbon's effective radius, force on `panels` panels.
-    SlenderBody { model: SlenderBody, panels: usize },
-    /// Slender-body theory as a line of regularized Stokeslets, force on `panels` panels.
-    RegularizedLine {
-        model: RegularizedSlenderBody,
-        panels: usize,
-    },
+    SlenderBody { model: SlenderKernel, panels: usize },
     /// Regularized Stokeslets on a reference surface mesh of the sheet (checked on creation).
     Stokeslet {
         mesh: SurfaceMesh,
@@ -541,7 +518,10 @@ impl NonlocalFluid {
         geometry_tolerance: f64,
     ) -> Self {
         NonlocalFluid {
-            kind: NonlocalKind::SlenderBody { model, panels },
+            kind: NonlocalKind::SlenderBody {
+                model: model.into(),
+                panels,
+            },
             floating,
             geometry_tolerance,
             rebuilds: Arc::new(AtomicUsize::new(0)),
@@ -557,7 +537,10 @@ impl NonlocalFluid {
         geometry_tolerance: f64,
     ) -> Self {
         NonlocalFluid {
-            kind: NonlocalKind::RegularizedLine { model, panels },
+            kind: NonlocalKind::SlenderBody {
+                model: model.into(),
+                panels,
+            },
             floating,
             geometry_tolerance,
             rebuilds: Arc::new(AtomicUsize::new(0)),
@@ -605,7 +588,6 @@ impl NonlocalFluid {
         match self.kind {
             NonlocalKind::SlenderBody { .. } => "sbt",
             NonlocalKind::Stokeslet { .. } => "stokeslet",
-            NonlocalKind::RegularizedLine { .. } => "sbt-regularized",
         }
     }
 
@@ -613,11 +595,6 @@ impl NonlocalFluid {
     pub fn drag(&self, length: f64) -> NonlocalDrag {
         let model = match &self.kind {
             NonlocalKind::SlenderBody { model, panels } => NonlocalModel::SlenderBody {
-                model: *model,
-                panels: *panels,
-                scale: if self.floating { 0.5 } else { 1.0 },
-            },
-            NonlocalKind::RegularizedLine { model, panels } => NonlocalModel::RegularizedLine {
                 model: *model,
                 panels: *panels,
                 scale: if self.floating { 0.5 } else { 1.0 },

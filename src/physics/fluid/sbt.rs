@@ -482,6 +482,42 @@ impl RegularizedSlenderBody {
     }
 }
 
+/// Which slender-body operator a coupled fluid uses (both give the Galerkin nodal resistance
+/// of [`SlenderBody::galerkin_resistance`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SlenderKernel {
+    /// Keller-Rubinow / Tornberg-Shelley for the spheroidal filament ([`SlenderBody`]).
+    KellerRubinow(SlenderBody),
+    /// A line of regularized Stokeslets ([`RegularizedSlenderBody`]).
+    RegularizedLine(RegularizedSlenderBody),
+}
+
+impl From<SlenderBody> for SlenderKernel {
+    fn from(m: SlenderBody) -> Self {
+        SlenderKernel::KellerRubinow(m)
+    }
+}
+
+impl From<RegularizedSlenderBody> for SlenderKernel {
+    fn from(m: RegularizedSlenderBody) -> Self {
+        SlenderKernel::RegularizedLine(m)
+    }
+}
+
+impl SlenderKernel {
+    /// The Galerkin nodal resistance with the force on `panels` panels.
+    pub fn galerkin_resistance(
+        &self,
+        c: &Centreline<'_>,
+        panels: usize,
+    ) -> Result<Mat<f64>, SlenderBodyError> {
+        match self {
+            SlenderKernel::KellerRubinow(m) => m.galerkin_resistance(c, panels),
+            SlenderKernel::RegularizedLine(m) => m.galerkin_resistance(c, panels),
+        }
+    }
+}
+
 /// Unit tangent of the Hermite interpolant at `s`.
 fn tangent(c: &Centreline<'_>, s: f64) -> [f64; 2] {
     let hw = c.weights(s);
