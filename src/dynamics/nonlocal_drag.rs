@@ -536,16 +536,13 @@ impl NonlocalFluid {
         floating: bool,
         geometry_tolerance: f64,
     ) -> Self {
-        NonlocalFluid {
-            kind: NonlocalKind::SlenderBody {
-                model: model.into(),
-                panels,
-            },
-            floating,
-            geometry_tolerance,
-            rebuilds: Arc::new(AtomicUsize::new(0)),
-            subgrid_drag: None,
-        }
+        let keller_rubinow = SlenderBody::ribbon(model.viscosity, 4.0 * model.radius);
+        let mut fluid = Self::slender_body(keller_rubinow, panels, floating, geometry_tolerance);
+        fluid.kind = NonlocalKind::SlenderBody {
+            model: model.into(),
+            panels,
+        };
+        fluid
     }
 
     /// Sets [`NonlocalFluid::subgrid_drag`].
