@@ -50,20 +50,21 @@
 //! xi_t = 2 pi mu / ln(2 q / a),  xi_n = 4 pi mu / (ln(2 q / a) + 1/2),  2 q = 2 e^-gamma / k = 0.179 lambda
 //! ```
 //!
-//! (Lighthill's 2q = 0.18 lambda). The length of the body drops out: thrust and drag both come
-//! from the wave, not from the uniform-translation drag `F_par` above. This is the independent
+//! (Lighthill's 2q = 0.18 lambda). For a long body its length drops out: thrust and drag both
+//! come from the wave, not from the uniform-translation drag `F_par` above. This is the independent
 //! reference of `tests/fluid_sbt_swimmer.rs`: the coupled SBT (through
 //! `dynamics::nonlocal_drag`) converges to it with the force-panel count on slender filaments
 //! (4 wavelengths, L/a = 640: 0.88, 0.979, 1.002, 1.007 of the formula at 16, 32, 64, 128
 //! panels; the converged excess, 3.2 %, 1.4 %, 0.7 %, 0.4 % at L/a = 160, 320, 640, 1280, falls
-//! with slenderness: the formula keeps only the leading terms in 1/ln, and the spheroid's
-//! local radius r(s) < a away from the middle). [`RegularizedSlenderBody`] (a uniform filament)
+//! with slenderness: the formula keeps only the leading terms in 1/ln, and the spheroid is
+//! thinner than `a` away from its middle). [`RegularizedSlenderBody`] (a uniform filament)
 //! converges to 0.97-0.98 of the same formula.
 //!
 //! **Where the theory stops.** Both symbols turn negative at short waves: the normal one at
 //! `k a > 2 e^(1/2 - gamma) = 1.85`, the tangential one already at
-//! `k a > 2 e^(-1/2 - gamma) = 0.68` (force panels of `h` carry waves up to `k = pi / h`, hence the
-//! minimum panel length `scene_setup::SBT_PANEL_RADII`). For the seed's stubby sheets
+//! `k a > 2 e^(-1/2 - gamma) = 0.68`. Force panels of length `h` carry waves up to about
+//! `k = pi / h`, hence a minimum panel length; the measured limit of dissipation in the
+//! discrete operator is about 3 radii (`scene_setup::SBT_PANEL_RADII`). For the seed's stubby sheets
 //! (L / a = 14 with a = W/4 and one wavelength over the length) `k a = 0.45` and
 //! `ln(2 q / a) = 0.92`: the expansion parameter `1 / ln` is about 1 and the theory has no
 //! asymptotic standing there; together with the 4 force panels the panel rule allows, its swim
