@@ -27,6 +27,8 @@
 //! force lives on panels at least `scene_setup::SBT_PANEL_RADII` = 3 radii long (4 panels for the
 //! floating Table 1 sheet; the under-water sheet, L/a = 4.2, cannot have 2 and SBT is refused)
 //! and the symmetric part of R is kept (the Stokes resistance is symmetric by reciprocity).
+//! The regularized line of Stokeslets ([`RegularizedSlenderBody`], through
+//! [`NonlocalFluid::regularized_line`]) is coupled the same way and dissipates at any panel count.
 //!
 //! **R_sub, subgrid drag.** The rod has 2(N+1) velocity unknowns, the model sees only rank(B)
 //! combinations of them (48 stations or 4 panels against 65 nodes); the unseen ones would feel
@@ -92,7 +94,9 @@ use crate::mesh::SurfaceMesh;
 use crate::physics::fluid::line_force::{Centreline, CentrelineError};
 use crate::physics::fluid::mobility::MobilityError;
 use crate::physics::fluid::rft::RftDrag;
-use crate::physics::fluid::sbt::{panel_edges, SlenderBody, SlenderBodyError};
+use crate::physics::fluid::sbt::{
+    panel_edges, RegularizedSlenderBody, SlenderBody, SlenderBodyError, SlenderKernel,
+};
 use crate::physics::fluid::stokeslet::Domain;
 use crate::physics::fluid::stokeslet_sheet::{StokesletSheet, StokesletSheetError};
 use crate::physics::fluid::surface_grid::BlobRule;
@@ -100,10 +104,10 @@ use crate::physics::fluid::surface_grid::BlobRule;
 /// The nonlocal model behind a [`NonlocalDrag`].
 pub enum NonlocalModel {
     /// Slender-body theory with the force on `panels` panels
-    /// ([`SlenderBody::galerkin_resistance`]); `scale` multiplies its forces (0.5 for a
-    /// floating sheet).
+    /// ([`SlenderBody::galerkin_resistance`], or the regularized line's); `scale` multiplies its
+    /// forces (0.5 for a floating sheet).
     SlenderBody {
-        model: SlenderBody,
+        model: SlenderKernel,
         panels: usize,
         scale: f64,
     },
@@ -480,7 +484,7 @@ impl NodalForce for NonlocalDrag {
 #[derive(Debug, Clone)]
 pub enum NonlocalKind {
     /// Slender-body theory with the ribbon's effective radius, force on `panels` panels.
-    SlenderBody { model: SlenderBody, panels: usize },
+    SlenderBody { model: SlenderKernel, panels: usize },
     /// Regularized Stokeslets on a reference surface mesh of the sheet (checked on creation).
     Stokeslet {
         mesh: SurfaceMesh,
@@ -514,12 +518,31 @@ impl NonlocalFluid {
         geometry_tolerance: f64,
     ) -> Self {
         NonlocalFluid {
-            kind: NonlocalKind::SlenderBody { model, panels },
+            kind: NonlocalKind::SlenderBody {
+                model: model.into(),
+                panels,
+            },
             floating,
             geometry_tolerance,
             rebuilds: Arc::new(AtomicUsize::new(0)),
             subgrid_drag: None,
         }
+    }
+
+    /// Slender-body theory as a line of regularized Stokeslets (positive for any panel count).
+    pub fn regularized_line(
+        model: RegularizedSlenderBody,
+        panels: usize,
+        floating: bool,
+        geometry_tolerance: f64,
+    ) -> Self {
+        let keller_rubinow = SlenderBody::ribbon(model.viscosity, 4.0 * model.radius);
+        let mut fluid = Self::slender_body(keller_rubinow, panels, floating, geometry_tolerance);
+        fluid.kind = NonlocalKind::SlenderBody {
+            model: model.into(),
+            panels,
+        };
+        fluid
     }
 
     /// Sets [`NonlocalFluid::subgrid_drag`].
