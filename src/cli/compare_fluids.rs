@@ -199,6 +199,7 @@ pub fn run(args: Args) -> CliResult {
         for (name, model) in [
             ("rft", FluidModel::Rft),
             ("sbt", FluidModel::Sbt),
+            ("sbt-regularized", FluidModel::SbtRegularized),
             ("stokeslet", FluidModel::Stokeslet),
         ] {
             eprintln!("dynamics with {name} ({} periods) ...", args.periods);

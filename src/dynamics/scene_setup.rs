@@ -9,7 +9,9 @@
 //!   [`SBT_PANEL_RADII`] radii long: the operator's symbols turn negative for shorter force
 //!   modes, see [`crate::physics::fluid::sbt`]; on the seed's stubby sheets this, and L/a = 14,
 //!   make SBT swim at a fraction of the local theories, README "SBT on stubby sheets");
-//!   `"stokeslet"`: regularized
+//!   `"sbt-regularized"`: slender-body theory as a line of regularized Stokeslets with blob
+//!   a e^(1/2) ([`RegularizedSlenderBody`]), dissipative at any panel count, on
+//!   [`regularized_line_panels`] panels; `"stokeslet"`: regularized
 //!   Stokeslets on the sheet surface, `mesh` (a Gmsh file, flat, x = arc length) or `grid =
 //!   [n_length, n_width]` (default 48 x 12 cells), blob `blob` (m) or the default rule
 //!   eps = 0.5 x spacing ([`BlobRule`]). Both go through
@@ -37,7 +39,7 @@ use crate::dynamics::terms::MeniscusLaw;
 use crate::mesh::{gmsh, SurfaceMesh};
 use crate::physics::field::FieldProgram;
 use crate::physics::fluid::rft::{RftDrag, RftError};
-use crate::physics::fluid::sbt::SlenderBody;
+use crate::physics::fluid::sbt::{RegularizedSlenderBody, SlenderBody};
 use crate::physics::fluid::surface_grid::{BlobRule, SurfaceGrid};
 use crate::physics::meniscus::Meniscus;
 use crate::scene::{
@@ -57,7 +59,7 @@ impl MeniscusLaw for Meniscus {
 /// Why a scene cannot be run by the dynamics.
 #[derive(thiserror::Error, Debug)]
 pub enum SceneSetupError {
-    #[error("{origin}: [fluid] model = \"{model}\" is not available for dynamics (use \"rft\", \"sbt\" or \"stokeslet\")")]
+    #[error("{origin}: [fluid] model = \"{model}\" is not available for dynamics (use \"rft\", \"sbt\", \"sbt-regularized\" or \"stokeslet\")")]
     FluidModel { origin: String, model: String },
     #[error("{origin}: [fluid]: {source}")]
     Drag {
@@ -123,7 +125,7 @@ pub fn setup_from_scene(scene: &Scene) -> Result<(DynamicsSetup, Vec<String>), S
     };
     let fl = &scene.fluid;
     match fl.model {
-        FluidModel::Rft | FluidModel::Sbt | FluidModel::Stokeslet => {}
+        FluidModel::Rft | FluidModel::Sbt | FluidModel::SbtRegularized | FluidModel::Stokeslet => {}
         other => {
             return Err(SceneSetupError::FluidModel {
                 origin,
@@ -255,6 +257,19 @@ pub fn setup_from_scene(scene: &Scene) -> Result<(DynamicsSetup, Vec<String>), S
                 tolerance,
             ))
         }
+        FluidModel::SbtRegularized => {
+            let line = RegularizedSlenderBody {
+                viscosity: mu,
+                radius,
+                chords: 4,
+            };
+            Some(NonlocalFluid::regularized_line(
+                line,
+                regularized_line_panels(sh.length, line.blob(), scene.solver.elements),
+                floating,
+                tolerance,
+            ))
+        }
         FluidModel::Stokeslet => {
             let mesh = match &fl.mesh {
                 Some(path) => {
@@ -337,6 +352,14 @@ pub fn sbt_panels(length: f64, radius: f64) -> usize {
     ((length / (SBT_PANEL_RADII * radius)).floor() as usize).max(1)
 }
 
+/// Force panels of the regularized line: one per rod element, but none shorter than a quarter
+/// of the blob (shorter panels make the smooth kernel ill-conditioned, `tests/fluid_sbt_swimmer.rs`),
+/// and at least 2.
+pub fn regularized_line_panels(length: f64, blob: f64, elements: usize) -> usize {
+    let fit = (4.0 * length / blob).floor() as usize;
+    elements.min(fit).max(2)
+}
+
 /// Minimum SBT panel length in radii (dissipativity study in `tests/fluid_dynamics.rs`).
 pub const SBT_PANEL_RADII: f64 = 3.0;
 
@@ -345,11 +368,15 @@ mod tests {
     use super::*;
 
     fn scene(extra: &str) -> Scene {
+        scene_with_fluid("rft", extra)
+    }
+
+    fn scene_with_fluid(model: &str, extra: &str) -> Scene {
         let text = format!(
             "[sheet]\nlength = \"2.2 mm\"\nwidth = \"2.1 mm\"\nthickness = \"0.03 mm\"\n\
              youngs_modulus = \"0.165 MPa\"\n[magnetization]\nmagnitude = \"45 kA/m\"\n\
              [field]\nkind = \"rotating\"\nmagnitude = \"9 mT\"\nfrequency = \"40 Hz\"\n\
-             [environment]\nmedium = \"submerged\"\nviscosity = \"1 cSt\"\n[fluid]\nmodel = \"rft\"\n{extra}"
+             [environment]\nmedium = \"submerged\"\nviscosity = \"1 cSt\"\n[fluid]\nmodel = \"{model}\"\n{extra}"
         );
         let table: toml::Table = text.parse().unwrap();
         Scene::from_table(table, text, "t.toml").unwrap()
@@ -396,5 +423,18 @@ mod tests {
         let rod = RftDrag::from_geometry(1e-3, 2.2e-3, 1e-4).unwrap();
         assert!((resistance[0] / (rod.xi_t * 2.2e-3) - 1.0).abs() < 1e-12);
         assert!((resistance[1] / (rod.xi_n * 2.2e-3) - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn regularized_line_panels_keep_a_quarter_blob() {
+        // the under-water sheet: a = W/4 = 0.525 mm, eps = a e^(1/2) = 0.866 mm, L = 2.2 mm:
+        // 4 L / eps = 10.2, so 10 panels of 0.22 mm >= eps/4 = 0.216 mm at 64 elements
+        let eps = 0.525e-3 * 0.5f64.exp();
+        assert_eq!(regularized_line_panels(2.2e-3, eps, 64), 10);
+        assert!(2.2e-3 / 10.0 >= eps / 4.0);
+        assert_eq!(regularized_line_panels(2.2e-3, eps, 8), 8);
+        assert_eq!(regularized_line_panels(2.2e-3, 1.0, 8), 2);
+        let (setup, _) = setup_from_scene(&scene_with_fluid("sbt-regularized", "")).unwrap();
+        assert!(setup.nonlocal.is_some());
     }
 }

@@ -227,6 +227,8 @@ pub enum FluidModel {
     None,
     Rft,
     Sbt,
+    /// Slender-body theory as a line of regularized Stokeslets (`"sbt-regularized"`).
+    SbtRegularized,
     Stokeslet,
 }
 
@@ -716,6 +718,7 @@ impl Scene {
                         ("none", FluidModel::None),
                         ("rft", FluidModel::Rft),
                         ("sbt", FluidModel::Sbt),
+                        ("sbt-regularized", FluidModel::SbtRegularized),
                         ("stokeslet", FluidModel::Stokeslet),
                     ],
                 )?

@@ -381,7 +381,7 @@ fn galerkin_resistance_of(
 /// midpoints (Hermite interpolant), each panel integrated exactly over `chords` straight chords
 /// of the interpolant (closed-form integrals in the chord's own frame, so the kernel's scale
 /// `eps` needs no quadrature resolution). Coupled to the dynamics by
-/// `NonlocalFluid::regularized_line`; no scene key chooses it yet.
+/// `NonlocalFluid::regularized_line`; a scene chooses it with `[fluid] model = "sbt-regularized"`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RegularizedSlenderBody {
     /// Dynamic viscosity, Pa s.
