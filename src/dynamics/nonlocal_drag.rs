@@ -81,8 +81,9 @@
 //! With a nonlocal term the Jacobian is dense: `integrate` then factorizes it with faer's LU
 //! ([`crate::dynamics::dense_lu`]) instead of the banded solver.
 #![allow(clippy::needless_range_loop)] // index loops mirror the equations (node k, segment j)
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 use std::sync::Arc;
+use std::time::{Duration, Instant};
 
 use faer::Mat;
 
@@ -94,7 +95,9 @@ use crate::physics::fluid::mobility::MobilityError;
 use crate::physics::fluid::rft::RftDrag;
 use crate::physics::fluid::sbt::{panel_edges, SlenderBody, SlenderBodyError};
 use crate::physics::fluid::stokeslet::Domain;
-use crate::physics::fluid::stokeslet_sheet::{StokesletSheet, StokesletSheetError};
+use crate::physics::fluid::stokeslet_sheet::{
+    SheetPhaseTimes, StokesletSheet, StokesletSheetError,
+};
 use crate::physics::fluid::surface_grid::BlobRule;
 
 /// The nonlocal model behind a [`NonlocalDrag`].
@@ -181,6 +184,14 @@ impl NonlocalModel {
 }
 
 impl NonlocalModel {
+    /// The Stokeslet sheet's own phase times (None for SBT).
+    fn sheet_phase_times(&self) -> Option<SheetPhaseTimes> {
+        match self {
+            NonlocalModel::Stokeslet(sheet) => Some(sheet.phase_times()),
+            NonlocalModel::SlenderBody { .. } => None,
+        }
+    }
+
     /// The map B (m x (N+1), per velocity component) from node velocities to what the model
     /// sees of them: panel integrals `int_p phi_k ds` (SBT) or hat-function values at the
     /// stations (Stokeslets). Depends on the arc lengths only.
@@ -251,6 +262,52 @@ fn error_chain(e: &dyn std::error::Error) -> String {
     s
 }
 
+/// A phase of the nonlocal fluid's work, for [`FluidPhaseClock`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FluidPhase {
+    /// Assembling the mobility (Stokeslets; SBT: all of its resistance).
+    Assembly,
+    /// Factorizing the mobility.
+    Factorization,
+    /// Solving M X = B and forming B^T X.
+    Solve,
+    /// The subgrid drag R_sub.
+    Subgrid,
+    /// The drift check and the search of the reuse cache (every residual).
+    Lookup,
+    /// The loads R v (every residual).
+    Residual,
+    /// The Jacobian entries.
+    Jacobian,
+}
+
+const PHASES: usize = 7;
+
+/// Cumulative wall time per [`FluidPhase`] and the numbers of rebuilds and reuses, shared by
+/// every term built from one [`NonlocalFluid`] (profiling; `benches/fluid_dynamics.rs` prints it).
+#[derive(Debug, Default)]
+pub struct FluidPhaseClock {
+    nanos: [AtomicU64; PHASES],
+    reuses: AtomicUsize,
+}
+
+impl FluidPhaseClock {
+    /// Adds `d` to `phase`.
+    pub fn add(&self, phase: FluidPhase, d: Duration) {
+        self.nanos[phase as usize].fetch_add(d.as_nanos() as u64, Ordering::Relaxed);
+    }
+
+    /// Time spent in `phase` so far.
+    pub fn time(&self, phase: FluidPhase) -> Duration {
+        Duration::from_nanos(self.nanos[phase as usize].load(Ordering::Relaxed))
+    }
+
+    /// Number of resistances taken from the reuse cache so far.
+    pub fn reuses(&self) -> usize {
+        self.reuses.load(Ordering::Relaxed)
+    }
+}
+
 /// A nonlocal fluid model as a nodal force of the rod DAE (see the module doc).
 pub struct NonlocalDrag {
     model: NonlocalModel,
@@ -268,6 +325,7 @@ pub struct NonlocalDrag {
     unseen: Option<nalgebra::DMatrix<f64>>,
     /// Resistances built so far with their centred reference shapes (oldest first).
     cache: Vec<(Vec<[f64; 2]>, Mat<f64>)>,
+    clock: Arc<FluidPhaseClock>,
 }
 
 /// Resistances kept for reuse: 128 x 2(N+1) x 3(N+1) doubles, 26 MB at 64 elements.
@@ -287,7 +345,14 @@ impl NonlocalDrag {
             subgrid_drag: None,
             unseen: None,
             cache: Vec::new(),
+            clock: Arc::new(FluidPhaseClock::default()),
         }
+    }
+
+    /// Records the phase times into `clock` (shared, readable while the term is inside a solver).
+    pub fn with_phase_clock(mut self, clock: Arc<FluidPhaseClock>) -> NonlocalDrag {
+        self.clock = clock;
+        self
     }
 
     /// Local RFT drag on the velocity modes the model cannot see (module doc).
@@ -360,8 +425,10 @@ impl NodalForce for NonlocalDrag {
     }
 
     fn refresh(&mut self, t: f64, rod: &RodState) -> Result<(), TermError> {
+        let start = Instant::now();
         let drift = self.drift(rod);
         if self.resistance.is_some() && drift <= self.tolerance {
+            self.clock.add(FluidPhase::Lookup, start.elapsed());
             return Ok(());
         }
         // A shape seen before (a periodic motion comes back to its shapes): reuse its R.
@@ -374,8 +441,11 @@ impl NodalForce for NonlocalDrag {
             let (shape, r) = &self.cache[i];
             self.reference = shape.clone();
             self.resistance = Some(r.clone());
+            self.clock.reuses.fetch_add(1, Ordering::Relaxed);
+            self.clock.add(FluidPhase::Lookup, start.elapsed());
             return Ok(());
         }
+        self.clock.add(FluidPhase::Lookup, start.elapsed());
         let s: Vec<f64> = (0..rod.x.len()).map(|k| k as f64 * rod.h).collect();
         let c = Centreline {
             s: &s,
@@ -383,15 +453,26 @@ impl NodalForce for NonlocalDrag {
             z: &rod.z,
             theta: &rod.theta_node,
         };
-        let mut r = self
-            .model
-            .resistance(&c)
-            .map_err(|(message, recoverable)| TermError {
-                term: self.model.name(),
-                t,
-                message,
-                recoverable,
-            })?;
+        let sheet_before = self.model.sheet_phase_times();
+        let model_start = Instant::now();
+        let result = self.model.resistance(&c);
+        match (sheet_before, self.model.sheet_phase_times()) {
+            (Some(a), Some(b)) => {
+                self.clock
+                    .add(FluidPhase::Assembly, b.assembly - a.assembly);
+                self.clock
+                    .add(FluidPhase::Factorization, b.factorization - a.factorization);
+                self.clock.add(FluidPhase::Solve, b.solve - a.solve);
+            }
+            _ => self.clock.add(FluidPhase::Assembly, model_start.elapsed()),
+        }
+        let subgrid_start = Instant::now();
+        let mut r = result.map_err(|(message, recoverable)| TermError {
+            term: self.model.name(),
+            t,
+            message,
+            recoverable,
+        })?;
         let n1 = s.len();
         if let Some(drag) = self.subgrid_drag {
             if self.unseen.as_ref().is_none_or(|b| b.nrows() != n1) {
@@ -424,6 +505,7 @@ impl NodalForce for NonlocalDrag {
         self.resistance = Some(r);
         self.reference = now;
         self.rebuilds.fetch_add(1, Ordering::Relaxed);
+        self.clock.add(FluidPhase::Subgrid, subgrid_start.elapsed());
         Ok(())
     }
 
@@ -431,6 +513,7 @@ impl NodalForce for NonlocalDrag {
         let Some(r) = &self.resistance else {
             return;
         };
+        let start = Instant::now();
         let n1 = rod.x.len();
         // Rates computed here (add_forces takes &self): omega_k = sum_j c_kj theta_j'.
         let mut rates = vec![0.0; 3 * n1];
@@ -455,12 +538,14 @@ impl NodalForce for NonlocalDrag {
                 fz[row - n1] += f;
             }
         }
+        self.clock.add(FluidPhase::Residual, start.elapsed());
     }
 
     fn add_jacobian(&self, _t: f64, rod: &RodState, jac: &mut dyn ForceJacobian) {
         let Some(r) = &self.resistance else {
             return;
         };
+        let start = Instant::now();
         let n1 = rod.x.len();
         for row in 0..2 * n1 {
             let (node, comp) = if row < n1 { (row, 0) } else { (row - n1, 1) };
@@ -473,6 +558,7 @@ impl NodalForce for NonlocalDrag {
                 }
             }
         }
+        self.clock.add(FluidPhase::Jacobian, start.elapsed());
     }
 }
 
@@ -499,6 +585,8 @@ pub struct NonlocalFluid {
     pub geometry_tolerance: f64,
     /// Rebuilds of every term built from this recipe.
     pub rebuilds: Arc<AtomicUsize>,
+    /// Phase times of every term built from this recipe.
+    pub clock: Arc<FluidPhaseClock>,
     /// Local RFT drag on the modes the model cannot resolve (module doc); the scene uses its
     /// RFT coefficients (halved on water).
     pub subgrid_drag: Option<RftDrag>,
@@ -518,6 +606,7 @@ impl NonlocalFluid {
             floating,
             geometry_tolerance,
             rebuilds: Arc::new(AtomicUsize::new(0)),
+            clock: Arc::new(FluidPhaseClock::default()),
             subgrid_drag: None,
         }
     }
@@ -553,6 +642,7 @@ impl NonlocalFluid {
             floating,
             geometry_tolerance,
             rebuilds: Arc::new(AtomicUsize::new(0)),
+            clock: Arc::new(FluidPhaseClock::default()),
             subgrid_drag: None,
         })
     }
@@ -589,6 +679,7 @@ impl NonlocalFluid {
         };
         NonlocalDrag::new(model, length, self.geometry_tolerance)
             .with_rebuild_counter(self.rebuilds.clone())
+            .with_phase_clock(self.clock.clone())
             .with_subgrid_drag(self.subgrid_drag)
     }
 }

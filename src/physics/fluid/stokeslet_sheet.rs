@@ -28,6 +28,8 @@
 //! sheet use [`StokesletSheet::one_sided`] instead: the unbounded-fluid forces halved, exact for
 //! in-plane motion of a sheet lying in a flat free-slip surface (mirror symmetry) and the same
 //! one-sided estimate for normal motion as the half-space resistive-force theory.
+use std::time::{Duration, Instant};
+
 use faer::Mat;
 
 use super::line_force::{Centreline, CentrelineError, CentrelineRates, LineForce};
@@ -63,6 +65,18 @@ pub enum StokesletSheetError {
     },
 }
 
+/// Cumulative wall time of the sheet's phases since it was made (profiling: the per-phase
+/// breakdown of `benches/fluid_dynamics.rs`).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct SheetPhaseTimes {
+    /// Placing the points and assembling the mobility M.
+    pub assembly: Duration,
+    /// Factorizing M.
+    pub factorization: Duration,
+    /// Solving M X = B for the resistance and forming B^T X.
+    pub solve: Duration,
+}
+
 struct Geometry {
     s_nodes: Vec<f64>,
     /// Hermite interpolation of every surface point: (node, [[d vx],[d vz],[d omega]] weights).
@@ -83,6 +97,7 @@ pub struct StokesletSheet {
     station_of: Vec<usize>,
     force_scale: f64,
     geometry: Option<Geometry>,
+    times: std::cell::Cell<SheetPhaseTimes>,
 }
 
 impl std::fmt::Debug for StokesletSheet {
@@ -177,6 +192,7 @@ impl StokesletSheet {
             station_of,
             force_scale: 1.0,
             geometry: None,
+            times: std::cell::Cell::new(SheetPhaseTimes::default()),
         })
     }
 
@@ -204,6 +220,17 @@ impl StokesletSheet {
         &self.stations
     }
 
+    /// Cumulative wall time per phase ([`SheetPhaseTimes`]).
+    pub fn phase_times(&self) -> SheetPhaseTimes {
+        self.times.get()
+    }
+
+    fn add_time(&self, phase: impl FnOnce(&mut SheetPhaseTimes) -> &mut Duration, d: Duration) {
+        let mut t = self.times.get();
+        *phase(&mut t) += d;
+        self.times.set(t);
+    }
+
     /// Number of surface points.
     pub fn points(&self) -> usize {
         self.reference.len()
@@ -224,6 +251,7 @@ impl StokesletSheet {
     /// Call again whenever the shape changes (e.g. once per Jacobian update).
     pub fn update_geometry(&mut self, c: &Centreline<'_>) -> Result<(), StokesletSheetError> {
         c.validate()?;
+        let start = Instant::now();
         let len = c.length();
         if (len - self.length).abs() > 1e-6 * self.length {
             return Err(StokesletSheetError::LengthMismatch {
@@ -248,7 +276,10 @@ impl StokesletSheet {
             interp.push(c.velocity_derivatives(s));
         }
         let m = DenseMobility::regularized_stokeslets(&points, &self.kernel, &self.domain)?;
+        let assembled = Instant::now();
+        self.add_time(|t| &mut t.assembly, assembled - start);
         let factor = m.factorize()?;
+        self.add_time(|t| &mut t.factorization, assembled.elapsed());
         self.geometry = Some(Geometry {
             s_nodes: c.s.to_vec(),
             interp,
@@ -358,6 +389,7 @@ impl StokesletSheet {
             .geometry
             .as_ref()
             .ok_or(StokesletSheetError::NoGeometry)?;
+        let start = Instant::now();
         let sn = &g.s_nodes;
         let n = sn.len();
         let np = self.reference.len();
@@ -389,6 +421,7 @@ impl StokesletSheet {
                 }
             }
         }
+        self.add_time(|t| &mut t.solve, start.elapsed());
         Ok(out)
     }
 }
