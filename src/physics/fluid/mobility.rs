@@ -4,15 +4,47 @@
 //! A discrete Stokes-flow model is linear: `u = M f` with `M` the mobility (here dense,
 //! `3N x 3N` for `N` points or panels, unknowns ordered `[f_0x, f_0y, f_0z, f_1x, ...]`).
 //! The resistance problem -- forces that produce prescribed surface velocities -- needs `M^-1`:
-//! [`DenseMobility::factorize`] factorizes once (Cholesky when the matrix is symmetric positive
-//! definite, as regularized-Stokeslet mobilities are; partial-pivoting LU otherwise, e.g. for the
-//! slender-body operator) and [`FactorizedMobility`] solves for as many right-hand sides as
-//! wanted at `O(N^2)` each. Rebuild (and refactorize) when the geometry changes.
-use faer::linalg::solvers::{Llt, PartialPivLu, Solve};
-use faer::{Mat, Side};
+//! [`DenseMobility::factorize`] factorizes once (Cholesky `M = L L^T` when the matrix is
+//! symmetric positive definite, as regularized-Stokeslet mobilities are; partial-pivoting LU
+//! otherwise, e.g. for the slender-body operator) and [`FactorizedMobility`] solves for as many
+//! right-hand sides as wanted at `O(N^2)` each. Rebuild (and refactorize) when the geometry
+//! changes; [`DenseMobility::into_factorized`] factorizes in the matrix's own storage, and
+//! [`FactorizedMobility::gram`] forms `B^T M^-1 B = (L^-1 B)^T (L^-1 B)` with one triangular
+//! solve instead of two.
+//!
+//! **Mirror-symmetric point sets** ([`DenseMobility::regularized_stokeslets_mirrored`]). Let
+//! `P = diag(1, -1, 1)` be the reflection `y -> 2 c - y` about the plane `y = c` (a linear map on
+//! force vectors, an affine one `P x` on points), and let the points come in mirror pairs
+//! `x_k, P x_k` with velocities `u_(Pk) = P u_k` (the sheet's: `(vx, 0, vz)` independent of `y`).
+//! The Stokeslet (and its free-surface image, the plane `z = level` being mirror-invariant) is
+//! covariant under the reflection, `G(P x, P x0) = P G(x, x0) P`, so the solution of the full
+//! problem is mirror-symmetric too: `f_(Pk) = P f_k` (fx, fz even, fy odd in `y - c`; the full `M`
+//! is SPD, so that solution is unique). Keeping only the representatives `k` of the pairs,
+//!
+//! ```text
+//!   u_i = sum_k [ G(x_i, x_k) f_k + G(x_i, P x_k) P f_k ] = sum_k M_half(i, k) f_k,
+//!   M_half(i, k) = G(x_i, x_k) + G(x_i, P x_k) P .
+//! ```
+//!
+//! `M_half` is symmetric (`M_half(k, i)^T = G(x_i, x_k) + P G(x_k, P x_i)^T`, and
+//! `G(x_k, P x_i) = P G(P x_k, x_i) P = P G(x_i, P x_k)^T P` by covariance and the symmetry of
+//! the pair, so the second term is `G(x_i, P x_k) P`) and positive definite (`f^T M_half f`
+//! is half the full quadratic form of the mirror-extended force). Half the unknowns: assembly
+//! and solves cost 1/4, Cholesky 1/8. The forces of the partners are `P f_k`. Points on the
+//! plane itself (their own mirror images, fy = 0) are not handled: callers fall back to the
+//! full problem then.
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::solvers::{PartialPivLu, Solve};
+use faer::{Mat, Par};
 use rayon::prelude::*;
 
-use super::stokeslet::{Domain, RegularizedStokeslet};
+use super::stokeslet::{Block, Domain, RegularizedStokeslet};
+
+/// Parallelism of the Cholesky factorization and the triangular solves: sequential. Measured on
+/// the shared 2-core machine (n = 1728, loaded): Cholesky 77 ms sequential vs 119 ms with
+/// `Par::rayon(2)`; at n = 864 10.4 vs 8.3 ms (idle numbers in README). The assembly is
+/// parallel over columns (rayon), where the work is independent.
+pub const FACTOR_PAR: Par = Par::Seq;
 
 /// Why a mobility could not be built or factorized.
 #[derive(thiserror::Error, Debug, Clone, PartialEq)]
@@ -41,6 +73,14 @@ pub enum MobilityError {
         /// Which model asked.
         what: &'static str,
         /// Index of the zero pivot.
+        pivot: usize,
+    },
+    /// Cholesky found a non-positive pivot (the matrix is not numerically positive definite).
+    #[error("mobility of {what} is not positive definite (Cholesky pivot {pivot})")]
+    NotPositiveDefinite {
+        /// Which model asked.
+        what: &'static str,
+        /// Index of the pivot.
         pivot: usize,
     },
     /// Sizes of the right-hand side and the matrix differ.
@@ -110,20 +150,69 @@ impl DenseMobility {
                 what: "regularized Stokeslets",
             });
         }
+        let matrix = Self::assemble_symmetric(points.len(), |j, k| {
+            domain.block(kernel, points[j], points[k])
+        })?;
+        Self::from_matrix(matrix, true, "regularized Stokeslets")
+    }
+
+    /// The mobility of the representatives `points` of mirror pairs about the plane
+    /// `y = mirror_y` (module doc): block `(j, k)` is `G(x_j, x_k) + G(x_j, P x_k) P`,
+    /// `P = diag(1, -1, 1)`. The partners' forces are `P f_k`. The lower triangle of blocks is
+    /// computed (in parallel over columns) and copied to the upper.
+    pub fn regularized_stokeslets_mirrored(
+        points: &[[f64; 3]],
+        kernel: &RegularizedStokeslet,
+        domain: &Domain,
+        mirror_y: f64,
+    ) -> Result<Self, MobilityError> {
+        Self::assemble_symmetric(points.len(), |j, k| {
+            let (xj, xk) = (points[j], points[k]);
+            let mut b = domain.block(kernel, xj, xk);
+            let im = domain.block(kernel, xj, [xk[0], 2.0 * mirror_y - xk[1], xk[2]]);
+            for (row, im_row) in b.iter_mut().zip(&im) {
+                row[0] += im_row[0];
+                row[1] -= im_row[1];
+                row[2] += im_row[2];
+            }
+            b
+        })
+        .and_then(|m| Self::from_matrix(m, true, "regularized Stokeslets (mirrored)"))
+    }
+
+    /// A `3p x 3p` matrix of 3x3 blocks `block(j, k)` for a symmetric block structure
+    /// (`block(k, j) = block(j, k)^T`): blocks with `j >= k` are computed, in parallel over
+    /// the source point `k`, and the upper triangle is copied from the lower.
+    fn assemble_symmetric(
+        p: usize,
+        block: impl Fn(usize, usize) -> Block + Sync,
+    ) -> Result<Mat<f64>, MobilityError> {
+        let n = 3 * p;
+        if n == 0 {
+            return Err(MobilityError::Empty {
+                what: "regularized Stokeslets",
+            });
+        }
         let mut matrix = Mat::<f64>::zeros(n, n);
-        // faer matrices are column major: fill three columns (one source point) per task.
-        let mut cols: Vec<_> = matrix.col_iter_mut().collect();
-        cols.par_chunks_mut(3).enumerate().for_each(|(k, chunk)| {
-            for (j, xj) in points.iter().enumerate() {
-                let b = domain.block(kernel, *xj, points[k]);
-                for (c, col) in chunk.iter_mut().enumerate() {
-                    for r in 0..3 {
-                        col[3 * j + r] = b[r][c];
+        {
+            let mut cols: Vec<_> = matrix.col_iter_mut().collect();
+            cols.par_chunks_mut(3).enumerate().for_each(|(k, chunk)| {
+                for j in k..p {
+                    let b = block(j, k);
+                    for (c, col) in chunk.iter_mut().enumerate() {
+                        for r in 0..3 {
+                            col[3 * j + r] = b[r][c];
+                        }
                     }
                 }
+            });
+        }
+        for c in 0..n {
+            for r in 0..(c / 3) * 3 {
+                matrix[(r, c)] = matrix[(c, r)];
             }
-        });
-        Self::from_matrix(matrix, true, "regularized Stokeslets")
+        }
+        Ok(matrix)
     }
 
     /// Number of unknowns (rows).
@@ -151,38 +240,76 @@ impl DenseMobility {
         Ok(u.iter().copied().collect())
     }
 
-    /// Factorizes (Cholesky for symmetric matrices, LU otherwise or when Cholesky fails).
+    /// Factorizes (Cholesky for symmetric matrices, LU otherwise or when Cholesky fails),
+    /// keeping the matrix.
     pub fn factorize(&self) -> Result<FactorizedMobility, MobilityError> {
         if self.symmetric {
-            if let Ok(llt) = self.matrix.llt(Side::Lower) {
-                return Ok(FactorizedMobility {
-                    factor: Factor::Cholesky(llt),
-                    what: self.what,
-                    n: self.size(),
-                });
+            if let Ok(f) = Self::cholesky(self.matrix.clone(), self.what) {
+                return Ok(f);
             }
         }
-        let lu = self.matrix.partial_piv_lu();
+        Self::lu(self.matrix.clone(), self.what)
+    }
+
+    /// [`DenseMobility::factorize`] in the matrix's own storage, without the copy. Cholesky
+    /// overwrites the matrix, so when it fails this returns
+    /// [`MobilityError::NotPositiveDefinite`] and the caller has to rebuild the matrix for the
+    /// LU fallback of [`DenseMobility::factorize`].
+    pub fn into_factorized(self) -> Result<FactorizedMobility, MobilityError> {
+        if self.symmetric {
+            Self::cholesky(self.matrix, self.what)
+        } else {
+            Self::lu(self.matrix, self.what)
+        }
+    }
+
+    fn cholesky(mut l: Mat<f64>, what: &'static str) -> Result<FactorizedMobility, MobilityError> {
+        use faer::linalg::cholesky::llt::factor as llt;
+        let n = l.nrows();
+        let mut mem = MemBuffer::new(llt::cholesky_in_place_scratch::<f64>(
+            n,
+            FACTOR_PAR,
+            Default::default(),
+        ));
+        match llt::cholesky_in_place(
+            l.as_mut(),
+            Default::default(),
+            FACTOR_PAR,
+            MemStack::new(&mut mem),
+            Default::default(),
+        ) {
+            Ok(_) => Ok(FactorizedMobility {
+                factor: Factor::Cholesky(l),
+                what,
+                n,
+            }),
+            Err(faer::linalg::cholesky::llt::factor::LltError::NonPositivePivot { index }) => {
+                Err(MobilityError::NotPositiveDefinite { what, pivot: index })
+            }
+        }
+    }
+
+    fn lu(matrix: Mat<f64>, what: &'static str) -> Result<FactorizedMobility, MobilityError> {
+        let n = matrix.nrows();
+        let lu = matrix.partial_piv_lu();
         let u = lu.U();
-        for i in 0..self.size() {
+        for i in 0..n {
             if u[(i, i)] == 0.0 || !u[(i, i)].is_finite() {
-                return Err(MobilityError::Singular {
-                    what: self.what,
-                    pivot: i,
-                });
+                return Err(MobilityError::Singular { what, pivot: i });
             }
         }
         Ok(FactorizedMobility {
             factor: Factor::Lu(lu),
-            what: self.what,
-            n: self.size(),
+            what,
+            n,
         })
     }
 }
 
 #[derive(Debug)]
 enum Factor {
-    Cholesky(Llt<f64>),
+    /// `L` of `M = L L^T` in the lower triangle (the upper one holds the rest of `M`).
+    Cholesky(Mat<f64>),
     Lu(PartialPivLu<f64>),
 }
 
@@ -215,10 +342,7 @@ impl FactorizedMobility {
             });
         }
         let col = faer::ColMut::from_slice_mut(rhs);
-        match &self.factor {
-            Factor::Cholesky(f) => f.solve_in_place(col.as_mat_mut()),
-            Factor::Lu(f) => f.solve_in_place(col.as_mat_mut()),
-        }
+        self.solve_mat(col.as_mat_mut());
         Ok(())
     }
 
@@ -238,11 +362,46 @@ impl FactorizedMobility {
                 got: rhs.nrows(),
             });
         }
-        match &self.factor {
-            Factor::Cholesky(f) => f.solve_in_place(rhs.as_mut()),
-            Factor::Lu(f) => f.solve_in_place(rhs.as_mut()),
-        }
+        self.solve_mat(rhs.as_mut());
         Ok(())
+    }
+
+    fn solve_mat(&self, mut rhs: faer::MatMut<'_, f64>) {
+        use faer::linalg::triangular_solve as tri;
+        match &self.factor {
+            Factor::Cholesky(l) => {
+                tri::solve_lower_triangular_in_place(l.as_ref(), rhs.as_mut(), FACTOR_PAR);
+                tri::solve_upper_triangular_in_place(l.transpose(), rhs, FACTOR_PAR);
+            }
+            Factor::Lu(f) => f.solve_in_place(rhs),
+        }
+    }
+
+    /// `B^T M^-1 B` for a `size x m` matrix `B` (consumed). With Cholesky this is
+    /// `Y^T Y`, `Y = L^-1 B`: one triangular solve and a product of the `m` columns, instead
+    /// of the two triangular solves of `M^-1 B`; with LU, `B^T (M^-1 B)`.
+    pub fn gram(&self, mut b: Mat<f64>) -> Result<Mat<f64>, MobilityError> {
+        if b.nrows() != self.n {
+            return Err(MobilityError::SizeMismatch {
+                what: self.what,
+                expected: self.n,
+                got: b.nrows(),
+            });
+        }
+        match &self.factor {
+            Factor::Cholesky(l) => {
+                faer::linalg::triangular_solve::solve_lower_triangular_in_place(
+                    l.as_ref(),
+                    b.as_mut(),
+                    FACTOR_PAR,
+                );
+                Ok(b.transpose() * &b)
+            }
+            Factor::Lu(f) => {
+                let x = f.solve(&b);
+                Ok(b.transpose() * x)
+            }
+        }
     }
 }
 

@@ -13,6 +13,20 @@
 //! mobility `M` ([`DenseMobility::regularized_stokeslets`], blob `eps` from [`BlobRule`]). The line
 //! force on the sheet at station `s` (the points sharing that `s`) is `-sum_k F_k / ds`.
 //!
+//! **Mirror symmetry across the width.** The deformed sheet is `(x(s), y, z(s))`: when the
+//! reference points come in pairs `(s, y), (s, 2c - y)` of equal weight about the mid-line
+//! `y = c` (checked when the sheet is made, not assumed: [`StokesletSheet::is_mirrored`]), the
+//! geometry is symmetric under `P: y -> 2c - y` and so are the surface velocities
+//! `(vx, 0, vz)`, which do not depend on `y`. The forces are then `F_(Pk) = P F_k`,
+//! `P = diag(1, -1, 1)` (fx, fz even, fy odd in `y - c`), and only one point of each pair is
+//! solved for, with the folded mobility `M_half(i, k) = G(x_i, x_k) + G(x_i, P x_k) P`
+//! ([`DenseMobility::regularized_stokeslets_mirrored`], derivation in
+//! [`super::mobility`]); `G` includes the free-surface image, which is mirror-invariant too.
+//! The partners carry the same fx, fz, so the line force and the resistance count every solved
+//! point twice. Half the unknowns: 1/8 of the Cholesky work and 1/4 of the assembly and solves;
+//! the result is the full problem's to round-off (unit test below). A mesh without that
+//! symmetry, or with points on the mid-line, is solved in full.
+//!
 //! **Floating sheet** ([`Domain::BelowFreeSurface`]): the water fills `z < level` under a flat
 //! free surface with zero shear stress (mirror images, see [`super::stokeslet`]). A point closer
 //! to the plane than `min_depth` (default: one blob size) is moved down to `level - min_depth`
@@ -96,8 +110,42 @@ pub struct StokesletSheet {
     station_ds: Vec<f64>,
     station_of: Vec<usize>,
     force_scale: f64,
+    /// The mid-line `y = c` when the reference points are mirror pairs about it.
+    mirror_y: Option<f64>,
+    /// Reference points with unknowns: one of each mirror pair, or all.
+    solved: Vec<usize>,
     geometry: Option<Geometry>,
     times: std::cell::Cell<SheetPhaseTimes>,
+}
+
+/// The mid-line `y = c` about which `grid`'s points are mirror pairs of equal weight (to
+/// `1e-9` of the length and of the weight), and one point of each pair (the one with
+/// `y > c`); `None` when some point has no partner or lies on the mid-line.
+fn mirror_pairs(grid: &SurfaceGrid, length: f64) -> Option<(f64, Vec<usize>)> {
+    let ys = grid.points.iter().map(|p| p[1]);
+    let lo = ys.clone().fold(f64::INFINITY, f64::min);
+    let hi = ys.fold(f64::NEG_INFINITY, f64::max);
+    let c = 0.5 * (lo + hi);
+    let tol = 1e-9 * length;
+    let mut paired = vec![false; grid.len()];
+    let mut upper = Vec::new();
+    for (k, p) in grid.points.iter().enumerate() {
+        if (p[1] - c).abs() <= tol {
+            return None;
+        }
+        if p[1] < c {
+            continue;
+        }
+        let partner = grid.points.iter().enumerate().position(|(j, q)| {
+            !paired[j]
+                && (q[0] - p[0]).abs() <= tol
+                && (q[1] - (2.0 * c - p[1])).abs() <= tol
+                && (grid.weights[j] - grid.weights[k]).abs() <= 1e-9 * grid.weights[k]
+        })?;
+        paired[partner] = true;
+        upper.push(k);
+    }
+    (2 * upper.len() == grid.len()).then_some((c, upper))
 }
 
 impl std::fmt::Debug for StokesletSheet {
@@ -181,7 +229,13 @@ impl StokesletSheet {
             area[st] += reference.weights[k];
         }
         let station_ds = area.iter().map(|a| a / width).collect();
+        let (mirror_y, solved) = match mirror_pairs(&reference, length) {
+            Some((c, upper)) => (Some(c), upper),
+            None => (None, (0..reference.len()).collect()),
+        };
         Ok(Self {
+            mirror_y,
+            solved,
             min_depth: kernel.blob,
             reference,
             length,
@@ -231,6 +285,28 @@ impl StokesletSheet {
         self.times.set(t);
     }
 
+    /// `true` when the reference points are mirror pairs across the width and the folded half
+    /// problem is solved (module doc).
+    pub fn is_mirrored(&self) -> bool {
+        self.mirror_y.is_some()
+    }
+
+    /// Solves the full problem even for a mirror-symmetric sheet (for comparisons).
+    pub fn without_mirror(mut self) -> Self {
+        self.mirror_y = None;
+        self.solved = (0..self.reference.len()).collect();
+        self
+    }
+
+    /// How many surface points each solved point stands for (2 when mirrored).
+    fn multiplicity(&self) -> f64 {
+        if self.mirror_y.is_some() {
+            2.0
+        } else {
+            1.0
+        }
+    }
+
     /// Number of surface points.
     pub fn points(&self) -> usize {
         self.reference.len()
@@ -260,9 +336,9 @@ impl StokesletSheet {
             });
         }
         let mut clamped = 0;
-        let mut points = Vec::with_capacity(self.reference.len());
-        let mut interp = Vec::with_capacity(self.reference.len());
-        for p in &self.reference.points {
+        let mut points = Vec::with_capacity(self.solved.len());
+        let mut interp = Vec::with_capacity(self.solved.len());
+        for p in self.solved.iter().map(|&k| self.reference.points[k]) {
             let s = c.s[0] + p[0];
             let xz = c.position(s);
             let mut z = xz[1];
@@ -275,23 +351,36 @@ impl StokesletSheet {
             points.push([xz[0], p[1], z]);
             interp.push(c.velocity_derivatives(s));
         }
-        let m = DenseMobility::regularized_stokeslets(&points, &self.kernel, &self.domain)?;
+        let assemble = || match self.mirror_y {
+            Some(y) => DenseMobility::regularized_stokeslets_mirrored(
+                &points,
+                &self.kernel,
+                &self.domain,
+                y,
+            ),
+            None => DenseMobility::regularized_stokeslets(&points, &self.kernel, &self.domain),
+        };
+        let m = assemble()?;
         let assembled = Instant::now();
         self.add_time(|t| &mut t.assembly, assembled - start);
-        let factor = m.factorize()?;
+        let factor = match m.into_factorized() {
+            // Cholesky overwrote the matrix: rebuild it for the LU fallback.
+            Err(MobilityError::NotPositiveDefinite { .. }) => assemble()?.factorize()?,
+            other => other?,
+        };
         self.add_time(|t| &mut t.factorization, assembled.elapsed());
         self.geometry = Some(Geometry {
             s_nodes: c.s.to_vec(),
             interp,
             factor,
-            clamped,
+            clamped: clamped * self.multiplicity() as usize,
         });
         Ok(())
     }
 
     /// Surface velocities `[u_0x, u_0y, u_0z, ...]` from node rates.
     fn surface_velocities(&self, g: &Geometry, r: &CentrelineRates<'_>) -> Vec<f64> {
-        let mut u = vec![0.0; 3 * self.reference.len()];
+        let mut u = vec![0.0; 3 * self.solved.len()];
         for (k, w) in g.interp.iter().enumerate() {
             for (node, d) in w {
                 let rates = [r.vx[*node], r.vz[*node], r.omega[*node]];
@@ -324,10 +413,11 @@ impl StokesletSheet {
         let ns = self.stations.len();
         let mut fx = vec![0.0; ns];
         let mut fz = vec![0.0; ns];
-        for k in 0..self.reference.len() {
+        let scale = self.force_scale * self.multiplicity();
+        for (i, &k) in self.solved.iter().enumerate() {
             let st = self.station_of[k];
-            fx[st] -= self.force_scale * f[3 * k] / self.station_ds[st];
-            fz[st] -= self.force_scale * f[3 * k + 2] / self.station_ds[st];
+            fx[st] -= scale * f[3 * i] / self.station_ds[st];
+            fz[st] -= scale * f[3 * i + 2] / self.station_ds[st];
         }
         LineForce {
             s: self.stations.clone(),
@@ -392,36 +482,160 @@ impl StokesletSheet {
         let start = Instant::now();
         let sn = &g.s_nodes;
         let n = sn.len();
-        let np = self.reference.len();
-        let hats: Vec<(usize, f64)> = self
-            .reference
-            .points
+        let np = self.solved.len();
+        let mut h = Mat::<f64>::zeros(3 * np, 2 * n);
+        for (k, p) in self
+            .solved
             .iter()
-            .map(|p| {
-                let sk = (sn[0] + p[0]).clamp(sn[0], sn[n - 1]);
-                let i = (sn.partition_point(|&v| v <= sk).max(1) - 1).min(n - 2);
-                (i, (sk - sn[i]) / (sn[i + 1] - sn[i]))
-            })
-            .collect();
-        let mut rhs = Mat::<f64>::zeros(3 * np, 2 * n);
-        for (k, &(i, u)) in hats.iter().enumerate() {
+            .map(|&k| self.reference.points[k])
+            .enumerate()
+        {
+            let sk = (sn[0] + p[0]).clamp(sn[0], sn[n - 1]);
+            let i = (sn.partition_point(|&v| v <= sk).max(1) - 1).min(n - 2);
+            let u = (sk - sn[i]) / (sn[i + 1] - sn[i]);
             for q in 0..2 {
-                rhs[(3 * k + 2 * q, q * n + i)] += 1.0 - u;
-                rhs[(3 * k + 2 * q, q * n + i + 1)] += u;
+                h[(3 * k + 2 * q, q * n + i)] += 1.0 - u;
+                h[(3 * k + 2 * q, q * n + i + 1)] += u;
             }
         }
-        g.factor.solve_columns_in_place(&mut rhs)?;
+        // H^T M^-1 H, every solved point standing for `multiplicity` surface points.
+        let gram = g.factor.gram(h)?;
+        let scale = self.force_scale * self.multiplicity();
         let mut out = Mat::<f64>::zeros(2 * n, 3 * n);
         for col in 0..2 * n {
-            for (k, &(i, u)) in hats.iter().enumerate() {
-                for q in 0..2 {
-                    let f = self.force_scale * rhs[(3 * k + 2 * q, col)];
-                    out[(q * n + i, col)] -= (1.0 - u) * f;
-                    out[(q * n + i + 1, col)] -= u * f;
-                }
+            for row in 0..2 * n {
+                out[(row, col)] = -scale * gram[(row, col)];
             }
         }
         self.add_time(|t| &mut t.solve, start.elapsed());
         Ok(out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A wavy centreline of `n` nodes over `length`: theta = 0.5 sin(2 pi s / L) + 0.2, positions
+    /// by the trapezoid rule (s, x, z, theta).
+    fn wavy(length: f64, n: usize) -> [Vec<f64>; 4] {
+        let s: Vec<f64> = (0..n).map(|i| length * i as f64 / (n - 1) as f64).collect();
+        let theta: Vec<f64> = s
+            .iter()
+            .map(|v| 0.5 * (2.0 * std::f64::consts::PI * v / length).sin() + 0.2)
+            .collect();
+        let (mut x, mut z) = (vec![0.0; n], vec![0.0; n]);
+        for i in 1..n {
+            let h = s[i] - s[i - 1];
+            x[i] = x[i - 1] + 0.5 * h * (theta[i].cos() + theta[i - 1].cos());
+            z[i] = z[i - 1] + 0.5 * h * (theta[i].sin() + theta[i - 1].sin());
+        }
+        [s, x, z, theta]
+    }
+
+    fn max_abs(m: &Mat<f64>) -> f64 {
+        (0..m.ncols())
+            .flat_map(|c| (0..m.nrows()).map(move |r| (r, c)))
+            .map(|(r, c)| m[(r, c)].abs())
+            .fold(0.0, f64::max)
+    }
+
+    fn max_diff(a: &Mat<f64>, b: &Mat<f64>) -> f64 {
+        assert_eq!((a.nrows(), a.ncols()), (b.nrows(), b.ncols()));
+        let mut d = 0.0f64;
+        for c in 0..a.ncols() {
+            for r in 0..a.nrows() {
+                d = d.max((a[(r, c)] - b[(r, c)]).abs());
+            }
+        }
+        d
+    }
+
+    /// The folded half problem gives the full problem's resistance (Galerkin and Hermite forms)
+    /// and line force on a deformed sheet, in unbounded fluid and below a free surface (with
+    /// points clamped to the minimum depth). Both solve well-conditioned SPD systems and differ
+    /// by rounding only (measured 1.7e-15 and 1.8e-15 relative for the Galerkin R); the
+    /// tolerance 1e-10 leaves room for other machines and is far below what a wrong fold (e.g.
+    /// without the `P` on the image) gives, an O(1) difference.
+    #[test]
+    fn mirrored_half_problem_equals_full_problem() {
+        let (length, width) = (2.2e-3, 2.1e-3);
+        let [s, x, z, theta] = wavy(length, 17);
+        let c = Centreline {
+            s: &s,
+            x: &x,
+            z: &z,
+            theta: &theta,
+        };
+        let top = z.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+        let vx: Vec<f64> = s.iter().map(|v| (3e3 * v).cos()).collect();
+        let vz: Vec<f64> = s.iter().map(|v| (5e3 * v).sin()).collect();
+        let omega: Vec<f64> = s.iter().map(|v| 10.0 * (2e3 * v).cos()).collect();
+        let rates = CentrelineRates {
+            vx: &vx,
+            vz: &vz,
+            omega: &omega,
+        };
+        for domain in [
+            Domain::Unbounded,
+            Domain::BelowFreeSurface { level: top + 2e-5 },
+        ] {
+            let make = || {
+                StokesletSheet::rectangle(length, width, 16, 6, 1e-3, BlobRule::default(), domain)
+            };
+            let mut half = make();
+            let mut full = make().without_mirror();
+            assert!(half.is_mirrored() && !full.is_mirrored());
+            half.update_geometry(&c).unwrap();
+            full.update_geometry(&c).unwrap();
+            assert_eq!(half.clamped_points(), full.clamped_points());
+            if let Domain::BelowFreeSurface { .. } = domain {
+                assert!(full.clamped_points() > 0, "the clamp is exercised");
+            }
+            let (rh, rf) = (
+                half.galerkin_resistance().unwrap(),
+                full.galerkin_resistance().unwrap(),
+            );
+            let rel = max_diff(&rh, &rf) / max_abs(&rf);
+            assert!(rel < 1e-10, "{domain:?}: Galerkin R differs by {rel:e}");
+            let (nh, nf) = (
+                half.nodal_resistance().unwrap(),
+                full.nodal_resistance().unwrap(),
+            );
+            let rel = max_diff(&nh, &nf) / max_abs(&nf);
+            assert!(rel < 1e-10, "{domain:?}: Hermite R differs by {rel:e}");
+            let (fh, ff) = (
+                half.line_force_for(&rates).unwrap(),
+                full.line_force_for(&rates).unwrap(),
+            );
+            let scale = ff
+                .fx
+                .iter()
+                .chain(&ff.fz)
+                .fold(0.0f64, |a, v| a.max(v.abs()));
+            for (a, b) in fh.fx.iter().chain(&fh.fz).zip(ff.fx.iter().chain(&ff.fz)) {
+                assert!(
+                    (a - b).abs() < 1e-10 * scale,
+                    "{domain:?}: line force {a} vs {b}"
+                );
+            }
+        }
+    }
+
+    /// Symmetry is detected, not assumed: a mesh with one node moved across the width, or with
+    /// points on the mid-line (odd number of cells across), is solved in full.
+    #[test]
+    fn asymmetric_meshes_are_solved_in_full() {
+        let (length, width) = (2.2e-3, 2.1e-3);
+        let sheet = |mesh: &SurfaceMesh| {
+            StokesletSheet::from_mesh(mesh, 1e-3, BlobRule::default(), Domain::Unbounded).unwrap()
+        };
+        assert!(sheet(&SurfaceMesh::rectangle(length, width, 8, 4)).is_mirrored());
+        assert!(!sheet(&SurfaceMesh::rectangle(length, width, 8, 5)).is_mirrored());
+        let mut moved = SurfaceMesh::rectangle(length, width, 8, 4);
+        moved.nodes[7][1] += 1e-3 * width;
+        let s = sheet(&moved);
+        assert!(!s.is_mirrored());
+        assert_eq!(s.points(), 32);
     }
 }
