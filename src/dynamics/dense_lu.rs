@@ -3,13 +3,21 @@
 //! triple loop, faer's is blocked (and parallel), several times faster at the sizes of the rod
 //! DAE (a few hundred unknowns).
 //!
+//! Sequential (`Par::Seq`): the matrices are a few hundred rows, where faer's parallel LU only
+//! adds synchronisation (measured at n = 330 on the shared 2-core machine: 1.46 ms sequential,
+//! 1.39 ms with `Par::rayon(2)` idle-ish, and several ms when the cores are busy; the global
+//! parallelism of `partial_piv_lu()` is not used). The factor lives in buffers kept between
+//! setups (no allocation per Jacobian).
+//!
 //! The wall time of every setup (factorization) and solve is added to process-wide counters,
 //! [`DenseLuTimes::total`], for the per-phase profile of `benches/fluid_dynamics.rs`.
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
-use faer::linalg::solvers::{PartialPivLu, Solve};
-use faer::{MatMut, MatRef};
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::lu::partial_pivoting::factor as plu;
+use faer::perm::PermRef;
+use faer::{Mat, MatMut, MatRef, Par};
 use solver_ffi::{CallbackError, RustLinearSolver};
 
 static SETUP_NANOS: AtomicU64 = AtomicU64::new(0);
@@ -43,15 +51,56 @@ impl DenseLuTimes {
 }
 
 /// Dense LU of the IDA iteration matrix with faer.
-#[derive(Default)]
 pub struct FaerDenseLu {
-    lu: Option<PartialPivLu<f64>>,
+    /// L (unit lower) and U packed, n x n.
+    lu: Mat<f64>,
+    perm: Vec<usize>,
+    perm_inv: Vec<usize>,
+    scratch: Option<MemBuffer>,
+    ready: bool,
+}
+
+impl Default for FaerDenseLu {
+    fn default() -> Self {
+        FaerDenseLu {
+            lu: Mat::zeros(0, 0),
+            perm: Vec::new(),
+            perm_inv: Vec::new(),
+            scratch: None,
+            ready: false,
+        }
+    }
 }
 
 impl RustLinearSolver for FaerDenseLu {
     fn setup(&mut self, n: usize, a: &[f64]) -> Result<(), CallbackError> {
         let start = Instant::now();
-        self.lu = Some(MatRef::from_column_major_slice(a, n, n).partial_piv_lu());
+        let a = MatRef::from_column_major_slice(a, n, n);
+        if self.lu.nrows() != n {
+            self.lu = Mat::zeros(n, n);
+            self.perm = vec![0; n];
+            self.perm_inv = vec![0; n];
+            self.scratch = Some(MemBuffer::new(
+                plu::lu_in_place_scratch::<usize, f64>(n, n, Par::Seq, Default::default()).or(
+                    faer::linalg::lu::partial_pivoting::solve::solve_in_place_scratch::<usize, f64>(
+                        n,
+                        1,
+                        Par::Seq,
+                    ),
+                ),
+            ));
+        }
+        self.lu.copy_from(a);
+        let stack = MemStack::new(self.scratch.as_mut().expect("allocated with the matrix"));
+        plu::lu_in_place(
+            self.lu.as_mut(),
+            &mut self.perm,
+            &mut self.perm_inv,
+            Par::Seq,
+            stack,
+            Default::default(),
+        );
+        self.ready = true;
         SETUP_NANOS.fetch_add(start.elapsed().as_nanos() as u64, Ordering::Relaxed);
         SETUP_COUNT.fetch_add(1, Ordering::Relaxed);
         Ok(())
@@ -59,12 +108,21 @@ impl RustLinearSolver for FaerDenseLu {
 
     fn solve(&mut self, x: &mut [f64]) -> Result<(), CallbackError> {
         let start = Instant::now();
-        let lu = self
-            .lu
-            .as_ref()
-            .ok_or_else(|| CallbackError::Fatal("faer LU: solve before setup".into()))?;
         let n = x.len();
-        lu.solve_in_place(MatMut::from_column_major_slice_mut(x, n, 1));
+        if !self.ready || self.lu.nrows() != n {
+            return Err(CallbackError::Fatal("faer LU: solve before setup".into()));
+        }
+        let stack = MemStack::new(self.scratch.as_mut().expect("allocated with the matrix"));
+        let perm = PermRef::new_checked(&self.perm, &self.perm_inv, n);
+        faer::linalg::lu::partial_pivoting::solve::solve_in_place_with_conj(
+            self.lu.as_ref(),
+            self.lu.as_ref(),
+            perm,
+            faer::Conj::No,
+            MatMut::from_column_major_slice_mut(x, n, 1),
+            Par::Seq,
+            stack,
+        );
         SOLVE_NANOS.fetch_add(start.elapsed().as_nanos() as u64, Ordering::Relaxed);
         SOLVE_COUNT.fetch_add(1, Ordering::Relaxed);
         if x.iter().all(|v| v.is_finite()) {
