@@ -527,16 +527,10 @@ impl NodalForce for NonlocalDrag {
                 .map(|&(j, c)| c * rod.theta_dot[j])
                 .sum();
         }
-        for row in 0..2 * n1 {
-            let mut f = 0.0;
-            for col in 0..3 * n1 {
-                f += r[(row, col)] * rates[col];
-            }
-            if row < n1 {
-                fx[row] += f;
-            } else {
-                fz[row - n1] += f;
-            }
+        let loads = r * faer::ColRef::from_slice(&rates);
+        for k in 0..n1 {
+            fx[k] += loads[k];
+            fz[k] += loads[n1 + k];
         }
         self.clock.add(FluidPhase::Residual, start.elapsed());
     }
@@ -553,6 +547,9 @@ impl NodalForce for NonlocalDrag {
                 jac.add(node, comp, Var::Vx(m), r[(row, m)]);
                 jac.add(node, comp, Var::Vz(m), r[(row, n1 + m)]);
                 let ro = r[(row, 2 * n1 + m)];
+                if ro == 0.0 {
+                    continue; // the Galerkin form has no tangent-rate columns
+                }
                 for &(j, c) in rod.node_angle_weights(m).iter().flatten() {
                     jac.add(node, comp, Var::ThetaDot(j), c * ro);
                 }

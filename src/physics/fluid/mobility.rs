@@ -167,22 +167,14 @@ impl DenseMobility {
         mirror_y: f64,
     ) -> Result<Self, MobilityError> {
         Self::assemble_symmetric(points.len(), |j, k| {
-            let (xj, xk) = (points[j], points[k]);
-            let mut b = domain.block(kernel, xj, xk);
-            let im = domain.block(kernel, xj, [xk[0], 2.0 * mirror_y - xk[1], xk[2]]);
-            for (row, im_row) in b.iter_mut().zip(&im) {
-                row[0] += im_row[0];
-                row[1] -= im_row[1];
-                row[2] += im_row[2];
-            }
-            b
+            mirrored_block(kernel, domain, mirror_y, points[j], points[k])
         })
         .and_then(|m| Self::from_matrix(m, true, "regularized Stokeslets (mirrored)"))
     }
 
     /// A `3p x 3p` matrix of 3x3 blocks `block(j, k)` for a symmetric block structure
     /// (`block(k, j) = block(j, k)^T`): blocks with `j >= k` are computed, in parallel over
-    /// the source point `k`, and the upper triangle is copied from the lower.
+    /// the source point `k`, and the upper triangle is copied from the lower (in tiles).
     fn assemble_symmetric(
         p: usize,
         block: impl Fn(usize, usize) -> Block + Sync,
@@ -194,22 +186,15 @@ impl DenseMobility {
             });
         }
         let mut matrix = Mat::<f64>::zeros(n, n);
-        {
-            let mut cols: Vec<_> = matrix.col_iter_mut().collect();
-            cols.par_chunks_mut(3).enumerate().for_each(|(k, chunk)| {
-                for j in k..p {
-                    let b = block(j, k);
-                    for (c, col) in chunk.iter_mut().enumerate() {
-                        for r in 0..3 {
-                            col[3 * j + r] = b[r][c];
-                        }
+        fill_lower_blocks(&mut matrix, p, &block);
+        const TILE: usize = 32;
+        for c0 in (0..n).step_by(TILE) {
+            for r0 in (0..=c0).step_by(TILE) {
+                for c in c0..(c0 + TILE).min(n) {
+                    for r in r0..(r0 + TILE).min((c / 3) * 3) {
+                        matrix[(r, c)] = matrix[(c, r)];
                     }
                 }
-            });
-        }
-        for c in 0..n {
-            for r in 0..(c / 3) * 3 {
-                matrix[(r, c)] = matrix[(c, r)];
             }
         }
         Ok(matrix)
@@ -306,6 +291,100 @@ impl DenseMobility {
     }
 }
 
+/// The folded block `G(x, x0) + G(x, P x0) P` of the mirror pair `x0, P x0` about the plane
+/// `y = mirror_y` (module doc).
+pub fn mirrored_block(
+    kernel: &RegularizedStokeslet,
+    domain: &Domain,
+    mirror_y: f64,
+    x: [f64; 3],
+    x0: [f64; 3],
+) -> Block {
+    let mut b = domain.block(kernel, x, x0);
+    let im = domain.block(kernel, x, [x0[0], 2.0 * mirror_y - x0[1], x0[2]]);
+    for (row, im_row) in b.iter_mut().zip(&im) {
+        row[0] += im_row[0];
+        row[1] -= im_row[1];
+        row[2] += im_row[2];
+    }
+    b
+}
+
+/// The lower triangle of a symmetric mobility, assembled in place for a Cholesky
+/// factorization without a full matrix, a copy or zeroing (the upper triangle holds whatever
+/// the storage held).
+pub struct SymmetricLower {
+    matrix: Mat<f64>,
+    what: &'static str,
+}
+
+impl SymmetricLower {
+    /// Assembles the blocks `block(j, k)`, `j >= k`, of a symmetric mobility of `p` points (as
+    /// [`DenseMobility::regularized_stokeslets`] or
+    /// [`DenseMobility::regularized_stokeslets_mirrored`] would) into `storage` (any contents,
+    /// e.g. the factor of the previous geometry from [`FactorizedMobility::into_storage`];
+    /// allocated when absent or of another size). [`MobilityError::NotFinite`] (entry not
+    /// located, reported as (0, 0)) when an entry is not finite: go through [`DenseMobility`]
+    /// for a precise report.
+    pub fn assemble(
+        p: usize,
+        block: impl Fn(usize, usize) -> Block + Sync,
+        what: &'static str,
+        storage: Option<Mat<f64>>,
+    ) -> Result<Self, MobilityError> {
+        let n = 3 * p;
+        if n == 0 {
+            return Err(MobilityError::Empty { what });
+        }
+        let mut matrix = match storage {
+            Some(m) if m.nrows() == n && m.ncols() == n => m,
+            _ => Mat::<f64>::zeros(n, n),
+        };
+        if !fill_lower_blocks(&mut matrix, p, &block) {
+            return Err(MobilityError::NotFinite {
+                what,
+                row: 0,
+                col: 0,
+                value: f64::NAN,
+            });
+        }
+        Ok(SymmetricLower { matrix, what })
+    }
+
+    /// Cholesky in place; [`MobilityError::NotPositiveDefinite`] when it fails (the caller
+    /// falls back to [`DenseMobility::factorize`], which tries LU).
+    pub fn cholesky(self) -> Result<FactorizedMobility, MobilityError> {
+        DenseMobility::cholesky(self.matrix, self.what)
+    }
+}
+
+/// Fills the blocks `(j, k)`, `j >= k`, of the `3p x 3p` `matrix` with `block(j, k)`, in
+/// parallel over the source point `k`; returns whether every entry is finite. The rest of the
+/// matrix is left as it is.
+fn fill_lower_blocks(
+    matrix: &mut Mat<f64>,
+    p: usize,
+    block: &(impl Fn(usize, usize) -> Block + Sync),
+) -> bool {
+    let mut cols: Vec<_> = matrix.col_iter_mut().collect();
+    cols.par_chunks_mut(3)
+        .enumerate()
+        .map(|(k, chunk)| {
+            let mut finite = true;
+            for j in k..p {
+                let b = block(j, k);
+                for (c, col) in chunk.iter_mut().enumerate() {
+                    for r in 0..3 {
+                        finite &= b[r][c].is_finite();
+                        col[3 * j + r] = b[r][c];
+                    }
+                }
+            }
+            finite
+        })
+        .reduce(|| true, |a, b| a && b)
+}
+
 #[derive(Debug)]
 enum Factor {
     /// `L` of `M = L L^T` in the lower triangle (the upper one holds the rest of `M`).
@@ -322,6 +401,15 @@ pub struct FactorizedMobility {
 }
 
 impl FactorizedMobility {
+    /// The storage of a Cholesky factor, for reuse by
+    /// [`SymmetricLower::assemble`] (None for LU).
+    pub fn into_storage(self) -> Option<Mat<f64>> {
+        match self.factor {
+            Factor::Cholesky(l) => Some(l),
+            Factor::Lu(_) => None,
+        }
+    }
+
     /// Number of unknowns.
     pub fn size(&self) -> usize {
         self.n

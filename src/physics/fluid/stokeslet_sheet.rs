@@ -47,7 +47,9 @@ use std::time::{Duration, Instant};
 use faer::Mat;
 
 use super::line_force::{Centreline, CentrelineError, CentrelineRates, LineForce};
-use super::mobility::{DenseMobility, FactorizedMobility, MobilityError};
+use super::mobility::{
+    mirrored_block, DenseMobility, FactorizedMobility, MobilityError, SymmetricLower,
+};
 use super::stokeslet::{Domain, RegularizedStokeslet};
 use super::surface_grid::{BlobRule, SurfaceGrid};
 use crate::mesh::SurfaceMesh;
@@ -351,22 +353,36 @@ impl StokesletSheet {
             points.push([xz[0], p[1], z]);
             interp.push(c.velocity_derivatives(s));
         }
+        let (kernel, domain) = (self.kernel, self.domain);
+        // The full matrix, for the LU fallback and for precise error reports.
         let assemble = || match self.mirror_y {
-            Some(y) => DenseMobility::regularized_stokeslets_mirrored(
-                &points,
-                &self.kernel,
-                &self.domain,
-                y,
-            ),
-            None => DenseMobility::regularized_stokeslets(&points, &self.kernel, &self.domain),
+            Some(y) => DenseMobility::regularized_stokeslets_mirrored(&points, &kernel, &domain, y),
+            None => DenseMobility::regularized_stokeslets(&points, &kernel, &domain),
         };
-        let m = assemble()?;
+        // The lower triangle only, in the storage of the previous factor.
+        let storage = self.geometry.take().and_then(|g| g.factor.into_storage());
+        let lower = match self.mirror_y {
+            Some(y) => SymmetricLower::assemble(
+                points.len(),
+                |j, k| mirrored_block(&kernel, &domain, y, points[j], points[k]),
+                "regularized Stokeslets (mirrored)",
+                storage,
+            ),
+            None => SymmetricLower::assemble(
+                points.len(),
+                |j, k| domain.block(&kernel, points[j], points[k]),
+                "regularized Stokeslets",
+                storage,
+            ),
+        };
         let assembled = Instant::now();
         self.add_time(|t| &mut t.assembly, assembled - start);
-        let factor = match m.into_factorized() {
-            // Cholesky overwrote the matrix: rebuild it for the LU fallback.
-            Err(MobilityError::NotPositiveDefinite { .. }) => assemble()?.factorize()?,
-            other => other?,
+        let factor = match lower.and_then(SymmetricLower::cholesky) {
+            Ok(f) => f,
+            Err(MobilityError::NotFinite { .. } | MobilityError::NotPositiveDefinite { .. }) => {
+                assemble()?.factorize()?
+            }
+            Err(e) => return Err(e.into()),
         };
         self.add_time(|t| &mut t.factorization, assembled.elapsed());
         self.geometry = Some(Geometry {
@@ -586,6 +602,8 @@ mod tests {
             let mut half = make();
             let mut full = make().without_mirror();
             assert!(half.is_mirrored() && !full.is_mirrored());
+            // twice: the second assembly reuses the first factor's storage
+            half.update_geometry(&c).unwrap();
             half.update_geometry(&c).unwrap();
             full.update_geometry(&c).unwrap();
             assert_eq!(half.clamped_points(), full.clamped_points());
