@@ -1,6 +1,6 @@
 //! faer's partial-pivoting LU as IDA's linear solver (through `solver_ffi::RustLinearSolver`),
 //! for the dense Jacobians of nonlocal fluid models: SUNDIALS' own dense LU is an unblocked
-//! triple loop, faer's is blocked (and parallel), several times faster at the sizes of the rod
+//! triple loop, faer's is blocked, several times faster at the sizes of the rod
 //! DAE (a few hundred unknowns).
 //!
 //! Sequential (`Par::Seq`): the matrices are a few hundred rows, where faer's parallel LU only

@@ -43,8 +43,9 @@
 //! estimate for motion normal to it).
 //!
 //! # Geometry policy
-//! Assembling and factorizing R costs O(P^3) for P panels or surface points (0.1-1 s for the
-//! Stokeslet sheet at 48 x 12), far too much for every residual. R is kept and rebuilt only when
+//! Assembling and factorizing R costs O(P^3) for P panels or surface points (about 15 ms for
+//! the Stokeslet sheet at 48 x 12 with its mirror fold, 0.5 s at 96 x 24), far too much for
+//! every residual. R is kept and rebuilt only when
 //! the shape has moved: with c and c_ref the node centroids now and when R was built,
 //!
 //! ```text
