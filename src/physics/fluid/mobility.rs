@@ -41,9 +41,11 @@ use rayon::prelude::*;
 use super::stokeslet::{Block, Domain, RegularizedStokeslet};
 
 /// Parallelism of the Cholesky factorization and the triangular solves: sequential. Measured on
-/// the shared 2-core machine (n = 1728, loaded): Cholesky 77 ms sequential vs 119 ms with
-/// `Par::rayon(2)`; at n = 864 10.4 vs 8.3 ms (idle numbers in README). The assembly is
-/// parallel over columns (rayon), where the work is independent.
+/// the shared 2-core machine: n = 1728 alone, 77 ms sequential vs 119 ms with `Par::rayon(2)`;
+/// in the 48 x 12 dynamics bench (n = 864, 59 factorizations, load average ~2) Cholesky
+/// 0.40-0.46 s sequential vs 0.65-0.72 s with `Par::rayon(2)`, and the M^-1 B solves 0.27-0.33
+/// vs 0.39-0.41 s. The assembly is parallel over columns (rayon), where the work is
+/// independent.
 pub const FACTOR_PAR: Par = Par::Seq;
 
 /// Why a mobility could not be built or factorized.
