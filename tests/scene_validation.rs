@@ -95,3 +95,34 @@ fn example_scenes_parse_with_seed_values() {
     assert_eq!(dirs.len(), 8);
     assert!((dirs[7] - 315.0).abs() < 1e-9);
 }
+
+/// `[fluid] grid_spacing`: "uniform" and "cosine" are read, anything else is refused naming the
+/// key and the allowed values, and it is refused together with a mesh file (whose nodes fix the
+/// spacing).
+#[test]
+fn grid_spacing_is_validated() {
+    use magsheet::mesh::GridSpacing;
+    let with = |extra: &str| {
+        BUILTIN_DEFAULT.replace(
+            "model = \"rft\"",
+            &format!("model = \"stokeslet\"\ngrid = \"24x6\"\n{extra}"),
+        )
+    };
+    let s = Scene::from_toml_str(&with("grid_spacing = \"cosine\""), "ok.toml").unwrap();
+    assert_eq!(s.fluid.grid_spacing, Some(GridSpacing::Cosine));
+    let s = Scene::from_toml_str(&with(""), "ok.toml").unwrap();
+    assert_eq!(s.fluid.grid_spacing, None);
+    let (e, msg) = refuse(&with("grid_spacing = \"chebyshev\""));
+    assert!(matches!(e, SceneError::BadValue { .. }));
+    assert!(
+        msg.contains("fluid.grid_spacing") && msg.contains("uniform, cosine"),
+        "{msg}"
+    );
+    let (_, msg) = refuse(&with(
+        "grid_spacing = \"cosine\"\nmesh = \"meshes/floating_48x12.msh\"",
+    ));
+    assert!(
+        msg.contains("fluid.grid_spacing") && msg.contains("mesh"),
+        "{msg}"
+    );
+}

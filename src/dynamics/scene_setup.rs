@@ -7,8 +7,10 @@
 //! - `[fluid] model = "sbt"`: slender-body theory ([`crate::physics::fluid::sbt`]) for a filament
 //!   of the same effective radius, one panel per rod element; `"stokeslet"`: regularized
 //!   Stokeslets on the sheet surface, `mesh` (a Gmsh file, flat, x = arc length) or `grid =
-//!   [n_length, n_width]` (default 48 x 12 cells), blob `blob` (m) or the default rule
-//!   eps = 0.5 x spacing ([`BlobRule`]). Both go through
+//!   [n_length, n_width]` (default 48 x 12 cells) with `grid_spacing` "uniform" (default) or
+//!   "cosine" (edge-clustered, [`crate::mesh::GridSpacing`]; the blobs then follow the local
+//!   cell size, [`BlobRule::local_blobs`]), blob `blob` (m; on a cosine grid the blob of a cell
+//!   of the mean size) or the default rule eps = 0.5 x spacing ([`BlobRule`]). Both go through
 //!   [`crate::dynamics::nonlocal_drag::NonlocalDrag`]
 //!   (`geometry_tolerance`, default [`DEFAULT_GEOMETRY_TOLERANCE`], rebuilds the resistance when
 //!   the shape has moved that fraction of L). On water, both are halved (the one-sided
@@ -263,7 +265,8 @@ pub fn setup_from_scene(scene: &Scene) -> Result<(DynamicsSetup, Vec<String>), S
                 }
                 None => {
                     let (a, b) = fl.grid.unwrap_or(DEFAULT_STOKESLET_GRID);
-                    SurfaceMesh::rectangle(sh.length, sh.width, a, b)
+                    let spacing = fl.grid_spacing.unwrap_or_default();
+                    SurfaceMesh::rectangle_spaced(sh.length, sh.width, a, b, spacing)
                 }
             };
             let blob = match fl.blob {

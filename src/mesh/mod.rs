@@ -40,20 +40,80 @@ fn triangle_area(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> f64 {
     0.5 * (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt()
 }
 
+/// How the grid lines of a rectangle are spaced along each side.
+///
+/// - `Uniform`: `x_i = a i / n`.
+/// - `Cosine` (Chebyshev-Lobatto): `x_i = a (1 - cos(pi i / n)) / 2`, clustered at both ends.
+///   The cells next to an edge are `a pi^2 / (4 n^2)` wide (against `a / n`), and in the angle
+///   `x = a (1 - cos t) / 2` a traction singular like `d^(-1/2)` at distance `d` from the edge
+///   becomes smooth (`d^(-1/2) dd ~ dt`), which is what the clustering is for (see
+///   `tests/fluid_plate.rs` for what it does to the regularized-Stokeslet drag).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum GridSpacing {
+    /// Equal cells.
+    #[default]
+    Uniform,
+    /// Chebyshev-Lobatto lines, clustered at both ends.
+    Cosine,
+}
+
+impl GridSpacing {
+    /// The `n + 1` grid-line positions on `[0, a]` (exactly 0 and `a` at the ends).
+    pub fn lines(self, a: f64, n: usize) -> Vec<f64> {
+        let n = n.max(1);
+        match self {
+            GridSpacing::Uniform => (0..=n).map(|i| a * i as f64 / n as f64).collect(),
+            GridSpacing::Cosine => {
+                // The first half from the formula, the second half mirrored from it, so the
+                // lines are symmetric about a/2 to round-off and end exactly at 0 and a.
+                let mut x = vec![0.0; n + 1];
+                for i in 0..=n / 2 {
+                    let t = std::f64::consts::PI * i as f64 / n as f64;
+                    x[i] = 0.5 * a * (1.0 - t.cos());
+                    x[n - i] = a - x[i];
+                }
+                if n.is_multiple_of(2) {
+                    x[n / 2] = 0.5 * a;
+                }
+                x
+            }
+        }
+    }
+
+    /// The scene/CLI spelling: "uniform" or "cosine".
+    pub fn name(self) -> &'static str {
+        match self {
+            GridSpacing::Uniform => "uniform",
+            GridSpacing::Cosine => "cosine",
+        }
+    }
+}
+
 impl SurfaceMesh {
     /// The flat rectangle `[0, length] x [-width/2, width/2]` in z = 0 with
     /// `n_length x n_width` quads: `(n_length + 1)(n_width + 1)` nodes, node `i * (n_width + 1) + j`
     /// at `(i length / n_length, -width/2 + j width / n_width, 0)`; cell `i * n_width + j`.
     pub fn rectangle(length: f64, width: f64, n_length: usize, n_width: usize) -> Self {
+        Self::rectangle_spaced(length, width, n_length, n_width, GridSpacing::Uniform)
+    }
+
+    /// [`SurfaceMesh::rectangle`] with the grid lines spaced by `spacing` along both sides
+    /// (node `i * (n_width + 1) + j` at `(x_i, -width/2 + y_j, 0)`, `x_i`, `y_j` from
+    /// [`GridSpacing::lines`]). The cosine grid is mirror symmetric in y (`y_j + y_(nw-j) = 0`
+    /// to round-off), as the uniform one.
+    pub fn rectangle_spaced(
+        length: f64,
+        width: f64,
+        n_length: usize,
+        n_width: usize,
+        spacing: GridSpacing,
+    ) -> Self {
         let (nl, nw) = (n_length.max(1), n_width.max(1));
+        let (xs, ys) = (spacing.lines(length, nl), spacing.lines(width, nw));
         let mut nodes = Vec::with_capacity((nl + 1) * (nw + 1));
-        for i in 0..=nl {
-            for j in 0..=nw {
-                nodes.push([
-                    length * i as f64 / nl as f64,
-                    -0.5 * width + width * j as f64 / nw as f64,
-                    0.0,
-                ]);
+        for x in &xs {
+            for y in &ys {
+                nodes.push([*x, -0.5 * width + y, 0.0]);
             }
         }
         let id = |i: usize, j: usize| i * (nw + 1) + j;

@@ -17,6 +17,8 @@ pub mod units;
 use std::path::{Path, PathBuf};
 
 use serde_json::json;
+
+use crate::mesh::GridSpacing;
 use toml::{Table, Value};
 
 pub use units::{parse_quantity, Dimension, UnitError};
@@ -214,6 +216,9 @@ pub struct FluidSpec {
     pub effective_radius: Option<f64>,
     /// Stokeslet grid (along length, along width).
     pub grid: Option<(usize, usize)>,
+    /// Spacing of the Stokeslet grid lines (`"uniform"`, default, or `"cosine"`,
+    /// edge-clustered); only with `grid`, not with `mesh`.
+    pub grid_spacing: Option<GridSpacing>,
     pub mesh: Option<PathBuf>,
     /// Regularization blob size, m.
     pub blob: Option<f64>,
@@ -347,6 +352,7 @@ const KNOWN: &[(&str, &[&str])] = &[
             "drag_tangential",
             "effective_radius",
             "grid",
+            "grid_spacing",
             "mesh",
             "blob",
             "geometry_tolerance",
@@ -724,6 +730,13 @@ impl Scene {
             drag_tangential: r.quantity("fluid.drag_tangential", D::DragCoefficient, Positive)?,
             effective_radius: r.quantity("fluid.effective_radius", D::Length, Positive)?,
             grid,
+            grid_spacing: r.choice(
+                "fluid.grid_spacing",
+                &[
+                    ("uniform", GridSpacing::Uniform),
+                    ("cosine", GridSpacing::Cosine),
+                ],
+            )?,
             mesh: r.path("fluid.mesh")?,
             blob: r.quantity("fluid.blob", D::Length, Positive)?,
             geometry_tolerance: r.quantity(
@@ -732,6 +745,16 @@ impl Scene {
                 Bound::NonNegative,
             )?,
         };
+        if let (Some(spacing), Some(mesh)) = (fluid.grid_spacing, &fluid.mesh) {
+            return Err(r.bad(
+                "fluid.grid_spacing",
+                format!("\"{}\"", spacing.name()),
+                format!(
+                    "applies to `grid`, not to the mesh file {} (its node positions fix the spacing)",
+                    mesh.display()
+                ),
+            ));
+        }
 
         let span_short = frame_span.is_some_and(|s| s < sheet.length * (1.0 - 1e-12))
             && bkind != BoundaryKind::Free;
@@ -812,13 +835,19 @@ impl Scene {
                 "fluid.drag_tangential",
                 "fluid.effective_radius",
                 "fluid.grid",
+                "fluid.grid_spacing",
                 "fluid.mesh",
                 "fluid.blob",
                 "fluid.geometry_tolerance",
             ]);
         }
         if !matches!(fluid.model, FluidModel::Stokeslet | FluidModel::None) {
-            unused.extend(["fluid.grid", "fluid.mesh", "fluid.blob"]);
+            unused.extend([
+                "fluid.grid",
+                "fluid.grid_spacing",
+                "fluid.mesh",
+                "fluid.blob",
+            ]);
         }
         if matches!(fluid.model, FluidModel::Rft) {
             unused.push("fluid.geometry_tolerance");
@@ -873,6 +902,7 @@ impl Scene {
             "fluid.drag_tangential",
             "fluid.effective_radius",
             "fluid.grid",
+            "fluid.grid_spacing",
             "fluid.mesh",
             "fluid.blob",
             "fluid.geometry_tolerance",
@@ -929,7 +959,8 @@ impl Scene {
                          "orientation": match b.orientation { Orientation::TorqueBalance => "torque-balance", Orientation::Held => "held" }},
             "fluid": {"model": format!("{:?}", f.model).to_lowercase(), "drag_normal_pa_s": f.drag_normal,
                       "drag_tangential_pa_s": f.drag_tangential, "effective_radius_m": f.effective_radius,
-                      "grid": f.grid.map(|(a, b)| vec![a, b]), "mesh": f.mesh.as_ref().map(|p| p.display().to_string()),
+                      "grid": f.grid.map(|(a, b)| vec![a, b]),
+                      "grid_spacing": f.grid_spacing.map(GridSpacing::name), "mesh": f.mesh.as_ref().map(|p| p.display().to_string()),
                       "blob_m": f.blob, "geometry_tolerance": f.geometry_tolerance},
             "solver": {"elements": v.elements, "rtol": v.rtol, "atol": v.atol, "periods": v.periods,
                        "frames_per_period": v.frames_per_period,

@@ -126,6 +126,44 @@ impl DenseMobility {
         Self::from_matrix(matrix, true, "regularized Stokeslets")
     }
 
+    /// [`DenseMobility::regularized_stokeslets`] with a blob per point (`blobs[k]` for
+    /// `points[k]`, e.g. [`super::surface_grid::BlobRule::local_blobs`]): block `(j, k)` uses the
+    /// kernel with `eps_jk = sqrt(eps_j eps_k)`, symmetric in the pair, so the matrix is
+    /// symmetric (its positive definiteness is not guaranteed as for one blob;
+    /// [`DenseMobility::factorize`] falls back to LU if Cholesky fails, and
+    /// `tests/fluid_plate.rs` checks that Cholesky succeeds on the cosine grids).
+    pub fn regularized_stokeslets_local(
+        points: &[[f64; 3]],
+        blobs: &[f64],
+        viscosity: f64,
+        domain: &Domain,
+    ) -> Result<Self, MobilityError> {
+        let n = 3 * points.len();
+        if n == 0 {
+            return Err(MobilityError::Empty {
+                what: "regularized Stokeslets",
+            });
+        }
+        assert_eq!(blobs.len(), points.len(), "one blob per point");
+        let mut matrix = Mat::<f64>::zeros(n, n);
+        let mut cols: Vec<_> = matrix.col_iter_mut().collect();
+        cols.par_chunks_mut(3).enumerate().for_each(|(k, chunk)| {
+            for (j, xj) in points.iter().enumerate() {
+                let kernel = RegularizedStokeslet {
+                    viscosity,
+                    blob: (blobs[j] * blobs[k]).sqrt(),
+                };
+                let b = domain.block(&kernel, *xj, points[k]);
+                for (c, col) in chunk.iter_mut().enumerate() {
+                    for r in 0..3 {
+                        col[3 * j + r] = b[r][c];
+                    }
+                }
+            }
+        });
+        Self::from_matrix(matrix, true, "regularized Stokeslets (local blobs)")
+    }
+
     /// Number of unknowns (rows).
     pub fn size(&self) -> usize {
         self.matrix.nrows()

@@ -10,7 +10,9 @@
 //! (no-slip); the tangent rate `omega` enters through the Hermite interpolation between nodes.
 //!
 //! **Forces.** The point forces `F_k` on the fluid solve `M F = U` with the regularized-Stokeslet
-//! mobility `M` ([`DenseMobility::regularized_stokeslets`], blob `eps` from [`BlobRule`]). The line
+//! mobility `M` ([`DenseMobility::regularized_stokeslets`], blob `eps` from [`BlobRule`]; on a
+//! grid of unequal cells, e.g. the cosine grid, one blob per point tied to its cell,
+//! [`BlobRule::local_blobs`] and [`DenseMobility::regularized_stokeslets_local`]). The line
 //! force on the sheet at station `s` (the points sharing that `s`) is `-sum_k F_k / ds`.
 //!
 //! **Floating sheet** ([`Domain::BelowFreeSurface`]): the water fills `z < level` under a flat
@@ -76,6 +78,9 @@ pub struct StokesletSheet {
     reference: SurfaceGrid,
     length: f64,
     kernel: RegularizedStokeslet,
+    /// Per-point blobs ([`BlobRule::local_blobs`]) on a grid of unequal cells; `None` on equal
+    /// cells (one blob, `kernel.blob`).
+    local_blobs: Option<Vec<f64>>,
     domain: Domain,
     min_depth: f64,
     stations: Vec<f64>,
@@ -166,8 +171,11 @@ impl StokesletSheet {
             area[st] += reference.weights[k];
         }
         let station_ds = area.iter().map(|a| a / width).collect();
+        let local_blobs =
+            (!reference.has_equal_weights(1e-9)).then(|| blob.local_blobs(&reference));
         Ok(Self {
             min_depth: kernel.blob,
+            local_blobs,
             reference,
             length,
             kernel,
@@ -247,7 +255,15 @@ impl StokesletSheet {
             points.push([xz[0], p[1], z]);
             interp.push(c.velocity_derivatives(s));
         }
-        let m = DenseMobility::regularized_stokeslets(&points, &self.kernel, &self.domain)?;
+        let m = match &self.local_blobs {
+            None => DenseMobility::regularized_stokeslets(&points, &self.kernel, &self.domain)?,
+            Some(blobs) => DenseMobility::regularized_stokeslets_local(
+                &points,
+                blobs,
+                self.kernel.viscosity,
+                &self.domain,
+            )?,
+        };
         let factor = m.factorize()?;
         self.geometry = Some(Geometry {
             s_nodes: c.s.to_vec(),

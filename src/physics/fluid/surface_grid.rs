@@ -15,7 +15,7 @@
 //! areas).
 use std::f64::consts::PI;
 
-use crate::mesh::SurfaceMesh;
+use crate::mesh::{GridSpacing, SurfaceMesh};
 
 /// Points and quadrature weights on a surface.
 #[derive(Debug, Clone, PartialEq)]
@@ -47,6 +47,15 @@ impl BlobRule {
     /// The blob size for a grid.
     pub fn blob(&self, grid: &SurfaceGrid) -> f64 {
         self.ratio * grid.spacing()
+    }
+
+    /// Blob sizes tied to the LOCAL spacing: `eps_k = ratio * sqrt(A_k)` for point `k` of
+    /// weight (cell area) `A_k`. On a grid of equal cells this is [`BlobRule::blob`] for every
+    /// point (to round-off); on an edge-clustered grid the blobs shrink with the cells towards
+    /// the edges. A pair of points is coupled with the geometric mean
+    /// `eps_jk = sqrt(eps_j eps_k)` ([`crate::physics::fluid::mobility::DenseMobility::regularized_stokeslets_local`]).
+    pub fn local_blobs(&self, grid: &SurfaceGrid) -> Vec<f64> {
+        grid.weights.iter().map(|a| self.ratio * a.sqrt()).collect()
     }
 }
 
@@ -163,10 +172,68 @@ impl SurfaceGrid {
         grid
     }
 
+    /// [`SurfaceGrid::disk`] with the ring edges spaced by `spacing`: `Uniform` is
+    /// [`SurfaceGrid::disk`]; `Cosine` puts the ring edges at `r_i = radius sin(pi i / (2 rings))`
+    /// (clustered at the rim, the disk's only edge, as the cosine rectangle is at its sides),
+    /// ring `i` at the mid-radius with `max(3, round(2 pi r_i / (radius / rings)))` points (the
+    /// angular spacing of the uniform disk; the rim cells are long and thin), weights the ring
+    /// areas shared equally.
+    pub fn disk_spaced(radius: f64, rings: usize, spacing: GridSpacing) -> Self {
+        if spacing == GridSpacing::Uniform {
+            return Self::disk(radius, rings);
+        }
+        let rings = rings.max(1);
+        let du = radius / rings as f64;
+        let edge = |i: usize| radius * (PI * i as f64 / (2 * rings) as f64).sin();
+        let mut grid = SurfaceGrid {
+            points: Vec::new(),
+            weights: Vec::new(),
+        };
+        for i in 0..rings {
+            let (r0, r1) = (edge(i), if i + 1 == rings { radius } else { edge(i + 1) });
+            let r = 0.5 * (r0 + r1);
+            let m = ((2.0 * PI * r / du).round() as usize).max(3);
+            let area = PI * (r1 * r1 - r0 * r0);
+            let shift = if i % 2 == 0 { 0.0 } else { 0.5 };
+            for k in 0..m {
+                let phi = 2.0 * PI * (k as f64 + shift) / m as f64;
+                grid.points.push([r * phi.cos(), r * phi.sin(), 0.0]);
+                grid.weights.push(area / m as f64);
+            }
+        }
+        grid
+    }
+
     /// A flat rectangle `[0, length] x [-width/2, width/2]` in z = 0, cell-centred on an
     /// `n_length x n_width` grid; point `k = i * n_width + j` is cell `(i, j)`.
     pub fn rectangle(length: f64, width: f64, n_length: usize, n_width: usize) -> Self {
         Self::from_mesh(&SurfaceMesh::rectangle(length, width, n_length, n_width))
+    }
+
+    /// [`SurfaceGrid::rectangle`] with grid lines spaced by `spacing` (cell centroids, cell
+    /// areas as weights): the cosine grid clusters the points at the four edges.
+    pub fn rectangle_spaced(
+        length: f64,
+        width: f64,
+        n_length: usize,
+        n_width: usize,
+        spacing: GridSpacing,
+    ) -> Self {
+        Self::from_mesh(&SurfaceMesh::rectangle_spaced(
+            length, width, n_length, n_width, spacing,
+        ))
+    }
+
+    /// `true` when all weights agree to `rel` relative (a grid of equal cells, on which the
+    /// local and the mean blob rules coincide).
+    pub fn has_equal_weights(&self, rel: f64) -> bool {
+        let (lo, hi) = self
+            .weights
+            .iter()
+            .fold((f64::INFINITY, 0.0f64), |(lo, hi), &w| {
+                (lo.min(w), hi.max(w))
+            });
+        hi <= lo * (1.0 + rel)
     }
 
     /// Cell centroids and cell areas of a surface mesh (quads split into two triangles for the
