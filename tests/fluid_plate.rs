@@ -274,3 +274,42 @@ fn cosine_lines_are_symmetric_and_clustered() {
     let d = SurfaceGrid::disk_spaced(1.0, 6, GridSpacing::Cosine);
     assert!((d.area() - PI).abs() < 1e-13);
 }
+
+/// The mirror-folded mobility with per-point blobs solves the same problem as the full one: on
+/// a cosine grid (mirror symmetric in y, unequal cells) the forces for a y-independent
+/// velocity (vx, 0, vz) agree to round-off (1e-9 relative) with the partner's forces P f_k.
+#[test]
+fn mirrored_local_blobs_equal_full_problem() {
+    use magsheet::physics::fluid::mobility::DenseMobility;
+    let g = SurfaceGrid::rectangle_spaced(2.0e-3, 1.0e-3, 6, 4, GridSpacing::Cosine);
+    let blobs = BlobRule::default().local_blobs(&g);
+    // a gently bent sheet: z depends on x only
+    let pts: Vec<[f64; 3]> = g
+        .points
+        .iter()
+        .map(|p| [p[0], p[1], 1e-4 * (3000.0 * p[0]).sin()])
+        .collect();
+    let vel = |p: &[f64; 3]| [(2000.0 * p[0]).cos(), 0.0, 0.3 + 500.0 * p[0]];
+    let full = DenseMobility::regularized_stokeslets_local(&pts, &blobs, MU, &Domain::Unbounded)
+        .unwrap()
+        .factorize()
+        .unwrap();
+    let mut u: Vec<f64> = pts.iter().flat_map(vel).collect();
+    full.solve_in_place(&mut u).unwrap();
+    let upper: Vec<usize> = (0..pts.len()).filter(|&k| pts[k][1] > 0.0).collect();
+    let (up, ub): (Vec<[f64; 3]>, Vec<f64>) = upper.iter().map(|&k| (pts[k], blobs[k])).unzip();
+    let half =
+        DenseMobility::regularized_stokeslets_mirrored_local(&up, &ub, MU, &Domain::Unbounded, 0.0)
+            .unwrap()
+            .factorize()
+            .unwrap();
+    assert!(half.is_cholesky());
+    let mut uh: Vec<f64> = up.iter().flat_map(vel).collect();
+    half.solve_in_place(&mut uh).unwrap();
+    let scale = u.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    for (i, &k) in upper.iter().enumerate() {
+        for d in 0..3 {
+            assert!((uh[3 * i + d] - u[3 * k + d]).abs() < 1e-9 * scale);
+        }
+    }
+}
