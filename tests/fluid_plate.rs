@@ -125,11 +125,14 @@ fn richardson(h: &[f64], f: &[f64]) -> (f64, f64) {
 }
 
 /// The disk on uniform rings against the exact resistances: each error falls with an order
-/// between 1/2 (the edge-strip bound of the hypothesis) and 1 (the O(eps) regularization error),
-/// and Richardson extrapolation with the order fitted from the ladder alone (no exact value used)
-/// lands within 0.5 % of the exact value and at least 4 times closer than the finest grid.
-/// Measured: orders broadside 0.87, edgewise 0.62, rotation about a diameter 0.84; finest
-/// (20 rings) errors -2.0 %, +1.3 %, -5.2 %; extrapolated +0.02 %, -0.08 %, +0.10 %.
+/// between 1/2 (the edge-strip bound of the hypothesis) and 1 (the O(eps) regularization error).
+/// For the broadside force and the rotation about a diameter, Richardson extrapolation with the
+/// order fitted from the ladder alone (no exact value used) lands within 0.5 % of the exact value
+/// and at least 4 times closer than the finest grid. Measured: orders 0.87 and 0.84, finest
+/// (20 rings) errors -2.0 % and -5.2 %, extrapolated +0.07 % and +0.21 %. The edgewise force
+/// (order 0.59 against the exact value, +1.3 % at 20 rings) is NOT extrapolated: its ladder is
+/// not asymptotic (the fit without the exact value finds order 0.21 and lands at -3.2 %), so it
+/// is only required to converge with an order in (1/2, 1).
 #[test]
 #[cfg_attr(debug_assertions, ignore = "heavy: run with --release")]
 fn disk_resistance_orders_and_richardson() {
