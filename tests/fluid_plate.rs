@@ -316,3 +316,19 @@ fn mirrored_local_blobs_equal_full_problem() {
         }
     }
 }
+
+/// meshes/floating_48x12_cosine.msh (written by `magsheet mesh --spacing cosine`) is the cosine
+/// grid of the scenes' `grid_spacing = "cosine"`: same nodes to the 17 digits of the file.
+#[test]
+fn cosine_mesh_file_is_the_scene_grid() {
+    use magsheet::mesh::{gmsh, SurfaceMesh};
+    let file = gmsh::read_msh22(std::path::Path::new("meshes/floating_48x12_cosine.msh")).unwrap();
+    let grid = SurfaceMesh::rectangle_spaced(4.59e-3, 1.31e-3, 48, 12, GridSpacing::Cosine);
+    assert_eq!(file.nodes.len(), grid.nodes.len());
+    assert_eq!(file.cells, grid.cells);
+    for (a, b) in file.nodes.iter().zip(&grid.nodes) {
+        for d in 0..3 {
+            assert!((a[d] - b[d]).abs() < 1e-18, "{a:?} {b:?}");
+        }
+    }
+}

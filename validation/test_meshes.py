@@ -1,5 +1,6 @@
 """The surface grids in meshes/ read with meshio: point and cell counts and bounding box equal
-the sizes stated in meshes/README.md (the command line that made each file)."""
+the sizes stated in meshes/README.md (the command line that made each file), and every cell has
+the area of its uniform or cosine (Chebyshev-Lobatto) grid lines."""
 import pathlib
 import re
 
@@ -12,22 +13,36 @@ UNITS = {"mm": 1e-3, "um": 1e-6, "m": 1.0, "cm": 1e-2}
 
 
 def stated():
-    """(file, length_m, width_m, n_length, n_width) from the commands in meshes/README.md."""
+    """(file, length_m, width_m, n_length, n_width, spacing) from the commands in
+    meshes/README.md."""
     text = (MESHES / "README.md").read_text()
     pat = re.compile(
         r"magsheet mesh --length ([\d.]+)(mm|um|cm|m) --width ([\d.]+)(mm|um|cm|m) "
-        r"--grid (\d+)x(\d+) -o meshes/(\S+\.msh)"
+        r"--grid (\d+)x(\d+) (?:--spacing (uniform|cosine) )?-o meshes/(\S+\.msh)"
     )
     rows = [
-        (m[6], float(m[0]) * UNITS[m[1]], float(m[2]) * UNITS[m[3]], int(m[4]), int(m[5]))
+        (
+            m[7],
+            float(m[0]) * UNITS[m[1]],
+            float(m[2]) * UNITS[m[3]],
+            int(m[4]),
+            int(m[5]),
+            m[6] or "uniform",
+        )
         for m in pat.findall(text)
     ]
     assert rows, "no mesh commands found in meshes/README.md"
     return rows
 
 
-@pytest.mark.parametrize("name,length,width,nl,nw", stated())
-def test_mesh_matches_stated_size(name, length, width, nl, nw):
+def lines(a, n, spacing):
+    """Grid-line positions on [0, a]: uniform, or a (1 - cos(pi i / n)) / 2."""
+    i = np.arange(n + 1)
+    return a * i / n if spacing == "uniform" else 0.5 * a * (1.0 - np.cos(np.pi * i / n))
+
+
+@pytest.mark.parametrize("name,length,width,nl,nw,spacing", stated())
+def test_mesh_matches_stated_size(name, length, width, nl, nw, spacing):
     mesh = meshio.read(MESHES / name)
     assert len(mesh.points) == (nl + 1) * (nw + 1)
     quads = [c.data for c in mesh.cells if c.type == "quad"]
@@ -36,8 +51,10 @@ def test_mesh_matches_stated_size(name, length, width, nl, nw):
     # coordinates are written with 17 significant digits: exact to rounding
     np.testing.assert_allclose(hi - lo, [length, width, 0.0], rtol=0, atol=1e-15)
     np.testing.assert_allclose(lo[:2], [0.0, -width / 2], rtol=0, atol=1e-15)
-    # every quad has the cell area L W / (nl nw) (no degenerate or flipped cells)
+    # every quad has the area of its grid lines, cell i * nw + j = dx_i dy_j (no degenerate or
+    # flipped cells); uniform: L W / (nl nw)
     p = mesh.points[quads[0]]
     d1, d2 = p[:, 2] - p[:, 0], p[:, 3] - p[:, 1]
     area = 0.5 * np.cross(d1, d2)[:, 2]
-    np.testing.assert_allclose(area, length * width / (nl * nw), rtol=1e-9)
+    dx, dy = np.diff(lines(length, nl, spacing)), np.diff(lines(width, nw, spacing))
+    np.testing.assert_allclose(area, np.outer(dx, dy).ravel(), rtol=1e-9)

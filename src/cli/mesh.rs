@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use super::CliResult;
-use magsheet::mesh::{gmsh, SurfaceMesh};
+use magsheet::mesh::{gmsh, GridSpacing, SurfaceMesh};
 
 /// Arguments of `magsheet mesh`.
 #[derive(clap::Args, Debug)]
@@ -17,6 +17,10 @@ pub struct Args {
     /// Cells along the length x across the width, e.g. "48x12".
     #[arg(long)]
     pub grid: String,
+    /// Spacing of the grid lines: "uniform" or "cosine" (Chebyshev-Lobatto, clustered at the
+    /// four edges; the Stokeslet blobs then follow the local cell size).
+    #[arg(long, default_value = "uniform", value_parser = ["uniform", "cosine"])]
+    pub spacing: String,
     /// Output file (.msh).
     #[arg(short = 'o', long)]
     pub output: PathBuf,
@@ -90,7 +94,12 @@ pub fn run(args: Args) -> CliResult {
     let length = parse_length("length", &args.length)?;
     let width = parse_length("width", &args.width)?;
     let (nl, nw) = parse_grid(&args.grid)?;
-    let mesh = SurfaceMesh::rectangle(length, width, nl, nw);
+    let spacing = if args.spacing == "cosine" {
+        GridSpacing::Cosine
+    } else {
+        GridSpacing::Uniform
+    };
+    let mesh = SurfaceMesh::rectangle_spaced(length, width, nl, nw, spacing);
     gmsh::write_msh22(&args.output, &mesh)?;
     if args.json {
         println!(
@@ -98,7 +107,7 @@ pub fn run(args: Args) -> CliResult {
             serde_json::json!({
                 "file": args.output.display().to_string(),
                 "length_m": length, "width_m": width,
-                "grid": [nl, nw], "nodes": mesh.nodes.len(), "cells": mesh.cells.len(),
+                "grid": [nl, nw], "spacing": spacing.name(), "nodes": mesh.nodes.len(), "cells": mesh.cells.len(),
             })
         );
     } else {

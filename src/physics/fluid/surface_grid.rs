@@ -7,12 +7,33 @@
 //!
 //! **Blob rule** ([`BlobRule`]): `eps = c * h` with `h = sqrt(area / N)` the mean point spacing.
 //! The ratio `c` is chosen by the convergence study in `tests/fluid_drag.rs`
-//! (see [`BlobRule::DEFAULT_RATIO`]).
+//! (see [`BlobRule::DEFAULT_RATIO`]). On a grid of unequal cells (the cosine grid)
+//! [`BlobRule::local_blobs`] ties each point's blob to its own cell, `eps_k = c sqrt(A_k)`, and a
+//! pair is coupled with `eps_jk = sqrt(eps_j eps_k)` (symmetric, so the mobility stays
+//! symmetric; Cholesky succeeded on every grid tried, `tests/fluid_plate.rs`).
+//!
+//! **Convergence** (README "Stokeslet convergence"; `tests/fluid_plate.rs`,
+//! `tests/stokeslet_convergence.rs`). The error of a flat plate or sheet has two parts:
+//!
+//! - the *grid* error at a fixed blob, small once `h <= eps` (the coupled swim speed moves 0.6 to
+//!   1.7 % from `c = 1` to `c = 2`, the clamped thrust 0.1 %);
+//! - the *blob* error of the grid-converged answer, `O(eps^(1/2))`: a plate's traction grows like
+//!   `d^(-1/2)` at distance `d` from its edge, the blob smears it over a strip of width `eps`,
+//!   and the force in that strip is `O(eps^(1/2))` (fitted order in eps 0.50 +- 0.02 for the
+//!   swim speed, 0.55 +- 0.04 for the thrust).
+//!
+//! With the default `c = 0.5` both shrink together and a ladder of grids converges like
+//! `h^(1/2)`; the exact thin disk's resistances converge with orders 0.6 to 0.9
+//! (`disk_resistance_orders_and_richardson`). Edge-clustered (cosine) grids lower some of the
+//! disk's errors but leave the coupled swimmer unchanged (within 1.1 %): the edge quadrature of
+//! the grid is not the slow part, the blob is. For a converged answer run `c = 1` at two or three
+//! blobs and extrapolate with order 1/2.
 //!
 //! Grids provided: a body of revolution about x (sphere, prolate spheroid) in rings of equal
-//! meridian arc length, a flat disk in cell-centred rings, and a flat rectangle (the sheet) in
-//! cell-centred cells; any quad/triangle mesh via [`SurfaceGrid::from_mesh`] (cell centroids and
-//! areas).
+//! meridian arc length, a flat disk in cell-centred rings (uniform or rim-clustered,
+//! [`SurfaceGrid::disk_spaced`]), and a flat rectangle (the sheet) in cell-centred cells
+//! (uniform or cosine-spaced, [`SurfaceGrid::rectangle_spaced`], [`GridSpacing`]); any
+//! quad/triangle mesh via [`SurfaceGrid::from_mesh`] (cell centroids and areas).
 use std::f64::consts::PI;
 
 use crate::mesh::{GridSpacing, SurfaceMesh};
