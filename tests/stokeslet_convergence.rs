@@ -5,10 +5,10 @@
 //! With the blob tied to the spacing (eps = 0.5 h) the swim speed creeps like h^(1/2). Holding
 //! the blob fixed separates the two limits: the grid converges within a few per cent once the
 //! spacing is at most the blob, and the grid-converged speed then depends on the blob like
-//! eps^(1/2). That is the edge-singularity argument with the blob in place of the spacing: a
-//! flat plate's traction grows like d^(-1/2) towards an edge, the blob smears it over a strip
-//! of width eps, and the force in that strip is O(eps^(1/2)). So the extrapolation to eps -> 0
-//! uses the order 1/2, measured here from the runs themselves.
+//! about eps^(1/2). That is the edge-singularity argument with the blob in place of the
+//! spacing: a flat plate's traction grows like d^(-1/2) towards an edge, the blob smears it over
+//! a strip of width eps, and the force in that strip is O(eps^(1/2)). The extrapolation to
+//! eps -> 0 uses the order measured from the runs themselves (README: -6.8 +- 0.3 mm/s).
 use magsheet::dynamics::scene_setup::setup_from_scene;
 use magsheet::dynamics::summary::summarize_run;
 use magsheet::scene::{FluidModel, Scene};
@@ -67,9 +67,10 @@ fn grid_converges_at_fixed_blob() {
 
 /// At eps = h (grid converged to about 1-2 %, previous test) the speed follows V0 + C eps^q
 /// with q near 1/2: fitted exactly through three blobs (0.204, 0.102, 0.077 mm on 24x6, 48x12,
-/// 64x16) the order must lie in [0.3, 0.7] (measured 0.43; over five blobs down to 0.051 mm on
-/// 96x24 the least-squares order is 0.48 +- 0.04, README), far from 1 (an O(eps)
-/// regularization error), and the speed must grow in magnitude as the blob shrinks. The band
+/// 64x16) the order must lie in [0.3, 0.7] (measured 0.43; over six blobs down to 0.029 mm on
+/// 160x40 the least-squares order is 0.55 +- 0.02, rising to 0.7-0.8 on the finest blobs,
+/// README), far from 1 (an O(eps) regularization error), and the speed must grow in magnitude
+/// as the blob shrinks. The band
 /// is wide because the residual grid error at eps = h (up to 1.7 %) moves a three-point order by
 /// about 0.1.
 #[test]

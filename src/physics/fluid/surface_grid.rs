@@ -19,15 +19,16 @@
 //!   1.7 % from `c = 1` to `c = 2`, the clamped thrust 0.1 %);
 //! - the *blob* error of the grid-converged answer, `O(eps^(1/2))`: a plate's traction grows like
 //!   `d^(-1/2)` at distance `d` from its edge, the blob smears it over a strip of width `eps`,
-//!   and the force in that strip is `O(eps^(1/2))` (fitted order in eps 0.50 +- 0.02 for the
-//!   swim speed, 0.55 +- 0.04 for the thrust).
+//!   and the force in that strip is `O(eps^(1/2))` (fitted order in eps 0.55 +- 0.02 for the
+//!   swim speed over blobs 0.2 to 0.03 mm, rising to 0.7-0.8 on the finest, where the `O(eps)`
+//!   error of a smooth body takes over; 0.56 for the clamped thrust).
 //!
 //! With the default `c = 0.5` both shrink together and a ladder of grids converges like
 //! `h^(1/2)`; the exact thin disk's resistances converge with orders 0.6 to 0.9
 //! (`disk_resistance_orders_and_richardson`). Edge-clustered (cosine) grids lower some of the
 //! disk's errors but leave the coupled swimmer unchanged (within 1.1 %): the edge quadrature of
 //! the grid is not the slow part, the blob is. For a converged answer run `c = 1` at two or three
-//! blobs and extrapolate with order 1/2.
+//! blobs and extrapolate (order 1/2, with order 1 as the bound on the other side).
 //!
 //! Grids provided: a body of revolution about x (sphere, prolate spheroid) in rings of equal
 //! meridian arc length, a flat disk in cell-centred rings (uniform or rim-clustered,
