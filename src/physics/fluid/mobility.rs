@@ -202,6 +202,50 @@ impl DenseMobility {
         Ok(matrix)
     }
 
+    /// [`DenseMobility::regularized_stokeslets`] with a blob per point (`blobs[k]` for
+    /// `points[k]`, e.g. [`super::surface_grid::BlobRule::local_blobs`]): block `(j, k)` uses the
+    /// kernel with `eps_jk = sqrt(eps_j eps_k)`, symmetric in the pair, so the matrix is
+    /// symmetric (its positive definiteness is not guaranteed as for one blob;
+    /// [`DenseMobility::factorize`] falls back to LU if Cholesky fails, and
+    /// `tests/fluid_plate.rs` checks that Cholesky succeeds on the cosine grids).
+    pub fn regularized_stokeslets_local(
+        points: &[[f64; 3]],
+        blobs: &[f64],
+        viscosity: f64,
+        domain: &Domain,
+    ) -> Result<Self, MobilityError> {
+        assert_eq!(blobs.len(), points.len(), "one blob per point");
+        let kernel = |j: usize, k: usize| RegularizedStokeslet {
+            viscosity,
+            blob: (blobs[j] * blobs[k]).sqrt(),
+        };
+        Self::assemble_symmetric(points.len(), |j, k| {
+            domain.block(&kernel(j, k), points[j], points[k])
+        })
+        .and_then(|m| Self::from_matrix(m, true, "regularized Stokeslets (local blobs)"))
+    }
+
+    /// [`DenseMobility::regularized_stokeslets_mirrored`] with a blob per point: the partner
+    /// `P x_k` has the blob of `x_k` (mirror partners have equal cells), so block `(j, k)` is
+    /// `G_jk(x_j, x_k) + G_jk(x_j, P x_k) P` with the kernel of `eps_jk = sqrt(eps_j eps_k)`.
+    pub fn regularized_stokeslets_mirrored_local(
+        points: &[[f64; 3]],
+        blobs: &[f64],
+        viscosity: f64,
+        domain: &Domain,
+        mirror_y: f64,
+    ) -> Result<Self, MobilityError> {
+        assert_eq!(blobs.len(), points.len(), "one blob per point");
+        Self::assemble_symmetric(points.len(), |j, k| {
+            let kernel = RegularizedStokeslet {
+                viscosity,
+                blob: (blobs[j] * blobs[k]).sqrt(),
+            };
+            mirrored_block(&kernel, domain, mirror_y, points[j], points[k])
+        })
+        .and_then(|m| Self::from_matrix(m, true, "regularized Stokeslets (mirrored, local blobs)"))
+    }
+
     /// Number of unknowns (rows).
     pub fn size(&self) -> usize {
         self.matrix.nrows()

@@ -10,7 +10,9 @@
 //! (no-slip); the tangent rate `omega` enters through the Hermite interpolation between nodes.
 //!
 //! **Forces.** The point forces `F_k` on the fluid solve `M F = U` with the regularized-Stokeslet
-//! mobility `M` ([`DenseMobility::regularized_stokeslets`], blob `eps` from [`BlobRule`]). The line
+//! mobility `M` ([`DenseMobility::regularized_stokeslets`], blob `eps` from [`BlobRule`]; on a
+//! grid of unequal cells, e.g. the cosine grid, one blob per point tied to its cell,
+//! [`BlobRule::local_blobs`] and [`DenseMobility::regularized_stokeslets_local`]). The line
 //! force on the sheet at station `s` (the points sharing that `s`) is `-sum_k F_k / ds`.
 //!
 //! **Mirror symmetry across the width.** The deformed sheet is `(x(s), y, z(s))`: when the
@@ -106,6 +108,9 @@ pub struct StokesletSheet {
     reference: SurfaceGrid,
     length: f64,
     kernel: RegularizedStokeslet,
+    /// Per-point blobs ([`BlobRule::local_blobs`]) on a grid of unequal cells; `None` on equal
+    /// cells (one blob, `kernel.blob`).
+    local_blobs: Option<Vec<f64>>,
     domain: Domain,
     min_depth: f64,
     stations: Vec<f64>,
@@ -233,12 +238,19 @@ impl StokesletSheet {
         let station_ds = area.iter().map(|a| a / width).collect();
         let (mirror_y, solved) = match mirror_pairs(&reference, length) {
             Some((c, upper)) => (Some(c), upper),
-            None => (None, (0..reference.len()).collect()),
+            None => (None, (0..reference.len()).collect::<Vec<usize>>()),
         };
+        // Per-point blobs of the solved points (mirror partners have equal cells, so equal
+        // blobs: `mirror_pairs` checks the weights).
+        let local_blobs = (!reference.has_equal_weights(1e-9)).then(|| {
+            let all = blob.local_blobs(&reference);
+            solved.iter().map(|&k| all[k]).collect()
+        });
         Ok(Self {
             mirror_y,
             solved,
             min_depth: kernel.blob,
+            local_blobs,
             reference,
             length,
             kernel,
@@ -354,23 +366,44 @@ impl StokesletSheet {
             interp.push(c.velocity_derivatives(s));
         }
         let (kernel, domain) = (self.kernel, self.domain);
+        // Per-point blobs on unequal cells (cosine grid): pair (j, k) uses sqrt(eps_j eps_k).
+        let blobs = self.local_blobs.as_deref();
+        let pair = |j: usize, k: usize| match blobs {
+            None => kernel,
+            Some(b) => RegularizedStokeslet {
+                viscosity: kernel.viscosity,
+                blob: (b[j] * b[k]).sqrt(),
+            },
+        };
         // The full matrix, for the LU fallback and for precise error reports.
-        let assemble = || match self.mirror_y {
-            Some(y) => DenseMobility::regularized_stokeslets_mirrored(&points, &kernel, &domain, y),
-            None => DenseMobility::regularized_stokeslets(&points, &kernel, &domain),
+        let assemble = || match (self.mirror_y, blobs) {
+            (Some(y), None) => {
+                DenseMobility::regularized_stokeslets_mirrored(&points, &kernel, &domain, y)
+            }
+            (None, None) => DenseMobility::regularized_stokeslets(&points, &kernel, &domain),
+            (Some(y), Some(b)) => DenseMobility::regularized_stokeslets_mirrored_local(
+                &points,
+                b,
+                kernel.viscosity,
+                &domain,
+                y,
+            ),
+            (None, Some(b)) => {
+                DenseMobility::regularized_stokeslets_local(&points, b, kernel.viscosity, &domain)
+            }
         };
         // The lower triangle only, in the storage of the previous factor.
         let storage = self.geometry.take().and_then(|g| g.factor.into_storage());
         let lower = match self.mirror_y {
             Some(y) => SymmetricLower::assemble(
                 points.len(),
-                |j, k| mirrored_block(&kernel, &domain, y, points[j], points[k]),
+                |j, k| mirrored_block(&pair(j, k), &domain, y, points[j], points[k]),
                 "regularized Stokeslets (mirrored)",
                 storage,
             ),
             None => SymmetricLower::assemble(
                 points.len(),
-                |j, k| domain.block(&kernel, points[j], points[k]),
+                |j, k| domain.block(&pair(j, k), points[j], points[k]),
                 "regularized Stokeslets",
                 storage,
             ),
