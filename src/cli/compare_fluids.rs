@@ -34,7 +34,7 @@ use magsheet::scene::{FluidModel, Scene};
 /// Arguments of `magsheet compare-fluids`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// A scene: also compare swim speed and thrust of its dynamics under rft, sbt, stokeslet.
+    /// A scene: also compare swim speed and thrust of its dynamics under rft, sbt, sbt-regularized, stokeslet.
     pub scene: Option<PathBuf>,
     /// Field periods of each dynamics run (with a scene).
     #[arg(long, default_value_t = 3.0)]
@@ -248,7 +248,7 @@ pub fn run(args: Args) -> CliResult {
                 sc.origin, args.periods
             );
             println!(
-                "{:<10} {:>12} {:>10} {:>13} {:>13} {:>9} {:>8} {:>8}",
+                "{:<15} {:>12} {:>10} {:>13} {:>13} {:>9} {:>8} {:>8}",
                 "model",
                 "speed mm/s",
                 "BL/s",
@@ -265,7 +265,7 @@ pub fn run(args: Args) -> CliResult {
                             (format!("{:.4e}", t[0]), format!("{:.4e}", t[1]))
                         });
                         println!(
-                            "{:<10} {:>12.4} {:>10.4} {:>13} {:>13} {:>9.1e} {:>8.2} {:>8}",
+                            "{:<15} {:>12.4} {:>10.4} {:>13} {:>13} {:>9.1e} {:>8.2} {:>8}",
                             r.model,
                             d.speed * 1e3,
                             d.speed / length,
@@ -276,7 +276,7 @@ pub fn run(args: Args) -> CliResult {
                             d.rebuilds.map_or("-".into(), |n| n.to_string())
                         );
                     }
-                    Err(e) => println!("{:<10} not available: {e}", r.model),
+                    Err(e) => println!("{:<15} not available: {e}", r.model),
                 }
             }
         }
