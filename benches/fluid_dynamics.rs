@@ -1,6 +1,7 @@
 //! Cost of one field period of the dynamics with a nonlocal fluid: the under-water clamped
 //! swimmer (scenes/run_underwater_clamped.toml, fixed frame, 64 elements) with regularized
-//! Stokeslets at grids 32x8 and 48x12, and the floating Table 1 sheet
+//! Stokeslets at grids 32x8 and 48x12 (and 48x12 at 32 elements, no more rod nodes than grid
+//! stations), and the floating Table 1 sheet
 //! (scenes/run_floating_table1.toml) with slender-body theory (SBT is not available for the
 //! stubby under-water sheet, L/a = 4.2). The 96x24 grid is timed by `magsheet run` instead
 //! (README). `cargo bench --bench fluid_dynamics`.
@@ -19,10 +20,18 @@ use magsheet::dynamics::nonlocal_drag::FluidPhase;
 use magsheet::dynamics::scene_setup::setup_from_scene;
 use magsheet::scene::{FluidModel, Scene};
 
-fn one_period(path: &str, model: FluidModel, grid: Option<(usize, usize)>) -> f64 {
+fn one_period(
+    path: &str,
+    model: FluidModel,
+    grid: Option<(usize, usize)>,
+    elements: Option<usize>,
+) -> f64 {
     let mut sc = Scene::from_file(Path::new(path)).unwrap();
     sc.fluid.model = model;
     sc.fluid.grid = grid;
+    if let Some(n) = elements {
+        sc.solver.elements = n;
+    }
     sc.solver.periods = 1.0;
     let (mut setup, _) = setup_from_scene(&sc).unwrap();
     setup.progress = false;
@@ -93,15 +102,44 @@ fn period_cost(c: &mut Criterion) {
                     "scenes/run_underwater_clamped.toml",
                     FluidModel::Stokeslet,
                     Some(grid),
+                    None,
                 )
             })
         });
     }
+    // The same at 32 elements: 33 rod nodes, no more than the 48 stations, so every velocity
+    // mode sees the Stokeslets (at 64 elements 17 modes get the subgrid RFT drag); the thrust of
+    // the first period moves 1 % between the two, the rod's own error at 32 elements is below
+    // the grid's (README "Stokeslet convergence").
+    group.bench_function("underwater_stokeslet_48x12_32_elements", |b| {
+        b.iter(|| {
+            one_period(
+                "scenes/run_underwater_clamped.toml",
+                FluidModel::Stokeslet,
+                Some((48, 12)),
+                Some(32),
+            )
+        })
+    });
     group.bench_function("floating_sbt", |b| {
-        b.iter(|| one_period("scenes/run_floating_table1.toml", FluidModel::Sbt, None))
+        b.iter(|| {
+            one_period(
+                "scenes/run_floating_table1.toml",
+                FluidModel::Sbt,
+                None,
+                None,
+            )
+        })
     });
     group.bench_function("underwater_rft", |b| {
-        b.iter(|| one_period("scenes/run_underwater_clamped.toml", FluidModel::Rft, None))
+        b.iter(|| {
+            one_period(
+                "scenes/run_underwater_clamped.toml",
+                FluidModel::Rft,
+                None,
+                None,
+            )
+        })
     });
     group.finish();
 }

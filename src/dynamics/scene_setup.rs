@@ -288,6 +288,17 @@ pub fn setup_from_scene(scene: &Scene) -> Result<(DynamicsSetup, Vec<String>), S
                     SurfaceMesh::rectangle_spaced(sh.length, sh.width, a, b, spacing)
                 }
             };
+            let stations = station_count(&SurfaceGrid::from_mesh(&mesh), sh.length);
+            if scene.solver.elements + 1 > stations {
+                warnings.push(format!(
+                    "{origin}: {} rod nodes but the Stokeslet surface has {stations} stations along \
+                     the length: {} velocity modes get local RFT drag instead of Stokeslets (README \
+                     \"Nonlocal fluids\"); use at most {} elements, or a finer grid",
+                    scene.solver.elements + 1,
+                    scene.solver.elements + 1 - stations,
+                    stations - 1
+                ));
+            }
             let blob = match fl.blob {
                 Some(eps) => BlobRule {
                     ratio: eps / SurfaceGrid::from_mesh(&mesh).spacing(),
@@ -353,6 +364,14 @@ fn resolve_mesh_path(origin: &str, path: &std::path::Path) -> std::path::PathBuf
 /// [`SBT_PANEL_RADII`] radii long (at least 1).
 pub fn sbt_panels(length: f64, radius: f64) -> usize {
     ((length / (SBT_PANEL_RADII * radius)).floor() as usize).max(1)
+}
+
+/// Distinct arc-length stations (point positions along x, to 1e-9 L) of a reference surface.
+fn station_count(grid: &SurfaceGrid, length: f64) -> usize {
+    let mut x: Vec<f64> = grid.points.iter().map(|p| p[0]).collect();
+    x.sort_by(f64::total_cmp);
+    x.dedup_by(|a, b| (*a - *b).abs() <= 1e-9 * length);
+    x.len()
 }
 
 /// Force panels of the regularized line: one per rod element, but none shorter than a quarter
@@ -439,5 +458,23 @@ mod tests {
         assert_eq!(regularized_line_panels(2.2e-3, 1.0, 8), 2);
         let (setup, _) = setup_from_scene(&scene_with_fluid("sbt-regularized", "")).unwrap();
         assert!(setup.nonlocal.is_some());
+    }
+
+    #[test]
+    fn more_rod_nodes_than_stokeslet_stations_is_a_warning() {
+        let warn = |elements: usize| {
+            let extra = format!("grid = \"24x6\"\n[solver]\nelements = {elements}\n");
+            let (_, w) = setup_from_scene(&scene_with_fluid("stokeslet", &extra)).unwrap();
+            w.into_iter().find(|w| w.contains("stations"))
+        };
+        assert_eq!(warn(23), None);
+        let w = warn(32).expect("33 nodes on 24 stations must warn");
+        assert!(
+            w.contains("33 rod nodes")
+                && w.contains("24 stations")
+                && w.contains("9 velocity modes")
+                && w.contains("at most 23"),
+            "{w}"
+        );
     }
 }
