@@ -3,8 +3,8 @@
 //!
 //! Periodicity is detected from the frames at whole periods t_p = p T: the motion is called
 //! periodic at period p when (a) the body-frame shape repeats, max_j |theta_j(t_p) -
-//! theta_j(t_{p-1}) - <Delta theta>| < 1e-3 max_j |theta_j(t_p) - <theta(t_p)>| (the rigid
-//! rotation <Delta theta> removed), and (b) the displacement over period p differs from that over
+//! theta_j(t_{p-1}) - `<Delta theta>`| < 1e-3 max_j |theta_j(t_p) - <theta(t_p)>| (the rigid
+//! rotation `<Delta theta>` removed), and (b) the displacement over period p differs from that over
 //! period p-1 by less than 1% of itself (or of 1e-4 L, for sheets held on a frame). The summaries always use the last period; the
 //! report says whether and from which period the motion was periodic.
 #![allow(clippy::needless_range_loop)] // index loops mirror the equations (node k, segment j)

@@ -65,7 +65,7 @@ impl RodState {
         }
     }
 
-    /// theta_node[k] = sum of c * theta[j] over the returned (j, c).
+    /// `theta_node[k] = sum of c * theta[j]` over the returned `(j, c)`.
     pub fn node_angle_weights(&self, k: usize) -> [Option<(usize, f64)>; 2] {
         let n = self.segments();
         if k == 0 {

@@ -13,7 +13,7 @@
 //!   prism, from its magnetic surface charges sigma = M . n on the six faces. A uniformly charged
 //!   rectangle [u1, u2] x [v1, v2] in the plane n = c gives, with X = u - u', Y = v - v',
 //!   Z = n - c, R = sqrt(X^2 + Y^2 + Z^2) and the corner sum
-//!   [[F]] = F(u-u1, v-v1) - F(u-u2, v-v1) - F(u-u1, v-v2) + F(u-u2, v-v2),
+//!   `[[F]] = F(u-u1, v-v1) - F(u-u2, v-v1) - F(u-u1, v-v2) + F(u-u2, v-v2)`,
 //!   `H_n = sigma/(4 pi) [[atan(X Y / (Z R))]]`, `H_u = -sigma/(4 pi) [[ln(Y + R)]]`,
 //!   `H_v = -sigma/(4 pi) [[ln(X + R)]]` (the integrals of Z/R^3, X/R^3, Y/R^3 over the
 //!   rectangle). Outside the material B = mu0 H. The sinusoidal M is approximated by piecewise

@@ -12,8 +12,8 @@
 //! along z, per arc length: the seed's Eqs. 3-4 with the height z), F_0, M_0 the force and
 //! couple applied at s = 0 (short-edge surface tension, Eqs. 5-6, or frame reactions). Expanding
 //! the cross products every term is a cumulative integral:
-//!   M_b = -M_0 - C[m] + x V_z - J_x - z V_x + J_z,
-//!   V_z = F_0z + C[f_z], J_x = x_0 F_0z + C[x f_z], V_x = F_0x + C[f_x], J_z = z_0 F_0x + C[z f_x].
+//!   `M_b = -M_0 - C[m] + x V_z - J_x - z V_x + J_z`,
+//!   `V_z = F_0z + C[f_z]`, `J_x = x_0 F_0z + C[x f_z]`, `V_x = F_0x + C[f_x]`, `J_z = z_0 F_0x + C[z f_x]`.
 //! The discrete equations are theta_i - theta_0 = C[M_b / EI]_i (four-point cumulative rule,
 //! O(h^4)) with the end conditions (free end: M_b(L) equals the applied end couple and the net
 //! force vanishes; pinned: position; clamped: position and angle). In the small-deflection
