@@ -34,16 +34,8 @@ fn drag(grid: &SurfaceGrid, ratio: f64, u: [f64; 3], domain: Domain) -> [f64; 3]
 
 /// Least-squares slope of log(err) against log(h): the observed order of convergence.
 fn order(h: &[f64], err: &[f64]) -> f64 {
-    let n = h.len() as f64;
-    let (lx, ly): (Vec<f64>, Vec<f64>) = h
-        .iter()
-        .zip(err)
-        .map(|(a, b)| (a.ln(), b.abs().ln()))
-        .unzip();
-    let (mx, my) = (lx.iter().sum::<f64>() / n, ly.iter().sum::<f64>() / n);
-    let sxy: f64 = lx.iter().zip(&ly).map(|(x, y)| (x - mx) * (y - my)).sum();
-    let sxx: f64 = lx.iter().map(|x| (x - mx) * (x - mx)).sum();
-    sxy / sxx
+    let abs: Vec<f64> = err.iter().map(|e| e.abs()).collect();
+    magsheet::dynamics::convergence::log_slope(h, &abs)
 }
 
 /// Sphere: error against 6 pi mu a U falls with the grid, under 2 % on the finest grid

@@ -86,16 +86,8 @@ fn resistances(grid: &SurfaceGrid) -> Resistances {
 
 /// Least-squares slope of log|err| against log h: the observed order against an exact value.
 fn order_against_exact(h: &[f64], err: &[f64]) -> f64 {
-    let n = h.len() as f64;
-    let (lx, ly): (Vec<f64>, Vec<f64>) = h
-        .iter()
-        .zip(err)
-        .map(|(a, b)| (a.ln(), b.abs().ln()))
-        .unzip();
-    let (mx, my) = (lx.iter().sum::<f64>() / n, ly.iter().sum::<f64>() / n);
-    let sxy: f64 = lx.iter().zip(&ly).map(|(x, y)| (x - mx) * (y - my)).sum();
-    let sxx: f64 = lx.iter().map(|x| (x - mx) * (x - mx)).sum();
-    sxy / sxx
+    let abs: Vec<f64> = err.iter().map(|e| e.abs()).collect();
+    magsheet::dynamics::convergence::log_slope(h, &abs)
 }
 
 /// Fit `F(h) = F_inf + C h^p` to a ladder WITHOUT knowing the answer: for each p on a fine scan

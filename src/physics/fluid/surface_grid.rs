@@ -175,23 +175,7 @@ impl SurfaceGrid {
     /// `max(3, round(2 pi r_i / dr))` points; weights are the ring areas shared equally.
     pub fn disk(radius: f64, rings: usize) -> Self {
         let rings = rings.max(1);
-        let dr = radius / rings as f64;
-        let mut grid = SurfaceGrid {
-            points: Vec::new(),
-            weights: Vec::new(),
-        };
-        for i in 0..rings {
-            let r = (i as f64 + 0.5) * dr;
-            let m = ((2.0 * PI * r / dr).round() as usize).max(3);
-            let area = PI * dr * dr * (((i + 1) * (i + 1) - i * i) as f64);
-            let shift = if i % 2 == 0 { 0.0 } else { 0.5 };
-            for k in 0..m {
-                let phi = 2.0 * PI * (k as f64 + shift) / m as f64;
-                grid.points.push([r * phi.cos(), r * phi.sin(), 0.0]);
-                grid.weights.push(area / m as f64);
-            }
-        }
-        grid
+        Self::disk_rings(radius, rings, |i| radius * i as f64 / rings as f64)
     }
 
     /// [`SurfaceGrid::disk`] with the ring edges spaced by `spacing`: `Uniform` is
@@ -205,14 +189,26 @@ impl SurfaceGrid {
             return Self::disk(radius, rings);
         }
         let rings = rings.max(1);
+        Self::disk_rings(radius, rings, |i| {
+            if i == rings {
+                radius
+            } else {
+                radius * (PI * i as f64 / (2 * rings) as f64).sin()
+            }
+        })
+    }
+
+    /// Rings between the edges `edge(0) = 0 < edge(1) < ... < edge(rings) = radius`, ring `i`
+    /// at its mid-radius with `max(3, round(2 pi r_i / (radius / rings)))` points, alternate
+    /// rings turned by half a point, weights the ring areas shared equally.
+    fn disk_rings(radius: f64, rings: usize, edge: impl Fn(usize) -> f64) -> Self {
         let du = radius / rings as f64;
-        let edge = |i: usize| radius * (PI * i as f64 / (2 * rings) as f64).sin();
         let mut grid = SurfaceGrid {
             points: Vec::new(),
             weights: Vec::new(),
         };
         for i in 0..rings {
-            let (r0, r1) = (edge(i), if i + 1 == rings { radius } else { edge(i + 1) });
+            let (r0, r1) = (edge(i), edge(i + 1));
             let r = 0.5 * (r0 + r1);
             let m = ((2.0 * PI * r / du).round() as usize).max(3);
             let area = PI * (r1 * r1 - r0 * r0);
