@@ -35,6 +35,23 @@ pub enum Dimension {
 }
 
 impl Dimension {
+    /// The dimensions that have unit symbols of their own (every one but the drag coefficient,
+    /// which shares Pa*s with the dynamic viscosity, and the dimensionless).
+    pub const WITH_UNITS: [Dimension; 12] = [
+        Dimension::Length,
+        Dimension::Stress,
+        Dimension::Magnetization,
+        Dimension::FluxDensity,
+        Dimension::Frequency,
+        Dimension::KinematicViscosity,
+        Dimension::DynamicViscosity,
+        Dimension::Angle,
+        Dimension::SurfaceTension,
+        Dimension::Density,
+        Dimension::Acceleration,
+        Dimension::Time,
+    ];
+
     /// The SI unit symbol.
     pub fn si_symbol(self) -> &'static str {
         match self {

@@ -94,27 +94,13 @@ pub enum SweepResultError {
 /// The SI value of a value as given: a number as is, a quantity string in the first dimension
 /// whose units accept it (NaN for a word such as "rft"), and its SI unit.
 pub fn si_value(v: &serde_json::Value) -> (f64, &'static str) {
-    use Dimension::*;
     match v {
         serde_json::Value::Number(n) => (n.as_f64().unwrap_or(f64::NAN), ""),
         serde_json::Value::Bool(b) => (f64::from(u8::from(*b)), ""),
-        serde_json::Value::String(s) => [
-            Length,
-            Stress,
-            Magnetization,
-            FluxDensity,
-            Frequency,
-            KinematicViscosity,
-            DynamicViscosity,
-            Angle,
-            SurfaceTension,
-            Density,
-            Acceleration,
-            Time,
-        ]
-        .into_iter()
-        .find_map(|d| parse_quantity(s, d).ok().map(|x| (x, d.si_symbol())))
-        .unwrap_or((f64::NAN, "")),
+        serde_json::Value::String(s) => Dimension::WITH_UNITS
+            .into_iter()
+            .find_map(|d| parse_quantity(s, d).ok().map(|x| (x, d.si_symbol())))
+            .unwrap_or((f64::NAN, "")),
         _ => (f64::NAN, ""),
     }
 }
