@@ -18,32 +18,15 @@ use std::process::{Command, Output};
 use std::sync::{Mutex, MutexGuard};
 
 use magsheet::io::hdf5::{Provenance, ResultFile, ResultWriter, RunKind};
+use magsheet::scene::BUILTIN_DEFAULT;
 
 /// The free floating Table 1 sheet (it swims and turns the whole time) in a rotating field.
-const FLOATING: &str = r#"
-[sheet]
-length = "4.59 mm"
-width = "1.31 mm"
-thickness = "0.106 mm"
-youngs_modulus = "0.165 MPa"
-[magnetization]
-profile = "sinusoidal"
-magnitude = "45 kA/m"
-[field]
-kind = "rotating"
-magnitude = "9 mT"
-frequency = "40 Hz"
-[environment]
-medium = "on-water"
-[fluid]
-model = "rft"
-[solver]
-elements = 24
-rtol = RTOL
-atol = 1e-12
-periods = PERIODS
-frames_per_period = 10
-"#;
+fn floating() -> String {
+    format!(
+        "{BUILTIN_DEFAULT}\n[solver]\nelements = 24\nrtol = RTOL\natol = 1e-12\nperiods = PERIODS\n\
+         frames_per_period = 10\n"
+    )
+}
 
 /// The under-water sheet clamped in a fixed frame shorter than itself: starts buckled, so the
 /// restart must skip the buckled-state solve and keep the end constraint.
@@ -211,7 +194,7 @@ fn restart_matches_uninterrupted(template: &str, length: f64, name: &str) {
 #[test]
 fn floating_sheet_restart_matches_uninterrupted_run() {
     let _serial = serial();
-    restart_matches_uninterrupted(FLOATING, 4.59e-3, "floating free sheet");
+    restart_matches_uninterrupted(&floating(), 4.59e-3, "floating free sheet");
 }
 
 #[test]
@@ -225,7 +208,7 @@ fn clamped_buckled_sheet_restart_matches_uninterrupted_run() {
 fn wrong_element_count_names_both_counts() {
     let _serial = serial();
     let dir = tempfile::tempdir().unwrap();
-    let two = scene(dir.path(), "two.toml", FLOATING, 1e-6, 1);
+    let two = scene(dir.path(), "two.toml", &floating(), 1e-6, 1);
     let a = dir.path().join("a.h5");
     ok(&["run", s(&two), "-o", s(&a)]);
     let finer = dir.path().join("finer.toml");
@@ -249,7 +232,7 @@ fn wrong_element_count_names_both_counts() {
 fn other_sheet_length_is_refused() {
     let _serial = serial();
     let dir = tempfile::tempdir().unwrap();
-    let one = scene(dir.path(), "one.toml", FLOATING, 1e-6, 1);
+    let one = scene(dir.path(), "one.toml", &floating(), 1e-6, 1);
     let a = dir.path().join("a.h5");
     ok(&["run", s(&one), "-o", s(&a)]);
     let longer = dir.path().join("longer.toml");
@@ -274,7 +257,7 @@ fn file_without_frames_is_refused() {
     let out = dir.path().join("empty.h5");
     let mut w = ResultWriter::create(&out, RunKind::Dynamics, false).unwrap();
     w.write_provenance(&Provenance {
-        scene_text: FLOATING,
+        scene_text: &floating(),
         scene_origin: "test",
         resolved: &serde_json::json!({}),
         command_line: "test".into(),
@@ -338,7 +321,7 @@ fn interrupted_run_resumes_from_its_partial_file() {
     let _serial = serial();
     let dir = tempfile::tempdir().unwrap();
     let rtol = 1e-8;
-    let long = scene(dir.path(), "long.toml", FLOATING, rtol, 100_000);
+    let long = scene(dir.path(), "long.toml", &floating(), rtol, 100_000);
     let out = dir.path().join("long.h5");
     let mut child = Command::new(env!("CARGO_BIN_EXE_magsheet"))
         .args(["run", s(&long), "-o", s(&out)])
@@ -367,7 +350,7 @@ fn interrupted_run_resumes_from_its_partial_file() {
     let k = file.frame_count() - 1;
     drop(file);
 
-    let one = scene(dir.path(), "one.toml", FLOATING, rtol, 1);
+    let one = scene(dir.path(), "one.toml", &floating(), rtol, 1);
     let resumed = dir.path().join("resumed.h5");
     ok(&["run", "--restart", s(&partial), s(&one), "-o", s(&resumed)]);
     // The same end time, uninterrupted: (k + 10) frames of T/10.
@@ -428,7 +411,7 @@ fn interrupted_run_resumes_from_its_partial_file() {
 fn run_with_rod_inertia_is_refused() {
     let _serial = serial();
     let dir = tempfile::tempdir().unwrap();
-    let text = FLOATING
+    let text = &floating()
         .replace("RTOL", "1e-6")
         .replace("PERIODS", "1")
         .replace(

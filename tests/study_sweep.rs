@@ -5,37 +5,18 @@ use std::path::PathBuf;
 
 use magsheet::dynamics::scene_setup::setup_from_scene;
 use magsheet::dynamics::summary::summarize_run;
-use magsheet::scene::Scene;
+use magsheet::scene::{Scene, BUILTIN_DEFAULT};
 use magsheet::study::sweep_result::{merge, SweepDefinition, SweepResult, SweepResultError};
 use magsheet::study::sweep_run::run_points;
 use magsheet::study::sweep_spec::{Shard, SweepSpec};
 
-const BASE: &str = r#"
-[sheet]
-length = "4.59 mm"
-width = "1.31 mm"
-thickness = "0.106 mm"
-youngs_modulus = "0.165 MPa"
-[magnetization]
-profile = "sinusoidal"
-magnitude = "45 kA/m"
-[field]
-kind = "rotating"
-magnitude = "9 mT"
-frequency = "40 Hz"
-[environment]
-medium = "on-water"
-viscosity = "1 cSt"
-[fluid]
-model = "rft"
-[solver]
-elements = 16
-periods = 3
-frames_per_period = 10
-"#;
+/// The built-in default scene (floating Table 1 sheet, 9 mT, 40 Hz, RFT), 16 elements, 3 periods.
+fn base() -> String {
+    format!("{BUILTIN_DEFAULT}\n[solver]\nelements = 16\nperiods = 3\nframes_per_period = 10\n")
+}
 
 fn spec(dir: &std::path::Path, grid: &str) -> SweepSpec {
-    std::fs::write(dir.join("base.toml"), BASE).unwrap();
+    std::fs::write(dir.join("base.toml"), base()).unwrap();
     let text = format!("scene = \"base.toml\"\n[grid]\n{grid}");
     std::fs::write(dir.join("sweep.toml"), &text).unwrap();
     SweepSpec::from_file(&dir.join("sweep.toml")).unwrap()
@@ -76,7 +57,7 @@ fn a_point_equals_the_hand_written_scene_and_failures_are_recorded() {
         }
     }
     // Reference: the scene with the frequency written in by hand, run as `magsheet run` does.
-    let text = BASE.replace("\"40 Hz\"", "\"60 Hz\"");
+    let text = base().replace("\"40 Hz\"", "\"60 Hz\"");
     let scene = Scene::from_toml_str(&text, "hand.toml").unwrap();
     let (mut setup, _) = setup_from_scene(&scene).unwrap();
     setup.progress = false;
@@ -113,7 +94,7 @@ fn shards_merge_into_the_whole_sweep_and_merging_checks_identity() {
         .iter()
         .map(|(name, r)| {
             let p = dir.path().join(name);
-            r.write_hdf5(&p, false, BASE, &serde_json::Value::Null, "test".into())
+            r.write_hdf5(&p, false, &base(), &serde_json::Value::Null, "test".into())
                 .unwrap();
             (p.clone(), SweepResult::read_hdf5(&p).unwrap())
         })
@@ -149,7 +130,7 @@ fn shards_merge_into_the_whole_sweep_and_merging_checks_identity() {
 #[test]
 fn bad_sweep_files_fail_before_any_run_with_named_errors() {
     let dir = tempfile::tempdir().unwrap();
-    std::fs::write(dir.path().join("base.toml"), BASE).unwrap();
+    std::fs::write(dir.path().join("base.toml"), base()).unwrap();
     let cases = [
         ("scene = \"base.toml\"\n[grid]\n", None, "[grid] is empty"),
         (
