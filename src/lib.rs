@@ -13,3 +13,15 @@ pub mod physics;
 pub mod scene;
 pub mod statics;
 pub mod study;
+
+/// An error and its chain of causes on one line: "error: cause: cause".
+pub fn error_chain(e: &dyn std::error::Error) -> String {
+    let mut text = e.to_string();
+    let mut source = e.source();
+    while let Some(cause) = source {
+        text.push_str(": ");
+        text.push_str(&cause.to_string());
+        source = cause.source();
+    }
+    text
+}

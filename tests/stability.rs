@@ -10,9 +10,9 @@ use magsheet::dynamics::integrate::{integrate, DynamicsError, IntegrationSetting
 use magsheet::dynamics::scene_setup::setup_from_scene;
 use magsheet::dynamics::setup::{DynamicsRun, DynamicsSetup};
 use magsheet::dynamics::summary::{summarize_run, RunSummary};
+use magsheet::error_chain;
 use magsheet::scene::Scene;
 use magsheet::statics::StaticsProblem;
-use magsheet::study::sweep_run::error_chain;
 
 /// A cap that no case here needs (the largest uses ~3000 steps) but that ends a stalling run in
 /// well under a minute.

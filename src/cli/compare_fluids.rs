@@ -24,6 +24,7 @@ use std::sync::atomic::Ordering;
 use super::CliResult;
 use magsheet::dynamics::scene_setup::setup_from_scene;
 use magsheet::dynamics::summary::summarize_run;
+use magsheet::error_chain;
 use magsheet::physics::fluid::line_force::LineForce;
 use magsheet::physics::fluid::sbt::{SlenderBody, SlenderBodyRod};
 use magsheet::physics::fluid::stokeslet::Domain;
@@ -130,17 +131,6 @@ fn run_dynamics(scene: &Scene, model: FluidModel, periods: f64) -> Result<Dynami
         wall_s: summary.wall_s,
         rebuilds: counter.map(|c| c.load(Ordering::Relaxed)),
     })
-}
-
-fn error_chain(e: &dyn std::error::Error) -> String {
-    let mut s = e.to_string();
-    let mut src = e.source();
-    while let Some(c) = src {
-        s.push_str(": ");
-        s.push_str(&c.to_string());
-        src = c.source();
-    }
-    s
 }
 
 /// Runs the command.

@@ -92,6 +92,7 @@ use faer::Mat;
 
 use crate::dynamics::rod::RodState;
 use crate::dynamics::terms::{ForceJacobian, NodalForce, TermError, Var};
+use crate::error_chain;
 use crate::mesh::SurfaceMesh;
 use crate::physics::fluid::line_force::{Centreline, CentrelineError};
 use crate::physics::fluid::mobility::MobilityError;
@@ -253,18 +254,6 @@ fn unseen_projector(b: &nalgebra::DMatrix<f64>, weight: &[f64]) -> nalgebra::DMa
         .try_inverse()
         .unwrap_or_else(|| nalgebra::DMatrix::zeros(null.len(), null.len()));
     &q * inv * wq.transpose()
-}
-
-/// "error: cause: cause" of an error and its sources.
-fn error_chain(e: &dyn std::error::Error) -> String {
-    let mut s = e.to_string();
-    let mut src = e.source();
-    while let Some(c) = src {
-        s.push_str(": ");
-        s.push_str(&c.to_string());
-        src = c.source();
-    }
-    s
 }
 
 /// A phase of the nonlocal fluid's work, for [`FluidPhaseClock`].

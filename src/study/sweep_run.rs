@@ -18,6 +18,7 @@ use rayon::prelude::*;
 
 use crate::dynamics::scene_setup::setup_from_scene;
 use crate::dynamics::summary::summarize_run;
+use crate::error_chain;
 use crate::scene::{FieldKind, Scene};
 use crate::study::sweep_spec::SweepPoint;
 
@@ -52,18 +53,6 @@ impl PointOutcome {
             "error": self.error,
         })
     }
-}
-
-/// An error and its chain of causes on one line.
-pub fn error_chain(e: &dyn std::error::Error) -> String {
-    let mut text = e.to_string();
-    let mut source = e.source();
-    while let Some(cause) = source {
-        text.push_str(": ");
-        text.push_str(&cause.to_string());
-        source = cause.source();
-    }
-    text
 }
 
 /// Runs one point's scene (no progress output); never panics on a failing run.

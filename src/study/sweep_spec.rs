@@ -425,12 +425,7 @@ mod tests {
             .contains("dotted"));
         let s = spec("[grid]\n\"field.frequncy\" = [\"1 Hz\"]\n").unwrap();
         let e = s.scene(&s.point(0)).unwrap_err();
-        let mut chain = e.to_string();
-        let mut src = std::error::Error::source(&e);
-        while let Some(c) = src {
-            chain.push_str(&c.to_string());
-            src = c.source();
-        }
+        let chain = crate::error_chain(&e);
         assert!(chain.contains("field.frequncy"), "{chain}");
     }
 
