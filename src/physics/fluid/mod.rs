@@ -8,7 +8,8 @@
 //! - [`mobility`]: dense mobility matrices and their factorization (faer);
 //! - [`stokeslet_sheet`]: the sheet as a surface of regularized Stokeslets driven by the
 //!   centreline motion, giving a line force;
-//! - [`line_force`]: the common output (line force per length along the centreline).
+//! - [`line_force`]: the common output (line force per length along the centreline);
+//! - [`unsteady`]: the water's inertia: Sader's oscillating-blade impedance and its memory kernel.
 pub mod line_force;
 pub mod mobility;
 pub mod rft;
@@ -16,3 +17,4 @@ pub mod sbt;
 pub mod stokeslet;
 pub mod stokeslet_sheet;
 pub mod surface_grid;
+pub mod unsteady;

@@ -1,0 +1,510 @@
+//! The water's inertia: the unsteady, local fluid load on an oscillating blade (sheet section),
+//! and its realization in the time domain as a memory kernel with auxiliary states.
+//!
+//! # Frequency domain (the law)
+//! A rigid blade of width W (thin, infinitely long) moving normal to itself with velocity
+//! v(t) = Re[v_hat e^{i w t}] in a liquid of density rho and viscosity mu feels the load per length
+//! F_hat = -Z_n(w) v_hat, with (Sader 1998, J. Appl. Phys. 84, 64, Eqs. 17-21)
+//!
+//! ```text
+//!   Z_n(w) = (pi/4) rho W^2 w [Gamma_i(Re_w) + i Gamma_r(Re_w)],   Re_w = rho w W^2 / (4 mu),
+//!   Gamma(Re_w) = Omega(Re_w) Gamma_circ(Re_w),
+//!   Gamma_circ = 1 + 4 K_1(z) / (z K_0(z)),                        z = -i sqrt(i Re_w),
+//! ```
+//!
+//! Gamma_circ the exact hydrodynamic function of a circular cylinder of diameter W, Omega Sader's
+//! rational fit in tau = log10(Re_w) that turns it into the rectangular blade's (valid for
+//! 1e-6 <= Re_w <= 1e4; outside, Omega is taken at the nearest end). Written for motion
+//! x(t) = Re[x_hat e^{iwt}] the load is -m(w) x'' - c(w) x' with the added mass
+//! m(w) = (pi/4) rho W^2 Gamma_r and the damping c(w) = (pi/4) rho W^2 w Gamma_i. As Re_w -> inf,
+//! Gamma_circ -> 1 + 2 sqrt(2) (1 + i) / sqrt(Re_w): m tends to the potential-flow added mass of
+//! a flat plate, (pi/4) rho W^2 (the fluid in the circle of diameter W), and c to the
+//! Stokes-layer damping.
+//!
+//! Along the blade (in its plane), Stokes' second problem on both faces gives the skin friction
+//! impedance Z_t(w) = 2 W sqrt(i w rho mu) = 2 W (mu / delta) (1 + i), delta = sqrt(2 nu / w) the
+//! Stokes-layer thickness; the edges are neglected. On a free surface (sheet floating, liquid
+//! below only) both impedances are halved (one face).
+//!
+//! # Time domain (the memory kernel)
+//! Z(w) is not a polynomial in i w: in time the load is a convolution with the velocity history.
+//! It is realized as
+//!
+//! ```text
+//!   Z(w) ~ c_0 + i w m_inf + sum_k a_k i w / (i w + lambda_k)        (a_k >= 0, lambda_k > 0)
+//! ```
+//!
+//! - m_inf: the high-frequency (potential-flow) added mass, (pi/4) rho W^2 normal, 0 tangential;
+//! - c_0: the quasi-steady drag, the value the load reduces to for slow motion (w -> 0): the
+//!   resistive-force coefficients xi_n, xi_t of the sheet (a 2-D blade model has no steady drag
+//!   in Stokes flow, Stokes' paradox; the 3-D body's is the slender-body one);
+//! - each term a_k i w / (i w + lambda_k) a Maxwell element (dashpot a_k in series with a spring
+//!   a_k lambda_k): for the state q_k with q_k' + lambda_k q_k = a_k v', written through
+//!   p_k = q_k - a_k v (no acceleration needed):
+//!
+//! ```text
+//!   p_k' = -lambda_k (p_k + a_k v),      load = -(c_0 v + m_inf v' + sum_k (p_k + a_k v)).
+//! ```
+//!
+//! The poles lambda_k are fixed, log-spaced over the band [w_lo, w_hi] the run needs (two per
+//! decade, one decade beyond each end); the weights a_k are the non-negative least-squares fit
+//! (Lawson-Hanson) of Z - c_0 - i w m_inf, relative to |Z|, on log-spaced frequencies in the band.
+//! Non-negative weights make every element passive: the kernel dissipates energy for any motion,
+//! so it cannot destabilize the rod. [`MemoryKernel::max_relative_error`] reports the fit error
+//! over the band. Above the band the kernel's damping saturates at c_0 + sum a_k (Z's grows like
+//! sqrt(w)), which damps the rod's high bending modes in a physically sound direction.
+use std::f64::consts::PI;
+
+use nalgebra::Complex;
+
+type C64 = Complex<f64>;
+
+/// Modified Bessel function of the second kind K_nu(z), nu = 0 or 1, for Re z > 0, times e^z
+/// (scaled, so that large |z| does not underflow). From the integral representation
+/// K_nu(z) = int_0^inf exp(-z cosh t) cosh(nu t) dt, by the trapezoidal rule, which converges
+/// geometrically for this analytic, doubly exponentially decaying integrand.
+pub fn bessel_k_scaled(nu: u32, z: C64) -> C64 {
+    assert!(z.re > 0.0, "bessel_k_scaled needs Re z > 0 (got {z})");
+    // exp(-z (cosh t - 1)) is below e^-46 ~ 1e-20 once Re z (cosh t - 1) > 46.
+    let t_max = (1.0 + 46.0 / z.re).acosh();
+    // Resolve both the decay and the phase Im z (cosh t - 1), whose rate is at most
+    // |z| sinh(t_max): at least 60 points per radian and per unit of t.
+    let rate = 1.0 + z.norm() * t_max.sinh();
+    let n = ((60.0 * rate * t_max).ceil() as usize).clamp(2000, 400_000);
+    let h = t_max / n as f64;
+    let mut sum = C64::new(0.0, 0.0);
+    for i in 0..=n {
+        let t = i as f64 * h;
+        let w = if i == 0 || i == n { 0.5 } else { 1.0 };
+        let f = (-(z * (t.cosh() - 1.0))).exp() * (nu as f64 * t).cosh();
+        sum += f * w;
+    }
+    sum * h
+}
+
+/// Sader's hydrodynamic function of a circular cylinder, Gamma_circ(Re) = 1 + 4 K_1(z)/(z K_0(z)).
+pub fn gamma_circular(reynolds: f64) -> C64 {
+    let z = -C64::i() * (C64::i() * reynolds).sqrt();
+    let ratio = bessel_k_scaled(1, z) / bessel_k_scaled(0, z);
+    C64::new(1.0, 0.0) + ratio * 4.0 / z
+}
+
+/// Sader's correction Omega(Re) from the circle to the rectangular blade (rational fit in
+/// tau = log10 Re, Eq. 21 of the 1998 paper), clamped to its range 1e-6 <= Re <= 1e4.
+pub fn rectangular_correction(reynolds: f64) -> C64 {
+    let tau = reynolds.clamp(1e-6, 1e4).log10();
+    let poly = |c: &[f64]| c.iter().rev().fold(0.0, |acc, &ck| acc * tau + ck);
+    let re = poly(&[
+        0.91324, -0.48274, 0.46842, -0.12886, 0.044055, -0.0035117, 0.00069085,
+    ]) / poly(&[
+        1.0, -0.56964, 0.48690, -0.13444, 0.045155, -0.0035862, 0.00069085,
+    ]);
+    let im = poly(&[
+        -0.024134,
+        -0.029256,
+        0.016294,
+        -0.00010961,
+        0.000064577,
+        -0.000044510,
+    ]) / poly(&[
+        1.0, -0.59702, 0.55182, -0.18357, 0.079156, -0.014369, 0.0028361,
+    ]);
+    C64::new(re, im)
+}
+
+/// Sader's hydrodynamic function of the rectangular blade, Gamma = Omega Gamma_circ.
+pub fn gamma_rectangular(reynolds: f64) -> C64 {
+    rectangular_correction(reynolds) * gamma_circular(reynolds)
+}
+
+/// The unsteady load law of a sheet section: a blade of width W in a liquid, one or two faces.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BladeImpedance {
+    /// rho, kg/m^3.
+    pub fluid_density: f64,
+    /// mu, Pa s.
+    pub viscosity: f64,
+    /// W, m.
+    pub width: f64,
+    /// 1 fully immersed, 1/2 on a free surface (liquid on one face).
+    pub immersion: f64,
+}
+
+impl BladeImpedance {
+    /// Frequency Reynolds number Re_w = rho w W^2 / (4 mu).
+    pub fn reynolds(&self, omega: f64) -> f64 {
+        self.fluid_density * omega * self.width * self.width / (4.0 * self.viscosity)
+    }
+
+    /// Normal impedance Z_n(w), N s/m^2 (load per length per velocity); real part damping,
+    /// imaginary part w times the added mass.
+    pub fn normal(&self, omega: f64) -> C64 {
+        let g = gamma_rectangular(self.reynolds(omega));
+        let scale = self.immersion * PI / 4.0 * self.fluid_density * self.width.powi(2) * omega;
+        C64::new(g.im, g.re) * scale
+    }
+
+    /// Tangential (skin-friction) impedance Z_t(w) = 2 W sqrt(i w rho mu).
+    pub fn tangential(&self, omega: f64) -> C64 {
+        (C64::i() * omega * self.fluid_density * self.viscosity).sqrt()
+            * (2.0 * self.width * self.immersion)
+    }
+
+    /// The potential-flow added mass per length, (pi/4) rho W^2 (halved on a free surface), kg/m.
+    pub fn potential_added_mass(&self) -> f64 {
+        self.immersion * PI / 4.0 * self.fluid_density * self.width.powi(2)
+    }
+
+    /// Added mass m(w) and damping c(w) per length of the normal load at one frequency.
+    pub fn normal_mass_damping(&self, omega: f64) -> (f64, f64) {
+        let z = self.normal(omega);
+        (z.im / omega, z.re)
+    }
+}
+
+/// Why a memory kernel could not be fitted.
+#[derive(thiserror::Error, Debug, Clone, PartialEq)]
+pub enum KernelError {
+    #[error(
+        "the unsteady fluid's frequency band must satisfy 0 < low < high (got {low} .. {high} rad/s)"
+    )]
+    BadBand { low: f64, high: f64 },
+    #[error("the unsteady fluid's quasi-steady drag must be >= 0 and finite (got {0} Pa s)")]
+    BadDrag(f64),
+}
+
+/// A passive realization Z(w) ~ c_0 + i w m_inf + sum a_k i w / (i w + lambda_k).
+#[derive(Debug, Clone, PartialEq)]
+pub struct MemoryKernel {
+    /// Quasi-steady drag c_0, Pa s.
+    pub drag: f64,
+    /// Instantaneous added mass m_inf, kg/m.
+    pub added_mass: f64,
+    /// Pole rates lambda_k, 1/s.
+    pub rates: Vec<f64>,
+    /// Weights a_k >= 0, Pa s.
+    pub weights: Vec<f64>,
+    /// The band fitted, rad/s.
+    pub band: (f64, f64),
+}
+
+impl MemoryKernel {
+    /// Fits the weights to `target` over [low, high] rad/s with the given c_0 and m_inf.
+    pub fn fit(
+        target: &dyn Fn(f64) -> C64,
+        drag: f64,
+        added_mass: f64,
+        low: f64,
+        high: f64,
+    ) -> Result<MemoryKernel, KernelError> {
+        if !(low > 0.0 && high > low && high.is_finite()) {
+            return Err(KernelError::BadBand { low, high });
+        }
+        if !(drag >= 0.0 && drag.is_finite()) {
+            return Err(KernelError::BadDrag(drag));
+        }
+        // Poles: two per decade from low/10 to 10 high.
+        let (lo, hi) = ((low / 10.0).log10(), (high * 10.0).log10());
+        let poles = (((hi - lo) * 2.0).ceil() as usize).max(2);
+        let rates: Vec<f64> = (0..=poles)
+            .map(|k| 10f64.powf(lo + (hi - lo) * k as f64 / poles as f64))
+            .collect();
+        // Samples: eight per decade over the band.
+        let decades = (high / low).log10();
+        let samples = ((decades * 8.0).ceil() as usize).max(8);
+        let omegas: Vec<f64> = (0..=samples)
+            .map(|i| low * (high / low).powf(i as f64 / samples as f64))
+            .collect();
+        let (m, n) = (2 * omegas.len(), rates.len());
+        let mut a = vec![0.0; m * n];
+        let mut b = vec![0.0; m];
+        for (i, &w) in omegas.iter().enumerate() {
+            let z = target(w);
+            let scale = 1.0 / z.norm();
+            let rest = z - C64::new(drag, w * added_mass);
+            b[2 * i] = rest.re * scale;
+            b[2 * i + 1] = rest.im * scale;
+            for (k, &lam) in rates.iter().enumerate() {
+                let e = maxwell(w, lam);
+                a[(2 * i) * n + k] = e.re * scale;
+                a[(2 * i + 1) * n + k] = e.im * scale;
+            }
+        }
+        let weights = nonnegative_least_squares(&a, &b, m, n);
+        Ok(MemoryKernel {
+            drag,
+            added_mass,
+            rates,
+            weights,
+            band: (low, high),
+        })
+    }
+
+    /// The normal kernel of a blade: Sader's Z_n, m_inf the potential-flow added mass.
+    pub fn normal(
+        blade: &BladeImpedance,
+        drag: f64,
+        low: f64,
+        high: f64,
+    ) -> Result<MemoryKernel, KernelError> {
+        Self::fit(
+            &|w| blade.normal(w),
+            drag,
+            blade.potential_added_mass(),
+            low,
+            high,
+        )
+    }
+
+    /// The tangential kernel of a blade: Stokes-layer skin friction, no instantaneous mass.
+    pub fn tangential(
+        blade: &BladeImpedance,
+        drag: f64,
+        low: f64,
+        high: f64,
+    ) -> Result<MemoryKernel, KernelError> {
+        Self::fit(&|w| blade.tangential(w), drag, 0.0, low, high)
+    }
+
+    /// The kernel's impedance at w.
+    pub fn impedance(&self, omega: f64) -> C64 {
+        let mut z = C64::new(self.drag, omega * self.added_mass);
+        for (&lam, &a) in self.rates.iter().zip(&self.weights) {
+            z += maxwell(omega, lam) * a;
+        }
+        z
+    }
+
+    /// max |Z_fit - Z| / |Z| over `points` log-spaced frequencies of the band.
+    pub fn max_relative_error(&self, target: &dyn Fn(f64) -> C64, points: usize) -> f64 {
+        let (low, high) = self.band;
+        (0..points.max(2))
+            .map(|i| {
+                let w = low * (high / low).powf(i as f64 / (points.max(2) - 1) as f64);
+                let z = target(w);
+                (self.impedance(w) - z).norm() / z.norm()
+            })
+            .fold(0.0, f64::max)
+    }
+
+    /// Number of auxiliary states.
+    pub fn states(&self) -> usize {
+        self.rates.len()
+    }
+
+    /// The load for velocity v and states p: -(c_0 v + sum (p_k + a_k v)); the m_inf v' part is
+    /// the caller's (it belongs to the rod's inertia).
+    pub fn load(&self, v: f64, p: &[f64]) -> f64 {
+        let mut f = -self.drag * v;
+        for (k, &a) in self.weights.iter().enumerate() {
+            f -= p[k] + a * v;
+        }
+        f
+    }
+
+    /// d load / d v (the states held fixed): -(c_0 + sum a_k).
+    pub fn load_dv(&self) -> f64 {
+        -(self.drag + self.weights.iter().sum::<f64>())
+    }
+
+    /// The state rates p_k' = -lambda_k (p_k + a_k v).
+    pub fn state_rate(&self, k: usize, v: f64, p: f64) -> f64 {
+        -self.rates[k] * (p + self.weights[k] * v)
+    }
+}
+
+/// One Maxwell element's impedance i w / (i w + lambda) (weight 1).
+fn maxwell(omega: f64, lambda: f64) -> C64 {
+    let iw = C64::new(0.0, omega);
+    iw / (iw + lambda)
+}
+
+/// min |A x - b| subject to x >= 0 (Lawson and Hanson's active-set method), A row-major m x n.
+pub fn nonnegative_least_squares(a: &[f64], b: &[f64], m: usize, n: usize) -> Vec<f64> {
+    let col = |j: usize| (0..m).map(move |i| a[i * n + j]);
+    let residual = |x: &[f64]| -> Vec<f64> {
+        (0..m)
+            .map(|i| b[i] - (0..n).map(|j| a[i * n + j] * x[j]).sum::<f64>())
+            .collect()
+    };
+    // Least squares on the passive set by the normal equations (n is small: a few tens).
+    let solve_passive = |passive: &[bool]| -> Vec<f64> {
+        let idx: Vec<usize> = (0..n).filter(|&j| passive[j]).collect();
+        let p = idx.len();
+        let mut g = nalgebra::DMatrix::<f64>::zeros(p, p);
+        let mut r = nalgebra::DVector::<f64>::zeros(p);
+        for (u, &ju) in idx.iter().enumerate() {
+            for (v, &jv) in idx.iter().enumerate() {
+                g[(u, v)] = col(ju).zip(col(jv)).map(|(x, y)| x * y).sum();
+            }
+            r[u] = col(ju).zip(b.iter()).map(|(x, y)| x * y).sum();
+        }
+        let z = g.clone().lu().solve(&r).unwrap_or_else(|| {
+            nalgebra::DVector::zeros(p)
+        });
+        let mut out = vec![0.0; n];
+        for (u, &j) in idx.iter().enumerate() {
+            out[j] = z[u];
+        }
+        out
+    };
+    let mut x = vec![0.0; n];
+    let mut passive = vec![false; n];
+    let tol = 1e-12;
+    for _outer in 0..3 * n {
+        let res = residual(&x);
+        let grad: Vec<f64> = (0..n)
+            .map(|j| col(j).zip(&res).map(|(aij, r)| aij * r).sum())
+            .collect();
+        let Some((jmax, &gmax)) = grad
+            .iter()
+            .enumerate()
+            .filter(|(j, _)| !passive[*j])
+            .max_by(|a, b| a.1.total_cmp(b.1))
+        else {
+            break;
+        };
+        if gmax <= tol {
+            break;
+        }
+        passive[jmax] = true;
+        loop {
+            let z = solve_passive(&passive);
+            if (0..n).all(|j| !passive[j] || z[j] > 0.0) {
+                x = z;
+                break;
+            }
+            // Step back to the boundary and drop the variables that hit zero.
+            let mut alpha = 1.0f64;
+            for j in 0..n {
+                if passive[j] && z[j] <= 0.0 {
+                    alpha = alpha.min(x[j] / (x[j] - z[j]));
+                }
+            }
+            for j in 0..n {
+                x[j] += alpha * (z[j] - x[j]);
+                if passive[j] && x[j] <= tol {
+                    passive[j] = false;
+                    x[j] = 0.0;
+                }
+            }
+        }
+    }
+    x
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bessel_k_matches_real_values() {
+        // Abramowitz & Stegun Table 9.8: K0(1) = 0.4210244382, K1(1) = 0.6019072302;
+        // K0(5) = 3.691098334e-3, K1(5) = 4.044613445e-3.
+        let e = std::f64::consts::E;
+        let k0 = bessel_k_scaled(0, C64::new(1.0, 0.0)) / e;
+        let k1 = bessel_k_scaled(1, C64::new(1.0, 0.0)) / e;
+        assert!((k0.re - 0.4210244382).abs() < 1e-9 && k0.im == 0.0);
+        assert!((k1.re - 0.6019072302).abs() < 1e-9);
+        let k05 = bessel_k_scaled(0, C64::new(5.0, 0.0)).re / 5f64.exp();
+        let k15 = bessel_k_scaled(1, C64::new(5.0, 0.0)).re / 5f64.exp();
+        assert!((k05 / 3.691098334e-3 - 1.0).abs() < 1e-8);
+        assert!((k15 / 4.044613445e-3 - 1.0).abs() < 1e-8);
+    }
+
+    #[test]
+    fn bessel_k_of_complex_argument_obeys_k0_prime_is_minus_k1() {
+        // DLMF 10.29.3: K_0'(z) = -K_1(z), by central differences along the real direction;
+        // and conjugate symmetry K(conj z) = conj K(z).
+        let z = C64::new(3.0, -3.0);
+        let h = 1e-5;
+        let k0 = |z: C64| bessel_k_scaled(0, z) * (-z).exp();
+        let d = (k0(z + h) - k0(z - h)) / (2.0 * h);
+        let k1 = bessel_k_scaled(1, z) * (-z).exp();
+        assert!((d + k1).norm() / k1.norm() < 1e-7, "{d} vs {k1}");
+        let conj = bessel_k_scaled(1, z.conj());
+        assert!((conj - bessel_k_scaled(1, z).conj()).norm() < 1e-12);
+    }
+
+    #[test]
+    fn circular_function_tends_to_potential_flow_plus_stokes_layer() {
+        // Large Re: Gamma_circ = 1 + 2 sqrt(2)(1 + i)/sqrt(Re) + O(1/Re).
+        for re in [1e4, 1e6] {
+            let g = gamma_circular(re);
+            let s = 2.0 * 2f64.sqrt() / re.sqrt();
+            assert!((g.re - 1.0 - s).abs() < 3.0 / re, "{re}: {g}");
+            assert!((g.im - s).abs() < 3.0 / re, "{re}: {g}");
+        }
+        // Small Re (DLMF 10.30.2-3: K_1 ~ 1/z, K_0 ~ -ln(z/2) - gamma_E): Gamma_circ ~
+        // 1 + 4 i / (Re (-ln(z/2) - gamma_E)), with relative corrections O(|z|^2 ln|z|) ~ 1e-2.
+        let re = 1e-3;
+        let z = -C64::i() * (C64::i() * re).sqrt();
+        let asym = C64::new(1.0, 0.0) + C64::i() * 4.0 / ((-(z / 2.0).ln() - 0.5772156649) * re);
+        let g = gamma_circular(re);
+        assert!((g - asym).norm() / asym.norm() < 1e-2, "{g} vs {asym}");
+    }
+
+    #[test]
+    fn rectangular_correction_is_near_one_at_high_reynolds() {
+        let o = rectangular_correction(1e4);
+        assert!((o.re - 1.0).abs() < 0.02 && o.im.abs() < 0.01, "{o}");
+        // Beyond its range the fit is held at the end value.
+        assert_eq!(rectangular_correction(1e6), rectangular_correction(1e4));
+    }
+
+    #[test]
+    fn blade_impedance_limits() {
+        let blade = BladeImpedance {
+            fluid_density: 1000.0,
+            viscosity: 1e-3,
+            width: 1e-3,
+            immersion: 1.0,
+        };
+        // High frequency: the added mass tends to (pi/4) rho W^2.
+        let w = 4e4 * 4.0 * 1e-3 / (1000.0 * 1e-6 * 1e-6) * 1e-6; // Re_w = 4e4 (Omega held at 1e4)
+        let (m, _) = blade.normal_mass_damping(w);
+        assert!((m / blade.potential_added_mass() - 1.0).abs() < 0.05);
+        // Skin friction: |Z_t| = 2 W sqrt(w rho mu), phase 45 degrees.
+        let zt = blade.tangential(100.0);
+        assert!((zt.re - zt.im).abs() < 1e-15);
+        assert!((zt.norm() - 2.0 * 1e-3 * (100.0f64 * 1000.0 * 1e-3).sqrt()).abs() < 1e-12);
+        // Half on a free surface.
+        let half = BladeImpedance {
+            immersion: 0.5,
+            ..blade
+        };
+        assert!((half.normal(300.0) - blade.normal(300.0) * 0.5).norm() < 1e-15);
+    }
+
+    #[test]
+    fn nnls_recovers_a_nonnegative_solution_and_clips_a_negative_one() {
+        // A = I (3x3), b = (1, -2, 3): x = (1, 0, 3).
+        let a = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0];
+        let x = nonnegative_least_squares(&a, &[1.0, -2.0, 3.0], 3, 3);
+        assert!((x[0] - 1.0).abs() < 1e-12 && x[1] == 0.0 && (x[2] - 3.0).abs() < 1e-12);
+        // An exactly representable positive combination of two Maxwell elements is recovered.
+        let target = |w: f64| C64::new(0.1, 0.0) + maxwell(w, 10.0) * 2.0 + maxwell(w, 1e3) * 0.5;
+        let k = MemoryKernel::fit(&target, 0.1, 0.0, 1.0, 1e4).unwrap();
+        assert!(k.max_relative_error(&target, 200) < 1e-3);
+        assert!(k.weights.iter().all(|&a| a >= 0.0));
+    }
+
+    #[test]
+    fn sader_kernel_fits_over_two_decades_to_a_percent() {
+        let blade = BladeImpedance {
+            fluid_density: 1000.0,
+            viscosity: 1e-3,
+            width: 1.31e-3,
+            immersion: 1.0,
+        };
+        let (lo, hi) = (2.0 * PI * 4.0, 2.0 * PI * 400.0);
+        let kn = MemoryKernel::normal(&blade, 3e-3, lo, hi).unwrap();
+        let en = kn.max_relative_error(&|w| blade.normal(w), 400);
+        let kt = MemoryKernel::tangential(&blade, 2e-3, lo, hi).unwrap();
+        let et = kt.max_relative_error(&|w| blade.tangential(w), 400);
+        assert!(en < 0.01 && et < 0.01, "normal {en:.2e}, tangential {et:.2e}");
+        // Passive, and the slow limit is the quasi-steady drag.
+        assert!(kn.weights.iter().all(|&a| a >= 0.0));
+        assert!((kn.impedance(1e-9).re - 3e-3).abs() < 1e-9);
+    }
+}
