@@ -36,6 +36,13 @@ pub enum Boundary {
         /// Frame resistance [c_x, c_z], N s/m (force per velocity along and across the frame).
         resistance: [f64; 2],
     },
+    /// Clamped at s = 0 (node 0 at the origin, tangent along +x), free at s = L: the sheet as a
+    /// cantilever (frequency response). R_0 is the clamp's reaction; R_N is kept as an unknown
+    /// with the equation R_N = 0 so that the layout matches the framed sheets.
+    Cantilever {
+        /// Baumgarte rate k_b (1/s) of the clamp's position constraint.
+        stabilization_rate: f64,
+    },
 }
 
 impl Boundary {
@@ -44,8 +51,16 @@ impl Boundary {
         !matches!(self, Boundary::Free)
     }
 
-    /// True when the ends are clamped (moment boundary from the clamp angle).
-    pub fn clamped(&self) -> bool {
+    /// True when the s = 0 end is clamped (moment boundary from the clamp angle 0).
+    pub fn clamped_at_start(&self) -> bool {
+        matches!(self, Boundary::Cantilever { .. })
+            || self
+                .frame()
+                .is_some_and(|(ends, _, _)| ends == EndKind::Clamped)
+    }
+
+    /// True when the s = L end is clamped.
+    pub fn clamped_at_end(&self) -> bool {
         self.frame()
             .is_some_and(|(ends, _, _)| ends == EndKind::Clamped)
     }
@@ -53,7 +68,7 @@ impl Boundary {
     /// End kind, span and stabilization rate of a framed sheet (held or free frame).
     pub fn frame(&self) -> Option<(EndKind, f64, f64)> {
         match *self {
-            Boundary::Free => None,
+            Boundary::Free | Boundary::Cantilever { .. } => None,
             Boundary::FixedFrame {
                 ends,
                 span,

@@ -4,7 +4,10 @@
 //! for k = 0..N-1 `[x_k, z_k, vx_k, vz_k, theta_k, nx_k, nz_k]`, then `[x_N, z_N, vx_N, vz_N]`,
 //! then the optional R_N (2). With rod inertia every node also carries its acceleration
 //! `[ax_k, az_k]` (after `vz_k`) and every segment its angular rate `omega_k` (after `theta_k`):
-//! blocks of 10 and a tail of 6. Equations share the slots so that the Jacobian is banded
+//! blocks of 10 and a tail of 6. With the unsteady fluid every node also carries the S auxiliary
+//! states of its memory kernel `[p_k,0 .. p_k,S-1]` (after the accelerations): blocks of 10 + S,
+//! a tail of 6 + S; slot p_k,i holds its own rate equation. Equations share the slots so that the
+//! Jacobian is banded
 //! (except for a free frame, whose force balance couples both ends):
 //! - slot x_k, z_k: kinematics r_k - r_{k-1} - h t_{k-1} (k >= 1), or r_0' - v_0 (k = 0);
 //! - slot vx_k, vz_k: velocity kinematics (k >= 1); for k = 0 node 0's force balance, or with
@@ -24,6 +27,8 @@ pub struct Layout {
     pub reactions: bool,
     /// Whether node accelerations and segment angular rates are unknowns (rod inertia).
     pub inertia: bool,
+    /// Auxiliary (memory-kernel) states per node; 0 without the unsteady fluid.
+    pub memory: usize,
 }
 
 impl Layout {
@@ -34,19 +39,15 @@ impl Layout {
             0
         }
     }
+    /// Unknowns of a node: x, z, vx, vz, (ax, az), memory states.
+    fn node_part(&self) -> usize {
+        4 + if self.inertia { 2 } else { 0 } + self.memory
+    }
     fn block(&self) -> usize {
-        if self.inertia {
-            10
-        } else {
-            7
-        }
+        self.node_part() + if self.inertia { 4 } else { 3 }
     }
     fn tail(&self) -> usize {
-        if self.inertia {
-            6
-        } else {
-            4
-        }
+        self.node_part()
     }
     /// Total number of unknowns.
     pub fn size(&self) -> usize {
@@ -72,16 +73,21 @@ impl Layout {
         debug_assert!(self.inertia);
         self.x(k) + 4
     }
+    /// Memory state i of node k. Only with the unsteady fluid.
+    pub fn memory(&self, k: usize, i: usize) -> usize {
+        debug_assert!(i < self.memory);
+        self.x(k) + 4 + if self.inertia { 2 } else { 0 } + i
+    }
     pub fn theta(&self, j: usize) -> usize {
-        self.x(j) + if self.inertia { 6 } else { 4 }
+        self.x(j) + self.node_part()
     }
     /// Angular rate of segment j. Only with inertia.
     pub fn omega(&self, j: usize) -> usize {
         debug_assert!(self.inertia);
-        self.x(j) + 7
+        self.theta(j) + 1
     }
     pub fn nx(&self, j: usize) -> usize {
-        self.x(j) + if self.inertia { 8 } else { 5 }
+        self.theta(j) + if self.inertia { 2 } else { 1 }
     }
     pub fn nz(&self, j: usize) -> usize {
         self.nx(j) + 1
@@ -129,6 +135,11 @@ impl Layout {
                 d[self.omega(j)] = true;
             }
         }
+        for k in 0..=self.segments {
+            for i in 0..self.memory {
+                d[self.memory(k, i)] = true;
+            }
+        }
         d
     }
 }
@@ -139,11 +150,19 @@ mod tests {
 
     #[test]
     fn every_slot_is_used_once() {
-        for (reactions, inertia) in [(false, false), (true, false), (false, true), (true, true)] {
+        for (reactions, inertia, memory) in [
+            (false, false, 0),
+            (true, false, 0),
+            (false, true, 0),
+            (true, true, 0),
+            (false, true, 3),
+            (true, true, 2),
+        ] {
             let l = Layout {
                 segments: 5,
                 reactions,
                 inertia,
+                memory,
             };
             let mut seen = vec![0; l.size()];
             for k in 0..=5 {
@@ -156,6 +175,11 @@ mod tests {
                 for k in 0..=5 {
                     seen[l.ax(k)] += 1;
                     seen[l.ax(k) + 1] += 1;
+                }
+            }
+            for k in 0..=5 {
+                for i in 0..memory {
+                    seen[l.memory(k, i)] += 1;
                 }
             }
             for j in 0..5 {

@@ -99,6 +99,7 @@ pub mod scene_setup;
 pub mod setup;
 pub mod summary;
 pub mod terms;
+pub mod unsteady_fluid;
 
 pub use boundary::{Boundary, EndKind};
 pub use rod::{RodModel, RodState};

@@ -4,6 +4,7 @@
 #![allow(clippy::needless_range_loop)] // index loops mirror the equations (node k, segment j)
 use crate::dynamics::boundary::Boundary;
 use crate::dynamics::layout::Layout;
+use crate::dynamics::unsteady_fluid::UnsteadyFluid;
 use crate::dynamics::terms::{ForceJacobian, NodalForce, SegmentCouple, TermError, Var};
 
 /// The rod's unknowns unpacked from y, y' (what the terms see).
@@ -91,6 +92,8 @@ pub struct RodModel {
     pub layout: Layout,
     /// Lumped node masses rho A h_k, kg (rod inertia); None in Stokes flow without inertia.
     pub node_mass: Option<Vec<f64>>,
+    /// The water's inertia and memory (`[fluid] model = "unsteady"`); needs rod inertia.
+    pub unsteady: Option<UnsteadyFluid>,
     state: RodState,
     fx: Vec<f64>,
     fz: Vec<f64>,
@@ -139,6 +142,7 @@ impl RodModel {
             segments,
             reactions: boundary.has_reactions(),
             inertia: false,
+            memory: 0,
         };
         RodModel {
             length,
@@ -149,6 +153,7 @@ impl RodModel {
             boundary,
             layout,
             node_mass: None,
+            unsteady: None,
             state: RodState::new(segments, length / segments as f64),
             fx: vec![0.0; segments + 1],
             fz: vec![0.0; segments + 1],
@@ -192,6 +197,15 @@ impl RodModel {
     pub fn with_inertia(mut self, mass_per_length: Option<f64>) -> RodModel {
         self.node_mass = mass_per_length.map(|m| self.state.weight.iter().map(|w| m * w).collect());
         self.layout.inertia = self.node_mass.is_some();
+        self
+    }
+
+    /// Adds the unsteady fluid ([`crate::dynamics::unsteady_fluid`]); its auxiliary states join
+    /// the layout. Call after [`Self::with_inertia`]: the added mass acts on the accelerations.
+    pub fn with_unsteady_fluid(mut self, fluid: UnsteadyFluid) -> RodModel {
+        debug_assert!(self.layout.inertia, "the unsteady fluid needs rod inertia");
+        self.layout.memory = fluid.states();
+        self.unsteady = Some(fluid);
         self
     }
 
@@ -265,9 +279,8 @@ impl RodModel {
         let h = self.h();
         let th = &self.state.theta;
         let ei = self.ei;
-        let clamped = self.boundary.clamped();
         if k == 0 {
-            if clamped {
+            if self.boundary.clamped_at_start() {
                 // Clamp angle 0 (frame along +x).
                 let m = ei * (th[0] / (0.5 * h) - self.kappa0[0]);
                 (m, [Some((0, 2.0 * ei / h)), None])
@@ -275,7 +288,7 @@ impl RodModel {
                 (0.0, [None, None])
             }
         } else if k == n {
-            if clamped {
+            if self.boundary.clamped_at_end() {
                 let m = ei * (-th[n - 1] / (0.5 * h) - self.kappa0[n]);
                 (m, [Some((n - 1, -2.0 * ei / h)), None])
             } else {
@@ -337,6 +350,9 @@ impl RodModel {
                 self.fz[k] -= mass[k] * y[l.ax(k) + 1];
             }
         }
+        if let Some(fluid) = &self.unsteady {
+            fluid.residual(&l, &self.state, y, yp, &mut self.fx, &mut self.fz, r);
+        }
         let st = &self.state;
         // Node force balance.
         for k in 0..=n {
@@ -379,6 +395,25 @@ impl RodModel {
     ///   C = diag(c_x, c_z)) and (v_N - v_0) + k_b e = 0; with inertia
     ///   (a_N - a_0) + 2 k_b (v_N - v_0) + k_b^2 e = 0.
     fn frame_residual(&self, y: &[f64], r: &mut [f64]) {
+        if let Boundary::Cantilever { stabilization_rate: kb } = self.boundary {
+            // The clamp holds node 0 at the origin: v_0 + k_b r_0 = 0, with inertia
+            // a_0 + 2 k_b v_0 + k_b^2 r_0 = 0; the far end is free, R_N = 0.
+            let (l, st) = (self.layout, &self.state);
+            for c in 0..2 {
+                let (x, v) = if c == 0 {
+                    (st.x[0], st.vx[0])
+                } else {
+                    (st.z[0], st.vz[0])
+                };
+                r[l.r0() + c] = if l.inertia {
+                    y[l.ax(0) + c] + 2.0 * kb * v + kb * kb * x
+                } else {
+                    v + kb * x
+                };
+                r[l.rn() + c] = y[l.rn() + c];
+            }
+            return;
+        }
         let Some((_, span, kb)) = self.boundary.frame() else {
             return;
         };
@@ -489,6 +524,9 @@ impl RodModel {
                 add(l.force_row(k, 1), l.ax(k) + 1, -mass[k]);
             }
         }
+        if let Some(fluid) = &self.unsteady {
+            fluid.jacobian(&l, &self.state, y, cj, &mut |r, c, v| add(r, c, v));
+        }
         for k in 0..=n {
             for c in 0..2 {
                 let row = l.force_row(k, c);
@@ -543,6 +581,22 @@ impl RodModel {
 
     /// Derivatives of [`Self::frame_residual`].
     fn frame_jacobian(&self, add: &mut impl FnMut(usize, usize, f64)) {
+        if let Boundary::Cantilever { stabilization_rate: kb } = self.boundary {
+            let l = self.layout;
+            for c in 0..2 {
+                let (x0, v0, r0) = (l.x(0) + c, l.vx(0) + c, l.r0() + c);
+                if l.inertia {
+                    add(r0, l.ax(0) + c, 1.0);
+                    add(r0, v0, 2.0 * kb);
+                    add(r0, x0, kb * kb);
+                } else {
+                    add(r0, v0, 1.0);
+                    add(r0, x0, kb);
+                }
+                add(l.rn() + c, l.rn() + c, 1.0);
+            }
+            return;
+        }
         let Some((_, _, kb)) = self.boundary.frame() else {
             return;
         };
@@ -682,8 +736,11 @@ impl RodModel {
     /// and on a free frame, where it only balances the frame's own drag).
     pub fn frame_force(&self, y: &[f64]) -> Option<[f64; 2]> {
         let l = self.layout;
-        matches!(self.boundary, Boundary::FixedFrame { .. })
-            .then(|| [-(y[l.r0()] + y[l.rn()]), -(y[l.r0() + 1] + y[l.rn() + 1])])
+        matches!(
+            self.boundary,
+            Boundary::FixedFrame { .. } | Boundary::Cantilever { .. }
+        )
+        .then(|| [-(y[l.r0()] + y[l.rn()]), -(y[l.r0() + 1] + y[l.rn() + 1])])
     }
 }
 
@@ -823,6 +880,40 @@ mod tests {
         }
     }
 
+    fn unsteady(trailing: crate::dynamics::unsteady_fluid::TrailingEdge) -> UnsteadyFluid {
+        use crate::physics::fluid::unsteady::{BladeImpedance, MemoryKernel};
+        let blade = BladeImpedance {
+            fluid_density: 1000.0,
+            viscosity: 1e-3,
+            width: 1.31e-3,
+            immersion: 1.0,
+        };
+        let (lo, hi) = (25.0, 2500.0);
+        UnsteadyFluid {
+            normal: MemoryKernel::normal(&blade, 3e-3, lo, hi).unwrap(),
+            tangential: MemoryKernel::tangential(&blade, 2e-3, lo, hi).unwrap(),
+            trailing,
+        }
+    }
+
+    #[test]
+    fn jacobian_matches_finite_differences_with_unsteady_fluid() {
+        use crate::dynamics::unsteady_fluid::TrailingEdge;
+        let rho_a = 2.7e-4;
+        for trailing in [TrailingEdge::End, TrailingEdge::Start] {
+            check_jacobian(
+                model(Boundary::Free, false)
+                    .with_inertia(Some(rho_a))
+                    .with_unsteady_fluid(unsteady(trailing)),
+            );
+        }
+        check_jacobian(
+            model(Boundary::Cantilever { stabilization_rate: 100.0 }, false)
+                .with_inertia(Some(rho_a))
+                .with_unsteady_fluid(unsteady(TrailingEdge::End)),
+        );
+    }
+
     /// Every equation row is written exactly once by the residual: a row left out would keep
     /// the sentinel, a row written twice is caught by the slot map of the layout test.
     #[test]
@@ -830,6 +921,9 @@ mod tests {
         for inertia in [None, Some(2.7e-4)] {
             for b in [
                 Boundary::Free,
+                Boundary::Cantilever {
+                    stabilization_rate: 100.0,
+                },
                 free_frame(EndKind::Clamped),
                 Boundary::FixedFrame {
                     ends: EndKind::Pinned,
@@ -838,6 +932,11 @@ mod tests {
                 },
             ] {
                 let mut m = model(b, true).with_inertia(inertia);
+                if inertia.is_some() {
+                    m = m.with_unsteady_fluid(unsteady(
+                        crate::dynamics::unsteady_fluid::TrailingEdge::Start,
+                    ));
+                }
                 let size = m.size();
                 let y = vec![0.01; size];
                 let yp = vec![0.02; size];

@@ -171,7 +171,7 @@ impl DynamicsSetup {
     pub fn initial_shape(&self) -> Result<([f64; 2], Vec<f64>), DynamicsError> {
         let n = self.elements;
         match self.boundary {
-            Boundary::Free => Ok(([0.0, 0.0], vec![0.0; n])),
+            Boundary::Free | Boundary::Cantilever { .. } => Ok(([0.0, 0.0], vec![0.0; n])),
             Boundary::FixedFrame { .. } | Boundary::FreeFrame { .. } => {
                 // At rest the drag vanishes: the RFT term stands in for a nonlocal one.
                 let mut model = self.build_model_with(false);

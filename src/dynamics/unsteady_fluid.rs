@@ -1,0 +1,404 @@
+//! The water's inertia in the rod DAE (`[fluid] model = "unsteady"`): the reactive load of
+//! Lighthill's large-amplitude elongated-body theory plus the viscous memory kernel of
+//! [`crate::physics::fluid::unsteady`], lumped on the nodes.
+//!
+//! # The load per length
+//! With t, n the unit tangent and normal at a node, v its velocity, w = v . n and u = v . t its
+//! normal and tangential velocity relative to the quiescent liquid, and m the potential-flow
+//! added mass per length ((pi/4) rho W^2, halved on a free surface), each section of the sheet
+//! carries the fluid momentum m w n. Lighthill (1971, Proc. R. Soc. B 179, 125) gives the
+//! reactive force per length on the body as the rate of change of that momentum in a slice fixed
+//! in space, plus the pressure term of the momentum the slices carry along the body:
+//!
+//! ```text
+//!   f_R = -d/dt (m w n) + d/ds (m u w n) - (1/2) d/ds (m w^2 t)
+//! ```
+//!
+//! with d/dt at fixed material point s. Since dn/dt = -Omega t and dt/dt = Omega n (Omega the
+//! local rate of turn) and dw/dt = a . n - Omega u (a the acceleration),
+//!
+//! ```text
+//!   -d/dt (m w n) = -m (a . n) n + m Omega (u n + w t).
+//! ```
+//!
+//! The first term is the added-mass tensor m n n^T acting on the acceleration (the normal only:
+//! a thin plate moving in its own plane carries no potential flow); the second turns the fluid
+//! momentum with the section. Checks: a straight rod translating uniformly feels nothing in the
+//! interior (d'Alembert); a straight rod turning rigidly at rate Omega feels no tangential load
+//! in the interior (m Omega w t cancels -(1/2) d/ds (m w^2 t) with w = Omega s): a thin plate
+//! takes pressure normal to itself only (unit tests below).
+//!
+//! # The ends (the Kutta condition)
+//! The flux Phi = m u w n - (1/2) m w^2 t is discretized in conservation form on the dual cells:
+//! node k gains Phi_{k+1/2} - Phi_{k-1/2} with Phi_{k+1/2} the mean of the nodes' fluxes. At the
+//! leading edge the section momentum is created from nothing (flux 0 outside the body: the body
+//! feels the jump); at the trailing edge it is shed into the wake, so the flux outside equals the
+//! flux at the edge and the body feels no jump. Summed over the body the flux terms leave
+//! Lighthill's end term, the momentum shed at the tail, +Phi(L) (trailing edge at s = L) or
+//! -Phi(0) (at s = 0). For small amplitude and a held sheet (u = 0) its mean is
+//! -(1/2) m <w_tail^2> along the tangent: a thrust (1/2) m <h_t^2>_tail towards the leading edge,
+//! Lighthill's small-amplitude result with zero swimming speed. The trailing edge is the end the
+//! bending wave travels to (`[fluid] trailing_edge`, by default from the field's sense).
+//!
+//! # The viscous part
+//! The Stokes-layer damping and the frequency-dependent part of the added mass are the memory
+//! kernels of [`MemoryKernel`] applied to w (normal) and u (tangential), in the frame of the
+//! section; each kernel pole is one auxiliary state per node, p' = -lambda (p + a_k w), so the
+//! node's viscous load is h_k [(K_n w - sum p_n) n + (K_t u - sum p_t) t] with
+//! K = -(c_0 + sum a_k). The reactive (inviscid) and viscous loads add: the first is the
+//! potential-flow limit of the impedance (its i w m_inf part), the kernel the rest.
+#![allow(clippy::needless_range_loop)] // index loops mirror the equations (node k, segment j)
+use crate::dynamics::layout::Layout;
+use crate::dynamics::rod::RodState;
+use crate::physics::fluid::unsteady::MemoryKernel;
+
+/// Which end sheds the fluid momentum into the wake.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TrailingEdge {
+    /// s = 0.
+    Start,
+    /// s = L.
+    End,
+}
+
+/// The unsteady fluid of a rod: kernels per length and the trailing edge.
+#[derive(Debug, Clone, PartialEq)]
+pub struct UnsteadyFluid {
+    pub normal: MemoryKernel,
+    pub tangential: MemoryKernel,
+    pub trailing: TrailingEdge,
+}
+
+/// What the loads at one node depend on, evaluated once.
+struct NodeKinematics {
+    t: [f64; 2],
+    n: [f64; 2],
+    w: f64,
+    u: f64,
+    /// a . n and a . t.
+    an: f64,
+    at: f64,
+    omega: f64,
+}
+
+fn dot(a: [f64; 2], b: [f64; 2]) -> f64 {
+    a[0] * b[0] + a[1] * b[1]
+}
+
+impl UnsteadyFluid {
+    /// Auxiliary states per node (normal kernel first, then tangential).
+    pub fn states(&self) -> usize {
+        self.normal.states() + self.tangential.states()
+    }
+
+    /// Potential-flow added mass per length m, kg/m.
+    pub fn added_mass(&self) -> f64 {
+        self.normal.added_mass
+    }
+
+    fn kinematics(&self, l: &Layout, st: &RodState, y: &[f64], k: usize) -> NodeKinematics {
+        let (s, c) = st.theta_node[k].sin_cos();
+        let t = [c, s];
+        let n = [-s, c];
+        let v = [st.vx[k], st.vz[k]];
+        let a = [y[l.ax(k)], y[l.ax(k) + 1]];
+        let omega = st
+            .node_angle_weights(k)
+            .iter()
+            .flatten()
+            .map(|&(j, cw)| cw * st.theta_dot[j])
+            .sum();
+        NodeKinematics {
+            t,
+            n,
+            w: dot(v, n),
+            u: dot(v, t),
+            an: dot(a, n),
+            at: dot(a, t),
+            omega,
+        }
+    }
+
+    /// Flux coefficient: node k gains sum_j coef(k, j) Phi_j.
+    fn flux_coefficients(&self, k: usize, segments: usize) -> [(usize, f64); 3] {
+        let n = segments;
+        let start = if self.trailing == TrailingEdge::Start {
+            1.0
+        } else {
+            0.0
+        };
+        let end = if self.trailing == TrailingEdge::End {
+            1.0
+        } else {
+            0.0
+        };
+        if k == 0 {
+            [(0, 0.5 - start), (1, 0.5), (0, 0.0)]
+        } else if k == n {
+            [(n, end - 0.5), (n - 1, -0.5), (n, 0.0)]
+        } else {
+            [(k + 1, 0.5), (k - 1, -0.5), (k, 0.0)]
+        }
+    }
+
+    fn memory_sums(&self, l: &Layout, y: &[f64], k: usize) -> (f64, f64) {
+        let kn = self.normal.states();
+        let pn: f64 = (0..kn).map(|i| y[l.memory(k, i)]).sum();
+        let pt: f64 = (0..self.tangential.states())
+            .map(|i| y[l.memory(k, kn + i)])
+            .sum();
+        (pn, pt)
+    }
+
+    /// Adds the loads to (fx, fz) and writes the memory-state rows of r.
+    pub fn residual(
+        &self,
+        l: &Layout,
+        st: &RodState,
+        y: &[f64],
+        yp: &[f64],
+        fx: &mut [f64],
+        fz: &mut [f64],
+        r: &mut [f64],
+    ) {
+        let nodes = st.x.len();
+        let m = self.added_mass();
+        let (kn_dv, kt_dv) = (self.normal.load_dv(), self.tangential.load_dv());
+        let kn = self.normal.states();
+        let mut flux = vec![[0.0; 2]; nodes];
+        for k in 0..nodes {
+            let q = self.kinematics(l, st, y, k);
+            let (pn, pt) = self.memory_sums(l, y, k);
+            let ln = kn_dv * q.w - pn;
+            let lt = kt_dv * q.u - pt;
+            let h = st.weight[k];
+            for c in 0..2 {
+                let f = h * (ln * q.n[c] + lt * q.t[c])
+                    + h * m * (-q.an * q.n[c] + q.omega * (q.u * q.n[c] + q.w * q.t[c]));
+                if c == 0 {
+                    fx[k] += f;
+                } else {
+                    fz[k] += f;
+                }
+                flux[k][c] = m * (q.u * q.w * q.n[c] - 0.5 * q.w * q.w * q.t[c]);
+            }
+            for i in 0..kn {
+                let p = y[l.memory(k, i)];
+                r[l.memory(k, i)] = yp[l.memory(k, i)] - self.normal.state_rate(i, q.w, p);
+            }
+            for i in 0..self.tangential.states() {
+                let row = l.memory(k, kn + i);
+                r[row] = yp[row] - self.tangential.state_rate(i, q.u, y[row]);
+            }
+        }
+        for k in 0..nodes {
+            for (j, coef) in self.flux_coefficients(k, nodes - 1) {
+                fx[k] += coef * flux[j][0];
+                fz[k] += coef * flux[j][1];
+            }
+        }
+    }
+
+    /// Derivatives of [`Self::residual`]: `add(row, col, value)`; `force_row(k, c)` is the row
+    /// of node k's force balance.
+    pub fn jacobian(
+        &self,
+        l: &Layout,
+        st: &RodState,
+        y: &[f64],
+        cj: f64,
+        add: &mut dyn FnMut(usize, usize, f64),
+    ) {
+        let nodes = st.x.len();
+        let m = self.added_mass();
+        let (kn_dv, kt_dv) = (self.normal.load_dv(), self.tangential.load_dv());
+        let kn = self.normal.states();
+        let kt = self.tangential.states();
+        // d/d(node angle) and d/d(node rate) go to the segments through the averaging weights.
+        let angle_cols = |k: usize| st.node_angle_weights(k);
+        for k in 0..nodes {
+            let q = self.kinematics(l, st, y, k);
+            let (pn, pt) = self.memory_sums(l, y, k);
+            let ln = kn_dv * q.w - pn;
+            let lt = kt_dv * q.u - pt;
+            let h = st.weight[k];
+            let v_cols = [l.vx(k), l.vz(k)];
+            let a_cols = [l.ax(k), l.ax(k) + 1];
+            for c in 0..2 {
+                let row = l.force_row(k, c);
+                for d in 0..2 {
+                    let dv = h * (kn_dv * q.n[c] * q.n[d] + kt_dv * q.t[c] * q.t[d])
+                        + h * m * q.omega * (q.n[c] * q.t[d] + q.t[c] * q.n[d]);
+                    add(row, v_cols[d], dv);
+                    add(row, a_cols[d], -h * m * q.n[c] * q.n[d]);
+                }
+                let dth = h * (-kn_dv * q.u * q.n[c] - ln * q.t[c] + kt_dv * q.w * q.t[c] + lt * q.n[c])
+                    + h * m
+                        * (q.at * q.n[c]
+                            + q.an * q.t[c]
+                            + 2.0 * q.omega * (q.w * q.n[c] - q.u * q.t[c]));
+                let dom = h * m * (q.u * q.n[c] + q.w * q.t[c]);
+                for &(j, cw) in angle_cols(k).iter().flatten() {
+                    add(row, l.theta(j), cw * dth);
+                    add(row, l.omega(j), cw * dom);
+                }
+                for i in 0..kn {
+                    add(row, l.memory(k, i), -h * q.n[c]);
+                }
+                for i in 0..kt {
+                    add(row, l.memory(k, kn + i), -h * q.t[c]);
+                }
+            }
+            // Memory rows: p' + lambda (p + a w) (normal), with u (tangential).
+            for i in 0..kn {
+                let row = l.memory(k, i);
+                let (lam, a) = (self.normal.rates[i], self.normal.weights[i]);
+                add(row, row, cj + lam);
+                for d in 0..2 {
+                    add(row, v_cols[d], lam * a * q.n[d]);
+                }
+                for &(j, cw) in angle_cols(k).iter().flatten() {
+                    add(row, l.theta(j), cw * lam * a * (-q.u));
+                }
+            }
+            for i in 0..kt {
+                let row = l.memory(k, kn + i);
+                let (lam, a) = (self.tangential.rates[i], self.tangential.weights[i]);
+                add(row, row, cj + lam);
+                for d in 0..2 {
+                    add(row, v_cols[d], lam * a * q.t[d]);
+                }
+                for &(j, cw) in angle_cols(k).iter().flatten() {
+                    add(row, l.theta(j), cw * lam * a * q.w);
+                }
+            }
+        }
+        // Flux: node k gains coef * Phi_j, Phi_j = m (u w n - w^2 t / 2) at node j.
+        for k in 0..nodes {
+            for (j, coef) in self.flux_coefficients(k, nodes - 1) {
+                if coef == 0.0 {
+                    continue;
+                }
+                let q = self.kinematics(l, st, y, j);
+                let v_cols = [l.vx(j), l.vz(j)];
+                for c in 0..2 {
+                    let row = l.force_row(k, c);
+                    for d in 0..2 {
+                        let dv = m
+                            * (q.w * q.n[c] * q.t[d] + q.u * q.n[c] * q.n[d]
+                                - q.w * q.t[c] * q.n[d]);
+                        add(row, v_cols[d], coef * dv);
+                    }
+                    let dth = m * (0.5 * q.w * q.w - q.u * q.u) * q.n[c];
+                    for &(i, cw) in angle_cols(j).iter().flatten() {
+                        add(row, l.theta(i), coef * cw * dth);
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A kernel with no memory and no drag: the reactive load alone.
+    fn inviscid(added_mass: f64) -> MemoryKernel {
+        MemoryKernel {
+            drag: 0.0,
+            added_mass,
+            rates: vec![],
+            weights: vec![],
+            band: (1.0, 10.0),
+        }
+    }
+
+    /// A straight rod along x (N segments of length h) with node velocities v(s) and
+    /// accelerations a(s), turning at rate `omega`; returns the nodal loads.
+    fn loads(
+        n: usize,
+        v: &dyn Fn(f64) -> [f64; 2],
+        a: &dyn Fn(f64) -> [f64; 2],
+        omega: f64,
+        trailing: TrailingEdge,
+    ) -> (Vec<f64>, Vec<f64>) {
+        let h = 1.0 / n as f64;
+        let fluid = UnsteadyFluid {
+            normal: inviscid(2.0),
+            tangential: inviscid(0.0),
+            trailing,
+        };
+        let l = Layout {
+            segments: n,
+            reactions: false,
+            inertia: true,
+            memory: 0,
+        };
+        let mut st = RodState::new(n, h);
+        let mut y = vec![0.0; l.size()];
+        for k in 0..=n {
+            let s = k as f64 * h;
+            st.x[k] = s;
+            [st.vx[k], st.vz[k]] = v(s);
+            [y[l.ax(k)], y[l.ax(k) + 1]] = a(s);
+        }
+        st.theta_dot.iter_mut().for_each(|w| *w = omega);
+        st.update_node_angles();
+        let (mut fx, mut fz) = (vec![0.0; n + 1], vec![0.0; n + 1]);
+        let mut r = vec![0.0; l.size()];
+        fluid.residual(&l, &st, &y, &y.clone(), &mut fx, &mut fz, &mut r);
+        (fx, fz)
+    }
+
+    #[test]
+    fn uniform_translation_loads_only_the_leading_edge() {
+        // d'Alembert in the interior; the leading edge (s = 0, the plate moves towards -x)
+        // creates the section momentum: node 0 gains Phi_{1/2} - 0 = Phi, the whole of
+        // Lighthill's end term +Phi(L) (the flux is uniform).
+        let (u, w) = (-0.3, 0.2);
+        let (fx, fz) = loads(8, &|_| [u, w], &|_| [0.0, 0.0], 0.0, TrailingEdge::End);
+        for k in 1..8 {
+            assert!(fx[k].abs() < 1e-15 && fz[k].abs() < 1e-15, "node {k}");
+        }
+        // Phi = m (u w n - w^2 t / 2) with t = x, n = z, m = 2.
+        let phi = [2.0 * (-0.5 * w * w), 2.0 * u * w];
+        assert!((fx[0] - phi[0]).abs() < 1e-15 && (fz[0] - phi[1]).abs() < 1e-15);
+        assert!(fx[8].abs() < 1e-15 && fz[8].abs() < 1e-15);
+        // The plate moving left and up (incidence w/|u|) is pushed down by m |u| w: the lift of
+        // slender-wing theory (Jones 1946), (pi/4) rho W^2 U^2 alpha; and forward (towards -x)
+        // by m w^2 / 2, the leading-edge suction.
+        let total_z: f64 = fz.iter().sum();
+        assert!((total_z - 2.0 * u * w).abs() < 1e-15 && total_z < 0.0);
+        assert!(fx.iter().sum::<f64>() < 0.0);
+    }
+
+    #[test]
+    fn rigid_rotation_has_no_tangential_load_inside() {
+        // Turning about s = 1/2 at rate W: v = W (s - 1/2) n, a = -W^2 (s - 1/2) t.
+        let om = 3.0;
+        let (fx, fz) = loads(
+            10,
+            &|s| [0.0, om * (s - 0.5)],
+            &|s| [-om * om * (s - 0.5), 0.0],
+            om,
+            TrailingEdge::End,
+        );
+        for k in 1..10 {
+            assert!(fx[k].abs() < 1e-13, "node {k}: tangential {}", fx[k]);
+            assert!(fz[k].abs() < 1e-13, "node {k}: normal {}", fz[k]);
+        }
+    }
+
+    #[test]
+    fn normal_acceleration_meets_the_added_mass() {
+        // v = 0, a = (0, 1): force -m h_k a on every node (m = 2), total -m L.
+        let (fx, fz) = loads(4, &|_| [0.0, 0.0], &|_| [0.0, 1.0], 0.0, TrailingEdge::End);
+        assert!(fx.iter().all(|f| f.abs() < 1e-15));
+        assert!((fz.iter().sum::<f64>() + 2.0).abs() < 1e-14);
+        assert!((fz[1] + 2.0 * 0.25).abs() < 1e-15);
+        // Tangential acceleration carries no potential flow.
+        let (fx, _) = loads(4, &|_| [0.0, 0.0], &|_| [1.0, 0.0], 0.0, TrailingEdge::End);
+        assert!(fx.iter().all(|f| f.abs() < 1e-15));
+    }
+}
