@@ -130,8 +130,9 @@ pub struct IntegrationReport {
 }
 
 /// Per-unknown absolute tolerances: `atol` (m) for positions, atol/L for angles, atol/T_s for
-/// velocities, atol/T_s^2 for accelerations, atol/(L T_s) for angular rates and (atol/L) EI/L^2
-/// for forces (EI/L^2 is the rod's natural force scale).
+/// velocities, atol/T_s^2 for accelerations, atol/(L T_s) for angular rates, (atol/L) EI/L^2
+/// for forces (EI/L^2 is the rod's natural force scale) and that over L for the memory states
+/// of the unsteady fluid (loads per length).
 pub fn atol_vector(model: &RodModel, atol: f64, time_scale: f64) -> Vec<f64> {
     let l = model.layout;
     let len = model.length;
@@ -153,6 +154,12 @@ pub fn atol_vector(model: &RodModel, atol: f64, time_scale: f64) -> Vec<f64> {
         }
         for j in 0..l.segments {
             a[l.omega(j)] = atol / (len * time_scale);
+        }
+    }
+    // Memory states of the unsteady fluid are loads per length.
+    for k in 0..=l.segments {
+        for i in 0..l.memory {
+            a[l.memory(k, i)] = force / len;
         }
     }
     a

@@ -4,8 +4,8 @@
 #![allow(clippy::needless_range_loop)] // index loops mirror the equations (node k, segment j)
 use crate::dynamics::boundary::Boundary;
 use crate::dynamics::layout::Layout;
-use crate::dynamics::unsteady_fluid::UnsteadyFluid;
 use crate::dynamics::terms::{ForceJacobian, NodalForce, SegmentCouple, TermError, Var};
+use crate::dynamics::unsteady_fluid::UnsteadyFluid;
 
 /// The rod's unknowns unpacked from y, y' (what the terms see).
 #[derive(Debug, Clone)]
@@ -395,7 +395,10 @@ impl RodModel {
     ///   C = diag(c_x, c_z)) and (v_N - v_0) + k_b e = 0; with inertia
     ///   (a_N - a_0) + 2 k_b (v_N - v_0) + k_b^2 e = 0.
     fn frame_residual(&self, y: &[f64], r: &mut [f64]) {
-        if let Boundary::Cantilever { stabilization_rate: kb } = self.boundary {
+        if let Boundary::Cantilever {
+            stabilization_rate: kb,
+        } = self.boundary
+        {
             // The clamp holds node 0 at the origin: v_0 + k_b r_0 = 0, with inertia
             // a_0 + 2 k_b v_0 + k_b^2 r_0 = 0; the far end is free, R_N = 0.
             let (l, st) = (self.layout, &self.state);
@@ -581,7 +584,10 @@ impl RodModel {
 
     /// Derivatives of [`Self::frame_residual`].
     fn frame_jacobian(&self, add: &mut impl FnMut(usize, usize, f64)) {
-        if let Boundary::Cantilever { stabilization_rate: kb } = self.boundary {
+        if let Boundary::Cantilever {
+            stabilization_rate: kb,
+        } = self.boundary
+        {
             let l = self.layout;
             for c in 0..2 {
                 let (x0, v0, r0) = (l.x(0) + c, l.vx(0) + c, l.r0() + c);
@@ -908,9 +914,14 @@ mod tests {
             );
         }
         check_jacobian(
-            model(Boundary::Cantilever { stabilization_rate: 100.0 }, false)
-                .with_inertia(Some(rho_a))
-                .with_unsteady_fluid(unsteady(TrailingEdge::End)),
+            model(
+                Boundary::Cantilever {
+                    stabilization_rate: 100.0,
+                },
+                false,
+            )
+            .with_inertia(Some(rho_a))
+            .with_unsteady_fluid(unsteady(TrailingEdge::End)),
         );
     }
 

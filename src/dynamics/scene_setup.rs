@@ -38,15 +38,17 @@ use crate::dynamics::boundary::{Boundary, EndKind};
 use crate::dynamics::nonlocal_drag::NonlocalFluid;
 use crate::dynamics::setup::{DynamicsSetup, Medium, SheetParams};
 use crate::dynamics::terms::MeniscusLaw;
+use crate::dynamics::unsteady_fluid::{TrailingEdge, UnsteadyFluid};
 use crate::mesh::{gmsh, SurfaceMesh};
 use crate::physics::field::FieldProgram;
 use crate::physics::fluid::rft::{RftDrag, RftError};
 use crate::physics::fluid::sbt::{RegularizedSlenderBody, SlenderBody};
 use crate::physics::fluid::surface_grid::{BlobRule, SurfaceGrid};
+use crate::physics::fluid::unsteady::{BladeImpedance, KernelError, MemoryKernel};
 use crate::physics::meniscus::Meniscus;
 use crate::scene::{
     BoundaryKind, FieldKind, FluidModel, FrameMotion, MagnetizationProfile, Medium as SceneMedium,
-    MeniscusLaw as SceneMeniscus, Scene,
+    MeniscusLaw as SceneMeniscus, Scene, Sense, TrailingEdgeSpec,
 };
 
 impl MeniscusLaw for Meniscus {
@@ -93,6 +95,12 @@ pub enum SceneSetupError {
         key: &'static str,
         why: &'static str,
     },
+    #[error("{origin}: [fluid] model = \"unsteady\": {source}")]
+    Kernel {
+        origin: String,
+        #[source]
+        source: KernelError,
+    },
     #[error("{origin}: {what} is not implemented in the dynamics")]
     Unsupported { origin: String, what: String },
 }
@@ -113,21 +121,44 @@ pub fn setup_from_scene(scene: &Scene) -> Result<(DynamicsSetup, Vec<String>), S
             MagnetizationProfile::Uniform => None,
         },
     };
-    let mass_per_length = if scene.solver.inertia {
+    let fl = &scene.fluid;
+    let unsteady = fl.model == FluidModel::Unsteady;
+    let mass_per_length = if scene.solver.inertia || unsteady {
         let Some(rho) = sh.density else {
             return Err(SceneSetupError::MissingKey {
                 origin,
                 key: "sheet.density",
-                why: "[solver] inertia = true needs the sheet's density",
+                why: if unsteady {
+                    "[fluid] model = \"unsteady\" moves the water with the sheet: it needs the sheet's density (rod inertia is switched on)"
+                } else {
+                    "[solver] inertia = true needs the sheet's density"
+                },
             });
         };
         Some(rho * sh.width * sh.thickness)
     } else {
         None
     };
-    let fl = &scene.fluid;
+    if scene.solver.inertia && !unsteady {
+        warnings.push(format!(
+            "{origin}: [solver] inertia = true moves the sheet's mass but not the water's: the \
+             added mass of the water (about {:.1} times the sheet's here) and its Stokes-layer \
+             damping are missing; [fluid] model = \"unsteady\" includes them",
+            std::f64::consts::PI * sh.width * scene.environment.fluid_density
+                / (4.0 * sh.thickness * sh.density.unwrap_or(f64::NAN))
+                * if scene.environment.medium == SceneMedium::OnWater {
+                    0.5
+                } else {
+                    1.0
+                }
+        ));
+    }
     match fl.model {
-        FluidModel::Rft | FluidModel::Sbt | FluidModel::SbtRegularized | FluidModel::Stokeslet => {}
+        FluidModel::Rft
+        | FluidModel::Sbt
+        | FluidModel::SbtRegularized
+        | FluidModel::Stokeslet
+        | FluidModel::Unsteady => {}
         other => {
             return Err(SceneSetupError::FluidModel {
                 origin,
@@ -177,14 +208,15 @@ pub fn setup_from_scene(scene: &Scene) -> Result<(DynamicsSetup, Vec<String>), S
             }
         }
     };
-    let period = match scene.field.kind {
-        FieldKind::Rotating { frequency, .. } => 1.0 / frequency,
-        FieldKind::Constant { .. } => {
-            drag.xi_n * sh.length.powi(4) / (sheet.bending_stiffness() * 4.730f64.powi(4))
-        }
+    let period = match scene.field.kind.frequency() {
+        Some(frequency) => 1.0 / frequency,
+        None => drag.xi_n * sh.length.powi(4) / (sheet.bending_stiffness() * 4.730f64.powi(4)),
     };
     let boundary = match scene.boundary.kind {
         BoundaryKind::Free => Boundary::Free,
+        BoundaryKind::Cantilever => Boundary::Cantilever {
+            stabilization_rate: 20.0 / period,
+        },
         kind @ (BoundaryKind::Pinned | BoundaryKind::Clamped) => {
             let span = scene.boundary.frame_span.unwrap_or(sh.length);
             if !(span > 0.0 && span <= sh.length) {
@@ -319,6 +351,59 @@ pub fn setup_from_scene(scene: &Scene) -> Result<(DynamicsSetup, Vec<String>), S
     };
     let sub_xi = if floating { drag.half_space() } else { drag };
     let nonlocal = nonlocal.map(|f| f.with_subgrid_drag(sub_xi));
+    let unsteady = if unsteady {
+        let blade = BladeImpedance {
+            fluid_density: env.fluid_density,
+            viscosity: mu,
+            width: sh.width,
+            immersion: if floating { 0.5 } else { 1.0 },
+        };
+        let (low, high) = match fl.band {
+            Some((a, b)) => (a, b),
+            None => (0.25 / period, 40.0 / period),
+        };
+        let (lo, hi) = (
+            2.0 * std::f64::consts::PI * low,
+            2.0 * std::f64::consts::PI * high,
+        );
+        let kernel_err = |source| SceneSetupError::Kernel {
+            origin: origin.clone(),
+            source,
+        };
+        let normal = MemoryKernel::normal(&blade, sub_xi.xi_n, lo, hi).map_err(kernel_err)?;
+        let tangential =
+            MemoryKernel::tangential(&blade, sub_xi.xi_t, lo, hi).map_err(kernel_err)?;
+        let errors = [
+            normal.max_relative_error(&|w| blade.normal(w), 200),
+            tangential.max_relative_error(&|w| blade.tangential(w), 200),
+        ];
+        if errors[0].max(errors[1]) > 0.02 {
+            warnings.push(format!(
+                "{origin}: the unsteady fluid's memory kernel fits the blade impedance over \
+                 {low:.3e} to {high:.3e} Hz only to {:.1} % (normal) and {:.1} % (tangential)",
+                100.0 * errors[0],
+                100.0 * errors[1]
+            ));
+        }
+        let trailing = match (fl.trailing_edge, scene.field.kind) {
+            (TrailingEdgeSpec::Start, _) => TrailingEdge::Start,
+            (TrailingEdgeSpec::End, _) => TrailingEdge::End,
+            (
+                TrailingEdgeSpec::Auto,
+                FieldKind::Rotating {
+                    sense: Sense::Cw, ..
+                },
+            ) if scene.boundary.kind != BoundaryKind::Cantilever => TrailingEdge::Start,
+            (TrailingEdgeSpec::Auto, _) => TrailingEdge::End,
+        };
+        Some(UnsteadyFluid {
+            normal,
+            tangential,
+            trailing,
+        })
+    } else {
+        None
+    };
     let program = FieldProgram::from_spec(&scene.field);
     let setup = DynamicsSetup {
         sheet,
@@ -336,6 +421,7 @@ pub fn setup_from_scene(scene: &Scene) -> Result<(DynamicsSetup, Vec<String>), S
         frames_per_period: scene.solver.frames_per_period,
         progress: true,
         mass_per_length,
+        unsteady,
     };
     Ok((setup, warnings))
 }

@@ -19,6 +19,7 @@ use crate::dynamics::rod::RodModel;
 use crate::dynamics::terms::{
     Buoyancy, LongEdgeTension, MagneticTorque, MeniscusLaw, NodalRftDrag, ShortEdgeTension,
 };
+use crate::dynamics::unsteady_fluid::UnsteadyFluid;
 use crate::physics::fluid::rft::RftDrag;
 
 /// The sheet as the dynamics sees it (SI).
@@ -86,6 +87,9 @@ pub struct DynamicsSetup {
     /// Mass per length rho A of the sheet, kg/m, when rod inertia is on (None: Stokes flow
     /// without inertia, the default).
     pub mass_per_length: Option<f64>,
+    /// The water's inertia and memory (`[fluid] model = "unsteady"`): replaces the RFT drag
+    /// (its quasi-steady limit); needs `mass_per_length`.
+    pub unsteady: Option<UnsteadyFluid>,
 }
 
 /// A given start of a run instead of [`DynamicsSetup::initial_shape`] at t = 0: the state a
@@ -126,15 +130,17 @@ impl DynamicsSetup {
     fn build_model_with(&self, nonlocal: bool) -> RodModel {
         let n = self.elements;
         let sh = &self.sheet;
-        let drag: Box<dyn crate::dynamics::terms::NodalForce> = match (&self.nonlocal, nonlocal) {
-            (Some(fluid), true) => Box::new(fluid.drag(sh.length)),
-            _ => Box::new(NodalRftDrag {
-                drag: self.effective_drag(),
-            }),
-        };
         let mut m = RodModel::new(n, sh.length, sh.bending_stiffness(), self.boundary)
-            .with_inertia(self.mass_per_length)
-            .with_force(drag);
+            .with_inertia(self.mass_per_length);
+        match (&self.nonlocal, &self.unsteady, nonlocal) {
+            (_, Some(fluid), _) => m = m.with_unsteady_fluid(fluid.clone()),
+            (Some(fluid), None, true) => m = m.with_force(Box::new(fluid.drag(sh.length))),
+            _ => {
+                m = m.with_force(Box::new(NodalRftDrag {
+                    drag: self.effective_drag(),
+                }))
+            }
+        }
         let h = sh.length / n as f64;
         let field = self.field.clone();
         m = m.with_couple(Box::new(MagneticTorque {

@@ -232,7 +232,8 @@ impl UnsteadyFluid {
                     add(row, v_cols[d], dv);
                     add(row, a_cols[d], -h * m * q.n[c] * q.n[d]);
                 }
-                let dth = h * (-kn_dv * q.u * q.n[c] - ln * q.t[c] + kt_dv * q.w * q.t[c] + lt * q.n[c])
+                let dth = h
+                    * (-kn_dv * q.u * q.n[c] - ln * q.t[c] + kt_dv * q.w * q.t[c] + lt * q.n[c])
                     + h * m
                         * (q.at * q.n[c]
                             + q.an * q.t[c]

@@ -1,7 +1,8 @@
 //! The applied uniform field B(t) = B_s x_hat + r(t) |B_a| (cos a(t), sin a(t)) (DESIGN sec. 2,
 //! seed 3.1.5): actuation field B_a of magnitude |B_a| at angle a(t) (constant, or
 //! a0 + sense * 2 pi f t for a rotating field), steering field B_s along +x, ramp factor
-//! r(t) = min(1, t / t_ramp) (1 without ramp).
+//! r(t) = min(1, t / t_ramp) (1 without ramp). An oscillating field keeps its angle a0 and has
+//! magnitude |B_a| sin(2 pi f t).
 use std::f64::consts::PI;
 
 use crate::scene::{FieldKind, FieldSpec};
@@ -19,14 +20,20 @@ pub struct FieldProgram {
     pub steering: f64,
     /// Ramp-up time, s.
     pub ramp: Option<f64>,
+    /// Oscillating field: angular frequency w (rad/s) of the factor sin(w t) on the actuation
+    /// field, whose direction stays at `angle0`.
+    pub oscillation: Option<f64>,
 }
 
 impl FieldProgram {
     /// The program a scene describes.
     pub fn from_spec(spec: &FieldSpec) -> FieldProgram {
-        let (angle0, angular_velocity) = match spec.kind {
-            FieldKind::Constant { angle } => (angle, 0.0),
-            FieldKind::Rotating { frequency, sense } => (0.0, sense.sign() * 2.0 * PI * frequency),
+        let (angle0, angular_velocity, oscillation) = match spec.kind {
+            FieldKind::Constant { angle } => (angle, 0.0, None),
+            FieldKind::Rotating { frequency, sense } => {
+                (0.0, sense.sign() * 2.0 * PI * frequency, None)
+            }
+            FieldKind::Oscillating { angle, frequency } => (angle, 0.0, Some(2.0 * PI * frequency)),
         };
         FieldProgram {
             magnitude: spec.magnitude,
@@ -34,6 +41,7 @@ impl FieldProgram {
             angular_velocity,
             steering: spec.steering,
             ramp: spec.ramp,
+            oscillation,
         }
     }
 
@@ -45,6 +53,7 @@ impl FieldProgram {
             angular_velocity: 0.0,
             steering: 0.0,
             ramp: None,
+            oscillation: None,
         }
     }
 
@@ -56,6 +65,7 @@ impl FieldProgram {
             angular_velocity: 0.0,
             steering: spec.steering,
             ramp: None,
+            oscillation: None,
         }
     }
 
@@ -71,10 +81,8 @@ impl FieldProgram {
             _ => 1.0,
         };
         let a = self.angle(t);
-        [
-            self.steering + r * self.magnitude * a.cos(),
-            r * self.magnitude * a.sin(),
-        ]
+        let b = r * self.magnitude * self.oscillation.map_or(1.0, |w| (w * t).sin());
+        [self.steering + b * a.cos(), b * a.sin()]
     }
 }
 
@@ -107,6 +115,26 @@ mod tests {
             ..spec
         });
         assert!((cw.b(1.0 / 160.0)[1] + 9e-3).abs() < 1e-15);
+    }
+
+    #[test]
+    fn oscillating_field_keeps_its_direction() {
+        let spec = FieldSpec {
+            kind: FieldKind::Oscillating {
+                angle: PI / 2.0,
+                frequency: 10.0,
+            },
+            magnitude: 2e-3,
+            steering: 0.0,
+            angles: 1,
+            ramp: None,
+        };
+        let f = FieldProgram::from_spec(&spec);
+        // A quarter period: +B0 along z; three quarters: -B0; at t = 0 nothing.
+        let b = f.b(0.025);
+        assert!(b[0].abs() < 1e-18 && (b[1] - 2e-3).abs() < 1e-15);
+        assert!((f.b(0.075)[1] + 2e-3).abs() < 1e-15);
+        assert!(f.b(0.0)[1].abs() < 1e-18);
     }
 
     #[test]

@@ -107,6 +107,20 @@ pub enum FieldKind {
     Constant { angle: f64 },
     /// Rotating at `frequency` Hz in the given sense.
     Rotating { frequency: f64, sense: Sense },
+    /// Fixed direction `angle` (rad from +x towards +z), magnitude B0 sin(2 pi f t).
+    Oscillating { angle: f64, frequency: f64 },
+}
+
+impl FieldKind {
+    /// The field's frequency, Hz (None for a constant field).
+    pub fn frequency(&self) -> Option<f64> {
+        match *self {
+            FieldKind::Constant { .. } => None,
+            FieldKind::Rotating { frequency, .. } | FieldKind::Oscillating { frequency, .. } => {
+                Some(frequency)
+            }
+        }
+    }
 }
 
 /// Rotation sense: ccw turns from +x towards +z.
@@ -185,6 +199,8 @@ pub enum BoundaryKind {
     Free,
     Pinned,
     Clamped,
+    /// Clamped at s = 0 along +x, free at s = L (no frame).
+    Cantilever,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -225,6 +241,11 @@ pub struct FluidSpec {
     /// Nonlocal models: rebuild the resistance when the shape has moved by more than this
     /// fraction of the length (dimensionless; default in `dynamics::scene_setup`).
     pub geometry_tolerance: Option<f64>,
+    /// Unsteady fluid: the end that sheds the fluid momentum.
+    pub trailing_edge: TrailingEdgeSpec,
+    /// Unsteady fluid: the frequency band (Hz) its memory kernel is fitted over (default: from
+    /// the field frequency f, f/4 to 40 f).
+    pub band: Option<(f64, f64)>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -235,6 +256,19 @@ pub enum FluidModel {
     /// Slender-body theory as a line of regularized Stokeslets (`"sbt-regularized"`).
     SbtRegularized,
     Stokeslet,
+    /// The water's inertia: Sader's oscillating-blade load as a memory kernel plus Lighthill's
+    /// reactive load (`"unsteady"`, needs `[sheet] density`).
+    Unsteady,
+}
+
+/// Which end of the sheet sheds the fluid momentum (unsteady fluid).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TrailingEdgeSpec {
+    /// The end the bending wave travels to: s = L for a ccw field, a cantilever, an
+    /// oscillating or constant field; s = 0 for a cw field.
+    Auto,
+    Start,
+    End,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -590,20 +624,38 @@ impl Scene {
         };
 
         let kind = r
-            .choice("field.kind", &[("constant", 0), ("rotating", 1)])?
+            .choice(
+                "field.kind",
+                &[("constant", 0), ("rotating", 1), ("oscillating", 2)],
+            )?
             .ok_or_else(|| r.missing("field.kind"))?;
+        if kind == 2 {
+            if let Some(v) = r.get("field.sense") {
+                return Err(r.bad(
+                    "field.sense",
+                    v,
+                    "an oscillating field keeps its direction (`field.angle`) and has no sense \
+                     of rotation; remove the key, or use kind = \"rotating\"",
+                ));
+            }
+        }
         let sense = r
             .choice("field.sense", &[("ccw", Sense::Ccw), ("cw", Sense::Cw)])?
             .unwrap_or(Sense::Ccw);
-        let field_kind = if kind == 0 {
-            FieldKind::Constant {
+        let field_kind = match kind {
+            0 => FieldKind::Constant {
                 angle: r.quantity("field.angle", D::Angle, Any)?.unwrap_or(0.0),
-            }
-        } else {
-            FieldKind::Rotating {
+            },
+            1 => FieldKind::Rotating {
                 frequency: r.required("field.frequency", D::Frequency, Positive)?,
                 sense,
-            }
+            },
+            _ => FieldKind::Oscillating {
+                angle: r
+                    .quantity("field.angle", D::Angle, Any)?
+                    .unwrap_or(std::f64::consts::FRAC_PI_2),
+                frequency: r.required("field.frequency", D::Frequency, Positive)?,
+            },
         };
         let default_angles = if kind == 0 { 1 } else { 10 };
         let field = FieldSpec {
@@ -656,9 +708,27 @@ impl Scene {
                     ("free", BoundaryKind::Free),
                     ("pinned", BoundaryKind::Pinned),
                     ("clamped", BoundaryKind::Clamped),
+                    ("cantilever", BoundaryKind::Cantilever),
                 ],
             )?
             .unwrap_or(BoundaryKind::Free);
+        if bkind == BoundaryKind::Cantilever {
+            for key in [
+                "boundary.frame_span",
+                "boundary.frame",
+                "boundary.frame_length",
+                "boundary.frame_radius",
+            ] {
+                if let Some(v) = r.get(key) {
+                    return Err(r.bad(
+                        key,
+                        v,
+                        "a cantilever is clamped at s = 0 and free at s = L: it has no frame; \
+                         remove the key, or use kind = \"clamped\" for a sheet on a frame",
+                    ));
+                }
+            }
+        }
         let frame_span = r.quantity("boundary.frame_span", D::Length, Positive)?;
         if let Some(span) = frame_span {
             if span > sheet.length * (1.0 + 1e-12) {
@@ -726,6 +796,7 @@ impl Scene {
                         ("sbt", FluidModel::Sbt),
                         ("sbt-regularized", FluidModel::SbtRegularized),
                         ("stokeslet", FluidModel::Stokeslet),
+                        ("unsteady", FluidModel::Unsteady),
                     ],
                 )?
                 .unwrap_or(FluidModel::None),
@@ -747,6 +818,43 @@ impl Scene {
                 D::Dimensionless,
                 Bound::NonNegative,
             )?,
+            trailing_edge: r
+                .choice(
+                    "fluid.trailing_edge",
+                    &[
+                        ("auto", TrailingEdgeSpec::Auto),
+                        ("start", TrailingEdgeSpec::Start),
+                        ("end", TrailingEdgeSpec::End),
+                    ],
+                )?
+                .unwrap_or(TrailingEdgeSpec::Auto),
+            band: match r.get("fluid.band") {
+                None => None,
+                Some(v) => {
+                    let pair = v
+                        .as_array()
+                        .filter(|a| a.len() == 2)
+                        .ok_or_else(|| r.wrong("fluid.band", "[low, high] frequencies"))?;
+                    let mut f = [0.0; 2];
+                    for (i, item) in pair.iter().enumerate() {
+                        f[i] = match item {
+                            toml::Value::String(text) => units::parse_quantity(text, D::Frequency)
+                                .map_err(|source| SceneError::BadUnit {
+                                    file: file.to_string(),
+                                    key: "fluid.band".into(),
+                                    source,
+                                })?,
+                            toml::Value::Float(x) => *x,
+                            toml::Value::Integer(k) => *k as f64,
+                            _ => return Err(r.wrong("fluid.band", "[low, high] frequencies")),
+                        };
+                    }
+                    if !(f[0] > 0.0 && f[1] > f[0] && f[1].is_finite()) {
+                        return Err(r.bad("fluid.band", v, "needs 0 < low < high"));
+                    }
+                    Some((f[0], f[1]))
+                }
+            },
         };
         if let (Some(spacing), Some(mesh)) = (fluid.grid_spacing, &fluid.mesh) {
             return Err(r.bad(
@@ -823,10 +931,13 @@ impl Scene {
                 unused.extend(["boundary.frame_length", "boundary.frame_radius"]);
             }
         }
-        if kind == 0 {
-            unused.extend(["field.frequency", "field.sense"]);
-        } else {
-            unused.push("field.angle");
+        match kind {
+            0 => unused.extend(["field.frequency", "field.sense"]),
+            1 => unused.push("field.angle"),
+            _ => {}
+        }
+        if fluid.model != FluidModel::Unsteady {
+            unused.extend(["fluid.trailing_edge", "fluid.band"]);
         }
         if profile == 1 {
             unused.push("magnetization.wavelength");
@@ -855,7 +966,7 @@ impl Scene {
         if matches!(fluid.model, FluidModel::Rft) {
             unused.push("fluid.geometry_tolerance");
         }
-        if !solver.inertia {
+        if !solver.inertia && fluid.model != FluidModel::Unsteady {
             unused.push("sheet.density");
         }
         let ignored_keys = unused
@@ -936,6 +1047,8 @@ impl Scene {
             FieldKind::Constant { angle } => json!({"kind": "constant", "angle_rad": angle}),
             FieldKind::Rotating { frequency, sense } => json!({"kind": "rotating",
                 "frequency_hz": frequency, "sense": if sense == Sense::Ccw {"ccw"} else {"cw"}}),
+            FieldKind::Oscillating { angle, frequency } => json!({"kind": "oscillating",
+                "angle_rad": angle, "frequency_hz": frequency}),
         };
         let e = &self.environment;
         let b = &self.boundary;
@@ -964,7 +1077,9 @@ impl Scene {
                       "drag_tangential_pa_s": f.drag_tangential, "effective_radius_m": f.effective_radius,
                       "grid": f.grid.map(|(a, b)| vec![a, b]),
                       "grid_spacing": f.grid_spacing.map(GridSpacing::name), "mesh": f.mesh.as_ref().map(|p| p.display().to_string()),
-                      "blob_m": f.blob, "geometry_tolerance": f.geometry_tolerance},
+                      "blob_m": f.blob, "geometry_tolerance": f.geometry_tolerance,
+                      "trailing_edge": format!("{:?}", f.trailing_edge).to_lowercase(),
+                      "band_hz": f.band.map(|(a, b)| vec![a, b])},
             "solver": {"elements": v.elements, "rtol": v.rtol, "atol": v.atol, "periods": v.periods,
                        "frames_per_period": v.frames_per_period,
                        "statics_method": match v.statics_method { StaticsMethod::Newton => "newton", StaticsMethod::SeedRelaxation => "seed-relaxation" },
@@ -982,6 +1097,7 @@ impl Scene {
         let (start, sign) = match self.field.kind {
             FieldKind::Constant { angle } => (angle, 1.0),
             FieldKind::Rotating { sense, .. } => (0.0, sense.sign()),
+            FieldKind::Oscillating { angle, .. } => (angle, 1.0),
         };
         (0..n)
             .map(|k| start + sign * 2.0 * std::f64::consts::PI * k as f64 / n as f64)

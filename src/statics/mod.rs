@@ -156,6 +156,12 @@ impl<'a> StaticsProblem<'a> {
                 "small-deflection statics of a frame needs frame_span = length".into(),
             ));
         }
+        if scene.boundary.kind == BoundaryKind::Cantilever && !scene.solver.large_deflection {
+            return Err(StaticsError::Unsupported(
+                "small-deflection statics of a cantilever: set [solver] large_deflection = true"
+                    .into(),
+            ));
+        }
         let meniscus = meniscus_of(scene);
         Ok(StaticsProblem {
             scene,
@@ -174,6 +180,9 @@ impl<'a> StaticsProblem<'a> {
             BoundaryKind::Free => Support::Free(self.scene.boundary.orientation),
             BoundaryKind::Pinned => Support::Pinned,
             BoundaryKind::Clamped => Support::Clamped,
+            BoundaryKind::Cantilever => {
+                unreachable!("StaticsProblem::new refuses small-deflection cantilevers")
+            }
         };
         SmallDeflection {
             mesh: self.mesh.clone(),
@@ -207,6 +216,13 @@ impl<'a> StaticsProblem<'a> {
                     x: span,
                     z: 0.0,
                     angle: 0.0,
+                },
+            ),
+            BoundaryKind::Cantilever => (
+                StartSupport::Clamped,
+                EndSupport::Free {
+                    force: [0.0; 2],
+                    moment: 0.0,
                 },
             ),
         };

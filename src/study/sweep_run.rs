@@ -19,7 +19,7 @@ use rayon::prelude::*;
 use crate::dynamics::scene_setup::setup_from_scene;
 use crate::dynamics::summary::summarize_run;
 use crate::error_chain;
-use crate::scene::{FieldKind, Scene};
+use crate::scene::Scene;
 use crate::study::sweep_spec::SweepPoint;
 
 /// The result of one point (the rows of the sweep's points table).
@@ -68,10 +68,7 @@ pub fn run_point(
         swim_speed_m_s: None,
         thrust_n: None,
         error: None,
-        frequency_hz: match scene.field.kind {
-            FieldKind::Rotating { frequency, .. } => Some(frequency),
-            FieldKind::Constant { .. } => None,
-        },
+        frequency_hz: scene.field.kind.frequency(),
         viscosity_m2_s: scene.environment.viscosity,
         dynamic_viscosity_pa_s: scene.environment.dynamic_viscosity(),
         periodic_from_period: None,

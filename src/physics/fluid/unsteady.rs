@@ -339,9 +339,11 @@ pub fn nonnegative_least_squares(a: &[f64], b: &[f64], m: usize, n: usize) -> Ve
             }
             r[u] = col(ju).zip(b.iter()).map(|(x, y)| x * y).sum();
         }
-        let z = g.clone().lu().solve(&r).unwrap_or_else(|| {
-            nalgebra::DVector::zeros(p)
-        });
+        let z = g
+            .clone()
+            .lu()
+            .solve(&r)
+            .unwrap_or_else(|| nalgebra::DVector::zeros(p));
         let mut out = vec![0.0; n];
         for (u, &j) in idx.iter().enumerate() {
             out[j] = z[u];
@@ -502,7 +504,10 @@ mod tests {
         let en = kn.max_relative_error(&|w| blade.normal(w), 400);
         let kt = MemoryKernel::tangential(&blade, 2e-3, lo, hi).unwrap();
         let et = kt.max_relative_error(&|w| blade.tangential(w), 400);
-        assert!(en < 0.01 && et < 0.01, "normal {en:.2e}, tangential {et:.2e}");
+        assert!(
+            en < 0.01 && et < 0.01,
+            "normal {en:.2e}, tangential {et:.2e}"
+        );
         // Passive, and the slow limit is the quasi-steady drag.
         assert!(kn.weights.iter().all(|&a| a >= 0.0));
         assert!((kn.impedance(1e-9).re - 3e-3).abs() < 1e-9);
