@@ -49,6 +49,9 @@ enum Command {
     Convergence(cli::convergence::Args),
     /// A grid of runs over dotted scene keys, in parallel: HDF5 points table, CSV, figures.
     Sweep(cli::sweep::Args),
+    /// Frequency response of a sheet in an oscillating field: tip amplitude and phase per
+    /// frequency, fitted resonance frequency and quality factor.
+    Response(cli::response::Args),
     /// Join the shard results of one sweep (`sweep --shard i/n`) into one result.
     Merge(cli::merge::Args),
 }
@@ -77,6 +80,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         None => cli::run::run(cli::run::Args::default()),
         Some(Command::Run(a)) => cli::run::run(a),
+        Some(Command::Response(a)) => cli::response::run(a),
         Some(Command::Info) => cli::info::run(),
         Some(Command::Statics(a)) => cli::statics::run(a),
         Some(Command::Table1(a)) => cli::table1::run(a),

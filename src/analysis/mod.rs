@@ -3,5 +3,6 @@
 //! modulus from a force-displacement record, Eq. S5).
 pub mod modulus;
 pub mod regime;
+pub mod response;
 pub mod swim;
 pub mod twc;

@@ -9,6 +9,7 @@ pub mod merge;
 pub mod mesh;
 pub mod modulus;
 pub mod plot;
+pub mod response;
 pub mod run;
 pub mod statics;
 pub mod sweep;

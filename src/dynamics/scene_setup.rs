@@ -360,7 +360,7 @@ pub fn setup_from_scene(scene: &Scene) -> Result<(DynamicsSetup, Vec<String>), S
         };
         let (low, high) = match fl.band {
             Some((a, b)) => (a, b),
-            None => (0.25 / period, 40.0 / period),
+            None => (0.5 / period, 40.0 / period),
         };
         let (lo, hi) = (
             2.0 * std::f64::consts::PI * low,

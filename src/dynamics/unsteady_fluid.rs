@@ -151,6 +151,7 @@ impl UnsteadyFluid {
     }
 
     /// Adds the loads to (fx, fz) and writes the memory-state rows of r.
+    #[allow(clippy::too_many_arguments)]
     pub fn residual(
         &self,
         l: &Layout,

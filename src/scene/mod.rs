@@ -244,7 +244,7 @@ pub struct FluidSpec {
     /// Unsteady fluid: the end that sheds the fluid momentum.
     pub trailing_edge: TrailingEdgeSpec,
     /// Unsteady fluid: the frequency band (Hz) its memory kernel is fitted over (default: from
-    /// the field frequency f, f/4 to 40 f).
+    /// the field frequency f, f/2 to 40 f).
     pub band: Option<(f64, f64)>,
 }
 

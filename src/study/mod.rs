@@ -1,6 +1,7 @@
 //! Studies on top of the dynamics: parameter sweeps over any scene keys
 //! ([`sweep_spec`] the file and its points, [`sweep_run`] running them in parallel,
 //! [`sweep_result`] the HDF5/CSV table and shard merging, [`sweep_plot`] the figures).
+pub mod response;
 pub mod sweep_plot;
 pub mod sweep_result;
 pub mod sweep_run;

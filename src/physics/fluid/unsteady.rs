@@ -46,13 +46,20 @@
 //!   p_k' = -lambda_k (p_k + a_k v),      load = -(c_0 v + m_inf v' + sum_k (p_k + a_k v)).
 //! ```
 //!
-//! The poles lambda_k are fixed, log-spaced over the band [w_lo, w_hi] the run needs (two per
-//! decade, one decade beyond each end); the weights a_k are the non-negative least-squares fit
+//! The poles lambda_k are fixed, log-spaced over the band [w_lo, w_hi] the run needs (three per
+//! decade, from w_lo/10 to 10 w_hi); the weights a_k are the non-negative least-squares fit
 //! (Lawson-Hanson) of Z - c_0 - i w m_inf, relative to |Z|, on log-spaced frequencies in the band.
 //! Non-negative weights make every element passive: the kernel dissipates energy for any motion,
 //! so it cannot destabilize the rod. [`MemoryKernel::max_relative_error`] reports the fit error
 //! over the band. Above the band the kernel's damping saturates at c_0 + sum a_k (Z's grows like
 //! sqrt(w)), which damps the rod's high bending modes in a physically sound direction.
+//!
+//! The poles below the band are what carry the damping at its low end (a Maxwell element damps
+//! only above its rate). They also make the fluid remember: a start from rest leaves transients
+//! that decay at the slowest rate, w_lo/10, as the real liquid's memory of an impulsive start
+//! decays slowly (the Basset force). With the default band [f/2, 40 f] that is 20/(2 pi), about
+//! 3 drive periods, so a periodic state needs some 20 periods. (Poles only from w_lo/2 up were
+//! tried: the fit error at the drive frequency rose from 2e-4 to 2.5e-2.)
 use std::f64::consts::PI;
 
 use nalgebra::Complex;
@@ -203,9 +210,10 @@ impl MemoryKernel {
         if !(drag >= 0.0 && drag.is_finite()) {
             return Err(KernelError::BadDrag(drag));
         }
-        // Poles: two per decade from low/10 to 10 high.
+        // Poles: three per decade from low/10 to 10 high (the poles below the band carry the
+        // damping at its low end; see the module doc for the transients they bring).
         let (lo, hi) = ((low / 10.0).log10(), (high * 10.0).log10());
-        let poles = (((hi - lo) * 2.0).ceil() as usize).max(2);
+        let poles = (((hi - lo) * 3.0).ceil() as usize).max(2);
         let rates: Vec<f64> = (0..=poles)
             .map(|k| 10f64.powf(lo + (hi - lo) * k as f64 / poles as f64))
             .collect();

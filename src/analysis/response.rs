@@ -1,0 +1,216 @@
+//! Frequency response of a driven sheet: the harmonic of the tip motion at the drive frequency,
+//! and the resonance frequency and quality factor fitted to an amplitude curve.
+//!
+//! # Harmonic of one period
+//! For N samples z_i = z(t_i) evenly spaced over one period T = 2 pi / w (t_i = t_0 + i T / N,
+//! the end point excluded), the least-squares fit z ~ c + a cos(w t) + b sin(w t) is the discrete
+//! Fourier coefficient a = (2/N) sum z_i cos(w t_i), b = (2/N) sum z_i sin(w t_i) (exact for
+//! N >= 3 by the orthogonality of the sampled harmonics). Written z = A sin(w t + phi) against
+//! the field's B0 sin(w t): A = sqrt(a^2 + b^2), phi = atan2(a, b) (phase lead of the tip on the
+//! field; -pi/2 at a lightly damped resonance, where the tip lags by a quarter period).
+//!
+//! # Resonance fit
+//! The amplitudes A(f_k) are fitted, in log A, by the response of a damped harmonic oscillator
+//!
+//! ```text
+//!   A(f) = A_0 / sqrt((1 - (f/f_0)^2)^2 + (f / (f_0 Q))^2)
+//! ```
+//!
+//! (Levenberg-Marquardt on ln A_0, ln f_0, ln Q; started from the largest sample). f_0 is then
+//! the undamped natural frequency of the equivalent oscillator and Q its quality factor. With a
+//! frequency-dependent fluid load (Sader's) the curve is not exactly of this form; the fit is the
+//! usual experimental reading of a resonance peak, and its residual is reported.
+#![allow(clippy::needless_range_loop)] // index loops mirror the normal equations
+use std::f64::consts::PI;
+
+/// The drive-frequency harmonic of one period of samples.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Harmonic {
+    /// A, same unit as the samples.
+    pub amplitude: f64,
+    /// phi in (-pi, pi], rad: z = A sin(w t + phi).
+    pub phase: f64,
+    /// The mean c.
+    pub mean: f64,
+}
+
+/// The harmonic of `z` sampled at `times` (one period `period`, evenly spaced, end excluded).
+pub fn harmonic(times: &[f64], z: &[f64], period: f64) -> Option<Harmonic> {
+    let n = times.len();
+    if n < 3 || z.len() != n || period.is_nan() || period <= 0.0 {
+        return None;
+    }
+    let w = 2.0 * PI / period;
+    let (mut a, mut b, mut c) = (0.0, 0.0, 0.0);
+    for (&t, &v) in times.iter().zip(z) {
+        let (s, co) = (w * t).sin_cos();
+        a += v * co;
+        b += v * s;
+        c += v;
+    }
+    let scale = 2.0 / n as f64;
+    let (a, b) = (a * scale, b * scale);
+    Some(Harmonic {
+        amplitude: a.hypot(b),
+        phase: a.atan2(b),
+        mean: c / n as f64,
+    })
+}
+
+/// A fitted resonance.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Resonance {
+    /// f_0, Hz.
+    pub frequency: f64,
+    pub quality_factor: f64,
+    /// A_0 (the static-limit amplitude of the oscillator).
+    pub static_amplitude: f64,
+    /// Root-mean-square residual of ln A.
+    pub rms_log_residual: f64,
+}
+
+fn oscillator(p: [f64; 3], f: f64) -> f64 {
+    let (a0, f0, q) = (p[0].exp(), p[1].exp(), p[2].exp());
+    let r = f / f0;
+    a0 / ((1.0 - r * r).powi(2) + (r / q).powi(2)).sqrt()
+}
+
+/// Fits [`oscillator`] to (f, A); needs at least 4 points with a maximum inside the range.
+pub fn fit_resonance(frequencies: &[f64], amplitudes: &[f64]) -> Option<Resonance> {
+    let n = frequencies.len();
+    if n < 4 || amplitudes.len() != n || amplitudes.iter().any(|&a| !(a > 0.0 && a.is_finite())) {
+        return None;
+    }
+    let imax = (0..n).max_by(|&i, &j| amplitudes[i].total_cmp(&amplitudes[j]))?;
+    let cost = |p: [f64; 3]| -> f64 {
+        (0..n)
+            .map(|i| (oscillator(p, frequencies[i]).ln() - amplitudes[i].ln()).powi(2))
+            .sum()
+    };
+    // Start: resonance at the peak sample, Q = 2, A_0 from the peak amplitude ~ A_0 Q.
+    let mut p = [
+        (amplitudes[imax] / 2.0).ln(),
+        frequencies[imax].ln(),
+        2f64.ln(),
+    ];
+    let mut c = cost(p);
+    let mut lambda = 1e-3;
+    for _ in 0..200 {
+        // Residuals and their Jacobian by central differences (three parameters).
+        let r: Vec<f64> = (0..n)
+            .map(|i| oscillator(p, frequencies[i]).ln() - amplitudes[i].ln())
+            .collect();
+        let mut jac = vec![[0.0; 3]; n];
+        for k in 0..3 {
+            let h = 1e-6;
+            let (mut pp, mut pm) = (p, p);
+            pp[k] += h;
+            pm[k] -= h;
+            for i in 0..n {
+                jac[i][k] = (oscillator(pp, frequencies[i]).ln()
+                    - oscillator(pm, frequencies[i]).ln())
+                    / (2.0 * h);
+            }
+        }
+        let mut jtj = [[0.0; 3]; 3];
+        let mut jtr = [0.0; 3];
+        for i in 0..n {
+            for a in 0..3 {
+                jtr[a] += jac[i][a] * r[i];
+                for b in 0..3 {
+                    jtj[a][b] += jac[i][a] * jac[i][b];
+                }
+            }
+        }
+        let mut improved = false;
+        for _ in 0..20 {
+            let mut m = jtj;
+            for a in 0..3 {
+                m[a][a] *= 1.0 + lambda;
+            }
+            let Some(step) = solve3(m, jtr) else {
+                lambda *= 10.0;
+                continue;
+            };
+            let trial = [p[0] - step[0], p[1] - step[1], p[2] - step[2]];
+            let ct = cost(trial);
+            if ct < c {
+                let rel = (c - ct) / c.max(1e-300);
+                p = trial;
+                c = ct;
+                lambda = (lambda / 10.0).max(1e-12);
+                improved = rel > 1e-14;
+                break;
+            }
+            lambda *= 10.0;
+        }
+        if !improved {
+            break;
+        }
+    }
+    let resonance = Resonance {
+        frequency: p[1].exp(),
+        quality_factor: p[2].exp(),
+        static_amplitude: p[0].exp(),
+        rms_log_residual: (c / n as f64).sqrt(),
+    };
+    resonance
+        .frequency
+        .is_finite()
+        .then_some(resonance)
+        .filter(|r| r.quality_factor.is_finite())
+}
+
+fn solve3(m: [[f64; 3]; 3], b: [f64; 3]) -> Option<[f64; 3]> {
+    let det = |m: [[f64; 3]; 3]| {
+        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
+    };
+    let d = det(m);
+    if d.abs() < 1e-300 || !d.is_finite() {
+        return None;
+    }
+    let mut x = [0.0; 3];
+    for k in 0..3 {
+        let mut mk = m;
+        for i in 0..3 {
+            mk[i][k] = b[i];
+        }
+        x[k] = det(mk) / d;
+    }
+    Some(x)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn harmonic_recovers_amplitude_and_phase() {
+        let period = 0.01;
+        let w = 2.0 * PI / period;
+        let times: Vec<f64> = (0..20).map(|i| 0.3 + i as f64 * period / 20.0).collect();
+        let z: Vec<f64> = times
+            .iter()
+            .map(|&t| 0.5 + 2e-6 * (w * t - 1.2).sin() + 1e-7 * (2.0 * w * t).cos())
+            .collect();
+        let h = harmonic(&times, &z, period).unwrap();
+        assert!((h.amplitude - 2e-6).abs() < 1e-18);
+        assert!((h.phase + 1.2).abs() < 1e-12);
+        assert!((h.mean - 0.5).abs() < 1e-15);
+    }
+
+    #[test]
+    fn resonance_fit_recovers_an_exact_oscillator() {
+        let truth = [(3e-6f64).ln(), 90f64.ln(), 4f64.ln()];
+        let f: Vec<f64> = (0..9).map(|i| 50.0 + 10.0 * i as f64).collect();
+        let a: Vec<f64> = f.iter().map(|&f| oscillator(truth, f)).collect();
+        let r = fit_resonance(&f, &a).unwrap();
+        assert!((r.frequency / 90.0 - 1.0).abs() < 1e-8, "{r:?}");
+        assert!((r.quality_factor / 4.0 - 1.0).abs() < 1e-8, "{r:?}");
+        assert!(r.rms_log_residual < 1e-9);
+        // Too few points: no fit.
+        assert!(fit_resonance(&f[..3], &a[..3]).is_none());
+    }
+}

@@ -1,0 +1,228 @@
+//! `magsheet response SCENE --frequencies F1,F2,... [--json] [--png F.png]`: the frequency
+//! response of a sheet driven by an oscillating field (a cantilever, typically): per frequency
+//! the tip amplitude and phase against the field at the periodic state, and the fitted resonance
+//! frequency and quality factor ([`magsheet::study::response`]).
+use std::path::PathBuf;
+
+use plotters::prelude::*;
+use serde_json::json;
+
+use super::CliResult;
+use magsheet::io::interrupt;
+use magsheet::scene::Scene;
+use magsheet::study::response::{frequency_response, Response};
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Scene file (TOML) with `[field] kind = "oscillating"`.
+    pub scene: PathBuf,
+    /// Drive frequencies: a list "50,70,90" (Hz, or with units "50 Hz,0.1 kHz") or a range
+    /// "LOW:HIGH:COUNT" (evenly spaced, Hz).
+    #[arg(long, allow_hyphen_values = true)]
+    pub frequencies: String,
+    /// Field periods per frequency (default: the scene's `[solver] periods`, at least 2).
+    #[arg(long)]
+    pub periods: Option<f64>,
+    /// Runs at a time (default: the number of cores).
+    #[arg(long)]
+    pub jobs: Option<usize>,
+    /// Write the amplitude and phase against frequency as a PNG.
+    #[arg(long)]
+    pub png: Option<PathBuf>,
+    /// Overwrite an existing --png file.
+    #[arg(long)]
+    pub force: bool,
+    /// Print machine-readable JSON on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Parses "a,b,c" (each a frequency, units allowed) or "low:high:count".
+pub fn parse_frequencies(text: &str) -> Result<Vec<f64>, String> {
+    use magsheet::scene::{parse_quantity, Dimension};
+    let bad = |why: String| format!("--frequencies {text:?}: {why}");
+    let value = |s: &str| -> Result<f64, String> {
+        let s = s.trim();
+        let v = match s.parse::<f64>() {
+            Ok(v) => v,
+            Err(_) => parse_quantity(s, Dimension::Frequency).map_err(|e| bad(e.to_string()))?,
+        };
+        if v > 0.0 && v.is_finite() {
+            Ok(v)
+        } else {
+            Err(bad(format!("{s} is not a positive frequency")))
+        }
+    };
+    if text.contains(':') {
+        let parts: Vec<&str> = text.split(':').collect();
+        if parts.len() != 3 {
+            return Err(bad("a range is LOW:HIGH:COUNT".into()));
+        }
+        let (lo, hi) = (value(parts[0])?, value(parts[1])?);
+        let n: usize = parts[2]
+            .trim()
+            .parse()
+            .map_err(|_| bad(format!("COUNT {:?} is not a whole number", parts[2])))?;
+        if n < 2 || hi <= lo {
+            return Err(bad("a range needs LOW < HIGH and COUNT >= 2".into()));
+        }
+        Ok((0..n)
+            .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
+            .collect())
+    } else {
+        let f: Vec<f64> = text.split(',').map(value).collect::<Result<_, _>>()?;
+        if f.is_empty() {
+            return Err(bad("no frequency given".into()));
+        }
+        Ok(f)
+    }
+}
+
+pub fn run(args: Args) -> CliResult {
+    interrupt::install();
+    let scene = Scene::from_file(&args.scene)?;
+    let frequencies = parse_frequencies(&args.frequencies)?;
+    if let Some(png) = &args.png {
+        if png.exists() && !args.force {
+            return Err(format!("{} exists (use --force to overwrite)", png.display()).into());
+        }
+    }
+    let periods = args.periods.unwrap_or(scene.solver.periods.max(2.0));
+    let jobs = args
+        .jobs
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    if jobs == 0 {
+        return Err("--jobs must be at least 1".into());
+    }
+    eprintln!(
+        "response: {} frequencies x {periods} periods, {jobs} at a time",
+        frequencies.len()
+    );
+    let response = frequency_response(&scene, &frequencies, periods, jobs, &interrupt::requested)?;
+    for w in &response.warnings {
+        eprintln!("warning: {w}");
+    }
+    if let Some(png) = &args.png {
+        plot_response(png, &scene.origin, &response)?;
+        eprintln!("figure written to {}", png.display());
+    }
+    let p = &response.points;
+    if args.json {
+        let out = json!({
+            "scene": scene.origin,
+            "frequencies_Hz": p.iter().map(|p| p.frequency).collect::<Vec<_>>(),
+            "tip_amplitude_m": p.iter().map(|p| p.tip.amplitude).collect::<Vec<_>>(),
+            "tip_phase_rad": p.iter().map(|p| p.tip.phase).collect::<Vec<_>>(),
+            "periodic_change": p.iter().map(|p| p.periodic_change).collect::<Vec<_>>(),
+            "wall_s": p.iter().map(|p| p.wall_s).collect::<Vec<_>>(),
+            "steps": p.iter().map(|p| p.steps).collect::<Vec<_>>(),
+            "resonance_Hz": response.resonance.map(|r| r.frequency),
+            "quality_factor": response.resonance.map(|r| r.quality_factor),
+            "fit_rms_log_residual": response.resonance.map(|r| r.rms_log_residual),
+            "warnings": response.warnings,
+        });
+        println!("{}", serde_json::to_string_pretty(&out)?);
+    } else {
+        println!("scene: {}", scene.origin);
+        println!(
+            "{:>12}  {:>14}  {:>10}  {:>10}",
+            "f (Hz)", "tip amp (um)", "phase (deg)", "wall (s)"
+        );
+        for q in p {
+            println!(
+                "{:>12.4}  {:>14.6}  {:>10.2}  {:>10.2}",
+                q.frequency,
+                q.tip.amplitude * 1e6,
+                q.tip.phase.to_degrees(),
+                q.wall_s
+            );
+        }
+        match response.resonance {
+            Some(r) => println!(
+                "resonance          f0 = {:.4} Hz, Q = {:.3} (damped-oscillator fit, rms log residual {:.1e})",
+                r.frequency, r.quality_factor, r.rms_log_residual
+            ),
+            None => println!("resonance          not fitted (needs at least 4 frequencies)"),
+        }
+    }
+    Ok(())
+}
+
+/// Amplitude (um) and phase (deg) against frequency, two panels.
+fn plot_response(path: &std::path::Path, title: &str, r: &Response) -> CliResult {
+    let f: Vec<f64> = r.points.iter().map(|p| p.frequency).collect();
+    let amp: Vec<f64> = r.points.iter().map(|p| p.tip.amplitude * 1e6).collect();
+    let ph: Vec<f64> = r.points.iter().map(|p| p.tip.phase.to_degrees()).collect();
+    let (lo, hi) = f
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(l, h), &x| (l.min(x), h.max(x)));
+    let pad = 0.03 * (hi - lo).max(hi * 1e-3);
+    let amax = amp.iter().cloned().fold(0.0, f64::max) * 1.1;
+    let root = BitMapBackend::new(path, (900, 700)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let root = root.titled(&format!("frequency response: {title}"), ("sans-serif", 20))?;
+    let (top, bottom) = root.split_vertically(340);
+    let mut a = ChartBuilder::on(&top)
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(70)
+        .build_cartesian_2d(lo - pad..hi + pad, 0.0..amax)?;
+    a.configure_mesh()
+        .x_desc("drive frequency (Hz)")
+        .y_desc("tip amplitude (um)")
+        .draw()?;
+    a.draw_series(LineSeries::new(
+        f.iter().cloned().zip(amp.iter().cloned()),
+        &BLUE,
+    ))?
+    .label("simulated")
+    .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE));
+    a.draw_series(
+        f.iter()
+            .zip(&amp)
+            .map(|(&x, &y)| Circle::new((x, y), 3, BLUE.filled())),
+    )?;
+    if let Some(res) = r.resonance {
+        let n = 200;
+        let curve: Vec<(f64, f64)> = (0..=n)
+            .map(|i| {
+                let x = lo + (hi - lo) * i as f64 / n as f64;
+                let q = x / res.frequency;
+                let y = res.static_amplitude
+                    / ((1.0 - q * q).powi(2) + (q / res.quality_factor).powi(2)).sqrt();
+                (x, y * 1e6)
+            })
+            .collect();
+        a.draw_series(LineSeries::new(curve, RED.stroke_width(1)))?
+            .label(format!(
+                "oscillator fit: f0 = {:.2} Hz, Q = {:.2}",
+                res.frequency, res.quality_factor
+            ))
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
+    }
+    a.configure_series_labels()
+        .border_style(BLACK)
+        .background_style(WHITE.mix(0.8))
+        .draw()?;
+    let mut b = ChartBuilder::on(&bottom)
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(70)
+        .build_cartesian_2d(lo - pad..hi + pad, -180.0..180.0)?;
+    b.configure_mesh()
+        .x_desc("drive frequency (Hz)")
+        .y_desc("tip phase vs field (deg)")
+        .y_labels(9)
+        .draw()?;
+    b.draw_series(LineSeries::new(
+        f.iter().cloned().zip(ph.iter().cloned()),
+        &BLUE,
+    ))?;
+    b.draw_series(
+        f.iter()
+            .zip(&ph)
+            .map(|(&x, &y)| Circle::new((x, y), 3, BLUE.filled())),
+    )?;
+    root.present()?;
+    Ok(())
+}
