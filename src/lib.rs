@@ -9,6 +9,7 @@ pub mod analysis;
 pub mod dynamics;
 pub mod io;
 pub mod mesh;
+pub mod names;
 pub mod physics;
 pub mod scene;
 pub mod statics;

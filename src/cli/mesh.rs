@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use super::CliResult;
 use magsheet::mesh::{gmsh, GridSpacing, SurfaceMesh};
+use magsheet::names::Named;
 
 /// Arguments of `magsheet mesh`.
 #[derive(clap::Args, Debug)]

@@ -22,6 +22,7 @@ use std::time::Instant;
 use crate::dynamics::integrate::{DynamicsError, FrameRecord};
 use crate::dynamics::scene_setup::{setup_from_scene, SceneSetupError};
 use crate::dynamics::summary::summarize_run;
+use crate::names::Named;
 use crate::scene::{Scene, SceneError};
 
 /// One run of the study.
@@ -200,7 +201,7 @@ pub fn study(
         });
     }
     Ok(ConvergenceStudy {
-        fluid: format!("{:?}", scene.fluid.model).to_lowercase(),
+        fluid: scene.fluid.model.name().to_string(),
         quantity: if reference.framed {
             "thrust_x"
         } else {

@@ -39,6 +39,7 @@ use crate::dynamics::nonlocal_drag::NonlocalFluid;
 use crate::dynamics::setup::{DynamicsSetup, Medium, SheetParams};
 use crate::dynamics::terms::MeniscusLaw;
 use crate::mesh::{gmsh, SurfaceMesh};
+use crate::names::Named;
 use crate::physics::field::FieldProgram;
 use crate::physics::fluid::rft::{RftDrag, RftError};
 use crate::physics::fluid::sbt::{RegularizedSlenderBody, SlenderBody};
@@ -131,7 +132,7 @@ pub fn setup_from_scene(scene: &Scene) -> Result<(DynamicsSetup, Vec<String>), S
         other => {
             return Err(SceneSetupError::FluidModel {
                 origin,
-                model: format!("{other:?}").to_lowercase(),
+                model: other.name().to_string(),
             })
         }
     }

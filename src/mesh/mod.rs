@@ -79,15 +79,12 @@ impl GridSpacing {
             }
         }
     }
-
-    /// The scene/CLI spelling: "uniform" or "cosine".
-    pub fn name(self) -> &'static str {
-        match self {
-            GridSpacing::Uniform => "uniform",
-            GridSpacing::Cosine => "cosine",
-        }
-    }
 }
+
+crate::named_enum!(GridSpacing {
+    Uniform => "uniform",
+    Cosine => "cosine",
+});
 
 impl SurfaceMesh {
     /// The flat rectangle `[0, length] x [-width/2, width/2]` in z = 0 with

@@ -19,6 +19,7 @@ use std::path::{Path, PathBuf};
 use serde_json::json;
 
 use crate::mesh::GridSpacing;
+use crate::names::Named;
 use toml::{Table, Value};
 
 pub use units::{parse_quantity, Dimension, UnitError};
@@ -116,6 +117,11 @@ pub enum Sense {
     Cw,
 }
 
+crate::named_enum!(Sense {
+    Ccw => "ccw",
+    Cw => "cw",
+});
+
 impl Sense {
     /// +1 for ccw, -1 for cw.
     pub fn sign(self) -> f64 {
@@ -156,6 +162,11 @@ pub enum Medium {
     Submerged,
 }
 
+crate::named_enum!(Medium {
+    OnWater => "on-water",
+    Submerged => "submerged",
+});
+
 /// Surface-tension angle against edge depth theta_t(h).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum MeniscusLaw {
@@ -164,6 +175,11 @@ pub enum MeniscusLaw {
     /// Eq. 15 solved by [`crate::physics::meniscus`].
     YoungLaplace,
 }
+
+crate::named_enum!(MeniscusLaw {
+    SeedLinear => "seed-linear",
+    YoungLaplace => "young-laplace",
+});
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct BoundarySpec {
@@ -187,6 +203,12 @@ pub enum BoundaryKind {
     Clamped,
 }
 
+crate::named_enum!(BoundaryKind {
+    Free => "free",
+    Pinned => "pinned",
+    Clamped => "clamped",
+});
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum FrameMotion {
     /// Held still (report thrust).
@@ -194,6 +216,11 @@ pub enum FrameMotion {
     /// Free to swim.
     Free,
 }
+
+crate::named_enum!(FrameMotion {
+    Fixed => "fixed",
+    Free => "free",
+});
 
 /// How a free sheet's rigid rotation is chosen in statics.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -205,6 +232,11 @@ pub enum Orientation {
     /// the holding couple is reported.
     Held,
 }
+
+crate::named_enum!(Orientation {
+    TorqueBalance => "torque-balance",
+    Held => "held",
+});
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct FluidSpec {
@@ -237,6 +269,14 @@ pub enum FluidModel {
     Stokeslet,
 }
 
+crate::named_enum!(FluidModel {
+    None => "none",
+    Rft => "rft",
+    Sbt => "sbt",
+    SbtRegularized => "sbt-regularized",
+    Stokeslet => "stokeslet",
+});
+
 #[derive(Debug, Clone, PartialEq)]
 pub struct SolverSpec {
     /// Number of elements along the sheet (nodes = elements + 1).
@@ -261,6 +301,11 @@ pub enum StaticsMethod {
     Newton,
     SeedRelaxation,
 }
+
+crate::named_enum!(StaticsMethod {
+    Newton => "newton",
+    SeedRelaxation => "seed-relaxation",
+});
 
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct OutputSpec {
@@ -592,9 +637,7 @@ impl Scene {
         let kind = r
             .choice("field.kind", &[("constant", 0), ("rotating", 1)])?
             .ok_or_else(|| r.missing("field.kind"))?;
-        let sense = r
-            .choice("field.sense", &[("ccw", Sense::Ccw), ("cw", Sense::Cw)])?
-            .unwrap_or(Sense::Ccw);
+        let sense = r.choice("field.sense", Sense::NAMES)?.unwrap_or(Sense::Ccw);
         let field_kind = if kind == 0 {
             FieldKind::Constant {
                 angle: r.quantity("field.angle", D::Angle, Any)?.unwrap_or(0.0),
@@ -618,13 +661,7 @@ impl Scene {
 
         let environment = Environment {
             medium: r
-                .choice(
-                    "environment.medium",
-                    &[
-                        ("on-water", Medium::OnWater),
-                        ("submerged", Medium::Submerged),
-                    ],
-                )?
+                .choice("environment.medium", Medium::NAMES)?
                 .unwrap_or(Medium::OnWater),
             viscosity: r
                 .quantity("environment.viscosity", D::KinematicViscosity, Positive)?
@@ -639,25 +676,12 @@ impl Scene {
                 .quantity("environment.gravity", D::Acceleration, NonNegative)?
                 .unwrap_or(9.8),
             meniscus: r
-                .choice(
-                    "environment.meniscus",
-                    &[
-                        ("seed-linear", MeniscusLaw::SeedLinear),
-                        ("young-laplace", MeniscusLaw::YoungLaplace),
-                    ],
-                )?
+                .choice("environment.meniscus", MeniscusLaw::NAMES)?
                 .unwrap_or(MeniscusLaw::SeedLinear),
         };
 
         let bkind = r
-            .choice(
-                "boundary.kind",
-                &[
-                    ("free", BoundaryKind::Free),
-                    ("pinned", BoundaryKind::Pinned),
-                    ("clamped", BoundaryKind::Clamped),
-                ],
-            )?
+            .choice("boundary.kind", BoundaryKind::NAMES)?
             .unwrap_or(BoundaryKind::Free);
         let frame_span = r.quantity("boundary.frame_span", D::Length, Positive)?;
         if let Some(span) = frame_span {
@@ -676,21 +700,12 @@ impl Scene {
             kind: bkind,
             frame_span,
             frame: r
-                .choice(
-                    "boundary.frame",
-                    &[("fixed", FrameMotion::Fixed), ("free", FrameMotion::Free)],
-                )?
+                .choice("boundary.frame", FrameMotion::NAMES)?
                 .unwrap_or(FrameMotion::Fixed),
             frame_length: r.quantity("boundary.frame_length", D::Length, Positive)?,
             frame_radius: r.quantity("boundary.frame_radius", D::Length, Positive)?,
             orientation: r
-                .choice(
-                    "boundary.orientation",
-                    &[
-                        ("torque-balance", Orientation::TorqueBalance),
-                        ("held", Orientation::Held),
-                    ],
-                )?
+                .choice("boundary.orientation", Orientation::NAMES)?
                 .unwrap_or(Orientation::TorqueBalance),
         };
 
@@ -718,28 +733,13 @@ impl Scene {
         };
         let fluid = FluidSpec {
             model: r
-                .choice(
-                    "fluid.model",
-                    &[
-                        ("none", FluidModel::None),
-                        ("rft", FluidModel::Rft),
-                        ("sbt", FluidModel::Sbt),
-                        ("sbt-regularized", FluidModel::SbtRegularized),
-                        ("stokeslet", FluidModel::Stokeslet),
-                    ],
-                )?
+                .choice("fluid.model", FluidModel::NAMES)?
                 .unwrap_or(FluidModel::None),
             drag_normal: r.quantity("fluid.drag_normal", D::DragCoefficient, Positive)?,
             drag_tangential: r.quantity("fluid.drag_tangential", D::DragCoefficient, Positive)?,
             effective_radius: r.quantity("fluid.effective_radius", D::Length, Positive)?,
             grid,
-            grid_spacing: r.choice(
-                "fluid.grid_spacing",
-                &[
-                    ("uniform", GridSpacing::Uniform),
-                    ("cosine", GridSpacing::Cosine),
-                ],
-            )?,
+            grid_spacing: r.choice("fluid.grid_spacing", GridSpacing::NAMES)?,
             mesh: r.path("fluid.mesh")?,
             blob: r.quantity("fluid.blob", D::Length, Positive)?,
             geometry_tolerance: r.quantity(
@@ -782,13 +782,7 @@ impl Scene {
                 .unwrap_or(5.0),
             frames_per_period: r.count("solver.frames_per_period", 1)?.unwrap_or(10),
             statics_method: r
-                .choice(
-                    "solver.statics_method",
-                    &[
-                        ("newton", StaticsMethod::Newton),
-                        ("seed-relaxation", StaticsMethod::SeedRelaxation),
-                    ],
-                )?
+                .choice("solver.statics_method", StaticsMethod::NAMES)?
                 .unwrap_or(StaticsMethod::Newton),
             step_size: r.quantity("solver.step_size", D::Dimensionless, Positive)?,
             tolerance: r
@@ -935,7 +929,7 @@ impl Scene {
         let field_kind = match self.field.kind {
             FieldKind::Constant { angle } => json!({"kind": "constant", "angle_rad": angle}),
             FieldKind::Rotating { frequency, sense } => json!({"kind": "rotating",
-                "frequency_hz": frequency, "sense": if sense == Sense::Ccw {"ccw"} else {"cw"}}),
+                "frequency_hz": frequency, "sense": sense.name()}),
         };
         let e = &self.environment;
         let b = &self.boundary;
@@ -951,23 +945,23 @@ impl Scene {
             "field": {"program": field_kind, "magnitude_t": self.field.magnitude,
                       "steering_t": self.field.steering, "angles": self.field.angles,
                       "ramp_s": self.field.ramp},
-            "environment": {"medium": match e.medium { Medium::OnWater => "on-water", Medium::Submerged => "submerged" },
+            "environment": {"medium": e.medium.name(),
                             "viscosity_m2_s": e.viscosity, "fluid_density_kg_m3": e.fluid_density,
                             "dynamic_viscosity_pa_s": e.dynamic_viscosity(),
                             "surface_tension_n_m": e.surface_tension, "gravity_m_s2": e.gravity,
-                            "meniscus": match e.meniscus { MeniscusLaw::SeedLinear => "seed-linear", MeniscusLaw::YoungLaplace => "young-laplace" }},
-            "boundary": {"kind": format!("{:?}", b.kind).to_lowercase(), "frame_span_m": b.frame_span,
-                         "frame": format!("{:?}", b.frame).to_lowercase(),
+                            "meniscus": e.meniscus.name()},
+            "boundary": {"kind": b.kind.name(), "frame_span_m": b.frame_span,
+                         "frame": b.frame.name(),
                          "frame_length_m": b.frame_length, "frame_radius_m": b.frame_radius,
-                         "orientation": match b.orientation { Orientation::TorqueBalance => "torque-balance", Orientation::Held => "held" }},
-            "fluid": {"model": format!("{:?}", f.model).to_lowercase(), "drag_normal_pa_s": f.drag_normal,
+                         "orientation": b.orientation.name()},
+            "fluid": {"model": f.model.name(), "drag_normal_pa_s": f.drag_normal,
                       "drag_tangential_pa_s": f.drag_tangential, "effective_radius_m": f.effective_radius,
                       "grid": f.grid.map(|(a, b)| vec![a, b]),
                       "grid_spacing": f.grid_spacing.map(GridSpacing::name), "mesh": f.mesh.as_ref().map(|p| p.display().to_string()),
                       "blob_m": f.blob, "geometry_tolerance": f.geometry_tolerance},
             "solver": {"elements": v.elements, "rtol": v.rtol, "atol": v.atol, "periods": v.periods,
                        "frames_per_period": v.frames_per_period,
-                       "statics_method": match v.statics_method { StaticsMethod::Newton => "newton", StaticsMethod::SeedRelaxation => "seed-relaxation" },
+                       "statics_method": v.statics_method.name(),
                        "step_size": v.step_size, "tolerance": v.tolerance,
                        "large_deflection": v.large_deflection, "inertia": v.inertia},
             "output": {"file": self.output.file.as_ref().map(|p| p.display().to_string())},
@@ -1035,6 +1029,81 @@ mod tests {
         // EI = E W T^3 / 12 by hand.
         let ei = 0.165e6 * 1.31e-3 * (0.106e-3f64).powi(3) / 12.0;
         assert!((s.sheet.bending_stiffness() - ei).abs() < 1e-12 * ei);
+    }
+
+    /// Every value of `T`, set as `section.key` in the default scene, parses to itself and is
+    /// recorded under `json_path` of the resolved parameters with the spelling it was given.
+    fn round_trip<T: Named + std::fmt::Debug>(
+        section: &str,
+        key: &str,
+        json_path: &[&str],
+        read: fn(&Scene) -> T,
+    ) {
+        let base: Table = BUILTIN_DEFAULT.parse().unwrap();
+        for &(name, value) in T::NAMES {
+            let mut table = base.clone();
+            table
+                .entry(section)
+                .or_insert(Value::Table(Table::new()))
+                .as_table_mut()
+                .unwrap()
+                .insert(key.into(), Value::String(name.into()));
+            let text = toml::to_string(&table).unwrap();
+            let scene = Scene::from_table(table, text, "t.toml")
+                .unwrap_or_else(|e| panic!("{section}.{key} = {name:?}: {e}"));
+            assert_eq!(read(&scene), value, "{section}.{key} = {name:?}");
+            assert_eq!(value.name(), name);
+            assert_eq!(T::from_name(name), Some(value));
+            let json = scene.resolved_json();
+            let recorded = json_path.iter().fold(&json, |v, k| &v[*k]);
+            assert_eq!(recorded.as_str(), Some(name), "{section}.{key}: {json}");
+        }
+    }
+
+    #[test]
+    fn every_enum_value_round_trips_through_its_printed_name() {
+        round_trip(
+            "field",
+            "sense",
+            &["field", "program", "sense"],
+            |s| match s.field.kind {
+                FieldKind::Rotating { sense, .. } => sense,
+                FieldKind::Constant { .. } => unreachable!("the default field rotates"),
+            },
+        );
+        round_trip("environment", "medium", &["environment", "medium"], |s| {
+            s.environment.medium
+        });
+        round_trip(
+            "environment",
+            "meniscus",
+            &["environment", "meniscus"],
+            |s| s.environment.meniscus,
+        );
+        round_trip("boundary", "kind", &["boundary", "kind"], |s| {
+            s.boundary.kind
+        });
+        round_trip("boundary", "frame", &["boundary", "frame"], |s| {
+            s.boundary.frame
+        });
+        round_trip(
+            "boundary",
+            "orientation",
+            &["boundary", "orientation"],
+            |s| s.boundary.orientation,
+        );
+        round_trip("fluid", "model", &["fluid", "model"], |s| s.fluid.model);
+        round_trip("fluid", "grid_spacing", &["fluid", "grid_spacing"], |s| {
+            s.fluid.grid_spacing.unwrap()
+        });
+        round_trip(
+            "solver",
+            "statics_method",
+            &["solver", "statics_method"],
+            |s| s.solver.statics_method,
+        );
+        // The spelling that `{:?}` lowercased used to record as "sbtregularized".
+        assert_eq!(FluidModel::SbtRegularized.name(), "sbt-regularized");
     }
 
     #[test]
