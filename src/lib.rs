@@ -12,6 +12,7 @@ pub mod mesh;
 pub mod names;
 pub mod physics;
 pub mod scene;
+pub mod staggered;
 pub mod statics;
 pub mod study;
 

@@ -341,7 +341,7 @@ fn snap_through_of_a_buckled_framed_sheet() {
     // constant field along +x or -x puts the couple A M B sin(angle(B) - 2 pi s / L) on the sheet,
     // which bends it symmetrically about mid-span, up for one direction and down for the other:
     // one of the two must snap the arch through to -z, the other keep it up.
-    let mid = |f: &magsheet::dynamics::integrate::FrameRecord| f.z[f.z.len() / 2];
+    let mid = |f: &magsheet::analysis::record::FrameRecord| f.z[f.z.len() / 2];
     let mut ends = Vec::new();
     for angle in ["0 deg", "180 deg"] {
         let angle_value = format!("\"{angle}\"");

@@ -8,7 +8,7 @@
 //! period p-1 by less than 1% of itself (or of 1e-4 L, for sheets held on a frame). The summaries always use the last period; the
 //! report says whether and from which period the motion was periodic.
 #![allow(clippy::needless_range_loop)] // index loops mirror the equations (node k, segment j)
-use crate::dynamics::integrate::FrameRecord;
+use crate::analysis::record::FrameRecord;
 
 /// Tolerance of the shape repetition test (relative to the shape's angular amplitude).
 pub const SHAPE_PERIODICITY_TOL: f64 = 1e-3;
@@ -194,20 +194,13 @@ pub fn rft_small_amplitude_speed(
     let mut avg = 0.0;
     for f in frames {
         let n = f.x.len() - 1;
-        let h = length / n as f64;
+        let theta_node = f.node_angles();
+        let cells = crate::staggered::dual_cell_lengths(n, length / n as f64);
         let mut integral = 0.0;
         for k in 0..=n {
-            let th = if k == 0 {
-                f.theta[0]
-            } else if k == n {
-                f.theta[n - 1]
-            } else {
-                0.5 * (f.theta[k - 1] + f.theta[k])
-            };
-            let ws = (th - axis_angle).tan();
+            let ws = (theta_node[k] - axis_angle).tan();
             let wt = f.vx[k] * nrm[0] + f.vz[k] * nrm[1];
-            let wgt = if k == 0 || k == n { 0.5 * h } else { h };
-            integral += wgt * wt * ws;
+            integral += cells[k] * wt * ws;
         }
         avg += integral;
     }

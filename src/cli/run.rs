@@ -101,14 +101,7 @@ pub fn run(args: Args) -> CliResult {
     }
     let outcome = setup.run_from(start.as_ref(), &interrupt::requested, &mut |f| {
         if let Some(w) = writer.as_mut() {
-            let n = f.theta.len();
-            let theta_node: Vec<f64> = (0..=n)
-                .map(|k| match k {
-                    0 => f.theta[0],
-                    k if k == n => f.theta[n - 1],
-                    k => 0.5 * (f.theta[k - 1] + f.theta[k]),
-                })
-                .collect();
+            let theta_node = f.node_angles();
             w.append_frame(&Frame {
                 time: f.time,
                 field_angle: f.field[1].atan2(f.field[0]),

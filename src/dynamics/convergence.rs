@@ -19,7 +19,8 @@
 //! not provide is an error before anything runs.
 use std::time::Instant;
 
-use crate::dynamics::integrate::{DynamicsError, FrameRecord};
+use crate::analysis::record::FrameRecord;
+use crate::dynamics::integrate::DynamicsError;
 use crate::dynamics::scene_setup::{setup_from_scene, SceneSetupError};
 use crate::dynamics::summary::summarize_run;
 use crate::names::Named;

@@ -8,6 +8,7 @@ use solver_ffi::{
     LinearSolverKind, Tolerance,
 };
 
+use crate::analysis::record::FrameRecord;
 use crate::dynamics::rod::RodModel;
 
 /// The rod model as an IDA problem.
@@ -57,27 +58,6 @@ impl DaeProblem for RodProblem {
             .jacobian(t, cj, y, yp, &mut |row, col, v| jac.add(row, col, v));
         Ok(true)
     }
-}
-
-/// A stored snapshot of the rod.
-#[derive(Debug, Clone)]
-pub struct FrameRecord {
-    pub time: f64,
-    /// Field [Bx, Bz], T.
-    pub field: [f64; 2],
-    pub x: Vec<f64>,
-    pub z: Vec<f64>,
-    pub vx: Vec<f64>,
-    pub vz: Vec<f64>,
-    /// Segment tangent angles (continuous in time, not wrapped).
-    pub theta: Vec<f64>,
-    /// Force the sheet exerts on a fixed frame, N.
-    pub frame_force: Option<[f64; 2]>,
-    /// Time integral of `frame_force` since the previous frame, N s (None at t = 0 and without
-    /// a held frame): trapezoidal over [`THRUST_SUBSAMPLES`] points per frame interval read from
-    /// IDA's interpolant, so that the mean thrust is not aliased by sharp force peaks between
-    /// frames (the buckled sheet's snap between its convex and concave shapes).
-    pub frame_impulse: Option<[f64; 2]>,
 }
 
 /// Sub-samples per frame interval for the frame impulse. With 10 frames per period the mean of

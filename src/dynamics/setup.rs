@@ -10,9 +10,10 @@
 #![allow(clippy::needless_range_loop)] // index loops mirror the equations (node k, segment j)
 use std::sync::Arc;
 
+use crate::analysis::record::FrameRecord;
 use crate::dynamics::boundary::{Boundary, EndKind};
 use crate::dynamics::integrate::{
-    integrate, DynamicsError, FrameRecord, IntegrationReport, IntegrationSettings,
+    integrate, DynamicsError, IntegrationReport, IntegrationSettings,
 };
 use crate::dynamics::nonlocal_drag::NonlocalFluid;
 use crate::dynamics::rod::RodModel;
