@@ -5,7 +5,7 @@ mod dynamics_support;
 use std::sync::Arc;
 
 use dynamics_support::{floating, no_interrupt, table1_sheet};
-use magsheet::dynamics::setup::{DynamicsSetup, Medium};
+use magsheet::dynamics::setup::DynamicsSetup;
 use magsheet::dynamics::summary::summarize_run;
 use magsheet::dynamics::Boundary;
 use magsheet::physics::fluid::rft::RftDrag;
@@ -25,7 +25,7 @@ fn rotor(elements: usize, youngs_scale: f64) -> (DynamicsSetup, f64, f64, f64) {
     let b = 9e-3;
     let alpha0: f64 = 0.2;
     let setup = DynamicsSetup {
-        medium: Medium::Submerged,
+        interface: None,
         drag,
         nonlocal: None,
         kinematic_viscosity: 1e-6,

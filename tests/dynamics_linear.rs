@@ -15,7 +15,7 @@ mod dynamics_support;
 use std::sync::Arc;
 
 use magsheet::analysis::swim::{rft_small_amplitude_speed, summarize};
-use magsheet::dynamics::setup::{DynamicsSetup, Medium, SheetParams};
+use magsheet::dynamics::setup::{DynamicsSetup, SheetParams};
 use magsheet::dynamics::Boundary;
 use magsheet::physics::fluid::rft::RftDrag;
 use nalgebra::{Complex, Matrix4, Vector4};
@@ -78,7 +78,7 @@ fn driven_filament_matches_linear_hyperdiffusion() {
     let b = tau / am;
     let setup = DynamicsSetup {
         sheet,
-        medium: Medium::Submerged,
+        interface: None,
         drag,
         nonlocal: None,
         kinematic_viscosity: 1e-6,

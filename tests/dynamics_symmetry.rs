@@ -3,7 +3,7 @@
 mod dynamics_support;
 
 use magsheet::analysis::swim::{centroid, summarize};
-use magsheet::dynamics::setup::{DynamicsSetup, Medium, SheetParams};
+use magsheet::dynamics::setup::{DynamicsSetup, SheetParams};
 use magsheet::dynamics::Boundary;
 use magsheet::physics::fluid::rft::RftDrag;
 
@@ -51,7 +51,7 @@ fn uniformly_magnetized_free_rod_does_not_translate() {
     let drag = RftDrag::from_geometry(1e-3, sheet.length, sheet.width / 4.0).unwrap();
     let setup = DynamicsSetup {
         sheet,
-        medium: Medium::Submerged,
+        interface: None,
         drag,
         nonlocal: None,
         kinematic_viscosity: 1e-6,

@@ -12,6 +12,8 @@ use magsheet::mesh::SurfaceMesh;
 use magsheet::physics::fluid::rft::RftDrag;
 use magsheet::physics::fluid::sbt::SlenderBody;
 use magsheet::physics::fluid::surface_grid::BlobRule;
+use magsheet::physics::magnetic_couple::MagneticCouple;
+use magsheet::physics::magnetization::MagnetizationProfile;
 
 const MU: f64 = 1e-3;
 
@@ -41,13 +43,15 @@ fn stokeslet_fluid(length: f64, width: f64, grid: (usize, usize), tol: f64) -> N
 fn rod_with(fluid: &NonlocalFluid, n: usize, length: f64, boundary: Boundary) -> RodModel {
     RodModel::new(n, length, 2e-10, boundary)
         .with_force(Box::new(fluid.drag(length)))
-        .with_couple(Box::new(MagneticTorque {
-            area_times_m: vec![6.2e-3; n],
-            material_angle: (0..n)
-                .map(|j| 2.0 * PI * (j as f64 + 0.5) / n as f64)
-                .collect(),
-            field: Box::new(|t: f64| [9e-3 * (250.0 * t).cos(), 9e-3 * (250.0 * t).sin()]),
-        }))
+        .with_couple(Box::new(MagneticTorque::new(
+            MagneticCouple::new(
+                6.2e-3,
+                MagnetizationProfile::Sinusoidal { wavelength: length },
+            ),
+            n,
+            length,
+            Box::new(|t: f64| [9e-3 * (250.0 * t).cos(), 9e-3 * (250.0 * t).sin()]),
+        )))
 }
 
 /// A wavy state: positions from the kinematics, random-ish rates and forces.
@@ -244,9 +248,9 @@ fn fluid_failure_is_a_typed_error_naming_model_and_time() {
 #[test]
 #[cfg_attr(debug_assertions, ignore = "heavy: run with --release")]
 fn rigid_rod_turned_by_a_couple_rotates_at_couple_over_resistance() {
+    use magsheet::dynamics::contract::NodalForce;
+    use magsheet::dynamics::contract::RodState;
     use magsheet::dynamics::integrate::{integrate, IntegrationSettings};
-    use magsheet::dynamics::rod::RodState;
-    use magsheet::dynamics::terms::NodalForce;
     let (l, w) = (4.59e-3, 1.31e-3);
     let n = 16;
     let am = 6.2e-3; // A M, N/T
@@ -276,11 +280,12 @@ fn rigid_rod_turned_by_a_couple_rotates_at_couple_over_resistance() {
         // The DAE run.
         let model = RodModel::new(n, l, 1e-6, Boundary::Free)
             .with_force(Box::new(fluid.drag(l)))
-            .with_couple(Box::new(MagneticTorque {
-                area_times_m: vec![am; n],
-                material_angle: vec![0.0; n],
-                field: Box::new(move |_t: f64| [0.0, b]),
-            }));
+            .with_couple(Box::new(MagneticTorque::new(
+                MagneticCouple::new(am, MagnetizationProfile::Uniform),
+                n,
+                l,
+                Box::new(move |_t: f64| [0.0, b]),
+            )));
         let t_end = 0.01 / omega; // 0.01 rad: the couple falls by cos(0.01) - 1 = 5e-5
         let mut frames = Vec::new();
         let settings = IntegrationSettings {
@@ -398,9 +403,9 @@ fn geometry_tolerance_converges_to_every_residual_rebuild() {
 #[cfg_attr(debug_assertions, ignore = "heavy: run with --release")]
 fn sbt_free_swimmer_matches_small_amplitude_formula_with_its_own_coefficients() {
     use magsheet::analysis::swim::{rft_small_amplitude_speed, summarize};
-    use magsheet::dynamics::rod::RodState;
+    use magsheet::dynamics::contract::NodalForce;
+    use magsheet::dynamics::contract::RodState;
     use magsheet::dynamics::scene_setup::setup_from_scene;
-    use magsheet::dynamics::terms::NodalForce;
     use magsheet::scene::{FluidModel, Scene};
     let mut sc = Scene::from_file(std::path::Path::new("scenes/run_submerged_fig10.toml")).unwrap();
     sc.fluid.model = FluidModel::Sbt;
@@ -522,7 +527,7 @@ fn stokeslet_grid_key_forms() {
 /// omega columns), with and without rod inertia (rate unknown omega_j).
 struct RateForce;
 
-impl magsheet::dynamics::terms::NodalForce for RateForce {
+impl magsheet::dynamics::contract::NodalForce for RateForce {
     fn name(&self) -> &'static str {
         "rate_force"
     }
@@ -532,7 +537,7 @@ impl magsheet::dynamics::terms::NodalForce for RateForce {
     fn add_forces(
         &self,
         _t: f64,
-        rod: &magsheet::dynamics::rod::RodState,
+        rod: &magsheet::dynamics::contract::RodState,
         fx: &mut [f64],
         fz: &mut [f64],
     ) {
@@ -546,10 +551,10 @@ impl magsheet::dynamics::terms::NodalForce for RateForce {
     fn add_jacobian(
         &self,
         _t: f64,
-        rod: &magsheet::dynamics::rod::RodState,
-        jac: &mut dyn magsheet::dynamics::terms::ForceJacobian,
+        rod: &magsheet::dynamics::contract::RodState,
+        jac: &mut dyn magsheet::dynamics::contract::ForceJacobian,
     ) {
-        use magsheet::dynamics::terms::Var;
+        use magsheet::dynamics::contract::Var;
         let n = rod.theta_dot.len();
         for k in 0..=n {
             let j = k.min(n - 1);

@@ -16,9 +16,9 @@
 //! (`SlenderBody::lighthill_drag`, derivation in the `sbt` module doc).
 use std::f64::consts::PI;
 
+use magsheet::dynamics::contract::NodalForce;
+use magsheet::dynamics::contract::RodState;
 use magsheet::dynamics::nonlocal_drag::NonlocalFluid;
-use magsheet::dynamics::rod::RodState;
-use magsheet::dynamics::terms::NodalForce;
 use magsheet::physics::fluid::rft::RftDrag;
 use magsheet::physics::fluid::sbt::SlenderBody;
 

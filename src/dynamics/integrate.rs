@@ -96,7 +96,7 @@ pub enum DynamicsError {
     #[error("dynamics setup: {0}")]
     Setup(String),
     #[error("{0}")]
-    Term(#[from] crate::dynamics::terms::TermError),
+    Term(#[from] crate::dynamics::contract::TermError),
     #[error("frame output at t = {t:.6e} s failed: {message}")]
     Output { t: f64, message: String },
 }
@@ -115,7 +115,7 @@ pub struct IntegrationReport {
 pub fn atol_vector(model: &RodModel, atol: f64, time_scale: f64) -> Vec<f64> {
     let l = model.layout;
     let len = model.length;
-    let force = atol / len * model.ei / (len * len);
+    let force = atol / len * model.bending.stiffness / (len * len);
     let mut a = vec![force; model.size()];
     for k in 0..=l.segments {
         a[l.x(k)] = atol;

@@ -84,10 +84,13 @@
 //! I theta'' + c theta' = A M B L sin(alpha - theta); a very light sheet swims as the massless.
 //!
 //! The model is assembled from terms ([`terms`]): each nodal force and each segment couple is a
-//! [`terms::NodalForce`] / [`terms::SegmentCouple`] with its own analytic derivatives; a scene
-//! includes only the terms its physics needs.
+//! [`contract::NodalForce`] / [`contract::SegmentCouple`] with its own analytic derivatives; a
+//! scene includes only the terms its physics needs. Each term holds the pointwise law of
+//! [`crate::physics`] (the same one the statics uses) and adds only the discretization; the
+//! bending law M = EI (theta_s - kappa0) is [`crate::physics::elasticity::BendingLaw`].
 pub mod band_solve;
 pub mod boundary;
+pub mod contract;
 pub mod convergence;
 pub mod dense_lu;
 pub mod integrate;
@@ -101,4 +104,5 @@ pub mod summary;
 pub mod terms;
 
 pub use boundary::{Boundary, EndKind};
-pub use rod::{RodModel, RodState};
+pub use contract::RodState;
+pub use rod::RodModel;

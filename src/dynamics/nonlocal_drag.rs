@@ -90,8 +90,7 @@ use std::time::{Duration, Instant};
 
 use faer::Mat;
 
-use crate::dynamics::rod::RodState;
-use crate::dynamics::terms::{ForceJacobian, NodalForce, TermError, Var};
+use crate::dynamics::contract::{ForceJacobian, NodalForce, RodState, TermError, Var};
 use crate::error_chain;
 use crate::mesh::SurfaceMesh;
 use crate::physics::fluid::line_force::{Centreline, CentrelineError};
@@ -475,13 +474,14 @@ impl NodalForce for NonlocalDrag {
             }
             let p = self.unseen.as_ref().expect("built above");
             // R_sub = -P^T K P, K_k = w_k (xi_t t t^T + xi_n n n^T) at the node tangents.
-            let d = drag.xi_t - drag.xi_n;
+            let resistance: Vec<[[f64; 2]; 2]> = rod
+                .theta_node
+                .iter()
+                .map(|&th| drag.resistance(1.0, th))
+                .collect();
             for (c, e) in [(0, 0), (0, 1), (1, 0), (1, 1)] {
                 let kdiag: Vec<f64> = (0..n1)
-                    .map(|k| {
-                        let t = [rod.theta_node[k].cos(), rod.theta_node[k].sin()];
-                        rod.weight[k] * (drag.xi_n * ((c == e) as u8 as f64) + d * t[c] * t[e])
-                    })
+                    .map(|k| rod.weight[k] * resistance[k][c][e])
                     .collect();
                 let kp = nalgebra::DMatrix::from_fn(n1, n1, |k, j| kdiag[k] * p[(k, j)]);
                 let block = p.transpose() * kp;

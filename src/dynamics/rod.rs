@@ -3,86 +3,17 @@
 //! the vectors in [`crate::dynamics::layout`].
 #![allow(clippy::needless_range_loop)] // index loops mirror the equations (node k, segment j)
 use crate::dynamics::boundary::Boundary;
+use crate::dynamics::contract::{
+    ForceJacobian, NodalForce, RodState, SegmentCouple, TermError, Var,
+};
 use crate::dynamics::layout::Layout;
-use crate::dynamics::terms::{ForceJacobian, NodalForce, SegmentCouple, TermError, Var};
-
-/// The rod's unknowns unpacked from y, y' (what the terms see).
-#[derive(Debug, Clone)]
-pub struct RodState {
-    /// Segment length h, m.
-    pub h: f64,
-    /// Node positions and velocities (N + 1).
-    pub x: Vec<f64>,
-    pub z: Vec<f64>,
-    pub vx: Vec<f64>,
-    pub vz: Vec<f64>,
-    /// Segment tangent angles (N), their rates, and internal forces.
-    pub theta: Vec<f64>,
-    pub theta_dot: Vec<f64>,
-    pub nx: Vec<f64>,
-    pub nz: Vec<f64>,
-    /// Tangent angle at the nodes: the mean of the adjacent segments (end segments at the ends).
-    pub theta_node: Vec<f64>,
-    /// Dual-cell length of each node: h inside, h/2 at the ends.
-    pub weight: Vec<f64>,
-}
-
-impl RodState {
-    pub fn new(segments: usize, h: f64) -> RodState {
-        let n = segments;
-        let mut weight = vec![h; n + 1];
-        weight[0] = 0.5 * h;
-        weight[n] = 0.5 * h;
-        RodState {
-            h,
-            x: vec![0.0; n + 1],
-            z: vec![0.0; n + 1],
-            vx: vec![0.0; n + 1],
-            vz: vec![0.0; n + 1],
-            theta: vec![0.0; n],
-            theta_dot: vec![0.0; n],
-            nx: vec![0.0; n],
-            nz: vec![0.0; n],
-            theta_node: vec![0.0; n + 1],
-            weight,
-        }
-    }
-
-    pub fn segments(&self) -> usize {
-        self.theta.len()
-    }
-
-    /// Recomputes `theta_node` from `theta`.
-    pub fn update_node_angles(&mut self) {
-        let n = self.segments();
-        for k in 0..=n {
-            self.theta_node[k] = self
-                .node_angle_weights(k)
-                .iter()
-                .flatten()
-                .map(|&(j, c)| c * self.theta[j])
-                .sum();
-        }
-    }
-
-    /// `theta_node[k] = sum of c * theta[j]` over the returned `(j, c)`.
-    pub fn node_angle_weights(&self, k: usize) -> [Option<(usize, f64)>; 2] {
-        let n = self.segments();
-        if k == 0 {
-            [Some((0, 1.0)), None]
-        } else if k == n {
-            [Some((n - 1, 1.0)), None]
-        } else {
-            [Some((k - 1, 0.5)), Some((k, 0.5))]
-        }
-    }
-}
+use crate::physics::elasticity::BendingLaw;
 
 /// The rod DAE assembled from its terms.
 pub struct RodModel {
     pub length: f64,
-    /// Bending stiffness EI, N m^2.
-    pub ei: f64,
+    /// The bending law M = EI (kappa - kappa0) (seed Eq. 14).
+    pub bending: BendingLaw,
     /// Intrinsic curvature at the nodes (N + 1), 1/m.
     pub kappa0: Vec<f64>,
     pub nodal: Vec<Box<dyn NodalForce>>,
@@ -142,7 +73,7 @@ impl RodModel {
         };
         RodModel {
             length,
-            ei,
+            bending: BendingLaw { stiffness: ei },
             kappa0: vec![0.0; segments + 1],
             nodal: Vec::new(),
             couples: Vec::new(),
@@ -259,30 +190,33 @@ impl RodModel {
         &self.state
     }
 
-    /// Bending moment at node k and its derivatives with respect to the theta_j.
+    /// Bending moment at node k and its derivatives with respect to the theta_j: the law
+    /// [`BendingLaw::moment`] at the node curvature kappa_k = (theta_k - theta_{k-1}) / h inside
+    /// and the half-cell difference to the clamp angle 0 at a clamped end (dM/dkappa = EI).
     fn moment(&self, k: usize) -> (f64, [Option<(usize, f64)>; 2]) {
         let n = self.segments();
         let h = self.h();
         let th = &self.state.theta;
-        let ei = self.ei;
+        let law = self.bending;
+        let ei = law.stiffness;
         let clamped = self.boundary.clamped();
         if k == 0 {
             if clamped {
                 // Clamp angle 0 (frame along +x).
-                let m = ei * (th[0] / (0.5 * h) - self.kappa0[0]);
+                let m = law.moment(th[0] / (0.5 * h), self.kappa0[0]);
                 (m, [Some((0, 2.0 * ei / h)), None])
             } else {
                 (0.0, [None, None])
             }
         } else if k == n {
             if clamped {
-                let m = ei * (-th[n - 1] / (0.5 * h) - self.kappa0[n]);
+                let m = law.moment(-th[n - 1] / (0.5 * h), self.kappa0[n]);
                 (m, [Some((n - 1, -2.0 * ei / h)), None])
             } else {
                 (0.0, [None, None])
             }
         } else {
-            let m = ei * ((th[k] - th[k - 1]) / h - self.kappa0[k]);
+            let m = law.moment((th[k] - th[k - 1]) / h, self.kappa0[k]);
             (m, [Some((k, ei / h)), Some((k - 1, -ei / h))])
         }
     }
@@ -692,10 +626,13 @@ mod tests {
     use super::*;
     use crate::dynamics::boundary::EndKind;
     use crate::dynamics::terms::{
-        Buoyancy, LongEdgeTension, MagneticTorque, NodalRftDrag, SeedLinearMeniscus,
-        ShortEdgeTension,
+        Buoyancy, LongEdgeTension, MagneticTorque, NodalRftDrag, ShortEdgeTension,
     };
     use crate::physics::fluid::rft::RftDrag;
+    use crate::physics::interface::Interface;
+    use crate::physics::magnetic_couple::MagneticCouple;
+    use crate::physics::magnetization::MagnetizationProfile;
+    use crate::physics::meniscus::Meniscus;
 
     fn model(boundary: Boundary, floating: bool) -> RodModel {
         let n = 6;
@@ -704,24 +641,28 @@ mod tests {
             .with_force(Box::new(NodalRftDrag {
                 drag: RftDrag::new(3e-3, 5e-3).unwrap(),
             }))
-            .with_couple(Box::new(MagneticTorque {
-                area_times_m: vec![6.2e-3; n],
-                material_angle: (0..n)
-                    .map(|j| 2.0 * std::f64::consts::PI * (j as f64 + 0.5) / n as f64)
-                    .collect(),
-                field: Box::new(|t: f64| [9e-3 * (250.0 * t).cos(), 9e-3 * (250.0 * t).sin()]),
-            }));
+            .with_couple(Box::new(MagneticTorque::new(
+                MagneticCouple::new(6.2e-3, MagnetizationProfile::Sinusoidal { wavelength: l }),
+                n,
+                l,
+                Box::new(|t: f64| [9e-3 * (250.0 * t).cos(), 9e-3 * (250.0 * t).sin()]),
+            )));
         if floating {
+            let width = 1.31e-3;
+            let interface = Interface {
+                rho_g_w: 1000.0 * 9.8 * width,
+                gamma: 0.072,
+                width,
+                meniscus: Meniscus::seed_linear(),
+            };
             m = m
-                .with_force(Box::new(Buoyancy { rho_g_width: 12.8 }))
-                .with_force(Box::new(LongEdgeTension {
-                    surface_tension: 0.072,
-                    meniscus: Box::new(SeedLinearMeniscus),
+                .with_force(Box::new(Buoyancy {
+                    interface: interface.clone(),
                 }))
-                .with_force(Box::new(ShortEdgeTension {
-                    gamma_width: 9.4e-5,
-                    meniscus: Box::new(SeedLinearMeniscus),
-                }));
+                .with_force(Box::new(LongEdgeTension {
+                    interface: interface.clone(),
+                }))
+                .with_force(Box::new(ShortEdgeTension { interface }));
         }
         m.kappa0[2] = 30.0;
         m

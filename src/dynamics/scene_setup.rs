@@ -36,28 +36,15 @@ use std::sync::Arc;
 
 use crate::dynamics::boundary::{Boundary, EndKind};
 use crate::dynamics::nonlocal_drag::NonlocalFluid;
-use crate::dynamics::setup::{DynamicsSetup, Medium, SheetParams};
-use crate::dynamics::terms::MeniscusLaw;
+use crate::dynamics::setup::{DynamicsSetup, SheetParams};
 use crate::mesh::{gmsh, SurfaceMesh};
 use crate::names::Named;
 use crate::physics::field::FieldProgram;
 use crate::physics::fluid::rft::{RftDrag, RftError};
 use crate::physics::fluid::sbt::{RegularizedSlenderBody, SlenderBody};
 use crate::physics::fluid::surface_grid::{BlobRule, SurfaceGrid};
-use crate::physics::meniscus::Meniscus;
-use crate::scene::{
-    BoundaryKind, FieldKind, FluidModel, FrameMotion, MagnetizationProfile, Medium as SceneMedium,
-    MeniscusLaw as SceneMeniscus, Scene,
-};
-
-impl MeniscusLaw for Meniscus {
-    fn theta_t(&self, h: f64) -> f64 {
-        Meniscus::theta_t(self, h)
-    }
-    fn dtheta_dh(&self, h: f64) -> f64 {
-        Meniscus::dtheta_dh(self, h)
-    }
-}
+use crate::physics::interface::Interface;
+use crate::scene::{BoundaryKind, FieldKind, FluidModel, FrameMotion, MagnetizationProfile, Scene};
 
 /// Why a scene cannot be run by the dynamics.
 #[derive(thiserror::Error, Debug)]
@@ -162,22 +149,7 @@ pub fn setup_from_scene(scene: &Scene) -> Result<(DynamicsSetup, Vec<String>), S
             scene.solver.rtol, scene.solver.atol
         ));
     }
-    let medium = match env.medium {
-        SceneMedium::Submerged => Medium::Submerged,
-        SceneMedium::OnWater => {
-            let rho_g = env.fluid_density * env.gravity;
-            let law = match env.meniscus {
-                SceneMeniscus::SeedLinear => Meniscus::seed_linear(),
-                SceneMeniscus::YoungLaplace => Meniscus::young_laplace(rho_g, env.surface_tension),
-            };
-            Medium::Floating {
-                fluid_density: env.fluid_density,
-                gravity: env.gravity,
-                surface_tension: env.surface_tension,
-                meniscus: Arc::new(move || Box::new(law.clone()) as Box<dyn MeniscusLaw>),
-            }
-        }
-    };
+    let interface = Interface::of_scene(scene);
     let period = match scene.field.kind {
         FieldKind::Rotating { frequency, .. } => 1.0 / frequency,
         FieldKind::Constant { .. } => {
@@ -231,7 +203,7 @@ pub fn setup_from_scene(scene: &Scene) -> Result<(DynamicsSetup, Vec<String>), S
             }
         }
     };
-    let floating = matches!(env.medium, SceneMedium::OnWater);
+    let floating = interface.is_some();
     let tolerance = fl.geometry_tolerance.unwrap_or(DEFAULT_GEOMETRY_TOLERANCE);
     let nonlocal = match fl.model {
         FluidModel::Sbt => {
@@ -323,7 +295,7 @@ pub fn setup_from_scene(scene: &Scene) -> Result<(DynamicsSetup, Vec<String>), S
     let program = FieldProgram::from_spec(&scene.field);
     let setup = DynamicsSetup {
         sheet,
-        medium,
+        interface,
         drag,
         nonlocal,
         kinematic_viscosity: env.viscosity,

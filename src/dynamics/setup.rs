@@ -12,15 +12,19 @@ use std::sync::Arc;
 
 use crate::analysis::record::FrameRecord;
 use crate::dynamics::boundary::{Boundary, EndKind};
+use crate::dynamics::contract::NodalForce;
 use crate::dynamics::integrate::{
     integrate, DynamicsError, IntegrationReport, IntegrationSettings,
 };
 use crate::dynamics::nonlocal_drag::NonlocalFluid;
 use crate::dynamics::rod::RodModel;
 use crate::dynamics::terms::{
-    Buoyancy, LongEdgeTension, MagneticTorque, MeniscusLaw, NodalRftDrag, ShortEdgeTension,
+    Buoyancy, LongEdgeTension, MagneticTorque, NodalRftDrag, ShortEdgeTension,
 };
 use crate::physics::fluid::rft::RftDrag;
+use crate::physics::interface::Interface;
+use crate::physics::magnetic_couple::MagneticCouple;
+use crate::physics::magnetization::MagnetizationProfile;
 
 /// The sheet as the dynamics sees it (SI).
 #[derive(Debug, Clone)]
@@ -42,31 +46,26 @@ impl SheetParams {
     pub fn bending_stiffness(&self) -> f64 {
         self.youngs_modulus * self.width * self.thickness.powi(3) / 12.0
     }
-    /// Material magnetization angle at arc length s (seed Eq. 1: 2 pi s / lambda).
-    pub fn material_angle(&self, s: f64) -> f64 {
-        self.wavelength
-            .map(|l| 2.0 * std::f64::consts::PI * s / l)
-            .unwrap_or(0.0)
+    /// The programmed magnetization profile (seed Eq. 1: angle 2 pi s / lambda to the tangent).
+    pub fn profile(&self) -> MagnetizationProfile {
+        match self.wavelength {
+            Some(wavelength) => MagnetizationProfile::Sinusoidal { wavelength },
+            None => MagnetizationProfile::Uniform,
+        }
     }
-}
 
-/// Where the sheet is.
-pub enum Medium {
-    /// In an air-water interface: buoyancy, surface tension (seed Eqs. 3-6), half-space drag.
-    Floating {
-        fluid_density: f64,
-        gravity: f64,
-        surface_tension: f64,
-        meniscus: Arc<dyn Fn() -> Box<dyn MeniscusLaw> + Send + Sync>,
-    },
-    /// Fully immersed: drag only.
-    Submerged,
+    /// The magnetic couple law of the sheet (seed Eq. 2).
+    pub fn magnetic_couple(&self) -> MagneticCouple {
+        MagneticCouple::new(self.area() * self.magnetization, self.profile())
+    }
 }
 
 /// Everything a dynamics run needs.
 pub struct DynamicsSetup {
     pub sheet: SheetParams,
-    pub medium: Medium,
+    /// The air-water interface of a floating sheet (buoyancy, surface tension, seed Eqs. 3-6;
+    /// with it the drag is the half-space one); None: fully immersed, drag only.
+    pub interface: Option<Interface>,
     /// Full-space drag coefficients (halved here for a floating sheet).
     pub drag: RftDrag,
     /// A nonlocal fluid model (slender-body theory or Stokeslets) used instead of the RFT drag;
@@ -111,9 +110,9 @@ pub struct DynamicsRun {
 impl DynamicsSetup {
     /// The drag actually applied (half-space for a floating sheet).
     pub fn effective_drag(&self) -> RftDrag {
-        match self.medium {
-            Medium::Floating { .. } => self.drag.half_space(),
-            Medium::Submerged => self.drag,
+        match self.interface {
+            Some(_) => self.drag.half_space(),
+            None => self.drag,
         }
     }
 
@@ -127,7 +126,7 @@ impl DynamicsSetup {
     fn build_model_with(&self, nonlocal: bool) -> RodModel {
         let n = self.elements;
         let sh = &self.sheet;
-        let drag: Box<dyn crate::dynamics::terms::NodalForce> = match (&self.nonlocal, nonlocal) {
+        let drag: Box<dyn NodalForce> = match (&self.nonlocal, nonlocal) {
             (Some(fluid), true) => Box::new(fluid.drag(sh.length)),
             _ => Box::new(NodalRftDrag {
                 drag: self.effective_drag(),
@@ -136,33 +135,23 @@ impl DynamicsSetup {
         let mut m = RodModel::new(n, sh.length, sh.bending_stiffness(), self.boundary)
             .with_inertia(self.mass_per_length)
             .with_force(drag);
-        let h = sh.length / n as f64;
         let field = self.field.clone();
-        m = m.with_couple(Box::new(MagneticTorque {
-            area_times_m: vec![sh.area() * sh.magnetization; n],
-            material_angle: (0..n)
-                .map(|j| sh.material_angle((j as f64 + 0.5) * h))
-                .collect(),
-            field: Box::new(move |t: f64| field(t)),
-        }));
-        if let Medium::Floating {
-            fluid_density,
-            gravity,
-            surface_tension,
-            meniscus,
-        } = &self.medium
-        {
+        m = m.with_couple(Box::new(MagneticTorque::new(
+            sh.magnetic_couple(),
+            n,
+            sh.length,
+            Box::new(move |t: f64| field(t)),
+        )));
+        if let Some(interface) = &self.interface {
             m = m
                 .with_force(Box::new(Buoyancy {
-                    rho_g_width: fluid_density * gravity * sh.width,
+                    interface: interface.clone(),
                 }))
                 .with_force(Box::new(LongEdgeTension {
-                    surface_tension: *surface_tension,
-                    meniscus: meniscus(),
+                    interface: interface.clone(),
                 }))
                 .with_force(Box::new(ShortEdgeTension {
-                    gamma_width: surface_tension * sh.width,
-                    meniscus: meniscus(),
+                    interface: interface.clone(),
                 }));
         }
         m

@@ -70,7 +70,7 @@ pub fn summarize_run(
         omega,
         xi_n: setup.effective_drag().xi_n,
         bending_stiffness: setup.sheet.bending_stiffness(),
-        magnetic_couple: setup.sheet.area() * setup.sheet.magnetization * b0,
+        magnetic_couple: setup.sheet.magnetic_couple().area_times_m * b0,
     });
     warnings.extend(regime.warnings());
     Ok(RunSummary {

@@ -13,6 +13,7 @@
 //!
 //! The horizontal parts of the long-edge tension point along y and cancel (seed 3.1.1).
 use super::meniscus::Meniscus;
+use crate::scene::{Medium, Scene};
 
 /// Which short edge.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -35,15 +36,48 @@ pub struct Interface {
 }
 
 impl Interface {
+    /// The interface of a floating scene, with the scene's meniscus law (None under water).
+    pub fn of_scene(scene: &Scene) -> Option<Interface> {
+        let e = &scene.environment;
+        (e.medium == Medium::OnWater).then(|| Interface {
+            rho_g_w: e.fluid_density * e.gravity * scene.sheet.width,
+            gamma: e.surface_tension,
+            width: scene.sheet.width,
+            meniscus: Meniscus::of_environment(e),
+        })
+    }
+
+    /// Buoyancy on a piece of sheet of length `length` at height w, -length rho g W w (Eq. 3;
+    /// `length` = 1: per length).
+    pub fn buoyancy(&self, length: f64, w: f64) -> f64 {
+        -(length * self.rho_g_w) * w
+    }
+
+    /// d buoyancy / dw = -length rho g W.
+    pub fn buoyancy_stiffness(&self, length: f64) -> f64 {
+        -(length * self.rho_g_w)
+    }
+
+    /// Vertical surface tension of both long edges of a piece of length `length` at height w,
+    /// length 2 gamma sin(theta_t(w)) (Eq. 4; `length` = 1: per length).
+    pub fn long_edge_tension(&self, length: f64, w: f64) -> f64 {
+        length * 2.0 * self.gamma * self.meniscus.theta_t(w).sin()
+    }
+
+    /// d long_edge_tension / dw = length 2 gamma cos(theta_t) d theta_t / dh.
+    pub fn long_edge_tension_stiffness(&self, length: f64, w: f64) -> f64 {
+        let th = self.meniscus.theta_t(w);
+        length * 2.0 * self.gamma * th.cos() * self.meniscus.dtheta_dh(w)
+    }
+
     /// Vertical load per length at height w: -rho g W w + 2 gamma sin(theta_t(w)) (Eqs. 3, 4).
     pub fn distributed_force(&self, w: f64) -> f64 {
-        -self.rho_g_w * w + 2.0 * self.gamma * self.meniscus.theta_t(w).sin()
+        self.buoyancy(1.0, w) + self.long_edge_tension(1.0, w)
     }
 
     /// d distributed_force / dw.
     pub fn distributed_stiffness(&self, w: f64) -> f64 {
-        let th = self.meniscus.theta_t(w);
-        -self.rho_g_w + 2.0 * self.gamma * th.cos() * self.meniscus.dtheta_dh(w)
+        self.buoyancy_stiffness(1.0) + self.long_edge_tension_stiffness(1.0, w)
     }
 
     /// Force [Fx, Fz] on a short edge at height w (Eqs. 5, 6).

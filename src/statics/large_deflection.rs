@@ -24,6 +24,7 @@ use super::dense;
 use super::line_search::{damped_step, max_norm, DampedStep};
 use super::mesh::Mesh;
 use super::StaticsError;
+use crate::physics::elasticity::BendingLaw;
 use crate::physics::interface::{Edge, Interface};
 use crate::physics::magnetic_couple::MagneticCouple;
 use crate::scene::Orientation;
@@ -186,7 +187,8 @@ impl LargeDeflection {
         let mb: Vec<f64> = (0..=n)
             .map(|i| -m0 - cm[i] + x[i] * vz[i] - jx[i] - z[i] * vx + jz)
             .collect();
-        let kappa: Vec<f64> = mb.iter().map(|v| v / self.ei).collect();
+        let bending = BendingLaw { stiffness: self.ei };
+        let kappa: Vec<f64> = mb.iter().map(|&m| bending.curvature(m)).collect();
         let ck = self.mesh.cumulative(&kappa);
         let mut r: Vec<f64> = (1..=n).map(|i| theta[i] - theta[0] - ck[i]).collect();
         let (fm, lm) = (self.ei / (l * l), self.ei / l);

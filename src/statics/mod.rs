@@ -23,8 +23,7 @@ use crate::analysis::twc::{twc_summary, twc_vector, PhaseSense, TwcSummary, TwcV
 use crate::physics::field::FieldProgram;
 use crate::physics::interface::Interface;
 use crate::physics::magnetic_couple::MagneticCouple;
-use crate::physics::meniscus::Meniscus;
-use crate::scene::{BoundaryKind, Medium, MeniscusLaw, Scene, StaticsMethod};
+use crate::scene::{BoundaryKind, Scene, StaticsMethod};
 use large_deflection::{EndSupport, LargeDeflection, StartSupport};
 use mesh::Mesh;
 use small_deflection::{SmallDeflection, SmallSolution, Support};
@@ -114,28 +113,6 @@ pub struct StaticSweep {
     pub step_size_bound: Option<f64>,
 }
 
-/// The meniscus law of a scene.
-pub fn meniscus_of(scene: &Scene) -> Meniscus {
-    let e = &scene.environment;
-    match e.meniscus {
-        MeniscusLaw::SeedLinear => Meniscus::seed_linear(),
-        MeniscusLaw::YoungLaplace => {
-            Meniscus::young_laplace(e.fluid_density * e.gravity, e.surface_tension)
-        }
-    }
-}
-
-/// The interface of a floating scene (None under water).
-pub fn interface_of(scene: &Scene, meniscus: &Meniscus) -> Option<Interface> {
-    let e = &scene.environment;
-    (e.medium == Medium::OnWater).then(|| Interface {
-        rho_g_w: e.fluid_density * e.gravity * scene.sheet.width,
-        gamma: e.surface_tension,
-        width: scene.sheet.width,
-        meniscus: meniscus.clone(),
-    })
-}
-
 /// Builds and solves the statics of a scene for every field direction.
 pub struct StaticsProblem<'a> {
     scene: &'a Scene,
@@ -156,7 +133,6 @@ impl<'a> StaticsProblem<'a> {
                 "small-deflection statics of a frame needs frame_span = length".into(),
             ));
         }
-        let meniscus = meniscus_of(scene);
         Ok(StaticsProblem {
             scene,
             mesh: Mesh::new(sh.length, scene.solver.elements),
@@ -164,7 +140,7 @@ impl<'a> StaticsProblem<'a> {
                 sh.area() * scene.magnetization.magnitude,
                 scene.magnetization.profile,
             ),
-            interface: interface_of(scene, &meniscus),
+            interface: Interface::of_scene(scene),
         })
     }
 

@@ -48,6 +48,7 @@ use super::dense;
 use super::line_search::{damped_step, max_norm, DampedStep};
 use super::mesh::Mesh;
 use super::StaticsError;
+use crate::physics::elasticity::BendingLaw;
 use crate::physics::interface::{Edge, Interface};
 use crate::physics::magnetic_couple::MagneticCouple;
 use crate::scene::Orientation;
@@ -535,8 +536,9 @@ impl SmallDeflection {
             // Lines 8-13: loads and moment from the current shape.
             let ld = self.loads(&w, b0, mu, r0, c);
             // Line 14-15: relaxed curvature, integrated twice.
+            let bending = BendingLaw { stiffness: self.ei };
             let base: Vec<f64> = (0..=n)
-                .map(|i| kappa[i] + (ld.q[i] / self.ei - kappa[i]) / big_n)
+                .map(|i| kappa[i] + (bending.curvature(ld.q[i]) - kappa[i]) / big_n)
                 .collect();
             let mut new_kappa = base.clone();
             let mut we = self.mesh.integrate_twice(&base);

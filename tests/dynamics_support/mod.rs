@@ -3,10 +3,11 @@
 use std::f64::consts::PI;
 use std::sync::Arc;
 
-use magsheet::dynamics::setup::{DynamicsSetup, Medium, SheetParams};
-use magsheet::dynamics::terms::{MeniscusLaw, SeedLinearMeniscus};
+use magsheet::dynamics::setup::{DynamicsSetup, SheetParams};
 use magsheet::dynamics::Boundary;
 use magsheet::physics::fluid::rft::RftDrag;
+use magsheet::physics::interface::Interface;
+use magsheet::physics::meniscus::Meniscus;
 
 /// Table 1 sheet: 4.59 x 1.31 x 0.106 mm, 45 kA/m, 0.165 MPa, sinusoidal with lambda = L.
 pub fn table1_sheet() -> SheetParams {
@@ -32,14 +33,15 @@ pub fn rotating(b: f64, f: f64, sense: f64) -> Arc<dyn Fn(f64) -> [f64; 2] + Sen
 pub fn floating(b: f64, f: f64, sense: f64, elements: usize) -> DynamicsSetup {
     let sheet = table1_sheet();
     let drag = RftDrag::from_geometry(1e-3, sheet.length, sheet.width / 4.0).unwrap();
+    let interface = Interface {
+        rho_g_w: 1000.0 * 9.8 * sheet.width,
+        gamma: 0.072,
+        width: sheet.width,
+        meniscus: Meniscus::seed_linear(),
+    };
     DynamicsSetup {
         sheet,
-        medium: Medium::Floating {
-            fluid_density: 1000.0,
-            gravity: 9.8,
-            surface_tension: 0.072,
-            meniscus: Arc::new(|| Box::new(SeedLinearMeniscus) as Box<dyn MeniscusLaw>),
-        },
+        interface: Some(interface),
         drag,
         nonlocal: None,
         kinematic_viscosity: 1e-6,

@@ -122,6 +122,36 @@ impl RftDrag {
         ]
     }
 
+    /// The resistance of a piece of length `length` with tangent angle theta,
+    /// length K(theta), K = xi_n I + (xi_t - xi_n) t t^T, t = (cos theta, sin theta): the force on
+    /// the piece is -length K v, so its derivative in v is -length K (`length` = 1: per length).
+    pub fn resistance(&self, length: f64, theta: f64) -> [[f64; 2]; 2] {
+        let (sn, cs) = theta.sin_cos();
+        let t = [cs, sn];
+        let d = self.xi_t - self.xi_n;
+        let entry = |c: usize, e: usize| {
+            if c == e {
+                length * (self.xi_n + d * t[c] * t[e])
+            } else {
+                length * d * t[c] * t[e]
+            }
+        };
+        [[entry(0, 0), entry(0, 1)], [entry(1, 0), entry(1, 1)]]
+    }
+
+    /// d/dtheta of the force on a piece of length `length` moving at `v`:
+    /// -length (xi_t - xi_n) [(n . v) t + (t . v) n], n = (-sin theta, cos theta).
+    pub fn dforce_dtheta(&self, length: f64, theta: f64, v: [f64; 2]) -> [f64; 2] {
+        let (sn, cs) = theta.sin_cos();
+        let d = self.xi_t - self.xi_n;
+        let tv = cs * v[0] + sn * v[1];
+        let nv = -sn * v[0] + cs * v[1];
+        [
+            -(length * d) * (nv * cs - tv * sn),
+            -(length * d) * (nv * sn + tv * cs),
+        ]
+    }
+
     /// Human-readable warnings about the coefficients' validity (empty when fine).
     pub fn warnings(&self) -> Vec<String> {
         let mut w = Vec::new();
@@ -186,6 +216,27 @@ mod tests {
             let v = [a.cos(), (1.3 * a).sin()];
             let f = d.force(0.3 * a, v);
             assert!(f[0] * v[0] + f[1] * v[1] < 0.0);
+        }
+    }
+
+    #[test]
+    fn derivatives_match_central_differences() {
+        let d = RftDrag::new(1.3, 2.9).unwrap();
+        let (theta, v) = (0.7, [0.4, -1.1]);
+        // f is linear in v: -K v reproduces it to round-off.
+        let k = d.resistance(1.0, theta);
+        let f = d.force(theta, v);
+        for c in 0..2 {
+            let kv = k[c][0] * v[0] + k[c][1] * v[1];
+            assert!((f[c] + kv).abs() < 1e-14, "{c}: {} vs {}", f[c], -kv);
+        }
+        // Central differences in theta: truncation ~ eps^2 |d3f/dtheta3| ~ 1e-12, rounding
+        // ~ 1e-16 / eps = 1e-10; 1e-8 is above both and far below a wrong sign or factor.
+        let eps = 1e-6;
+        let (fp, fm) = (d.force(theta + eps, v), d.force(theta - eps, v));
+        let df = d.dforce_dtheta(1.0, theta, v);
+        for c in 0..2 {
+            assert!(((fp[c] - fm[c]) / (2.0 * eps) - df[c]).abs() < 1e-8);
         }
     }
 

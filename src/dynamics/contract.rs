@@ -1,0 +1,135 @@
+//! The contract between the rod DAE ([`crate::dynamics::rod::RodModel`]) and its physics terms
+//! ([`crate::dynamics::terms`]): the state a term sees ([`RodState`]), what it returns (forces
+//! lumped on nodes, couples on segments) and how it reports its derivatives ([`ForceJacobian`],
+//! [`Var`]) and its failures ([`TermError`]). The rod and the terms both depend on this module,
+//! never on each other.
+//!
+//! A new kind of term plugs in by implementing [`NodalForce`] (a force per node that may depend
+//! on any unknown listed in [`Var`]) or [`SegmentCouple`] (a couple per segment of t and its
+//! angle); a term with its own state updates it in [`NodalForce::refresh`].
+use crate::staggered;
+
+/// The rod's unknowns unpacked from y, y' (what the terms see).
+#[derive(Debug, Clone)]
+pub struct RodState {
+    /// Segment length h, m.
+    pub h: f64,
+    /// Node positions and velocities (N + 1).
+    pub x: Vec<f64>,
+    pub z: Vec<f64>,
+    pub vx: Vec<f64>,
+    pub vz: Vec<f64>,
+    /// Segment tangent angles (N), their rates, and internal forces.
+    pub theta: Vec<f64>,
+    pub theta_dot: Vec<f64>,
+    pub nx: Vec<f64>,
+    pub nz: Vec<f64>,
+    /// Tangent angle at the nodes ([`staggered::node_angle`]).
+    pub theta_node: Vec<f64>,
+    /// Dual-cell length of each node: h inside, h/2 at the ends ([`staggered::dual_cell_lengths`]).
+    pub weight: Vec<f64>,
+}
+
+impl RodState {
+    pub fn new(segments: usize, h: f64) -> RodState {
+        let n = segments;
+        RodState {
+            h,
+            x: vec![0.0; n + 1],
+            z: vec![0.0; n + 1],
+            vx: vec![0.0; n + 1],
+            vz: vec![0.0; n + 1],
+            theta: vec![0.0; n],
+            theta_dot: vec![0.0; n],
+            nx: vec![0.0; n],
+            nz: vec![0.0; n],
+            theta_node: vec![0.0; n + 1],
+            weight: staggered::dual_cell_lengths(n, h),
+        }
+    }
+
+    pub fn segments(&self) -> usize {
+        self.theta.len()
+    }
+
+    /// Recomputes `theta_node` from `theta`.
+    pub fn update_node_angles(&mut self) {
+        for k in 0..=self.segments() {
+            self.theta_node[k] = staggered::node_angle(&self.theta, k);
+        }
+    }
+
+    /// `theta_node[k] = sum of c * theta[j]` over the returned `(j, c)`.
+    pub fn node_angle_weights(&self, k: usize) -> [Option<(usize, f64)>; 2] {
+        staggered::node_angle_weights(self.segments(), k)
+    }
+}
+
+/// An unknown a nodal force may depend on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Var {
+    X(usize),
+    Z(usize),
+    Vx(usize),
+    Vz(usize),
+    Theta(usize),
+    /// The rate theta_j' of segment j (its column is theta_j's, times cj).
+    ThetaDot(usize),
+}
+
+/// Receives d F_{node, component} / d var.
+pub trait ForceJacobian {
+    fn add(&mut self, node: usize, component: usize, var: Var, value: f64);
+}
+
+/// A failure of a term's own state update (e.g. a fluid model's mobility), at time t.
+#[derive(thiserror::Error, Debug, Clone, PartialEq)]
+#[error("{term} at t = {t:.6e} s: {message}")]
+pub struct TermError {
+    /// The term's [`NodalForce::name`].
+    pub term: &'static str,
+    pub t: f64,
+    pub message: String,
+    /// Whether a smaller time step may cure it (a bad trial state) or not (bad parameters).
+    pub recoverable: bool,
+}
+
+/// A force lumped on the nodes (N/node), function of positions, velocities and angles (and, for
+/// nonlocal fluid models, of the rates theta').
+pub trait NodalForce: Send {
+    fn name(&self) -> &'static str;
+    /// Updates the term's own state (e.g. the geometry a nonlocal fluid model was assembled
+    /// at) before forces or derivatives are asked for at `rod`. Default: nothing to update.
+    fn refresh(&mut self, _t: f64, _rod: &RodState) -> Result<(), TermError> {
+        Ok(())
+    }
+    /// Whether the force on node k depends only on node k and its adjacent segments (the
+    /// Jacobian stays banded). Nonlocal fluid models return false.
+    fn is_local(&self) -> bool {
+        true
+    }
+    /// Adds this term's force on every node to (fx, fz).
+    fn add_forces(&self, t: f64, rod: &RodState, fx: &mut [f64], fz: &mut [f64]);
+    /// Adds its derivatives.
+    fn add_jacobian(&self, t: f64, rod: &RodState, jac: &mut dyn ForceJacobian);
+}
+
+/// A couple per unit length on segment j that depends on t and theta_j only.
+pub trait SegmentCouple: Send {
+    fn name(&self) -> &'static str;
+    /// Adds tau_j (N m / m) to `tau`.
+    fn add_couples(&self, t: f64, theta: &[f64], tau: &mut [f64]);
+    /// Adds d tau_j / d theta_j to `dtau`.
+    fn add_derivatives(&self, t: f64, theta: &[f64], dtau: &mut [f64]);
+}
+
+/// Uniform magnetic field B(t) = [Bx, Bz] (T) as seen by the rod.
+pub trait FieldSource: Send {
+    fn b(&self, t: f64) -> [f64; 2];
+}
+
+impl<F: Fn(f64) -> [f64; 2] + Send> FieldSource for F {
+    fn b(&self, t: f64) -> [f64; 2] {
+        self(t)
+    }
+}
