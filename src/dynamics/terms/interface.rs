@@ -2,6 +2,7 @@
 //! nodes at the node heights z_k: the laws of [`crate::physics::interface`] (buoyancy and the
 //! long edges' tension on the dual cell of length h_k; the short edges' point forces on the end
 //! nodes).
+#![allow(clippy::needless_range_loop)] // index loops mirror the equations (node k)
 use crate::dynamics::contract::{ForceJacobian, NodalForce, RodState, Var};
 use crate::physics::interface::{Edge, Interface};
 

@@ -1,6 +1,7 @@
 //! Resistive-force drag lumped on the nodes: F_k = h_k f_rft(theta_bar_k, v_k), the law
 //! f_rft = -(xi_t t t^T + xi_n n n^T) v of [`crate::physics::fluid::rft`] at the node tangent
 //! theta_bar_k ([`crate::staggered::node_angle`]) and the node velocity, h_k the dual cell.
+#![allow(clippy::needless_range_loop)] // index loops mirror the equations (node k)
 use crate::dynamics::contract::{ForceJacobian, NodalForce, RodState, Var};
 use crate::physics::fluid::rft::RftDrag;
 
