@@ -9,8 +9,10 @@ pub mod analysis;
 pub mod dynamics;
 pub mod io;
 pub mod mesh;
+pub mod names;
 pub mod physics;
 pub mod scene;
+pub mod staggered;
 pub mod statics;
 pub mod study;
 

@@ -196,8 +196,9 @@ mod tests {
             .map(|&t| 0.5 + 2e-6 * (w * t - 1.2).sin() + 1e-7 * (2.0 * w * t).cos())
             .collect();
         let h = harmonic(&times, &z, period).unwrap();
-        assert!((h.amplitude - 2e-6).abs() < 1e-18);
-        assert!((h.phase + 1.2).abs() < 1e-12);
+        // The mean 0.5 leaks round-off (~1e-17) into the coefficients.
+        assert!((h.amplitude - 2e-6).abs() < 1e-15);
+        assert!((h.phase + 1.2).abs() < 1e-9);
         assert!((h.mean - 0.5).abs() < 1e-15);
     }
 

@@ -19,9 +19,11 @@
 //! not provide is an error before anything runs.
 use std::time::Instant;
 
-use crate::dynamics::integrate::{DynamicsError, FrameRecord};
+use crate::analysis::record::FrameRecord;
+use crate::dynamics::integrate::DynamicsError;
 use crate::dynamics::scene_setup::{setup_from_scene, SceneSetupError};
 use crate::dynamics::summary::summarize_run;
+use crate::names::Named;
 use crate::scene::{Scene, SceneError};
 
 /// One run of the study.
@@ -200,7 +202,7 @@ pub fn study(
         });
     }
     Ok(ConvergenceStudy {
-        fluid: format!("{:?}", scene.fluid.model).to_lowercase(),
+        fluid: scene.fluid.model.name().to_string(),
         quantity: if reference.framed {
             "thrust_x"
         } else {

@@ -8,6 +8,7 @@ use solver_ffi::{
     LinearSolverKind, Tolerance,
 };
 
+use crate::analysis::record::FrameRecord;
 use crate::dynamics::rod::RodModel;
 
 /// The rod model as an IDA problem.
@@ -59,27 +60,6 @@ impl DaeProblem for RodProblem {
     }
 }
 
-/// A stored snapshot of the rod.
-#[derive(Debug, Clone)]
-pub struct FrameRecord {
-    pub time: f64,
-    /// Field [Bx, Bz], T.
-    pub field: [f64; 2],
-    pub x: Vec<f64>,
-    pub z: Vec<f64>,
-    pub vx: Vec<f64>,
-    pub vz: Vec<f64>,
-    /// Segment tangent angles (continuous in time, not wrapped).
-    pub theta: Vec<f64>,
-    /// Force the sheet exerts on a fixed frame, N.
-    pub frame_force: Option<[f64; 2]>,
-    /// Time integral of `frame_force` since the previous frame, N s (None at t = 0 and without
-    /// a held frame): trapezoidal over [`THRUST_SUBSAMPLES`] points per frame interval read from
-    /// IDA's interpolant, so that the mean thrust is not aliased by sharp force peaks between
-    /// frames (the buckled sheet's snap between its convex and concave shapes).
-    pub frame_impulse: Option<[f64; 2]>,
-}
-
 /// Sub-samples per frame interval for the frame impulse. With 10 frames per period the mean of
 /// the frames alone was 7.5 % low on the under-water swimmer (3.358e-9 against 3.6305e-9 N);
 /// 16 sub-samples (160 per period) agree with 200 frames per period to 1e-4.
@@ -116,7 +96,7 @@ pub enum DynamicsError {
     #[error("dynamics setup: {0}")]
     Setup(String),
     #[error("{0}")]
-    Term(#[from] crate::dynamics::terms::TermError),
+    Term(#[from] crate::dynamics::contract::TermError),
     #[error("frame output at t = {t:.6e} s failed: {message}")]
     Output { t: f64, message: String },
 }
@@ -136,7 +116,7 @@ pub struct IntegrationReport {
 pub fn atol_vector(model: &RodModel, atol: f64, time_scale: f64) -> Vec<f64> {
     let l = model.layout;
     let len = model.length;
-    let force = atol / len * model.ei / (len * len);
+    let force = atol / len * model.bending.stiffness / (len * len);
     let mut a = vec![force; model.size()];
     for k in 0..=l.segments {
         a[l.x(k)] = atol;

@@ -48,8 +48,8 @@
 //! K = -(c_0 + sum a_k). The reactive (inviscid) and viscous loads add: the first is the
 //! potential-flow limit of the impedance (its i w m_inf part), the kernel the rest.
 #![allow(clippy::needless_range_loop)] // index loops mirror the equations (node k, segment j)
+use crate::dynamics::contract::RodState;
 use crate::dynamics::layout::Layout;
-use crate::dynamics::rod::RodState;
 use crate::physics::fluid::unsteady::MemoryKernel;
 
 /// Which end sheds the fluid momentum into the wake.
