@@ -9,11 +9,8 @@
 //! `.partial`): see [`magsheet::dynamics::restart`] for the semantics.
 use std::path::PathBuf;
 
-use magsheet::dynamics::integrate::DynamicsError;
 use magsheet::dynamics::restart::RestartSource;
-use magsheet::dynamics::scene_setup::setup_from_scene;
-use magsheet::dynamics::summary::summarize_run;
-use magsheet::io::hdf5::{Frame, Provenance, ResultWriter, RunKind};
+use magsheet::dynamics::scene_run::{OutputRequest, PreparedRun};
 use magsheet::io::interrupt;
 use magsheet::scene::Scene;
 
@@ -62,142 +59,26 @@ pub fn run(args: Args) -> CliResult {
         (None, Some(r)) => r.stored_scene()?,
         (None, None) => Scene::builtin_default(),
     };
-    let (mut setup, warnings) = setup_from_scene(&scene)?;
-    let start = match &restart {
-        Some(r) => Some(r.initial_state(setup.elements, setup.sheet.length)?),
-        None => None,
-    };
-    setup.progress = true;
-    for w in &warnings {
+    let mut prepared = PreparedRun::new(&scene, restart.as_ref())?;
+    prepared.setup.progress = true;
+    for w in &prepared.warnings {
         eprintln!("warning: {w}");
     }
-    let out_path = args.output.clone().or_else(|| scene.output.file.clone());
-    let mut writer = match &out_path {
-        Some(p) => {
-            let mut w = ResultWriter::create(p, RunKind::Dynamics, args.force)?;
-            w.write_provenance(&Provenance {
-                scene_text: &scene.text,
-                scene_origin: &scene.origin,
-                resolved: &scene.resolved_json(),
-                command_line: std::env::args().collect::<Vec<_>>().join(" "),
-            })?;
-            if let (Some(r), Some(st)) = (&restart, &start) {
-                w.write_restart_origin(&r.path, st.time)?;
-            }
-            w.write_mesh(&setup.build_model().node_s())?;
-            Some(w)
-        }
-        None => None,
-    };
-    if let Some(st) = &start {
-        eprintln!(
-            "restarting from {} at t = {} s",
-            args.restart
-                .as_ref()
-                .map(|p| p.display().to_string())
-                .unwrap_or_default(),
-            st.time
-        );
+    if let Some((r, st)) = &prepared.restart {
+        eprintln!("restarting from {} at t = {} s", r.path.display(), st.time);
     }
-    let outcome = setup.run_from(start.as_ref(), &interrupt::requested, &mut |f| {
-        if let Some(w) = writer.as_mut() {
-            let n = f.theta.len();
-            let theta_node: Vec<f64> = (0..=n)
-                .map(|k| match k {
-                    0 => f.theta[0],
-                    k if k == n => f.theta[n - 1],
-                    k => 0.5 * (f.theta[k - 1] + f.theta[k]),
-                })
-                .collect();
-            w.append_frame(&Frame {
-                time: f.time,
-                field_angle: f.field[1].atan2(f.field[0]),
-                x: &f.x,
-                z: &f.z,
-                theta: &theta_node,
-            })
-            .map_err(|e| DynamicsError::Output {
-                t: f.time,
-                message: e.to_string(),
-            })?;
-        }
-        Ok(())
-    });
-    let run = match outcome {
-        Ok(run) => run,
-        Err(e) => {
-            // Keep the frames so far under `<file>.partial` with the reason (inspect shows it;
-            // `run --restart <file>.partial` continues from the last frame).
-            // A run that stopped before its first frame (a setup error) leaves nothing.
-            if let Some(w) = writer {
-                if w.frame_count() == 0 {
-                    let partial = w.partial_path().to_path_buf();
-                    drop(w);
-                    let _ = std::fs::remove_file(partial);
-                } else if let Ok(p) = w.abandon(&e.to_string()) {
-                    eprintln!("frames so far kept in {}", p.display());
-                }
-            }
-            return Err(e.into());
-        }
+    let output = OutputRequest {
+        file: args.output.clone().or_else(|| scene.output.file.clone()),
+        force: args.force,
+        command_line: std::env::args().collect::<Vec<_>>().join(" "),
     };
-    let summary = summarize_run(&setup, &run)?;
-    let json = summary.to_json();
-    let mut written = None;
-    if let Some(mut w) = writer {
-        let times: Vec<f64> = run.frames.iter().map(|f| f.time).collect();
-        let cx: Vec<f64> = run
-            .frames
-            .iter()
-            .map(|f| magsheet::analysis::swim::centroid(&f.x, &f.z)[0])
-            .collect();
-        let cz: Vec<f64> = run
-            .frames
-            .iter()
-            .map(|f| magsheet::analysis::swim::centroid(&f.x, &f.z)[1])
-            .collect();
-        w.write_series("analysis", "time", &times, "s")?;
-        w.write_series("analysis", "centroid_x", &cx, "m")?;
-        w.write_series("analysis", "centroid_z", &cz, "m")?;
-        if run.frames[0].frame_force.is_some() {
-            let fx: Vec<f64> = run
-                .frames
-                .iter()
-                .map(|f| f.frame_force.unwrap()[0])
-                .collect();
-            let fz: Vec<f64> = run
-                .frames
-                .iter()
-                .map(|f| f.frame_force.unwrap()[1])
-                .collect();
-            w.write_series("analysis", "frame_force_x", &fx, "N")?;
-            w.write_series("analysis", "frame_force_z", &fz, "N")?;
-        }
-        let r: Vec<f64> = summary.twc_vectors.iter().map(|v| v.r).collect();
-        let ph: Vec<f64> = summary.twc_vectors.iter().map(|v| v.phase).collect();
-        w.write_series("analysis", "twc_r", &r, "m")?;
-        w.write_series("analysis", "twc_phase", &ph, "rad")?;
-        w.write_scalar(
-            "analysis",
-            "swim_speed",
-            summary.swim.speed_along_axis,
-            "m/s",
-        )?;
-        w.write_json("analysis", "summary", &json)?;
-        written = Some(w.finish()?);
-    }
+    let done = prepared.execute(&output, &interrupt::requested)?;
     if args.json {
-        let mut j = json;
-        j["output_file"] = serde_json::json!(written.as_ref().map(|p| p.display().to_string()));
-        if let (Some(r), Some(st)) = (&restart, &start) {
-            j["restart_from"] =
-                serde_json::json!({"file": r.path.display().to_string(), "time_s": st.time});
-        }
-        println!("{}", serde_json::to_string_pretty(&j)?);
+        println!("{}", serde_json::to_string_pretty(&done.to_json())?);
     } else {
         println!("scene: {}", scene.origin);
-        print!("{}", summary.to_text());
-        if let Some(p) = written {
+        print!("{}", done.summary.to_text());
+        if let Some(p) = &done.written {
             println!("frames written to {}", p.display());
         }
     }

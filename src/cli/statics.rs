@@ -3,8 +3,6 @@
 //! direction) and the TWC summary (R_nor, epsilon, psi, R_e). JSON layout: CONTRACTS.md 7.
 use std::path::PathBuf;
 
-use serde_json::json;
-
 use super::CliResult;
 use magsheet::scene::{Scene, StaticsMethod};
 use magsheet::statics::{StaticSweep, StaticsProblem};
@@ -33,55 +31,6 @@ pub struct Args {
     pub verbose: bool,
 }
 
-/// The contract-7 JSON of a sweep.
-pub fn sweep_json(scene: &Scene, sweep: &StaticSweep, shapes: bool) -> serde_json::Value {
-    let frames: Vec<serde_json::Value> = sweep
-        .shapes
-        .iter()
-        .zip(&sweep.vectors)
-        .map(|(sh, v)| {
-            let mut f = json!({
-                "field_angle_rad": sh.field_angle,
-                "peak_to_peak_m": sh.peak_to_peak(),
-                "R_m": v.r,
-                "phase_rad": v.phase,
-                "rotation_rad": sh.rotation,
-                "iterations": sh.iterations,
-                "residual": sh.residual,
-                "extras": sh.extras.iter().map(|(k, v)| (k.clone(), json!(v))).collect::<serde_json::Map<_, _>>(),
-            });
-            if shapes {
-                f["s_m"] = json!(sh.s);
-                f["x_m"] = json!(sh.x);
-                f["w_m"] = json!(sh.w);
-            }
-            f
-        })
-        .collect();
-    let t = &sweep.twc;
-    json!({
-        "scene": scene.origin,
-        "frames": frames,
-        "twc": {
-            "R_nor": t.r_nor, "epsilon": t.epsilon, "psi": t.psi, "R_e_m": t.r_e,
-            "swept_area_m2": t.swept_area, "overlap_area_m2": t.overlap_area,
-            "winding": t.winding, "phase_steps_rad": t.phase_steps,
-            "phase_sense": format!("{:?}", sweep.sense).to_lowercase(),
-        },
-        "solver": {
-            "formulation": sweep.formulation,
-            "method": match sweep.method { StaticsMethod::Newton => "newton", StaticsMethod::SeedRelaxation => "seed-relaxation" },
-            "elements": scene.solver.elements,
-            "tolerance": scene.solver.tolerance,
-            "step_size": sweep.shapes.first().and_then(|s| s.step_size),
-            "step_size_bound": sweep.step_size_bound,
-            "iterations": sweep.shapes.iter().map(|s| s.iterations).collect::<Vec<_>>(),
-            "max_residual": sweep.shapes.iter().map(|s| s.residual).fold(0.0, f64::max),
-        },
-        "ignored_keys": scene.ignored_by_statics(),
-    })
-}
-
 pub fn run(args: Args) -> CliResult {
     let scene = Scene::from_file(&args.scene)?;
     if args.verbose {
@@ -95,7 +44,12 @@ pub fn run(args: Args) -> CliResult {
     }
     let sweep = StaticsProblem::new(&scene)?.sweep()?;
     if let Some(path) = &args.output {
-        write_hdf5(path, &scene, &sweep, args.force)?;
+        sweep.write_hdf5(
+            path,
+            &scene,
+            args.force,
+            std::env::args().collect::<Vec<_>>().join(" "),
+        )?;
         eprintln!("wrote {}", path.display());
     }
     if let Some(dir) = &args.plot {
@@ -105,7 +59,7 @@ pub fn run(args: Args) -> CliResult {
     if args.json {
         println!(
             "{}",
-            serde_json::to_string_pretty(&sweep_json(&scene, &sweep, args.shapes))?
+            serde_json::to_string_pretty(&sweep.to_json(&scene, args.shapes))?
         );
         return Ok(());
     }
@@ -143,52 +97,6 @@ pub fn run(args: Args) -> CliResult {
         sweep.sense,
         t.winding
     );
-    Ok(())
-}
-
-/// The sweep as an HDF5 result (CONTRACTS.md 5): one frame per field direction (time 0),
-/// TWC series and summary, solver information.
-fn write_hdf5(
-    path: &std::path::Path,
-    scene: &Scene,
-    sweep: &StaticSweep,
-    force: bool,
-) -> CliResult {
-    use magsheet::io::hdf5::{Frame, Provenance, ResultWriter, RunKind};
-    let mut w = ResultWriter::create(path, RunKind::Statics, force)?;
-    let resolved = scene.resolved_json();
-    w.write_provenance(&Provenance {
-        scene_text: &scene.text,
-        scene_origin: &scene.origin,
-        resolved: &resolved,
-        command_line: std::env::args().collect::<Vec<_>>().join(" "),
-    })?;
-    if let Some(first) = sweep.shapes.first() {
-        w.write_mesh(&first.s)?;
-    }
-    for sh in &sweep.shapes {
-        w.append_frame(&Frame {
-            time: 0.0,
-            field_angle: sh.field_angle,
-            x: &sh.x,
-            z: &sh.w,
-            theta: &sh.theta,
-        })?;
-    }
-    let r: Vec<f64> = sweep.vectors.iter().map(|v| v.r).collect();
-    let ph: Vec<f64> = sweep.vectors.iter().map(|v| v.phase).collect();
-    let p2p: Vec<f64> = sweep.shapes.iter().map(|s| s.peak_to_peak()).collect();
-    w.write_series("analysis", "twc_r", &r, "m")?;
-    w.write_series("analysis", "twc_phase", &ph, "rad")?;
-    w.write_series("analysis", "peak_to_peak", &p2p, "m")?;
-    w.write_scalar("analysis", "R_nor", sweep.twc.r_nor, "1")?;
-    w.write_scalar("analysis", "epsilon", sweep.twc.epsilon, "1")?;
-    w.write_scalar("analysis", "psi", sweep.twc.psi, "1")?;
-    w.write_scalar("analysis", "R_e", sweep.twc.r_e, "m")?;
-    let summary = sweep_json(scene, sweep, false);
-    w.write_json("analysis", "statics_summary", &summary)?;
-    w.write_json("solver", "statics", &summary["solver"])?;
-    w.finish()?;
     Ok(())
 }
 

@@ -95,6 +95,7 @@ pub mod layout;
 pub mod nonlocal_drag;
 pub mod restart;
 pub mod rod;
+pub mod scene_run;
 pub mod scene_setup;
 pub mod setup;
 pub mod summary;

@@ -12,6 +12,7 @@
 //! rotating field). Everything else has a default (water at room temperature, seed-linear
 //! meniscus, wavelength = length, sense ccw, free boundary, no fluid, solver settings giving
 //! about 1e-6 relative accuracy).
+pub mod overrides;
 pub mod units;
 
 use std::path::{Path, PathBuf};

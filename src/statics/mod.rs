@@ -18,6 +18,7 @@ pub mod large_deflection;
 pub mod line_search;
 pub mod mesh;
 pub mod small_deflection;
+pub mod summary;
 
 use crate::analysis::twc::{twc_summary, twc_vector, PhaseSense, TwcSummary, TwcVector};
 use crate::physics::field::FieldProgram;

@@ -28,6 +28,7 @@ use std::path::{Path, PathBuf};
 
 use toml::{Table, Value};
 
+use crate::scene::overrides::{check_dotted, set_dotted};
 use crate::scene::{Scene, SceneError};
 
 /// A sweep file that cannot be used; each variant names the file.
@@ -202,26 +203,7 @@ impl SweepSpec {
                 "[grid] is empty: give at least one dotted key with a list of values".into(),
             ));
         }
-        let mut grid = Vec::new();
-        for (key, v) in grid_table {
-            check_dotted(key).map_err(|m| invalid(format!("[grid] key `{key}`: {m}")))?;
-            let list = v.as_array().ok_or_else(|| {
-                invalid(format!(
-                    "[grid] key `{key}`: expected a list of values, e.g. [\"10 Hz\", \"20 Hz\"]"
-                ))
-            })?;
-            if list.is_empty() {
-                return Err(invalid(format!(
-                    "[grid] key `{key}` has an empty list of values"
-                )));
-            }
-            if let Some(bad) = list.iter().find(|x| x.is_table() || x.is_array()) {
-                return Err(invalid(format!(
-                    "[grid] key `{key}`: value {bad} is not a number, string or boolean"
-                )));
-            }
-            grid.push((key.clone(), list.clone()));
-        }
+        let grid = grid_entries(grid_table.iter()).map_err(invalid)?;
         let solver = match table.get("solver") {
             None => Vec::new(),
             Some(Value::Table(t)) => t
@@ -257,6 +239,45 @@ impl SweepSpec {
             solver,
             output_file,
             output_csv,
+        })
+    }
+
+    /// A sweep of `scene` over `grid` (dotted key -> list of values, as a sweep file's [grid])
+    /// without files: keys sorted alphabetically as in a file, `origin` naming the sweep in
+    /// errors, the sweep text the grid as TOML (so [`Self::hash`] identifies it).
+    pub fn over_scene(
+        scene: &Scene,
+        grid: &Table,
+        origin: &str,
+    ) -> Result<SweepSpec, SweepSpecError> {
+        let invalid = |message: String| SweepSpecError::Invalid {
+            file: origin.into(),
+            message,
+        };
+        if grid.is_empty() {
+            return Err(invalid(
+                "the grid is empty: give at least one dotted key with a list of values".into(),
+            ));
+        }
+        let mut entries: Vec<(&String, &Value)> = grid.iter().collect();
+        entries.sort_by(|a, b| a.0.cmp(b.0));
+        let grid_list = grid_entries(entries.into_iter()).map_err(invalid)?;
+        let base: Table = toml::from_str(&scene.text).map_err(|e| SweepSpecError::Syntax {
+            file: scene.origin.clone(),
+            message: e.message().to_string(),
+        })?;
+        let mut wrapper = Table::new();
+        wrapper.insert("grid".into(), Value::Table(grid.clone()));
+        Ok(SweepSpec {
+            origin: origin.into(),
+            text: toml::to_string(&wrapper).unwrap_or_default(),
+            scene_path: PathBuf::from(&scene.origin),
+            scene_text: scene.text.clone(),
+            base,
+            grid: grid_list,
+            solver: Vec::new(),
+            output_file: None,
+            output_csv: None,
         })
     }
 
@@ -341,25 +362,28 @@ impl SweepSpec {
     }
 }
 
-fn check_dotted(key: &str) -> Result<(), String> {
-    match key.split_once('.') {
-        Some((sec, name)) if !sec.is_empty() && !name.is_empty() && !name.contains('.') => Ok(()),
-        _ => Err("expected a dotted scene key `section.key`, e.g. \"field.frequency\"".into()),
+/// Checks the entries of a grid (dotted key -> non-empty list of scalar values) and returns
+/// them in the order given; the message names the bad key.
+fn grid_entries<'v>(
+    entries: impl Iterator<Item = (&'v String, &'v Value)>,
+) -> Result<Vec<(String, Vec<Value>)>, String> {
+    let mut grid = Vec::new();
+    for (key, v) in entries {
+        check_dotted(key).map_err(|m| format!("[grid] key `{key}`: {m}"))?;
+        let list = v.as_array().ok_or_else(|| {
+            format!("[grid] key `{key}`: expected a list of values, e.g. [\"10 Hz\", \"20 Hz\"]")
+        })?;
+        if list.is_empty() {
+            return Err(format!("[grid] key `{key}` has an empty list of values"));
+        }
+        if let Some(bad) = list.iter().find(|x| x.is_table() || x.is_array()) {
+            return Err(format!(
+                "[grid] key `{key}`: value {bad} is not a number, string or boolean"
+            ));
+        }
+        grid.push((key.clone(), list.clone()));
     }
-}
-
-/// Sets `section.key` in a scene table (creating the section when missing).
-fn set_dotted(table: &mut Table, key: &str, value: Value) {
-    let (sec, name) = key.split_once('.').expect("checked dotted key");
-    let entry = table
-        .entry(sec.to_string())
-        .or_insert_with(|| Value::Table(Table::new()));
-    if !entry.is_table() {
-        *entry = Value::Table(Table::new());
-    }
-    if let Value::Table(t) = entry {
-        t.insert(name.to_string(), value);
-    }
+    Ok(grid)
 }
 
 #[cfg(test)]
@@ -427,6 +451,36 @@ mod tests {
         let e = s.scene(&s.point(0)).unwrap_err();
         let chain = crate::error_chain(&e);
         assert!(chain.contains("field.frequncy"), "{chain}");
+    }
+
+    #[test]
+    fn a_sweep_over_a_scene_equals_the_sweep_file() {
+        let file = spec(
+            "[grid]\n\"field.frequency\" = [\"10 Hz\", \"20 Hz\"]\n\"environment.viscosity\" = [\"1 cSt\", 2e-6]\n",
+        )
+        .unwrap();
+        let scene = Scene::builtin_default();
+        let grid: Table = toml::from_str(
+            "\"field.frequency\" = [\"10 Hz\", \"20 Hz\"]\n\"environment.viscosity\" = [\"1 cSt\", 2e-6]\n",
+        )
+        .unwrap();
+        let over = SweepSpec::over_scene(&scene, &grid, "<grid>").unwrap();
+        assert_eq!(over.keys(), file.keys());
+        for k in 0..file.point_count() {
+            assert_eq!(over.point(k), file.point(k));
+            let (a, b) = (
+                over.scene(&over.point(k)).unwrap(),
+                file.scene(&file.point(k)).unwrap(),
+            );
+            assert_eq!((a.field, a.environment), (b.field, b.environment));
+        }
+        let bad: Table = toml::from_str("\"field.frequncy\" = [1]\n").unwrap();
+        let over = SweepSpec::over_scene(&scene, &bad, "<grid>").unwrap();
+        let e = crate::error_chain(&over.scene(&over.point(0)).unwrap_err());
+        assert!(e.contains("field.frequncy"), "{e}");
+        let empty: Table = toml::from_str("\"field.frequency\" = []\n").unwrap();
+        let e = SweepSpec::over_scene(&scene, &empty, "<grid>").unwrap_err();
+        assert!(e.to_string().contains("field.frequency"), "{e}");
     }
 
     #[test]

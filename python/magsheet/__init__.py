@@ -1,0 +1,186 @@
+"""magsheet: millimetre-scale soft magnetic swimming sheets from Python.
+
+A Kirchhoff rod with a magnetic body couple in a Stokes fluid, integrated with SUNDIALS IDA; the
+Rust library does the work, this package calls it::
+
+    import magsheet
+    scene = magsheet.Scene.from_toml("scenes/run_floating_table1.toml")
+    run = magsheet.run(scene.with_(**{"field.frequency": "20 Hz"}))
+    run.swim_speed, run.x.shape          # m/s, (frames, nodes)
+    table = magsheet.sweep(scene, {"field.frequency": ["10 Hz", "20 Hz"]})
+    magsheet.load("run.h5")              # any result file, with h5py only
+
+Quantities are strings with units (``"4.59 mm"``, ``"9 mT"``, ``"1 cSt"``) or plain numbers in
+SI units. Errors are :class:`SceneError`, :class:`RunError` and :class:`OutputError` (all
+:class:`MagsheetError`) carrying the library's message, which names the key and the file.
+Ctrl-C during a solve raises ``KeyboardInterrupt``; the GIL is released while a solve runs.
+
+:func:`load` needs only numpy and h5py: it works where the compiled extension is missing.
+"""
+from __future__ import annotations
+
+import json
+import os
+import sys
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
+
+import numpy as np
+
+from ._errors import MagsheetError, OutputError, RunError, SceneError
+from ._load import load
+from ._results import Run, Statics, as_table, sweep_rows
+
+try:
+    from . import _magsheet
+except ImportError as _e:  # load() still works
+    _magsheet = None
+    _import_error: Optional[ImportError] = _e
+else:
+    _import_error = None
+
+__all__ = ["Scene", "Run", "Statics", "run", "statics", "sweep", "load", "MagsheetError",
+           "SceneError", "RunError", "OutputError"]
+__version__ = getattr(_magsheet, "__version__", "unknown")
+
+PathLike = Union[str, "os.PathLike[str]"]
+Value = Union[str, float, int, bool, Sequence[Any]]
+
+
+def _core() -> Any:
+    if _magsheet is None:
+        raise ImportError(
+            "magsheet's compiled extension (magsheet._magsheet) is not available; "
+            "install the package with `pip install ./python` (only magsheet.load works "
+            f"without it): {_import_error}")
+    return _magsheet
+
+
+def _pairs(values: Mapping[str, Any]) -> List[Tuple[str, Any]]:
+    """Dotted (key, value) pairs from ``{"field.frequency": v}`` and ``{"field": {"frequency":
+    v}}`` alike."""
+    out: List[Tuple[str, Any]] = []
+    for key, value in values.items():
+        if "." not in key and isinstance(value, Mapping):
+            out.extend((f"{key}.{k}", v) for k, v in value.items())
+        else:
+            out.append((key, value))
+    return out
+
+
+def _command_line() -> str:
+    return "python " + " ".join(sys.argv)
+
+
+class Scene:
+    """A validated scene: the sheet, its magnetization, the field program, the environment, the
+    boundary, the fluid model and the solver settings.
+
+    Build one with :meth:`from_toml`, :meth:`from_dict` or :meth:`default`; change keys with
+    :meth:`with_`. A scene is immutable: :meth:`with_` returns a new one.
+    """
+
+    __slots__ = ("_inner",)
+
+    def __init__(self, inner: Any):
+        self._inner = inner
+
+    @classmethod
+    def from_toml(cls, text_or_path: Union[str, "os.PathLike[str]"]) -> "Scene":
+        """A scene from TOML text or a scene file.
+
+        A ``pathlib.Path`` (any ``os.PathLike``) is a file; a string is TOML text when it holds a
+        newline or an ``=``, otherwise a file path. Raises :class:`SceneError` naming the key and
+        the file for an unknown key, missing key, bad unit or unphysical value.
+        """
+        if isinstance(text_or_path, str) and ("\n" in text_or_path or "=" in text_or_path):
+            return cls(_core().Scene.from_text(text_or_path, "<toml text>"))
+        return cls(_core().Scene.from_file(os.fspath(text_or_path)))
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any], origin: str = "<dict>") -> "Scene":
+        """A scene from a dict of sections, ``{"sheet": {"length": "4.59 mm", ...}, ...}``, or of
+        dotted keys, ``{"sheet.length": "4.59 mm", ...}`` (or both). Values: quantity strings
+        (``"9 mT"``), SI numbers, bools, lists; ``origin`` names the scene in errors."""
+        return cls(_core().Scene.from_values(_pairs(d), origin))
+
+    @classmethod
+    def default(cls) -> "Scene":
+        """The built-in default: the floating Table-1 sheet (4.59 x 1.31 x 0.106 mm, 45 kA/m,
+        0.165 MPa) in a 9 mT field rotating ccw at 40 Hz on water (1 cSt), RFT, free."""
+        return cls(_core().Scene.builtin_default())
+
+    def with_(self, values: Optional[Mapping[str, Any]] = None, /, **kwargs: Any) -> "Scene":
+        """This scene with some keys changed: ``scene.with_(**{"field.frequency": "20 Hz",
+        "environment.viscosity": 2e-6})`` (dotted keys; a number is SI), or
+        ``scene.with_({"solver": {"periods": 3}})``. The changed scene is validated again: an
+        unknown key or bad value raises :class:`SceneError` naming it."""
+        merged: Dict[str, Any] = dict(values or {})
+        merged.update(kwargs)
+        return Scene(self._inner.with_values(_pairs(merged)))
+
+    def to_toml(self) -> str:
+        """The scene as TOML text (the file verbatim for a scene read from a file)."""
+        return self._inner.to_toml()
+
+    def resolved(self) -> Dict[str, Any]:
+        """Every resolved parameter in SI units (keys end in their unit), defaults filled in."""
+        return json.loads(self._inner.resolved_json())
+
+    @property
+    def origin(self) -> str:
+        """The scene file, or ``"<toml text>"``, ``"<dict>"``, ``"<builtin default>"``."""
+        return self._inner.origin
+
+    @property
+    def ignored_keys(self) -> List[str]:
+        """Keys present that the chosen physics does not use."""
+        return list(self._inner.ignored_keys)
+
+    def __repr__(self) -> str:
+        return f"<magsheet.Scene from {self.origin}>"
+
+
+def run(scene: Scene, output: Optional[PathLike] = None, *, force: bool = False,
+        progress: bool = False) -> Run:
+    """Integrates the scene's dynamics as ``magsheet run`` does and returns the :class:`Run`.
+
+    ``output``: HDF5 result file written frame by frame (default: the scene's ``[output]
+    file``, if any); ``force`` overwrites an existing one. A run interrupted by Ctrl-C raises
+    ``KeyboardInterrupt`` and keeps its frames in ``<output>.partial``. ``progress`` shows the
+    solver's progress on stderr.
+    """
+    out = _core().run(scene._inner, None if output is None else os.fspath(output), force,
+                      _command_line(), progress)
+    f, n = out["frames"], out["nodes"]
+    arr = lambda name, shape: np.frombuffer(out[name], dtype=np.float64).reshape(shape)  # noqa: E731
+    summary = json.loads(out["summary"])
+    return Run(summary, arr("time", (f,)), arr("field_angle", (f,)), arr("x", (f, n)),
+               arr("z", (f, n)), arr("theta", (f, n)), arr("s", (n,)),
+               output=summary.get("output_file"), warnings=out["warnings"])
+
+
+def statics(scene: Scene, output: Optional[PathLike] = None, *, force: bool = False) -> Statics:
+    """The equilibrium shapes for every field direction of the scene (``[field] angles``) and
+    their TWC analysis, as ``magsheet statics --json --shapes``; ``output`` writes the statics
+    result file too."""
+    text = _core().statics(scene._inner, None if output is None else os.fspath(output), force,
+                           _command_line())
+    return Statics(json.loads(text), output=None if output is None else os.fspath(output))
+
+
+def sweep(scene: Scene, grid: Mapping[str, Sequence[Value]], jobs: Optional[int] = None,
+          as_frame: Optional[bool] = None) -> Union[List[Dict[str, Any]], Any]:
+    """Runs the dynamics at every point of ``grid`` over ``scene``, as ``magsheet sweep``.
+
+    ``grid`` maps dotted scene keys to lists of values, e.g. ``{"field.frequency": ["10 Hz",
+    "20 Hz"], "environment.viscosity": ["1 cSt", "3 cSt"]}``; points are the Cartesian product,
+    numbered over the keys in alphabetical order, the last key fastest. ``jobs`` worker threads
+    (default: all cores). Returns one row per point (``index``, the swept keys as given,
+    ``frequency_hz``, ``viscosity_m2_s``, ``swim_speed_m_s``, ``thrust_x_n``, ...,
+    ``error``) as a pandas DataFrame when pandas is installed (``as_frame=False``: always a list
+    of dicts). A failing point has its error text in ``error`` and the others go on; a bad key
+    raises :class:`SceneError` before anything runs.
+    """
+    grid_pairs = [(k, list(v)) for k, v in grid.items()]
+    points = json.loads(_core().sweep(scene._inner, grid_pairs, 0 if jobs is None else int(jobs)))
+    return as_table(sweep_rows(points, sorted(grid)), as_frame)

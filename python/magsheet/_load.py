@@ -1,0 +1,81 @@
+"""Reading magsheet result files (HDF5, layout ``docs/hdf5.md``) with h5py alone: usable without
+the compiled extension, e.g. on a machine that only analyses results."""
+from __future__ import annotations
+
+import json
+import os
+from typing import Any, Dict, List, Optional, Union
+
+import numpy as np
+
+from ._errors import OutputError
+from ._results import Run, Statics, as_table, sweep_rows
+
+PathLike = Union[str, "os.PathLike[str]"]
+
+
+def _text(value: Any) -> str:
+    return value.decode("utf-8") if isinstance(value, bytes) else str(value)
+
+
+def _json(f: Any, name: str) -> Optional[Any]:
+    return json.loads(_text(f[name][()])) if name in f else None
+
+
+def _frames(f: Any, name: str) -> np.ndarray:
+    return np.asarray(f[f"frames/{name}"][...], dtype=float) if "frames" in f else np.zeros(0)
+
+
+def load(path: PathLike, as_frame: Optional[bool] = None) -> Union[Run, Statics, List[Dict[str, Any]], Any]:
+    """Reads any magsheet result file, complete or an interrupted ``.partial``.
+
+    Returns a :class:`Run` for a dynamics file (``magsheet run -o``, ``magsheet.run(output=)``),
+    a :class:`Statics` for a statics file, and for a sweep file its points as the list of dicts
+    (or pandas DataFrame) that :func:`magsheet.sweep` returns; ``as_frame`` as there.
+    Every result also carries ``provenance`` (the scene text, its origin, the program version).
+    Raises :class:`OutputError` naming the file when it is not a magsheet result.
+    """
+    import h5py
+
+    path = os.fspath(path)
+    try:
+        f = h5py.File(path, "r")
+    except OSError as e:
+        raise OutputError(f"{path}: cannot open as HDF5 ({e})") from e
+    with f:
+        if _text(f.attrs.get("format", "")) != "magsheet-result":
+            raise OutputError(f"{path}: not a magsheet result file (no root attribute "
+                              "format = \"magsheet-result\")")
+        kind = _text(f.attrs.get("run_kind", ""))
+        complete = bool(f.attrs.get("complete", False))
+        prov = f.get("provenance")
+        provenance: Dict[str, Any] = {}
+        if prov is not None:
+            provenance = {k: (_text(v) if isinstance(v, (bytes, str)) else v)
+                          for k, v in prov.attrs.items()}
+            if "scene_text" in prov:
+                provenance["scene_text"] = _text(prov["scene_text"][()])
+            if "resolved_parameters" in prov:
+                provenance["resolved_parameters"] = json.loads(
+                    _text(prov["resolved_parameters"][()]))
+        s = np.asarray(f["mesh/s"][...], dtype=float) if "mesh/s" in f else np.zeros(0)
+        if kind == "dynamics":
+            result: Any = Run(
+                _json(f, "analysis/summary"), _frames(f, "time"), _frames(f, "field_angle"),
+                _frames(f, "x"), _frames(f, "z"), _frames(f, "theta"), s,
+                output=path, complete=complete)
+        elif kind == "statics":
+            summary = _json(f, "analysis/statics_summary")
+            if summary is None:
+                raise OutputError(f"{path}: an unfinished statics file has no summary")
+            x = _frames(f, "x")
+            result = Statics(summary, output=path, s=np.tile(s, (x.shape[0], 1)), x=x,
+                             w=_frames(f, "z"))
+        elif kind == "sweep":
+            definition = _json(f, "analysis/sweep_definition") or {}
+            points = _json(f, "analysis/sweep_points") or []
+            return as_table(sweep_rows(points, definition.get("keys", [])), as_frame)
+        else:
+            raise OutputError(f"{path}: unknown run_kind {kind!r}")
+        result.provenance = provenance
+        return result

@@ -1,0 +1,357 @@
+//! The compiled part of the `magsheet` Python package (`magsheet._magsheet`): thin bindings to
+//! the library's entry points, with the Python API in `python/magsheet/__init__.py`.
+//!
+//! - scenes: [`Scene::from_toml_str`], [`Scene::from_file`], [`Scene::from_values`],
+//!   [`Scene::with_values`], [`Scene::resolved_json`];
+//! - a dynamics run: [`PreparedRun`] (as `magsheet run`), its `--json` summary and its frames;
+//! - statics: [`StaticsProblem::sweep`] and [`magsheet::statics::StaticSweep::to_json`] (as
+//!   `magsheet statics --json --shapes`);
+//! - sweeps: [`SweepSpec::over_scene`] and [`run_points`] (as `magsheet sweep`).
+//!
+//! Every solve runs on a worker thread while the calling thread waits with the GIL released and
+//! polls Python's signal handlers: Ctrl-C (SIGINT) sets the run's interrupt flag, the solver
+//! stops at its next frame, and the call raises `KeyboardInterrupt` (a dynamics run with an
+//! output file keeps its frames in `<file>.partial`). Errors become the exceptions of
+//! `magsheet._errors` carrying the library's message (key and file named); a panic becomes
+//! `MagsheetError`, never an abort. Results cross as JSON text (the CLI's `--json` objects,
+//! float for float) and arrays as native-endian float64 bytes for `numpy.frombuffer`.
+#![forbid(unsafe_code)]
+
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::Duration;
+
+use pyo3::exceptions::PyTypeError;
+use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyBytes, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
+
+use magsheet::dynamics::integrate::DynamicsError;
+use magsheet::dynamics::scene_run::{node_theta, OutputRequest, PreparedRun, SceneRunError};
+use magsheet::error_chain;
+use magsheet::scene::Scene as CoreScene;
+use magsheet::statics::StaticsProblem;
+use magsheet::study::sweep_run::run_points;
+use magsheet::study::sweep_spec::SweepSpec;
+
+/// A validated scene (SI units inside); built by the `magsheet.Scene` class methods.
+#[pyclass(frozen, module = "magsheet._magsheet", name = "Scene")]
+struct Scene {
+    inner: CoreScene,
+}
+
+/// The exception `name` of `magsheet._errors` with `message`.
+fn error(py: Python<'_>, name: &str, message: String) -> PyErr {
+    match py
+        .import("magsheet._errors")
+        .and_then(|m| m.getattr(name))
+        .and_then(|class| class.call1((message.clone(),)))
+    {
+        Ok(exc) => PyErr::from_value(exc),
+        Err(e) => e,
+    }
+}
+
+fn scene_error(py: Python<'_>, e: &dyn std::error::Error) -> PyErr {
+    error(py, "SceneError", error_chain(e))
+}
+
+/// A TOML value from a Python value (`key` names it in the error).
+fn toml_value(v: &Bound<'_, PyAny>, key: &str) -> PyResult<toml::Value> {
+    use toml::Value;
+    if v.is_instance_of::<PyBool>() {
+        return Ok(Value::Boolean(v.extract()?));
+    }
+    if let Ok(s) = v.cast::<PyString>() {
+        return Ok(Value::String(s.extract()?));
+    }
+    if v.is_instance_of::<PyInt>() {
+        return Ok(Value::Integer(v.extract()?));
+    }
+    if v.is_instance_of::<PyFloat>() {
+        return Ok(Value::Float(v.extract()?));
+    }
+    if let Ok(d) = v.cast::<PyDict>() {
+        let mut t = toml::Table::new();
+        for (k, x) in d.iter() {
+            let k: String = k.extract()?;
+            let inner = toml_value(&x, &format!("{key}.{k}"))?;
+            t.insert(k, inner);
+        }
+        return Ok(Value::Table(t));
+    }
+    if v.is_instance_of::<PyList>() || v.is_instance_of::<PyTuple>() {
+        let items: Vec<Bound<'_, PyAny>> = v.extract()?;
+        return items
+            .iter()
+            .map(|x| toml_value(x, key))
+            .collect::<PyResult<Vec<_>>>()
+            .map(Value::Array);
+    }
+    // numpy scalars and other numbers: integers by __index__, reals by __float__.
+    if let Ok(i) = v.extract::<i64>() {
+        return Ok(Value::Integer(i));
+    }
+    if let Ok(x) = v.extract::<f64>() {
+        return Ok(Value::Float(x));
+    }
+    Err(PyTypeError::new_err(format!(
+        "key `{key}`: cannot use a value of type {} (expected a number in SI units, a quantity \
+         string such as \"20 Hz\", a bool or a list)",
+        v.get_type().name()?
+    )))
+}
+
+fn values(pairs: Vec<(String, Bound<'_, PyAny>)>) -> PyResult<Vec<(String, toml::Value)>> {
+    pairs
+        .into_iter()
+        .map(|(k, v)| toml_value(&v, &k).map(|t| (k, t)))
+        .collect()
+}
+
+#[pymethods]
+impl Scene {
+    /// Parses scene text; `origin` names it in errors.
+    #[staticmethod]
+    fn from_text(py: Python<'_>, text: &str, origin: &str) -> PyResult<Scene> {
+        CoreScene::from_toml_str(text, origin)
+            .map(|inner| Scene { inner })
+            .map_err(|e| scene_error(py, &e))
+    }
+
+    /// Reads a scene file.
+    #[staticmethod]
+    fn from_file(py: Python<'_>, path: PathBuf) -> PyResult<Scene> {
+        CoreScene::from_file(&path)
+            .map(|inner| Scene { inner })
+            .map_err(|e| scene_error(py, &e))
+    }
+
+    /// A scene from (dotted key, value) pairs alone.
+    #[staticmethod]
+    fn from_values(
+        py: Python<'_>,
+        pairs: Vec<(String, Bound<'_, PyAny>)>,
+        origin: &str,
+    ) -> PyResult<Scene> {
+        CoreScene::from_values(&values(pairs)?, origin)
+            .map(|inner| Scene { inner })
+            .map_err(|e| scene_error(py, &e))
+    }
+
+    /// The built-in default scene.
+    #[staticmethod]
+    fn builtin_default() -> Scene {
+        Scene {
+            inner: CoreScene::builtin_default(),
+        }
+    }
+
+    /// This scene with (dotted key, value) pairs set.
+    fn with_values(
+        &self,
+        py: Python<'_>,
+        pairs: Vec<(String, Bound<'_, PyAny>)>,
+    ) -> PyResult<Scene> {
+        self.inner
+            .with_values(&values(pairs)?)
+            .map(|inner| Scene { inner })
+            .map_err(|e| scene_error(py, &e))
+    }
+
+    fn to_toml(&self) -> String {
+        self.inner.to_toml()
+    }
+
+    fn resolved_json(&self) -> String {
+        self.inner.resolved_json().to_string()
+    }
+
+    #[getter]
+    fn origin(&self) -> String {
+        self.inner.origin.clone()
+    }
+
+    #[getter]
+    fn ignored_keys(&self) -> Vec<String> {
+        self.inner.ignored_keys.clone()
+    }
+}
+
+/// Runs `work` on a worker thread with the GIL released, polling Python's signal handlers; on a
+/// pending signal (Ctrl-C) sets the flag `work` watches, waits for it to stop and raises the
+/// signal's exception.
+fn detached<T: Send + 'static>(
+    py: Python<'_>,
+    work: impl FnOnce(&AtomicBool) -> T + Send + 'static,
+) -> PyResult<T> {
+    let cancel = Arc::new(AtomicBool::new(false));
+    let flag = cancel.clone();
+    let handle = std::thread::Builder::new()
+        .name("magsheet".into())
+        .spawn(move || work(&flag))
+        .map_err(|e| error(py, "MagsheetError", format!("cannot start a thread: {e}")))?;
+    let mut wait = Duration::from_millis(1);
+    while !handle.is_finished() {
+        py.detach(|| std::thread::sleep(wait));
+        wait = (wait * 2).min(Duration::from_millis(50));
+        if let Err(signal) = py.check_signals() {
+            cancel.store(true, Ordering::SeqCst);
+            py.detach(|| {
+                let _ = handle.join();
+            });
+            return Err(signal);
+        }
+    }
+    handle.join().map_err(|panic| {
+        let text = panic
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| panic.downcast_ref::<String>().cloned())
+            .unwrap_or_default();
+        error(
+            py,
+            "MagsheetError",
+            format!("internal error (panic): {text}"),
+        )
+    })
+}
+
+fn f64_bytes<'py>(py: Python<'py>, v: impl IntoIterator<Item = f64>) -> Bound<'py, PyBytes> {
+    let b: Vec<u8> = v.into_iter().flat_map(f64::to_ne_bytes).collect();
+    PyBytes::new(py, &b)
+}
+
+/// A dynamics run of `scene` as `magsheet run` does it. Returns a dict: `summary` (the `--json`
+/// text), `warnings` (of the setup), `frames`, `nodes` and the float64 bytes `time`,
+/// `field_angle` (F), `x`, `z`, `theta` (F x N, row-major) and `s` (N).
+#[pyfunction]
+#[pyo3(signature = (scene, output, force, command_line, progress))]
+fn run<'py>(
+    py: Python<'py>,
+    scene: &Scene,
+    output: Option<PathBuf>,
+    force: bool,
+    command_line: String,
+    progress: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let core = scene.inner.clone();
+    let outcome = detached(py, move |cancel| {
+        let mut prepared = PreparedRun::new(&core, None)?;
+        prepared.setup.progress = progress;
+        let request = OutputRequest {
+            file: output.or_else(|| core.output.file.clone()),
+            force,
+            command_line,
+        };
+        let done = prepared.execute(&request, &|| cancel.load(Ordering::SeqCst))?;
+        Ok::<_, SceneRunError>((done, prepared.warnings))
+    })?;
+    let (done, warnings) = outcome.map_err(|e| run_error(py, e))?;
+    let frames = &done.run.frames;
+    let out = PyDict::new(py);
+    out.set_item("summary", done.to_json().to_string())?;
+    out.set_item("warnings", warnings)?;
+    out.set_item("frames", frames.len())?;
+    out.set_item("nodes", done.run.node_s.len())?;
+    out.set_item("time", f64_bytes(py, frames.iter().map(|f| f.time)))?;
+    out.set_item(
+        "field_angle",
+        f64_bytes(py, frames.iter().map(|f| f.field[1].atan2(f.field[0]))),
+    )?;
+    out.set_item(
+        "x",
+        f64_bytes(py, frames.iter().flat_map(|f| f.x.iter().copied())),
+    )?;
+    out.set_item(
+        "z",
+        f64_bytes(py, frames.iter().flat_map(|f| f.z.iter().copied())),
+    )?;
+    out.set_item(
+        "theta",
+        f64_bytes(py, frames.iter().flat_map(|f| node_theta(&f.theta))),
+    )?;
+    out.set_item("s", f64_bytes(py, done.run.node_s.iter().copied()))?;
+    Ok(out)
+}
+
+/// The Python exception of a failed dynamics run.
+fn run_error(py: Python<'_>, e: SceneRunError) -> PyErr {
+    let class = match &e {
+        SceneRunError::Setup(_) | SceneRunError::Dynamics(DynamicsError::Setup(_)) => "SceneError",
+        SceneRunError::Output(_) | SceneRunError::Dynamics(DynamicsError::Output { .. }) => {
+            "OutputError"
+        }
+        _ => "RunError",
+    };
+    error(py, class, error_chain(&e))
+}
+
+/// The statics sweep of `scene` over its field directions: the `magsheet statics --json
+/// --shapes` text; with `output`, also the statics result file.
+#[pyfunction]
+#[pyo3(signature = (scene, output, force, command_line))]
+fn statics(
+    py: Python<'_>,
+    scene: &Scene,
+    output: Option<PathBuf>,
+    force: bool,
+    command_line: String,
+) -> PyResult<String> {
+    let core = scene.inner.clone();
+    let outcome = detached(py, move |_| {
+        if let Some(path) = &output {
+            magsheet::io::hdf5::ResultWriter::check_target(path, force)
+                .map_err(|e| ("OutputError", error_chain(&e)))?;
+        }
+        let sweep = StaticsProblem::new(&core)
+            .and_then(|p| p.sweep())
+            .map_err(|e| ("RunError", error_chain(&e)))?;
+        if let Some(path) = &output {
+            sweep
+                .write_hdf5(path, &core, force, command_line)
+                .map_err(|e| ("OutputError", error_chain(&e)))?;
+        }
+        Ok(sweep.to_json(&core, true).to_string())
+    })?;
+    outcome.map_err(|(class, message): (&str, String)| error(py, class, message))
+}
+
+/// The dynamics runs of a grid over `scene` (dotted key -> list of values) on `jobs` threads (0:
+/// all cores), as `magsheet sweep`: a JSON array, one point per object in index order.
+#[pyfunction]
+#[pyo3(signature = (scene, grid, jobs))]
+fn sweep(
+    py: Python<'_>,
+    scene: &Scene,
+    grid: Vec<(String, Bound<'_, PyAny>)>,
+    jobs: usize,
+) -> PyResult<String> {
+    let mut table = toml::Table::new();
+    for (k, v) in values(grid)? {
+        table.insert(k, v);
+    }
+    let spec = SweepSpec::over_scene(&scene.inner, &table, "<python sweep grid>")
+        .map_err(|e| scene_error(py, &e))?;
+    let runs = spec
+        .points(None)
+        .into_iter()
+        .map(|p| spec.scene(&p).map(|s| (p, s)))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| scene_error(py, &e))?;
+    let outcome = detached(py, move |cancel| {
+        run_points(&runs, jobs, false, &|| cancel.load(Ordering::SeqCst))
+    })?;
+    let points = outcome.map_err(|e| error(py, "RunError", error_chain(&e)))?;
+    serde_json::to_string(&points).map_err(|e| error(py, "MagsheetError", e.to_string()))
+}
+
+#[pymodule]
+fn _magsheet(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<Scene>()?;
+    m.add_function(wrap_pyfunction!(run, m)?)?;
+    m.add_function(wrap_pyfunction!(statics, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep, m)?)?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}
