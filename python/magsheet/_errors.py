@@ -17,3 +17,7 @@ class RunError(MagsheetError, RuntimeError):
 
 class OutputError(MagsheetError, OSError):
     """A result file that cannot be written (it exists: pass ``force=True``) or read."""
+
+
+for _cls in (MagsheetError, SceneError, RunError, OutputError):
+    _cls.__module__ = "magsheet"

@@ -1,8 +1,8 @@
 //! The compiled part of the `magsheet` Python package (`magsheet._magsheet`): thin bindings to
 //! the library's entry points, with the Python API in `python/magsheet/__init__.py`.
 //!
-//! - scenes: [`Scene::from_toml_str`], [`Scene::from_file`], [`Scene::from_values`],
-//!   [`Scene::with_values`], [`Scene::resolved_json`];
+//! - scenes: [`CoreScene::from_toml_str`], [`CoreScene::from_file`],
+//!   [`CoreScene::from_values`], [`CoreScene::with_values`], [`CoreScene::resolved_json`];
 //! - a dynamics run: [`PreparedRun`] (as `magsheet run`), its `--json` summary and its frames;
 //! - statics: [`StaticsProblem::sweep`] and [`magsheet::statics::StaticSweep::to_json`] (as
 //!   `magsheet statics --json --shapes`);

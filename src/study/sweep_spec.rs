@@ -242,7 +242,7 @@ impl SweepSpec {
         })
     }
 
-    /// A sweep of `scene` over `grid` (dotted key -> list of values, as a sweep file's [grid])
+    /// A sweep of `scene` over `grid` (dotted key -> list of values, as a sweep file's `[grid]`)
     /// without files: keys sorted alphabetically as in a file, `origin` naming the sweep in
     /// errors, the sweep text the grid as TOML (so [`Self::hash`] identifies it).
     pub fn over_scene(
