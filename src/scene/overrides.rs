@@ -105,8 +105,14 @@ mod tests {
             (again.sheet, again.field),
             (s.sheet.clone(), s.field.clone())
         );
-        let e = Scene::from_values(&values[1..], "<dict>").unwrap_err();
+        let without_length: Vec<(String, Value)> = values
+            .iter()
+            .filter(|(k, _)| k != "sheet.length")
+            .cloned()
+            .collect();
+        let e = Scene::from_values(&without_length, "<dict>").unwrap_err();
         assert!(e.to_string().contains("<dict>"), "{e}");
+        assert!(e.to_string().contains("sheet.length"), "{e}");
         for bad in ["field.frequncy", "frequency", "field.a.b"] {
             let e = base
                 .with_values(&[(bad.into(), Value::Integer(1))])
