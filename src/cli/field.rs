@@ -9,7 +9,7 @@ use std::path::PathBuf;
 use serde_json::json;
 
 use super::CliResult;
-use magsheet::io::plot::plot_map_with_axes;
+use magsheet::io::plot::MapChart;
 use magsheet::physics::stray_field::{linspace, CellModel, Pattern, ProgrammedSheet, StrayField};
 use magsheet::scene::{parse_quantity, Dimension, MagnetizationProfile, Scene};
 
@@ -197,7 +197,14 @@ fn write_png(
         .iter()
         .map(|r| r.iter().map(|v| v * 1e3).collect())
         .collect();
-    plot_map_with_axes(path, &title, "x (mm)", "y (mm)", &x_mm, &y_mm, &mt, "mT")?;
+    MapChart {
+        title: &title,
+        x_label: "x (mm)",
+        y_label: "y (mm)",
+        units: "Bz (mT)",
+        equal_aspect: true,
+    }
+    .draw(path, &x_mm, &y_mm, &mt)?;
     eprintln!("field: wrote {}", path.display());
     Ok(())
 }

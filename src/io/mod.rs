@@ -7,6 +7,7 @@
 //! - [`plot`]: PNG plots (shapes, curves, TWC polar plot, maps).
 //! - [`figures`]: the standard figures of a result file (`magsheet plot`).
 //! - [`interrupt`]: SIGINT/SIGTERM set a flag that long loops poll.
+pub mod axis;
 pub mod figures;
 pub mod hdf5;
 pub mod inspect;

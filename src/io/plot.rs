@@ -1,14 +1,22 @@
-//! PNG plots (plotters, bitmap backend, system sans-serif font): sheet shapes (seed Fig. 7),
-//! curves on linear or logarithmic axes, the TWC polar plot (seed Fig. 8) and colour maps.
+//! Plots (plotters, system sans-serif font), each written as a PNG and, beside it, an SVG of the
+//! same picture (`a.png` and `a.svg`): sheet shapes (seed Fig. 7), curves on linear or
+//! logarithmic axes, the TWC polar plot (seed Fig. 8), colour maps, and GIF animations of the
+//! sheet.
 //!
-//! Inputs are in SI; shapes and polar plots are drawn in mm or µm (chosen from the data) with the
-//! unit in the axis label. Non-finite points are left out; a plot with no finite point is an
-//! error rather than an empty picture.
+//! Every axis is laid out by [`crate::io::axis`] (ticks at 1, 2, 5 x 10^k with clean labels).
+//! Log axes are drawn as linear axes of log10 of the data with labels at the tick values, so one
+//! coordinate type serves both. Inputs are in SI; shapes and polar plots are drawn in mm or µm
+//! (chosen from the data) with the unit in the axis label. Non-finite points are left out; a plot
+//! with no finite point is an error rather than an empty picture. Maps of a signed quantity use a
+//! diverging colour map symmetric about zero (white = 0).
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 
-use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
+use plotters::coord::ranged1d::{KeyPointHint, NoDefaultFormatting, Ranged, ValueFormatter};
+use plotters::coord::Shift;
 use plotters::prelude::*;
+
+use super::axis::{max_abs, Ticks};
 
 /// Picture size in pixels.
 const SIZE: (u32, u32) = (1000, 700);
@@ -40,14 +48,18 @@ pub enum PlotError {
 }
 
 fn draw_err<E: std::fmt::Display>(path: &Path) -> impl Fn(E) -> PlotError + '_ {
-    move |e| PlotError::Draw {
+    move |e| draw_error(path, e)
+}
+
+fn draw_error<E: std::fmt::Display>(path: &Path, e: E) -> PlotError {
+    PlotError::Draw {
         path: path.to_path_buf(),
         message: e.to_string(),
     }
 }
 
 /// A distinct colour for curve `i` of `n` (hue sweep, dark enough on white).
-fn colour(i: usize, n: usize) -> RGBColor {
+pub fn colour(i: usize, n: usize) -> RGBColor {
     const BASE: [RGBColor; 8] = [
         RGBColor(31, 119, 180),
         RGBColor(214, 39, 40),
@@ -80,6 +92,142 @@ fn hsl_to_rgb(h: f64, s: f64, l: f64) -> (u8, u8, u8) {
     let m = l - c / 2.0;
     let to = |v: f64| ((v + m) * 255.0).round().clamp(0.0, 255.0) as u8;
     (to(r), to(g), to(b))
+}
+
+/// The SVG twin of a PNG path (`a.png` -> `a.svg`).
+pub fn svg_path(png: &Path) -> PathBuf {
+    png.with_extension("svg")
+}
+
+/// Result of drawing on a backend `DB`.
+type Drawn<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
+
+/// Draws the picture `$body` (an expression using the drawing area `$root`) once into the PNG
+/// `$path` and once into its SVG twin.
+macro_rules! png_and_svg {
+    ($path:expr, $size:expr, |$root:ident| $body:expr) => {{
+        let png: &Path = $path;
+        {
+            let $root = BitMapBackend::new(png, $size).into_drawing_area();
+            $body.map_err(draw_err(png))?;
+            $root.present().map_err(draw_err(png))?;
+        }
+        let svg = svg_path(png);
+        {
+            let $root = SVGBackend::new(&svg, $size).into_drawing_area();
+            $body.map_err(draw_err(&svg))?;
+            $root.present().map_err(draw_err(&svg))?;
+        }
+        Ok(())
+    }};
+}
+
+/// One axis: its ticks and its range in plot coordinates (log10 of the values on a log axis).
+#[derive(Debug, Clone)]
+struct Axis {
+    log: bool,
+    ticks: Ticks,
+    range: Range<f64>,
+}
+
+type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<Axis, Axis>>;
+
+/// Plotters draws an [`Axis`]: bold grid lines and labels at the major ticks, light lines at
+/// every tick, labels from [`Ticks::label`].
+impl Ranged for Axis {
+    type FormatOption = NoDefaultFormatting;
+    type ValueType = f64;
+
+    fn map(&self, value: &f64, limit: (i32, i32)) -> i32 {
+        let (lo, hi) = (self.range.start, self.range.end);
+        let t = (value - lo) / (hi - lo);
+        limit.0 + (t * (limit.1 - limit.0) as f64).round() as i32
+    }
+
+    fn key_points<Hint: KeyPointHint>(&self, hint: Hint) -> Vec<f64> {
+        let ticks = if hint.weight().allow_light_points() {
+            self.ticks.all()
+        } else {
+            self.ticks.major.clone()
+        };
+        ticks.iter().map(|&v| self.at(v)).collect()
+    }
+
+    fn range(&self) -> Range<f64> {
+        self.range.clone()
+    }
+}
+
+impl ValueFormatter<f64> for Axis {
+    fn format_ext(&self, value: &f64) -> String {
+        self.label(*value)
+    }
+}
+
+impl Axis {
+    /// An axis over `data` (values, not log10), with about `target` labels when linear.
+    fn new(data: Range<f64>, log: bool, target: usize) -> Axis {
+        if log {
+            Axis {
+                log,
+                ticks: Ticks::log(&data),
+                range: data.start.log10()..data.end.log10(),
+            }
+        } else {
+            Axis {
+                log,
+                ticks: Ticks::linear(&data, target),
+                range: data,
+            }
+        }
+    }
+
+    /// Plot coordinate of the value `v`.
+    fn at(&self, v: f64) -> f64 {
+        if self.log {
+            v.log10()
+        } else {
+            v
+        }
+    }
+
+    fn label(&self, p: f64) -> String {
+        self.ticks.label(if self.log { 10f64.powf(p) } else { p })
+    }
+}
+
+/// A chart with the house style on `area`: caption, axes from [`Axis`], optional grid.
+#[allow(clippy::too_many_arguments)]
+fn chart_on<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    title: Option<&str>,
+    x: &Axis,
+    y: &Axis,
+    x_label: &str,
+    y_label: &str,
+    grid: bool,
+) -> Result<Chart<'a, DB>, DrawingAreaErrorKind<DB::ErrorType>> {
+    let mut builder = ChartBuilder::on(area);
+    if let Some(t) = title {
+        builder.caption(t, ("sans-serif", 28));
+    }
+    let mut chart = builder
+        .margin(20)
+        .x_label_area_size(55)
+        .y_label_area_size(85)
+        .build_cartesian_2d(x.clone(), y.clone())?;
+    let mut mesh = chart.configure_mesh();
+    mesh.x_desc(x_label)
+        .y_desc(y_label)
+        .axis_desc_style(("sans-serif", 22))
+        .label_style(("sans-serif", 17))
+        .bold_line_style(RGBColor(200, 200, 200))
+        .light_line_style(RGBColor(238, 238, 238));
+    if !grid {
+        mesh.disable_mesh();
+    }
+    mesh.draw()?;
+    Ok(chart)
 }
 
 /// Smallest range holding every finite value (padded by `pad` of its width; a single value gets
@@ -118,6 +266,16 @@ fn log_bounds<'a>(values: impl Iterator<Item = &'a f64>) -> Option<Range<f64>> {
     Some(lo / 1.2..hi * 1.2)
 }
 
+/// `range` widened about its centre to at least `span` (no change when already wider).
+fn at_least(range: Range<f64>, span: f64) -> Range<f64> {
+    let width = range.end - range.start;
+    if !(span > width) {
+        return range;
+    }
+    let c = 0.5 * (range.start + range.end);
+    c - 0.5 * span..c + 0.5 * span
+}
+
 /// A length unit for values up to `max_abs` metres: (scale to apply, unit name).
 fn length_unit(max_abs: f64) -> (f64, &'static str) {
     if max_abs >= 1e-3 {
@@ -141,95 +299,148 @@ fn check_curves(path: &Path, curves: &[Curve]) -> Result<(), PlotError> {
     Ok(())
 }
 
-fn finite_points(c: &Curve, sx: f64, sy: f64, log_x: bool, log_y: bool) -> Vec<(f64, f64)> {
-    c.x.iter()
-        .zip(&c.y)
-        .filter(|(x, y)| {
-            x.is_finite() && y.is_finite() && (!log_x || **x > 0.0) && (!log_y || **y > 0.0)
-        })
-        .map(|(x, y)| (x * sx, y * sy))
-        .collect()
+/// A figure of curves y(x): titles, axes, and what the legend says besides the curve names.
+#[derive(Debug, Clone)]
+pub struct LineChart<'a> {
+    pub title: &'a str,
+    /// Axis labels; put the units in them.
+    pub x_label: &'a str,
+    pub y_label: &'a str,
+    pub log_x: bool,
+    pub log_y: bool,
+    /// The linear y axis spans at least this fraction of the largest |y| (0: fit the data), so a
+    /// nearly constant curve is drawn nearly flat instead of zooming into its last digits.
+    pub min_y_span: f64,
+    /// Lines of text under the legend, e.g. which curves coincide and why.
+    pub notes: Vec<String>,
+    /// One colour per curve (default: distinct colours).
+    pub colours: Option<Vec<RGBColor>>,
+    /// Factors applied to x and y before drawing (unit scaling).
+    pub scale: (f64, f64),
 }
 
-/// Draws labelled curves into a chart with the given axis ranges (linear or log).
-#[allow(clippy::too_many_arguments)]
-fn draw_curves<X, Y>(
-    path: &Path,
-    title: &str,
-    x_label: &str,
-    y_label: &str,
-    curves: &[Curve],
-    scale: (f64, f64),
-    log: (bool, bool),
-    x_range: X,
-    y_range: Y,
-) -> Result<(), PlotError>
-where
-    X: AsRangedCoord<Value = f64>,
-    Y: AsRangedCoord<Value = f64>,
-    X::CoordDescType: ValueFormatter<f64>,
-    Y::CoordDescType: ValueFormatter<f64>,
-{
-    let err = draw_err(path);
-    let n = curves.len();
-    let every = n.div_ceil(MAX_LEGEND).max(1);
-    let legend: Vec<(String, RGBColor)> = curves
-        .iter()
-        .enumerate()
-        .filter(|(i, c)| !c.label.is_empty() && (i % every == 0 || *i == n - 1))
-        .map(|(i, c)| (c.label.clone(), colour(i, n)))
-        .collect();
-    let root = BitMapBackend::new(path, SIZE).into_drawing_area();
-    root.fill(&WHITE).map_err(&err)?;
-    let (plot_area, legend_area) = if legend.is_empty() {
-        (root.clone(), None)
-    } else {
-        let (a, b) = root.split_horizontally(SIZE.0 - LEGEND_WIDTH);
-        (a, Some(b))
-    };
-    let mut chart = ChartBuilder::on(&plot_area)
-        .caption(title, ("sans-serif", 28))
-        .margin(20)
-        .x_label_area_size(55)
-        .y_label_area_size(85)
-        .build_cartesian_2d(x_range, y_range)
-        .map_err(&err)?;
-    chart
-        .configure_mesh()
-        .x_desc(x_label)
-        .y_desc(y_label)
-        .axis_desc_style(("sans-serif", 22))
-        .label_style(("sans-serif", 17))
-        .light_line_style(RGBColor(235, 235, 235))
-        .draw()
-        .map_err(&err)?;
-    for (i, c) in curves.iter().enumerate() {
-        let col = colour(i, n);
-        let pts = finite_points(c, scale.0, scale.1, log.0, log.1);
-        if pts.len() <= 30 {
-            chart
-                .draw_series(pts.iter().map(|&p| Circle::new(p, 3, col.filled())))
-                .map_err(&err)?;
+impl<'a> LineChart<'a> {
+    /// Linear axes, distinct colours, no notes, no scaling.
+    pub fn new(title: &'a str, x_label: &'a str, y_label: &'a str) -> Self {
+        LineChart {
+            title,
+            x_label,
+            y_label,
+            log_x: false,
+            log_y: false,
+            min_y_span: 0.0,
+            notes: Vec::new(),
+            colours: None,
+            scale: (1.0, 1.0),
         }
-        chart
-            .draw_series(LineSeries::new(pts.iter().copied(), col.stroke_width(2)))
-            .map_err(&err)?;
     }
-    if let Some(area) = legend_area {
-        draw_legend(&area, &legend).map_err(&err)?;
+
+    /// The same chart with log (true) or linear axes.
+    pub fn log(mut self, log_x: bool, log_y: bool) -> Self {
+        self.log_x = log_x;
+        self.log_y = log_y;
+        self
     }
-    root.present().map_err(&err)?;
-    Ok(())
+
+    /// Writes the curves to `path` (PNG) and its SVG twin.
+    pub fn draw(&self, path: &Path, curves: &[Curve]) -> Result<(), PlotError> {
+        check_curves(path, curves)?;
+        let empty = |axis: &str| PlotError::Empty {
+            path: path.to_path_buf(),
+            what: format!("the {axis} values"),
+        };
+        let (sx, sy) = self.scale;
+        let xs: Vec<f64> = curves.iter().flat_map(|c| &c.x).map(|v| v * sx).collect();
+        let ys: Vec<f64> = curves.iter().flat_map(|c| &c.y).map(|v| v * sy).collect();
+        let xr = if self.log_x {
+            log_bounds(xs.iter())
+        } else {
+            bounds(xs.iter(), 0.02)
+        }
+        .ok_or_else(|| empty("x"))?;
+        let yr = if self.log_y {
+            log_bounds(ys.iter())
+        } else {
+            bounds(ys.iter(), 0.05).map(|r| at_least(r, self.min_y_span * max_abs(ys.iter())))
+        }
+        .ok_or_else(|| empty("y"))?;
+        let x = Axis::new(xr, self.log_x, 8);
+        let y = Axis::new(yr, self.log_y, 7);
+        png_and_svg!(path, SIZE, |root| self.draw_on(&root, curves, &x, &y))
+    }
+
+    fn draw_on<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        curves: &[Curve],
+        x: &Axis,
+        y: &Axis,
+    ) -> Drawn<DB> {
+        let n = curves.len();
+        let colour_of = |i: usize| match &self.colours {
+            Some(c) if c.len() == n => c[i],
+            _ => colour(i, n),
+        };
+        let every = n.div_ceil(MAX_LEGEND).max(1);
+        let legend: Vec<(String, RGBColor)> = curves
+            .iter()
+            .enumerate()
+            .filter(|(i, c)| !c.label.is_empty() && (i % every == 0 || *i == n - 1))
+            .map(|(i, c)| (c.label.clone(), colour_of(i)))
+            .collect();
+        root.fill(&WHITE)?;
+        let (plot_area, legend_area) = if legend.is_empty() && self.notes.is_empty() {
+            (root.clone(), None)
+        } else {
+            let (a, b) = root.split_horizontally(SIZE.0 - LEGEND_WIDTH);
+            (a, Some(b))
+        };
+        let mut chart = chart_on(
+            &plot_area,
+            Some(self.title),
+            x,
+            y,
+            self.x_label,
+            self.y_label,
+            true,
+        )?;
+        let (sx, sy) = self.scale;
+        for (i, c) in curves.iter().enumerate() {
+            let col = colour_of(i);
+            let pts: Vec<(f64, f64)> = c
+                .x
+                .iter()
+                .zip(&c.y)
+                .map(|(a, b)| (a * sx, b * sy))
+                .filter(|(a, b)| {
+                    a.is_finite() && b.is_finite() && (!x.log || *a > 0.0) && (!y.log || *b > 0.0)
+                })
+                .map(|(a, b)| (x.at(a), y.at(b)))
+                .collect();
+            if pts.len() <= 30 {
+                chart.draw_series(pts.iter().map(|&p| Circle::new(p, 3, col.filled())))?;
+            }
+            chart.draw_series(LineSeries::new(pts.iter().copied(), col.stroke_width(2)))?;
+        }
+        if let Some(area) = legend_area {
+            draw_legend(&area, &legend, &self.notes)?;
+        }
+        Ok(())
+    }
 }
 
 /// Width of the legend strip right of a chart, pixels.
-const LEGEND_WIDTH: u32 = 190;
+const LEGEND_WIDTH: u32 = 230;
+/// Characters per line of a legend note.
+const NOTE_WIDTH: usize = 26;
 
-/// A legend as a column of (line sample, label) beside the chart, so it never hides a curve.
+/// A legend as a column of (line sample, label) beside the chart, so it never hides a curve,
+/// followed by the notes, wrapped.
 fn draw_legend<DB: DrawingBackend>(
-    area: &DrawingArea<DB, plotters::coord::Shift>,
+    area: &DrawingArea<DB, Shift>,
     entries: &[(String, RGBColor)],
-) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    notes: &[String],
+) -> Drawn<DB> {
     let top = 80;
     let step = 26;
     for (k, (label, col)) in entries.iter().enumerate() {
@@ -241,37 +452,76 @@ fn draw_legend<DB: DrawingBackend>(
             ("sans-serif", 16).into_font().color(&BLACK),
         ))?;
     }
+    let mut y = top + step * entries.len() as i32 + 10;
+    let grey = RGBColor(70, 70, 70);
+    for note in notes {
+        for line in wrap(note, NOTE_WIDTH) {
+            area.draw(&Text::new(
+                line,
+                (8, y),
+                ("sans-serif", 15).into_font().color(&grey),
+            ))?;
+            y += 19;
+        }
+        y += 8;
+    }
     Ok(())
+}
+
+/// `text` broken at spaces into lines of at most `width` characters (longer words stay whole).
+fn wrap(text: &str, width: usize) -> Vec<String> {
+    let mut lines = Vec::new();
+    let mut line = String::new();
+    for word in text.split_whitespace() {
+        if !line.is_empty() && line.chars().count() + 1 + word.chars().count() > width {
+            lines.push(std::mem::take(&mut line));
+        }
+        if !line.is_empty() {
+            line.push(' ');
+        }
+        line.push_str(word);
+    }
+    if !line.is_empty() {
+        lines.push(line);
+    }
+    lines
 }
 
 /// Sheet shapes z(x): each curve's `x` and `y` (= z) in m, drawn in mm or µm.
 pub fn plot_shapes(path: &Path, title: &str, curves: &[Curve]) -> Result<(), PlotError> {
+    plot_shapes_coloured(path, title, curves, None, Vec::new())
+}
+
+/// Sheet shapes z(x) as [`plot_shapes`], with one colour per curve (e.g. by phase, see
+/// [`phase_colour`]) and notes under the legend.
+pub fn plot_shapes_coloured(
+    path: &Path,
+    title: &str,
+    curves: &[Curve],
+    colours: Option<Vec<RGBColor>>,
+    notes: Vec<String>,
+) -> Result<(), PlotError> {
     check_curves(path, curves)?;
-    let empty = || PlotError::Empty {
-        path: path.to_path_buf(),
-        what: "the shapes".into(),
-    };
-    let xr = bounds(curves.iter().flat_map(|c| &c.x), 0.03).ok_or_else(empty)?;
-    let yr = bounds(curves.iter().flat_map(|c| &c.y), 0.08).ok_or_else(empty)?;
-    let max = [xr.start, xr.end, yr.start, yr.end]
-        .iter()
-        .fold(0.0f64, |m, v| m.max(v.abs()));
+    let max = max_abs(curves.iter().flat_map(|c| c.x.iter().chain(&c.y)));
+    if !(max > 0.0) {
+        return Err(PlotError::Empty {
+            path: path.to_path_buf(),
+            what: "the shapes".into(),
+        });
+    }
     let (s, unit) = length_unit(max);
-    draw_curves(
-        path,
-        title,
-        &format!("x ({unit})"),
-        &format!("z ({unit})"),
-        curves,
-        (s, s),
-        (false, false),
-        xr.start * s..xr.end * s,
-        yr.start * s..yr.end * s,
-    )
+    let (xl, yl) = (format!("x ({unit})"), format!("z ({unit})"));
+    LineChart {
+        colours,
+        notes,
+        scale: (s, s),
+        ..LineChart::new(title, &xl, &yl)
+    }
+    .draw(path, curves)
 }
 
 /// Curves y(x) with caller-given axis labels (put the units in them), linear or log axes. Values
-/// are drawn as given (no unit scaling).
+/// are drawn as given (no unit scaling); see [`LineChart`] for more control.
 #[allow(clippy::too_many_arguments)]
 pub fn plot_lines(
     path: &Path,
@@ -282,46 +532,15 @@ pub fn plot_lines(
     log_x: bool,
     log_y: bool,
 ) -> Result<(), PlotError> {
-    check_curves(path, curves)?;
-    let empty = |axis: &str| PlotError::Empty {
-        path: path.to_path_buf(),
-        what: format!("the {axis} values"),
-    };
-    let xs = || curves.iter().flat_map(|c| &c.x);
-    let ys = || curves.iter().flat_map(|c| &c.y);
-    let xr = if log_x {
-        log_bounds(xs())
-    } else {
-        bounds(xs(), 0.02)
-    }
-    .ok_or_else(|| empty("x"))?;
-    let yr = if log_y {
-        log_bounds(ys())
-    } else {
-        bounds(ys(), 0.05)
-    }
-    .ok_or_else(|| empty("y"))?;
-    macro_rules! draw {
-        ($xr:expr, $yr:expr) => {
-            draw_curves(
-                path,
-                title,
-                x_label,
-                y_label,
-                curves,
-                (1.0, 1.0),
-                (log_x, log_y),
-                $xr,
-                $yr,
-            )
-        };
-    }
-    match (log_x, log_y) {
-        (false, false) => draw!(xr, yr),
-        (true, false) => draw!(xr.log_scale(), yr),
-        (false, true) => draw!(xr, yr.log_scale()),
-        (true, true) => draw!(xr.log_scale(), yr.log_scale()),
-    }
+    LineChart::new(title, x_label, y_label)
+        .log(log_x, log_y)
+        .draw(path, curves)
+}
+
+/// A cyclic colour for a phase `t` in periods (0 and 1 give the same colour).
+pub fn phase_colour(t: f64) -> RGBColor {
+    let (r, g, b) = hsl_to_rgb(t.rem_euclid(1.0), 0.75, 0.45);
+    RGBColor(r, g, b)
 }
 
 /// TWC polar plot (seed Fig. 8): each point is a vector of length `r` (m) at angle `phase` (rad),
@@ -333,7 +552,6 @@ pub fn plot_polar(
     points: &[(f64, f64)],
     circle_radius: Option<f64>,
 ) -> Result<(), PlotError> {
-    let err = draw_err(path);
     let pts: Vec<(f64, f64)> = points
         .iter()
         .filter(|(r, p)| r.is_finite() && p.is_finite())
@@ -356,63 +574,65 @@ pub fn plot_polar(
     }
     let (s, unit) = length_unit(max);
     let lim = 1.15 * max * s;
-    let root = BitMapBackend::new(path, (800, 800)).into_drawing_area();
-    root.fill(&WHITE).map_err(&err)?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 28))
-        .margin(20)
-        .x_label_area_size(55)
-        .y_label_area_size(80)
-        .build_cartesian_2d(-lim..lim, -lim..lim)
-        .map_err(&err)?;
-    chart
-        .configure_mesh()
-        .x_desc(format!("R cos φ ({unit})"))
-        .y_desc(format!("R sin φ ({unit})"))
-        .axis_desc_style(("sans-serif", 22))
-        .label_style(("sans-serif", 17))
-        .light_line_style(RGBColor(235, 235, 235))
-        .draw()
-        .map_err(&err)?;
-    let grey = RGBColor(120, 120, 120);
-    chart
-        .draw_series([
-            PathElement::new([(-lim, 0.0), (lim, 0.0)], grey),
-            PathElement::new([(0.0, -lim), (0.0, lim)], grey),
-        ])
-        .map_err(&err)?;
-    let blue = RGBColor(31, 119, 180);
+    let axis = Axis::new(-lim..lim, false, 6);
     let scaled: Vec<(f64, f64)> = pts.iter().map(|(x, y)| (x * s, y * s)).collect();
-    chart
-        .draw_series(
-            scaled
-                .iter()
-                .map(|&p| PathElement::new([(0.0, 0.0), p], blue.mix(0.25).stroke_width(1))),
-        )
-        .map_err(&err)?;
+    let radius = circle_radius
+        .filter(|r| r.is_finite() && *r > 0.0)
+        .map(|r| r * s);
+    png_and_svg!(path, (800, 800), |root| draw_polar_on(
+        &root, title, &axis, unit, &scaled, radius
+    ))
+}
+
+fn draw_polar_on<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    axis: &Axis,
+    unit: &str,
+    scaled: &[(f64, f64)],
+    radius: Option<f64>,
+) -> Drawn<DB> {
+    root.fill(&WHITE)?;
+    let mut chart = chart_on(
+        root,
+        Some(title),
+        axis,
+        axis,
+        &format!("R cos φ ({unit})"),
+        &format!("R sin φ ({unit})"),
+        true,
+    )?;
+    let lim = axis.range.end;
+    let grey = RGBColor(120, 120, 120);
+    chart.draw_series([
+        PathElement::new([(-lim, 0.0), (lim, 0.0)], grey),
+        PathElement::new([(0.0, -lim), (0.0, lim)], grey),
+    ])?;
+    let blue = RGBColor(31, 119, 180);
+    chart.draw_series(
+        scaled
+            .iter()
+            .map(|&p| PathElement::new([(0.0, 0.0), p], blue.mix(0.25).stroke_width(1))),
+    )?;
     chart
         .draw_series(LineSeries::new(
             scaled.iter().copied(),
             blue.stroke_width(2),
-        ))
-        .map_err(&err)?
+        ))?
         .label("TWC vector per frame")
         .legend(move |(x, y)| PathElement::new([(x, y), (x + 24, y)], blue.stroke_width(3)));
-    chart
-        .draw_series(scaled.iter().map(|&p| Circle::new(p, 4, blue.filled())))
-        .map_err(&err)?;
+    chart.draw_series(scaled.iter().map(|&p| Circle::new(p, 4, blue.filled())))?;
     let red = RGBColor(214, 39, 40);
     chart
-        .draw_series([Circle::new(scaled[0], 7, red.stroke_width(2))])
-        .map_err(&err)?
+        .draw_series([Circle::new(scaled[0], 7, red.stroke_width(2))])?
         .label("first frame")
         .legend(move |(x, y)| Circle::new((x + 12, y), 6, red.stroke_width(2)));
-    if let Some(rc) = circle_radius.filter(|r| r.is_finite() && *r > 0.0) {
+    if let Some(rc) = radius {
         let n = 180;
         let ring: Vec<(f64, f64)> = (0..=n)
             .map(|i| {
                 let a = std::f64::consts::TAU * i as f64 / n as f64;
-                (rc * s * a.cos(), rc * s * a.sin())
+                (rc * a.cos(), rc * a.sin())
             })
             .collect();
         let dark = RGBColor(60, 60, 60);
@@ -421,9 +641,8 @@ pub fn plot_polar(
                 ring.windows(2)
                     .step_by(2)
                     .map(|w| PathElement::new([w[0], w[1]], dark.stroke_width(2))),
-            )
-            .map_err(&err)?
-            .label(format!("R = {} {unit}", significant(rc * s, 4)))
+            )?
+            .label(format!("R = {} {unit}", significant(rc, 4)))
             .legend(move |(x, y)| PathElement::new([(x, y), (x + 24, y)], dark.stroke_width(2)));
     }
     chart
@@ -432,14 +651,23 @@ pub fn plot_polar(
         .border_style(BLACK)
         .label_font(("sans-serif", 16))
         .position(SeriesLabelPosition::UpperRight)
-        .draw()
-        .map_err(&err)?;
-    root.present().map_err(&err)?;
+        .draw()?;
     Ok(())
 }
 
-/// Colour map of `values[iy][ix]` over cell centres `x`, `y`, axes labelled "x" and "y"; see
-/// [`plot_map_with_axes`] to name them.
+/// A colour map figure: titles, the unit of the values, and whether x and y share one scale.
+#[derive(Debug, Clone)]
+pub struct MapChart<'a> {
+    pub title: &'a str,
+    pub x_label: &'a str,
+    pub y_label: &'a str,
+    /// Label of the colour bar (the values' unit).
+    pub units: &'a str,
+    /// One unit of x as long on the picture as one of y (for maps of a plane).
+    pub equal_aspect: bool,
+}
+
+/// Colour map of `values[iy][ix]` over cell centres `x`, `y`, axes labelled "x" and "y".
 pub fn plot_map(
     path: &Path,
     title: &str,
@@ -448,109 +676,264 @@ pub fn plot_map(
     values: &[Vec<f64>],
     units: &str,
 ) -> Result<(), PlotError> {
-    plot_map_with_axes(path, title, "x", "y", x, y, values, units)
+    MapChart {
+        title,
+        x_label: "x",
+        y_label: "y",
+        units,
+        equal_aspect: false,
+    }
+    .draw(path, x, y, values)
 }
 
-/// Colour map of `values[iy][ix]` over cell centres `x`, `y` (drawn as given), with a colour bar
-/// labelled `units`. Non-finite cells are left white.
-#[allow(clippy::too_many_arguments)]
-pub fn plot_map_with_axes(
-    path: &Path,
-    title: &str,
-    x_label: &str,
-    y_label: &str,
-    x: &[f64],
-    y: &[f64],
-    values: &[Vec<f64>],
-    units: &str,
-) -> Result<(), PlotError> {
-    let err = draw_err(path);
-    if values.len() != y.len() {
-        return Err(PlotError::Shape {
-            path: path.to_path_buf(),
-            what: "map rows".into(),
-            got: values.len(),
-            expected: y.len(),
-        });
-    }
-    for (iy, row) in values.iter().enumerate() {
-        if row.len() != x.len() {
+impl MapChart<'_> {
+    /// Writes the map of `values[iy][ix]` over cell centres `x`, `y` (drawn as given) with a
+    /// colour bar to `path` (PNG) and its SVG twin. Non-finite cells are left white. Values of
+    /// both signs use a diverging map about 0; others viridis.
+    pub fn draw(
+        &self,
+        path: &Path,
+        x: &[f64],
+        y: &[f64],
+        values: &[Vec<f64>],
+    ) -> Result<(), PlotError> {
+        if values.len() != y.len() {
             return Err(PlotError::Shape {
                 path: path.to_path_buf(),
-                what: format!("map row {iy}"),
-                got: row.len(),
-                expected: x.len(),
+                what: "map rows".into(),
+                got: values.len(),
+                expected: y.len(),
             });
         }
+        for (iy, row) in values.iter().enumerate() {
+            if row.len() != x.len() {
+                return Err(PlotError::Shape {
+                    path: path.to_path_buf(),
+                    what: format!("map row {iy}"),
+                    got: row.len(),
+                    expected: x.len(),
+                });
+            }
+        }
+        let empty = |what: &str| PlotError::Empty {
+            path: path.to_path_buf(),
+            what: what.into(),
+        };
+        let mut vr = bounds(values.iter().flatten(), 0.0).ok_or_else(|| empty("the map"))?;
+        let signed = vr.start < 0.0 && vr.end > 0.0;
+        if signed {
+            let m = vr.start.abs().max(vr.end.abs());
+            vr = -m..m;
+        }
+        let xe = edges(x).ok_or_else(|| empty("the map's x"))?;
+        let ye = edges(y).ok_or_else(|| empty("the map's y"))?;
+        let cells = Cells {
+            xe,
+            ye,
+            values,
+            vr,
+            signed,
+        };
+        png_and_svg!(path, SIZE, |root| self.draw_on(&root, &cells))
     }
-    let empty = |what: &str| PlotError::Empty {
-        path: path.to_path_buf(),
-        what: what.into(),
-    };
-    let vr = bounds(values.iter().flatten(), 0.0).ok_or_else(|| empty("the map"))?;
-    let xe = edges(x).ok_or_else(|| empty("the map's x"))?;
-    let ye = edges(y).ok_or_else(|| empty("the map's y"))?;
-    let root = BitMapBackend::new(path, SIZE).into_drawing_area();
-    root.fill(&WHITE).map_err(&err)?;
-    let (main, bar) = root.split_horizontally(SIZE.0 - 150);
-    let mut chart = ChartBuilder::on(&main)
-        .caption(title, ("sans-serif", 28))
-        .margin(20)
-        .x_label_area_size(55)
-        .y_label_area_size(85)
-        .build_cartesian_2d(xe[0]..xe[xe.len() - 1], ye[0]..ye[ye.len() - 1])
-        .map_err(&err)?;
-    chart
-        .configure_mesh()
-        .disable_mesh()
-        .x_desc(x_label)
-        .y_desc(y_label)
-        .axis_desc_style(("sans-serif", 22))
-        .label_style(("sans-serif", 17))
-        .draw()
-        .map_err(&err)?;
-    let norm = |v: f64| (v - vr.start) / (vr.end - vr.start);
-    chart
-        .draw_series(values.iter().enumerate().flat_map(|(iy, row)| {
-            let (xe, ye) = (&xe, &ye);
+
+    fn draw_on<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, c: &Cells) -> Drawn<DB> {
+        root.fill(&WHITE)?;
+        let (main, bar) = root.split_horizontally(SIZE.0 - 150);
+        let main = main.titled(self.title, ("sans-serif", 28))?;
+        let (xe, ye) = (&c.xe, &c.ye);
+        let x = Axis::new(xe[0]..xe[xe.len() - 1], false, 8);
+        let y = Axis::new(ye[0]..ye[ye.len() - 1], false, 7);
+        let main = if self.equal_aspect {
+            // Shrink the area so that the plotting area's pixel aspect is the data's.
+            let probe = ChartBuilder::on(&main)
+                .margin(20)
+                .x_label_area_size(55)
+                .y_label_area_size(85)
+                .build_cartesian_2d(x.clone(), y.clone())?;
+            let (w, h) = probe.plotting_area().dim_in_pixel();
+            let (dx, dy) = (x.range.end - x.range.start, y.range.end - y.range.start);
+            let (w, h) = (w as f64, h as f64);
+            if dx / dy > w / h {
+                let cut = (h - w * dy / dx).max(0.0) / 2.0;
+                main.margin(cut as i32, cut as i32, 0, 0)
+            } else {
+                let cut = (w - h * dx / dy).max(0.0) / 2.0;
+                main.margin(0, 0, cut as i32, cut as i32)
+            }
+        } else {
+            main
+        };
+        let mut chart = chart_on(&main, None, &x, &y, self.x_label, self.y_label, false)?;
+        let colour_at = |v: f64| {
+            let t = (v - c.vr.start) / (c.vr.end - c.vr.start);
+            if c.signed {
+                diverging(t)
+            } else {
+                viridis(t)
+            }
+        };
+        chart.draw_series(c.values.iter().enumerate().flat_map(|(iy, row)| {
             row.iter()
                 .enumerate()
                 .filter(|(_, v)| v.is_finite())
                 .map(move |(ix, &v)| {
                     Rectangle::new(
                         [(xe[ix], ye[iy]), (xe[ix + 1], ye[iy + 1])],
-                        viridis(norm(v)).filled(),
+                        colour_at(v).filled(),
                     )
                 })
-        }))
-        .map_err(&err)?;
-    let mut cb = ChartBuilder::on(&bar)
-        .margin_top(60)
-        .margin_bottom(75)
-        .margin_right(10)
-        .y_label_area_size(80)
-        .build_cartesian_2d(0.0..1.0, vr.clone())
-        .map_err(&err)?;
-    cb.configure_mesh()
-        .disable_mesh()
-        .disable_x_axis()
-        .y_desc(units)
-        .axis_desc_style(("sans-serif", 20))
-        .label_style(("sans-serif", 15))
-        .draw()
-        .map_err(&err)?;
-    let steps = 100;
-    let dv = (vr.end - vr.start) / steps as f64;
-    cb.draw_series((0..steps).map(|i| {
-        let v0 = vr.start + i as f64 * dv;
-        Rectangle::new(
-            [(0.0, v0), (1.0, v0 + dv)],
-            viridis(norm(v0 + 0.5 * dv)).filled(),
-        )
-    }))
-    .map_err(&err)?;
-    root.present().map_err(&err)?;
+        }))?;
+        let bar_axis = Axis::new(c.vr.clone(), false, 7);
+        let mut cb = ChartBuilder::on(&bar)
+            .margin_top(60)
+            .margin_bottom(75)
+            .margin_right(10)
+            .y_label_area_size(80)
+            .build_cartesian_2d(0.0..1.0, bar_axis)?;
+        cb.configure_mesh()
+            .disable_mesh()
+            .disable_x_axis()
+            .y_desc(self.units)
+            .axis_desc_style(("sans-serif", 20))
+            .label_style(("sans-serif", 15))
+            .draw()?;
+        let steps = 100;
+        let dv = (c.vr.end - c.vr.start) / steps as f64;
+        cb.draw_series((0..steps).map(|i| {
+            let v0 = c.vr.start + i as f64 * dv;
+            Rectangle::new(
+                [(0.0, v0), (1.0, v0 + dv)],
+                colour_at(v0 + 0.5 * dv).filled(),
+            )
+        }))?;
+        Ok(())
+    }
+}
+
+/// The cells of a map: edges, values and the colour range.
+struct Cells<'a> {
+    xe: Vec<f64>,
+    ye: Vec<f64>,
+    values: &'a [Vec<f64>],
+    vr: Range<f64>,
+    signed: bool,
+}
+
+/// One picture of an animation of the sheet: its nodes (m) and the applied field.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SheetFrame {
+    pub time: f64,
+    pub x: Vec<f64>,
+    pub z: Vec<f64>,
+    /// Direction of the applied field, rad from +x towards +z.
+    pub field_angle: f64,
+}
+
+/// Pixel size of an animation.
+const ANIMATION_SIZE: (u32, u32) = (640, 360);
+
+/// Animated GIF (plotters' GIF backend, `gif` crate encoder) of the sheet in `frames`, one
+/// picture per frame, `delay_ms` apart, on fixed axes in mm or µm holding every frame, with the
+/// applied field drawn as an arrow in the top-left corner and the time in the title.
+pub fn animate_sheet(
+    path: &Path,
+    title: &str,
+    frames: &[SheetFrame],
+    delay_ms: u32,
+) -> Result<(), PlotError> {
+    let empty = || PlotError::Empty {
+        path: path.to_path_buf(),
+        what: "the animation frames".into(),
+    };
+    let xr = bounds(frames.iter().flat_map(|f| &f.x), 0.04).ok_or_else(empty)?;
+    let zr = bounds(frames.iter().flat_map(|f| &f.z), 0.1).ok_or_else(empty)?;
+    let max = [xr.start, xr.end, zr.start, zr.end]
+        .iter()
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    let (s, unit) = length_unit(max);
+    // Room above the sheet for the field arrow: z spans at least a quarter of x.
+    let zr = at_least(zr.start * s..zr.end * s, 0.25 * (xr.end - xr.start) * s);
+    let x = Axis::new(xr.start * s..xr.end * s, false, 8);
+    let z = Axis::new(zr, false, 5);
+    let root = BitMapBackend::gif(path, ANIMATION_SIZE, delay_ms)
+        .map_err(|e| draw_error(path, e))?
+        .into_drawing_area();
+    let (xl, zl) = (format!("x ({unit})"), format!("z ({unit})"));
+    for f in frames {
+        root.fill(&WHITE).map_err(|e| draw_error(path, e))?;
+        let caption = format!("{title}   t = {}", time_text(f.time));
+        let mut chart = ChartBuilder::on(&root)
+            .caption(caption, ("sans-serif", 20))
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(60)
+            .build_cartesian_2d(x.clone(), z.clone())
+            .map_err(|e| draw_error(path, e))?;
+        chart
+            .configure_mesh()
+            .x_desc(xl.as_str())
+            .y_desc(zl.as_str())
+            .label_style(("sans-serif", 14))
+            .axis_desc_style(("sans-serif", 15))
+            .bold_line_style(RGBColor(215, 215, 215))
+            .light_line_style(RGBColor(242, 242, 242))
+            .draw()
+            .map_err(|e| draw_error(path, e))?;
+        let pts: Vec<(f64, f64)> =
+            f.x.iter()
+                .zip(&f.z)
+                .filter(|(a, b)| a.is_finite() && b.is_finite())
+                .map(|(a, b)| (a * s, b * s))
+                .collect();
+        let blue = RGBColor(31, 119, 180);
+        chart
+            .draw_series(LineSeries::new(pts, blue.stroke_width(4)))
+            .map_err(|e| draw_error(path, e))?;
+        // The field arrow, in pixels so that its angle is the true angle whatever the aspect.
+        let area = chart.plotting_area().strip_coord_spec();
+        let (cx, cy, len) = (48.0, 48.0, 34.0);
+        let (ux, uy) = (f.field_angle.cos(), -f.field_angle.sin());
+        let tip = (cx + len * ux, cy + len * uy);
+        let tail = (cx - len * ux, cy - len * uy);
+        let px = |p: (f64, f64)| (p.0.round() as i32, p.1.round() as i32);
+        let red = RGBColor(214, 39, 40);
+        area.draw(&Circle::new(
+            px((cx, cy)),
+            (len + 6.0) as i32,
+            RGBColor(225, 225, 225),
+        ))
+        .map_err(|e| draw_error(path, e))?;
+        area.draw(&PathElement::new([px(tail), px(tip)], red.stroke_width(3)))
+            .map_err(|e| draw_error(path, e))?;
+        let head = |side: f64| {
+            let a = std::f64::consts::PI * (1.0 - 0.15 * side);
+            let (hx, hy) = (ux * a.cos() - uy * a.sin(), ux * a.sin() + uy * a.cos());
+            px((tip.0 + 12.0 * hx, tip.1 + 12.0 * hy))
+        };
+        area.draw(&Polygon::new(
+            vec![px(tip), head(1.0), head(-1.0)],
+            red.filled(),
+        ))
+        .map_err(|e| draw_error(path, e))?;
+        area.draw(&Text::new(
+            "B",
+            px((cx + len + 10.0, cy - 8.0)),
+            ("sans-serif", 16).into_font().color(&red),
+        ))
+        .map_err(|e| draw_error(path, e))?;
+        root.present().map_err(|e| draw_error(path, e))?;
+    }
     Ok(())
+}
+
+/// A time in s or ms with 4 significant digits.
+fn time_text(t: f64) -> String {
+    if t.abs() < 1.0 && t != 0.0 {
+        format!("{} ms", significant(t * 1e3, 4))
+    } else {
+        format!("{} s", significant(t, 4))
+    }
 }
 
 /// `v` with `digits` significant digits, without an exponent for everyday magnitudes.
@@ -592,16 +975,36 @@ fn viridis(t: f64) -> RGBColor {
         (122, 209, 81),
         (253, 231, 37),
     ];
+    interpolate(&STOPS, t)
+}
+
+/// Diverging map (ColorBrewer RdBu, reversed) at `t` in [0, 1]: blue at 0, white at 1/2, red
+/// at 1.
+fn diverging(t: f64) -> RGBColor {
+    const STOPS: [(u8, u8, u8); 7] = [
+        (33, 102, 172),
+        (103, 169, 207),
+        (209, 229, 240),
+        (247, 247, 247),
+        (253, 219, 199),
+        (239, 138, 98),
+        (178, 24, 43),
+    ];
+    interpolate(&STOPS, t)
+}
+
+/// Piecewise-linear colour through `stops` at `t` in [0, 1] (NaN: the first stop).
+fn interpolate(stops: &[(u8, u8, u8)], t: f64) -> RGBColor {
     let t = if t.is_finite() {
         t.clamp(0.0, 1.0)
     } else {
         0.0
     };
-    let f = t * (STOPS.len() - 1) as f64;
-    let i = (f.floor() as usize).min(STOPS.len() - 2);
+    let f = t * (stops.len() - 1) as f64;
+    let i = (f.floor() as usize).min(stops.len() - 2);
     let u = f - i as f64;
     let mix = |a: u8, b: u8| (a as f64 + u * (b as f64 - a as f64)).round() as u8;
-    let (a, b) = (STOPS[i], STOPS[i + 1]);
+    let (a, b) = (stops[i], stops[i + 1]);
     RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
 }
 
@@ -628,6 +1031,17 @@ mod tests {
         assert_eq!(significant(250.0, 4), "250.0");
         assert_eq!(significant(0.012345, 3), "0.0123");
         assert_eq!(significant(12345.0, 2), "12345");
+    }
+
+    #[test]
+    fn diverging_is_white_at_zero() {
+        assert_eq!(diverging(0.5), RGBColor(247, 247, 247));
+        assert_eq!(diverging(0.0), RGBColor(33, 102, 172));
+    }
+
+    #[test]
+    fn wraps_at_spaces() {
+        assert_eq!(wrap("a bb ccc dddd", 6), ["a bb", "ccc", "dddd"]);
     }
 
     #[test]
