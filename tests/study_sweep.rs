@@ -94,8 +94,15 @@ fn shards_merge_into_the_whole_sweep_and_merging_checks_identity() {
         .iter()
         .map(|(name, r)| {
             let p = dir.path().join(name);
-            r.write_hdf5(&p, false, &base(), &serde_json::Value::Null, "test".into())
-                .unwrap();
+            r.write_hdf5(
+                &p,
+                false,
+                &base(),
+                &serde_json::Value::Null,
+                "test".into(),
+                None,
+            )
+            .unwrap();
             (p.clone(), SweepResult::read_hdf5(&p).unwrap())
         })
         .collect();

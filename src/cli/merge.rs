@@ -57,6 +57,7 @@ pub fn run(args: Args) -> CliResult {
         &scene_text,
         &resolved,
         std::env::args().collect::<Vec<_>>().join(" "),
+        None,
     )?;
     merged.write_csv(&csv)?;
     let mut plots = Vec::new();

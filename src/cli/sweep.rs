@@ -98,6 +98,7 @@ pub fn run(args: Args) -> CliResult {
             args.jobs
         }
     );
+    let started = std::time::SystemTime::now();
     let outcomes = run_points(&runs, args.jobs, true, &interrupt::requested)?;
     let result = SweepResult {
         definition: SweepDefinition::new(&spec, shard),
@@ -109,6 +110,7 @@ pub fn run(args: Args) -> CliResult {
         &spec.scene_text,
         &base.resolved_json(),
         std::env::args().collect::<Vec<_>>().join(" "),
+        Some(started),
     )?;
     result.write_csv(&csv)?;
     let mut plots = Vec::new();

@@ -1,13 +1,24 @@
-//! The standard PNG figures of a result file (`magsheet plot`): centreline shapes (seed Fig. 7;
-//! statics: one curve per field direction, dynamics: the frames of the last field period), for
-//! dynamics the deflection z(s) of the same frames, and the TWC polar plot (seed Fig. 8) when the
-//! file has `/analysis/twc_r` and `/analysis/twc_phase`.
+//! The standard figures of a result file (`magsheet plot`), each PNG with an SVG twin:
+//!
+//! - `_shapes`: centreline shapes (seed Fig. 7; statics: one curve per field direction, dynamics:
+//!   the frames of the last field period overlaid, coloured by their phase in the period);
+//! - dynamics: `_z_of_s`, the deflection z(s) of the same frames; `_kymograph`, z(s, t) over the
+//!   last periods (diverging colours, white = 0); `_trajectory`, the path of the centroid from
+//!   `/analysis/centroid_x`, `centroid_z`; `_thrust` (framed sheets), the force on the frame
+//!   against time from `/analysis/frame_force_x`, `frame_force_z`; `_animation.gif`, the sheet
+//!   over the last period with the field as an arrow;
+//! - `_twc_polar`, the TWC polar plot (seed Fig. 8) when the file has `/analysis/twc_r` and
+//!   `/analysis/twc_phase`.
 use std::path::{Path, PathBuf};
 
 use serde_json::Value;
 
+use super::axis::{max_abs, si_scale};
 use super::hdf5::{FrameData, OutputError, ResultFile, RunKind};
-use super::plot::{plot_lines, plot_polar, plot_shapes, Curve, PlotError};
+use super::plot::{
+    animate_sheet, phase_colour, plot_polar, plot_shapes_coloured, Curve, LineChart, MapChart,
+    PlotError, SheetFrame,
+};
 
 /// At most this many frames are drawn in a shape plot.
 const MAX_CURVES: usize = 12;
@@ -27,8 +38,16 @@ pub enum FigureError {
     },
 }
 
+/// At most this many periods are drawn in the kymograph.
+const KYMOGRAPH_PERIODS: f64 = 3.0;
+/// At most this many pictures in the animation.
+const ANIMATION_FRAMES: usize = 40;
+/// One field period of the animation lasts about this long, ms.
+const ANIMATION_PERIOD_MS: u32 = 2400;
+
 /// Writes the figures of `result` into `out_dir` (created if missing) as `<stem>_shapes.png`,
-/// `<stem>_z_of_s.png` (dynamics) and `<stem>_twc_polar.png` (with TWC data). Returns the files.
+/// the dynamics figures (see the module doc) and `<stem>_twc_polar.png` (with TWC data).
+/// Returns the PNG and GIF files (each PNG has an SVG twin).
 pub fn plot_result(result: &Path, out_dir: &Path) -> Result<Vec<PathBuf>, FigureError> {
     let f = ResultFile::open(result)?;
     std::fs::create_dir_all(out_dir).map_err(|source| FigureError::Dir {
@@ -49,54 +68,82 @@ pub fn plot_result(result: &Path, out_dir: &Path) -> Result<Vec<PathBuf>, Figure
             .iter()
             .map(|&k| f.frame(k))
             .collect::<Result<_, _>>()?;
-        let label = |d: &FrameData| match f.kind() {
-            RunKind::Statics => format!("field at {:.0}°", d.field_angle.to_degrees()),
-            RunKind::Dynamics => format!("t = {:.4} s", d.time),
-            RunKind::Sweep => String::new(),
+        let period = last_period(&f)?;
+        // Dynamics: colour by phase in the last period, t/T from the first chosen frame.
+        let phases: Option<Vec<f64>> = (f.kind() == RunKind::Dynamics).then(|| {
+            let t0 = data[0].time;
+            let span = period
+                .map(|p| p.1)
+                .unwrap_or_else(|| (data[data.len() - 1].time - t0).max(f64::MIN_POSITIVE));
+            data.iter().map(|d| (d.time - t0) / span).collect()
+        });
+        let colours = phases
+            .as_ref()
+            .map(|p| p.iter().map(|&t| phase_colour(t)).collect::<Vec<_>>());
+        let label = |k: usize, d: &FrameData| match (&phases, f.kind()) {
+            (Some(p), _) => format!("t/T = {:.2}", p[k]),
+            (None, RunKind::Statics) => format!("field at {:.0}°", d.field_angle.to_degrees()),
+            _ => String::new(),
+        };
+        let notes = match &phases {
+            Some(_) => vec![format!(
+                "Colour: phase in the last field period, t/T from t = {} s.",
+                crate::io::axis::number_label(data[0].time)
+            )],
+            None => Vec::new(),
         };
         let shapes: Vec<Curve> = data
             .iter()
-            .map(|d| Curve {
-                label: label(d),
+            .enumerate()
+            .map(|(k, d)| Curve {
+                label: label(k, d),
                 x: d.x.clone(),
                 y: d.z.clone(),
             })
             .collect();
         let out = out_dir.join(format!("{stem}_shapes.png"));
-        plot_shapes(
+        plot_shapes_coloured(
             &out,
             &format!("{name}: centreline shapes{incomplete}"),
             &shapes,
+            colours.clone(),
+            notes.clone(),
         )?;
         written.push(out);
 
         if f.kind() == RunKind::Dynamics {
             let s_mesh = f.mesh_s()?;
+            let s_of = |d: &FrameData| match &s_mesh {
+                Some(s) if s.len() == d.x.len() => s.clone(),
+                _ => arc_length(&d.x, &d.z),
+            };
             let curves: Vec<Curve> = data
                 .iter()
-                .map(|d| {
-                    let s = match &s_mesh {
-                        Some(s) if s.len() == d.x.len() => s.clone(),
-                        _ => arc_length(&d.x, &d.z),
-                    };
-                    Curve {
-                        label: label(d),
-                        x: s.iter().map(|v| v * 1e3).collect(),
-                        y: d.z.iter().map(|v| v * 1e3).collect(),
-                    }
+                .enumerate()
+                .map(|(k, d)| Curve {
+                    label: label(k, d),
+                    x: s_of(d),
+                    y: d.z.clone(),
                 })
                 .collect();
+            let (sy, unit) = si_scale(max_abs(curves.iter().flat_map(|c| &c.y)), "m");
+            let y_label = format!("z ({unit})");
             let out = out_dir.join(format!("{stem}_z_of_s.png"));
-            plot_lines(
-                &out,
-                &format!("{name}: deflection along the sheet{incomplete}"),
-                "arc length s (mm)",
-                "z (mm)",
-                &curves,
-                false,
-                false,
-            )?;
+            LineChart {
+                colours,
+                notes,
+                scale: (1e3, sy),
+                ..LineChart::new(
+                    &format!("{name}: deflection along the sheet{incomplete}"),
+                    "arc length s (mm)",
+                    &y_label,
+                )
+            }
+            .draw(&out, &curves)?;
             written.push(out);
+            written.extend(dynamics_figures(
+                &f, out_dir, &stem, &name, incomplete, period,
+            )?);
         }
     }
 
@@ -119,43 +166,24 @@ pub fn plot_result(result: &Path, out_dir: &Path) -> Result<Vec<PathBuf>, Figure
 }
 
 /// Statics: every frame (at most [`MAX_CURVES`], evenly spaced); dynamics: frames of the last
-/// field period (from the resolved rotating-field frequency, else the last `frames_per_period`
-/// frames, else the last frames), evenly thinned to [`MAX_CURVES`].
+/// field period (see [`last_period`]; else the last frames), evenly thinned to [`MAX_CURVES`].
 fn chosen_frames(f: &ResultFile) -> Result<Vec<usize>, OutputError> {
     let n = f.frame_count();
     if n == 0 {
         return Ok(Vec::new());
     }
-    let first = match f.kind() {
-        RunKind::Dynamics => {
-            let times = f.times()?;
-            let resolved = f
-                .provenance()?
-                .get("resolved_parameters")
-                .cloned()
-                .unwrap_or(Value::Null);
-            let t_end = times[n - 1];
-            let frequency = resolved
-                .pointer("/field/program/frequency_hz")
-                .and_then(Value::as_f64)
-                .filter(|v| *v > 0.0);
-            let per_period = resolved
-                .pointer("/solver/frames_per_period")
-                .and_then(Value::as_u64)
-                .filter(|v| *v > 0);
-            match (frequency, per_period) {
-                (Some(fq), _) => times
-                    .iter()
-                    .position(|&t| t >= t_end - 1.0 / fq * (1.0 - 1e-9))
-                    .unwrap_or(0),
-                (None, Some(p)) => n.saturating_sub(p as usize),
-                (None, None) => n.saturating_sub(MAX_CURVES),
-            }
-        }
+    let first = match (f.kind(), last_period(f)?) {
+        (RunKind::Dynamics, Some((first, _))) => first,
+        (RunKind::Dynamics, None) => n.saturating_sub(MAX_CURVES),
         _ => 0,
     };
+    Ok(thinned(first, n, MAX_CURVES))
+}
+
+/// `take` indices evenly spread over first..n, both ends included.
+fn thinned(first: usize, n: usize, take: usize) -> Vec<usize> {
     let count = n - first;
-    let take = count.min(MAX_CURVES);
+    let take = count.min(take);
     let mut ks: Vec<usize> = (0..take)
         .map(|i| {
             first
@@ -167,7 +195,220 @@ fn chosen_frames(f: &ResultFile) -> Result<Vec<usize>, OutputError> {
         })
         .collect();
     ks.dedup();
-    Ok(ks)
+    ks
+}
+
+/// The field period T (s) of a dynamics file, from the resolved rotating-field frequency, else
+/// from `frames_per_period` and the frame times; None for other files or without either.
+fn field_period(f: &ResultFile) -> Result<Option<f64>, OutputError> {
+    if f.kind() != RunKind::Dynamics || f.frame_count() < 2 {
+        return Ok(None);
+    }
+    let resolved = f
+        .provenance()?
+        .get("resolved_parameters")
+        .cloned()
+        .unwrap_or(Value::Null);
+    if let Some(fq) = resolved
+        .pointer("/field/program/frequency_hz")
+        .and_then(Value::as_f64)
+        .filter(|v| *v > 0.0)
+    {
+        return Ok(Some(1.0 / fq));
+    }
+    let per_period = resolved
+        .pointer("/solver/frames_per_period")
+        .and_then(Value::as_u64)
+        .filter(|v| *v > 0);
+    let times = f.times()?;
+    Ok(per_period.and_then(|p| {
+        let n = times.len();
+        let dt = (times[n - 1] - times[0]) / (n - 1) as f64;
+        (dt > 0.0).then(|| dt * p as f64)
+    }))
+}
+
+/// First frame of the last field period and the period T (s), for a dynamics file whose
+/// period is known ([`field_period`]).
+fn last_period(f: &ResultFile) -> Result<Option<(usize, f64)>, OutputError> {
+    let Some(period) = field_period(f)? else {
+        return Ok(None);
+    };
+    let times = f.times()?;
+    let t_end = times[times.len() - 1];
+    let first = times
+        .iter()
+        .position(|&t| t >= t_end - period * (1.0 - 1e-9))
+        .unwrap_or(0);
+    Ok(Some((first, period)))
+}
+
+/// The dynamics figures beyond the shapes: kymograph, centroid trajectory, frame thrust and the
+/// animation (see the module doc). Returns the files written.
+fn dynamics_figures(
+    f: &ResultFile,
+    out_dir: &Path,
+    stem: &str,
+    name: &str,
+    incomplete: &str,
+    period: Option<(usize, f64)>,
+) -> Result<Vec<PathBuf>, FigureError> {
+    let mut written = Vec::new();
+    let n = f.frame_count();
+    let times = f.times()?;
+    let t_end = times[n - 1];
+
+    // Kymograph z(s, t) over the last periods.
+    let first = match period {
+        Some((_, p)) => times
+            .iter()
+            .position(|&t| t >= t_end - KYMOGRAPH_PERIODS * p * (1.0 - 1e-9))
+            .unwrap_or(0),
+        None => 0,
+    };
+    if n - first >= 2 {
+        let frames: Vec<FrameData> = (first..n).map(|k| f.frame(k)).collect::<Result<_, _>>()?;
+        let s = match f.mesh_s()? {
+            Some(s) if s.len() == frames[0].x.len() => s,
+            _ => arc_length(&frames[0].x, &frames[0].z),
+        };
+        let (sz, unit) = si_scale(max_abs(frames.iter().flat_map(|d| &d.z)), "m");
+        let rows: Vec<Vec<f64>> = frames
+            .iter()
+            .map(|d| d.z.iter().map(|z| z * sz).collect())
+            .collect();
+        let t: Vec<f64> = frames.iter().map(|d| d.time).collect();
+        let s_mm: Vec<f64> = s.iter().map(|v| v * 1e3).collect();
+        let out = out_dir.join(format!("{stem}_kymograph.png"));
+        MapChart {
+            title: &format!("{name}: deflection z(s, t){incomplete}"),
+            x_label: "arc length s (mm)",
+            y_label: "time (s)",
+            units: &format!("z ({unit})"),
+            equal_aspect: false,
+        }
+        .draw(&out, &s_mm, &t, &rows)?;
+        written.push(out);
+    }
+
+    let h5 = f.hdf5();
+    let series = |a: &str, b: &str| -> Result<Option<(Vec<f64>, Vec<f64>)>, OutputError> {
+        if h5.link_exists(&format!("analysis/{a}")) && h5.link_exists(&format!("analysis/{b}")) {
+            Ok(Some((
+                f.read_vec(&format!("analysis/{a}"))?,
+                f.read_vec(&format!("analysis/{b}"))?,
+            )))
+        } else {
+            Ok(None)
+        }
+    };
+    let analysis_time = if h5.link_exists("analysis/time") {
+        f.read_vec("analysis/time")?
+    } else {
+        times.clone()
+    };
+
+    // Centroid path, relative to its start.
+    if let Some((cx, cz)) = series("centroid_x", "centroid_z")? {
+        let dx: Vec<f64> = cx.iter().map(|v| v - cx[0]).collect();
+        let dz: Vec<f64> = cz.iter().map(|v| v - cz[0]).collect();
+        let (sc, unit) = si_scale(max_abs(dx.iter().chain(&dz)), "m");
+        let (xl, yl) = (
+            format!("centroid x - x(0) ({unit})"),
+            format!("centroid z - z(0) ({unit})"),
+        );
+        let out = out_dir.join(format!("{stem}_trajectory.png"));
+        let start_note = format!(
+            "From t = {} s to {} s; the centroid is the mean of the nodes.",
+            crate::io::axis::number_label(analysis_time[0]),
+            crate::io::axis::number_label(analysis_time[analysis_time.len() - 1])
+        );
+        LineChart {
+            scale: (sc, sc),
+            notes: vec![start_note],
+            ..LineChart::new(
+                &format!("{name}: centroid trajectory{incomplete}"),
+                &xl,
+                &yl,
+            )
+        }
+        .draw(
+            &out,
+            &[Curve {
+                label: "centroid".into(),
+                x: dx,
+                y: dz,
+            }],
+        )?;
+        written.push(out);
+    }
+
+    // Force on the frame against time (framed sheets).
+    if let Some((fx, fz)) = series("frame_force_x", "frame_force_z")? {
+        let (sf, unit) = si_scale(max_abs(fx.iter().chain(&fz)), "N");
+        let yl = format!("force on the frame ({unit})");
+        let out = out_dir.join(format!("{stem}_thrust.png"));
+        let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
+        let quantity = |v: f64| {
+            let (s, u) = si_scale(v.abs(), "N");
+            format!(
+                "{} {u}",
+                crate::io::axis::number_label(significant(v * s, 3))
+            )
+        };
+        let note = format!(
+            "Mean over the frames: Fx = {}, Fz = {}.",
+            quantity(mean(&fx)),
+            quantity(mean(&fz))
+        );
+        LineChart {
+            scale: (1.0, sf),
+            notes: vec![note],
+            ..LineChart::new(
+                &format!("{name}: thrust on the frame{incomplete}"),
+                "time (s)",
+                &yl,
+            )
+        }
+        .draw(
+            &out,
+            &[
+                Curve {
+                    label: "Fx (thrust)".into(),
+                    x: analysis_time.clone(),
+                    y: fx,
+                },
+                Curve {
+                    label: "Fz".into(),
+                    x: analysis_time.clone(),
+                    y: fz,
+                },
+            ],
+        )?;
+        written.push(out);
+    }
+
+    // Animation of the last period.
+    let first = period.map(|p| p.0).unwrap_or(0);
+    let ks = thinned(first, n, ANIMATION_FRAMES);
+    if ks.len() >= 2 {
+        let frames: Vec<SheetFrame> = ks
+            .iter()
+            .map(|&k| {
+                f.frame(k).map(|d| SheetFrame {
+                    time: d.time,
+                    x: d.x,
+                    z: d.z,
+                    field_angle: d.field_angle,
+                })
+            })
+            .collect::<Result<_, _>>()?;
+        let delay = (ANIMATION_PERIOD_MS / ks.len() as u32).max(40);
+        let out = out_dir.join(format!("{stem}_animation.gif"));
+        animate_sheet(&out, name, &frames, delay)?;
+        written.push(out);
+    }
+    Ok(written)
 }
 
 /// The equivalent TWC radius R_e (m) when the file records it: a number under a key `R_e_m` in
@@ -195,6 +436,15 @@ fn find_number(v: &Value, key: &str) -> Option<f64> {
         Value::Array(items) => items.iter().find_map(|c| find_number(c, key)),
         _ => None,
     }
+}
+
+/// `v` rounded to `digits` significant digits.
+fn significant(v: f64, digits: i32) -> f64 {
+    if v == 0.0 || !v.is_finite() {
+        return v;
+    }
+    let e = v.abs().log10().floor() as i32 - digits + 1;
+    (v / 10f64.powi(e)).round() * 10f64.powi(e)
 }
 
 /// Arc length along a polyline, from its first node.

@@ -8,7 +8,8 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use crate::io::plot::{plot_lines, Curve, PlotError};
+use crate::io::axis::{max_abs, si_scale};
+use crate::io::plot::{Curve, LineChart, PlotError};
 use crate::study::sweep_result::SweepResult;
 use crate::study::sweep_run::PointOutcome;
 
@@ -83,17 +84,84 @@ fn curves(result: &SweepResult, x: Column, y: Column) -> Vec<Curve> {
         .collect()
 }
 
+/// Notes for the legend when curves lie on top of each other: the largest relative gap between
+/// any two curves at a shared x, and what that means (the swept keys other than the frequency do
+/// not change the result there).
+fn overlap_notes(curves: &[Curve], what: &str) -> Vec<String> {
+    if curves.len() < 2 {
+        return Vec::new();
+    }
+    let mut worst = 0.0f64;
+    let mut shared = 0;
+    for (i, a) in curves.iter().enumerate() {
+        for b in &curves[i + 1..] {
+            for (xa, ya) in a.x.iter().zip(&a.y) {
+                for (xb, yb) in b.x.iter().zip(&b.y) {
+                    if (xa - xb).abs() <= 1e-9 * xa.abs().max(xb.abs()) {
+                        let scale = ya.abs().max(yb.abs());
+                        if scale > 0.0 {
+                            worst = worst.max((ya - yb).abs() / scale);
+                            shared += 1;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    if shared == 0 || worst > OVERLAP {
+        return Vec::new();
+    }
+    vec![format!(
+        "The {} curves coincide (largest gap {}): {what}.",
+        curves.len(),
+        percent(worst)
+    )]
+}
+
+/// Curves closer than this (relative) are said to coincide.
+const OVERLAP: f64 = 0.005;
+
+/// `v` (a fraction) as a percentage with 2 significant digits, e.g. `0.0017 %`.
+fn percent(v: f64) -> String {
+    let p = 100.0 * v;
+    if p == 0.0 || !p.is_finite() {
+        return format!("{p} %");
+    }
+    let e = p.abs().log10().floor() as i32;
+    let rounded = (p / 10f64.powi(e - 1)).round() * 10f64.powi(e - 1);
+    format!("{} %", crate::io::axis::number_label(rounded))
+}
+
+/// The spread of all y values about their mean, relative to |mean|.
+fn relative_spread(curves: &[Curve]) -> Option<f64> {
+    let ys: Vec<f64> = curves.iter().flat_map(|c| c.y.iter().copied()).collect();
+    if ys.len() < 2 {
+        return None;
+    }
+    let mean = ys.iter().sum::<f64>() / ys.len() as f64;
+    let (lo, hi) = ys
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
+            (l.min(v), h.max(v))
+        });
+    (mean != 0.0).then(|| (hi - lo) / mean.abs())
+}
+
 /// Writes `<stem>_speed_vs_frequency.png` and `<stem>_speed_vs_mu_omega.png` into `dir` (for
 /// sheets on a fixed frame, which do not swim, `<stem>_thrust_vs_...` with the mean thrust along
-/// x instead). Returns the files written; no file when no point
-/// has a frequency and a result.
+/// x instead), each with its SVG twin. Units are scaled to the data (nN, µm/s ...). Returns the
+/// PNG files written; no file when no point has a frequency and a result.
+///
+/// The collapse plot (against mu*omega) draws a quantity that Stokes flow makes a function of
+/// mu*omega alone: the thrust, or the distance swum per period (speed / frequency). Its y axis
+/// spans at least [`COLLAPSE_SPAN`] of the values, so a constant with solver noise in its fifth
+/// digit is drawn flat, and the legend states the spread.
 pub fn plot_sweep(result: &SweepResult, dir: &Path, stem: &str) -> Result<Vec<PathBuf>, PlotError> {
     let mut written = Vec::new();
     let title = Path::new(&result.definition.sweep_file)
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
-    let speed = |p: &PointOutcome| p.swim_speed_m_s.map(|v| v * 1e3);
     let freq = |p: &PointOutcome| p.frequency_hz;
     let mu_omega = |p: &PointOutcome| {
         p.frequency_hz
@@ -101,51 +169,126 @@ pub fn plot_sweep(result: &SweepResult, dir: &Path, stem: &str) -> Result<Vec<Pa
     };
     // A sheet on a fixed frame does not swim: its figures are the thrust's.
     let has_thrust = result.points.iter().any(|p| p.thrust_n.is_some());
-    let thrust = |p: &PointOutcome| p.thrust_n.map(|t| t[0] * 1e6);
-    let (name, y_label, y): (&str, &str, Column) = if has_thrust {
-        ("thrust", "mean thrust on the frame, x (µN)", &thrust)
+    let speed = |p: &PointOutcome| p.swim_speed_m_s;
+    let thrust = |p: &PointOutcome| p.thrust_n.map(|t| t[0]);
+    let (name, y): (&str, Column) = if has_thrust {
+        ("thrust", &thrust)
     } else {
-        ("speed", "swim speed along the axis (mm/s)", &speed)
+        ("speed", &speed)
     };
     let c = curves(result, &freq, y);
     if !c.iter().any(|c| !c.x.is_empty()) {
         return Ok(written);
     }
+    let (sy, unit) = si_scale(
+        max_abs(c.iter().flat_map(|c| &c.y)),
+        if has_thrust { "N" } else { "m/s" },
+    );
+    let y_label = if has_thrust {
+        format!("mean thrust on the frame, x ({unit})")
+    } else {
+        format!("swim speed along the axis ({unit})")
+    };
+    let others = result
+        .definition
+        .keys
+        .iter()
+        .filter(|k| k.as_str() != FREQUENCY_KEY)
+        .cloned()
+        .collect::<Vec<_>>()
+        .join(", ");
     let p1 = dir.join(format!("{stem}_{name}_vs_frequency.png"));
-    // Log y for quantities that are positive everywhere (thrust spans decades).
-    let positive = |c: &[Curve]| c.iter().all(|c| c.y.iter().all(|v| *v > 0.0));
-    plot_lines(
-        &p1,
-        &title,
-        "field frequency (Hz)",
-        y_label,
-        &c,
-        true,
-        positive(&c),
-    )?;
+    // Log y for quantities of one sign everywhere (thrust spans decades); negative speeds are
+    // drawn as their magnitude with the sign in the label.
+    let sign = if c.iter().all(|c| c.y.iter().all(|v| *v < 0.0)) {
+        -1.0
+    } else {
+        1.0
+    };
+    let positive = |c: &[Curve], sign: f64| c.iter().all(|c| c.y.iter().all(|v| sign * v > 0.0));
+    let y_label = if sign < 0.0 {
+        format!("swim speed towards s = 0 ({unit})")
+    } else {
+        y_label
+    };
+    LineChart {
+        log_x: true,
+        log_y: positive(&c, sign),
+        notes: overlap_notes(&c, &format!("{others} does not change the result here")),
+        scale: (1.0, sign * sy),
+        ..LineChart::new(&title, "field frequency (Hz)", &y_label)
+    }
+    .draw(&p1, &c)?;
     written.push(p1);
     // The collapse: thrust is a function of mu*omega alone, the swim speed is omega times one.
-    let per_period = |p: &PointOutcome| {
-        p.swim_speed_m_s
-            .zip(p.frequency_hz)
-            .map(|(v, f)| v / f * 1e6)
-    };
-    let (y2_label, y2): (&str, Column) = if has_thrust {
-        (y_label, y)
-    } else {
-        ("distance swum per field period (µm)", &per_period)
-    };
-    let p2 = dir.join(format!("{stem}_{name}_vs_mu_omega.png"));
+    let per_period = |p: &PointOutcome| p.swim_speed_m_s.zip(p.frequency_hz).map(|(v, f)| v / f);
+    let y2: Column = if has_thrust { y } else { &per_period };
     let c2 = curves(result, &mu_omega, y2);
-    plot_lines(
-        &p2,
-        &title,
-        "mu * omega (Pa)",
-        y2_label,
+    let (sy2, unit2) = si_scale(
+        max_abs(c2.iter().flat_map(|c| &c.y)),
+        if has_thrust { "N" } else { "m" },
+    );
+    let y2_label = if has_thrust {
+        format!("mean thrust on the frame, x ({unit2})")
+    } else {
+        format!("distance swum per field period ({unit2})")
+    };
+    let mut notes = overlap_notes(
         &c2,
-        true,
-        positive(&c2),
-    )?;
+        "in Stokes flow the result depends on mu and omega only through mu*omega",
+    );
+    // Log y when the values are positive and span a decade or more; otherwise a linear axis wide
+    // enough that the noise of a nearly constant quantity looks like noise.
+    let ys = || c2.iter().flat_map(|c| c.y.iter().copied());
+    let (lo, hi) = ys().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
+        (l.min(v), h.max(v))
+    });
+    let log_y = lo > 0.0 && hi >= 10.0 * lo;
+    if let Some(s) = relative_spread(&c2).filter(|s| !log_y && *s < COLLAPSE_SPAN) {
+        notes.push(format!(
+            "All points lie within {} of their mean; the y axis spans {} of it.",
+            percent(s),
+            percent(COLLAPSE_SPAN)
+        ));
+    }
+    let p2 = dir.join(format!("{stem}_{name}_vs_mu_omega.png"));
+    LineChart {
+        log_x: true,
+        log_y,
+        min_y_span: COLLAPSE_SPAN,
+        notes,
+        scale: (1.0, sy2),
+        ..LineChart::new(&title, "mu * omega (Pa)", &y2_label)
+    }
+    .draw(&p2, &c2)?;
     written.push(p2);
     Ok(written)
+}
+
+/// Smallest span of the collapse plot's linear y axis, relative to the largest |value|.
+pub const COLLAPSE_SPAN: f64 = 0.1;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn curve(y: &[f64]) -> Curve {
+        Curve {
+            label: String::new(),
+            x: vec![1.0, 2.0, 3.0],
+            y: y.to_vec(),
+        }
+    }
+
+    #[test]
+    fn coinciding_curves_get_a_note_and_distinct_ones_none() {
+        let a = curve(&[1.0, 2.0, 3.0]);
+        let b = curve(&[1.0, 2.0001, 3.0]);
+        let notes = overlap_notes(&[a.clone(), b], "why");
+        assert_eq!(notes.len(), 1);
+        assert!(notes[0].contains("(largest gap 0.005 %)"), "{notes:?}");
+        assert_eq!(percent(1.71863e-5), "0.0017 %");
+        assert_eq!(percent(0.1), "10 %");
+        assert!(overlap_notes(&[a, curve(&[2.0, 4.0, 6.0])], "why").is_empty());
+    }
 }

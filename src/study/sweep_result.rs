@@ -107,6 +107,8 @@ pub fn si_value(v: &serde_json::Value) -> (f64, &'static str) {
 
 impl SweepResult {
     /// Writes the HDF5 result (see the module doc) under `path`; `base` provides the provenance.
+    /// `started`, when given, is when the sweep began: `/provenance@start_time` and `@wall_time`
+    /// then cover the whole sweep, not only the writing of its table.
     pub fn write_hdf5(
         &self,
         path: &Path,
@@ -114,8 +116,12 @@ impl SweepResult {
         scene_text: &str,
         resolved: &serde_json::Value,
         command_line: String,
+        started: Option<std::time::SystemTime>,
     ) -> Result<PathBuf, SweepResultError> {
         let mut w = ResultWriter::create(path, RunKind::Sweep, force)?;
+        if let Some(start) = started {
+            w.set_start(start)?;
+        }
         w.write_provenance(&Provenance {
             scene_text,
             scene_origin: &self.definition.scene_file,

@@ -145,6 +145,25 @@ impl ResultWriter {
         self.axis_values.len()
     }
 
+    /// Dates the run's start back to `start` (for a result written after its work, such as a
+    /// sweep's table): rewrites `/provenance@start_time` and `@start_time_unix`, and counts
+    /// `@wall_time` from `start`. A `start` in the future is taken as now.
+    pub fn set_start(&mut self, start: SystemTime) -> Result<(), OutputError> {
+        let ago = SystemTime::now().duration_since(start).unwrap_or_default();
+        self.started = Instant::now().checked_sub(ago).unwrap_or(self.started);
+        let since = start.duration_since(UNIX_EPOCH).unwrap_or_default();
+        let prov = self.group("provenance")?;
+        let path = self.partial.clone();
+        set_str_attr(
+            &prov,
+            "start_time",
+            &iso8601_utc(since.as_secs() as i64),
+            &path,
+        )?;
+        set_attr(&prov, "start_time_unix", &since.as_secs_f64(), &path)?;
+        self.flush()
+    }
+
     /// How often frames are flushed to disk at most (default 1 s; zero flushes every frame).
     pub fn set_flush_interval(&mut self, interval: Duration) {
         self.flush_interval = interval;
