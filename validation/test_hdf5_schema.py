@@ -121,20 +121,65 @@ def test_hdf5_layout(result_file, report):
 
 
 def test_xdmf_sidecar_reads_with_meshio(result_file, report):
+    """The sidecar draws the sheet as a ribbon: 2N nodes (edge 0 at y = -W/2, edge 1 at +W/2),
+    N-1 quads; every frame's positions equal /frames exactly (they are virtual datasets into it)."""
     kind, path = result_file
     xdmf = path.with_name(path.name + ".xdmf")
     assert xdmf.is_file(), f"no XDMF sidecar {xdmf}"
     with h5py.File(path, "r") as f:
-        x, z = f["frames/x"][:], f["frames/z"][:]
-        count = x.shape[0]
+        x, z, theta = f["frames/x"][:], f["frames/z"][:], f["frames/theta"][:]
+        count, n = x.shape
+        for name in f["xdmf"]:
+            assert f["xdmf"][name].is_virtual, f"/xdmf/{name} is a copy, not a virtual dataset"
+        resolved = f["provenance/resolved_parameters"][()]
+        resolved = json.loads(resolved.decode() if isinstance(resolved, bytes) else resolved)
+    # The scene's width (1.31 mm) as the file resolved it; the writer halves it.
+    half_width = 0.5 * resolved["sheet"]["width_m"]
+    assert abs(half_width - 0.655e-3) < 1e-15
     with meshio.xdmf.TimeSeriesReader(str(xdmf)) as r:
         points, cells = r.read_points_cells()
-        assert cells[0].type == "line"
+        assert cells[0].type == "quad" and cells[0].data.shape == (n - 1, 4)
+        assert np.array_equal(points[:n, 1], np.full(n, -half_width))
+        assert np.array_equal(points[n:, 1], np.full(n, half_width))
         assert r.num_steps == count
         worst = 0.0
         for k in range(r.num_steps):
             _, point_data, _ = r.read_data(k)
-            pos = point_data["position"]
-            worst = max(worst, float(np.max(np.abs(pos[:, 0] - x[k])) + np.max(np.abs(pos[:, 2] - z[k]))))
-    report(f"{kind} XDMF positions vs /frames (m)", worst, 1e-15)
-    assert worst <= 1e-15
+            pos, th = point_data["position"], point_data["theta"]
+            for edge in (slice(0, n), slice(n, 2 * n)):
+                worst = max(worst, float(np.max(np.abs(pos[edge, 0] - x[k]))),
+                            float(np.max(np.abs(pos[edge, 2] - z[k]))),
+                            float(np.max(np.abs(th[edge] - theta[k]))))
+    report(f"{kind} XDMF (meshio) positions vs /frames (m)", worst, 0.0)
+    assert worst == 0.0
+
+
+def test_xdmf_sidecar_reads_with_vtk(result_file, report):
+    """VTK's XDMF reader (the one ParaView uses) reads every frame exactly, with no error or
+    warning in its output window, as an unstructured grid of N-1 quads."""
+    import vtk
+    from vtk.util.numpy_support import vtk_to_numpy
+
+    kind, path = result_file
+    with h5py.File(path, "r") as f:
+        x, z = f["frames/x"][:], f["frames/z"][:]
+        count, n = x.shape
+    messages = vtk.vtkStringOutputWindow()
+    vtk.vtkOutputWindow.SetInstance(messages)
+    reader = vtk.vtkXdmfReader()
+    reader.SetFileName(str(path.with_name(path.name + ".xdmf")))
+    reader.UpdateInformation()
+    times = reader.GetOutputInformation(0).Get(vtk.vtkStreamingDemandDrivenPipeline.TIME_STEPS())
+    assert times is not None and len(times) == count
+    worst = 0.0
+    for k, t in enumerate(times):
+        reader.UpdateTimeStep(t)
+        grid = reader.GetOutputDataObject(0)
+        assert grid.GetNumberOfPoints() == 2 * n and grid.GetNumberOfCells() == n - 1
+        pts = vtk_to_numpy(grid.GetPoints().GetData())
+        for edge in (slice(0, n), slice(n, 2 * n)):
+            worst = max(worst, float(np.max(np.abs(pts[edge, 0] - x[k]))),
+                        float(np.max(np.abs(pts[edge, 2] - z[k]))))
+    assert messages.GetOutput() == "", messages.GetOutput()
+    report(f"{kind} XDMF (VTK) positions vs /frames (m)", worst, 0.0)
+    assert worst == 0.0

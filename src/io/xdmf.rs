@@ -1,21 +1,27 @@
-//! XDMF 3 sidecar `"<final>.xdmf"` describing the frames of a result file for ParaView and
-//! meshio's `xdmf.TimeSeriesReader`.
+//! XDMF 3 sidecar `"<final>.xdmf"` (and `"<final>.partial.xdmf"` while the run goes) describing
+//! the frames of a result file for ParaView and meshio's `xdmf.TimeSeriesReader`.
 //!
-//! One temporal collection, one uniform grid per frame: a `Polyline` topology (the centreline's
-//! node pairs, `/mesh/segments`), an `XYZ` geometry (`/xdmf/points_NNNNNN`, y = 0, m) and the
-//! node attributes `position` (the same points, so meshio, which reads the geometry of the first
-//! grid only, sees every frame's shape) and `theta` (`/xdmf/theta_NNNNNN`, rad). Every data item
-//! is a whole HDF5 dataset referenced by `file:/path` relative to the sidecar, which is what
-//! meshio supports (no hyperslabs). The grid's `Time` is the frame's time (dynamics), field angle
-//! in rad (statics) or index (sweeps).
+//! The sheet is drawn as a ribbon of its width W: its 2N nodes are the centreline's N nodes at
+//! y = -W/2 (edge 0) and again at y = +W/2 (edge 1), joined by N-1 quadrilaterals
+//! (`/mesh/ribbon_quads`), so ParaView shows a surface. One temporal collection, one uniform
+//! grid per frame: `Quadrilateral` topology, `XYZ` geometry `/xdmf/ribbon_NNNNNN` (2N, 3) m, node
+//! attributes `position` (the same points, so meshio, which reads the geometry of the first grid
+//! only, sees every frame's shape) and `theta` (`/xdmf/theta_NNNNNN` (2N,), rad).
+//!
+//! `/xdmf` holds no data: each `ribbon_NNNNNN` and `theta_NNNNNN` is an HDF5 virtual dataset whose
+//! pieces map row NNNNNN of `/frames/x`, `/frames/z`, `/frames/theta` (and `/mesh/ribbon_y`) in
+//! the same file. Every data item is a whole dataset referenced by `file:/path` relative to the
+//! sidecar, the one form meshio reads (it has no hyperslab DataItems); VTK's XDMF reader reads it
+//! too. The grid's `Time` is the frame's time (dynamics), field angle in rad (statics) or index
+//! (sweeps).
 use std::fmt::Write as _;
 use std::path::Path;
 
 use super::hdf5::{OutputError, RunKind};
 
-/// Name of frame `k`'s point dataset in `/xdmf`.
-pub fn points_name(k: usize) -> String {
-    format!("points_{k:06}")
+/// Name of frame `k`'s ribbon point dataset in `/xdmf`.
+pub fn ribbon_name(k: usize) -> String {
+    format!("ribbon_{k:06}")
 }
 
 /// Name of frame `k`'s tangent-angle dataset in `/xdmf`.
@@ -27,7 +33,8 @@ pub fn theta_name(k: usize) -> String {
 /// frame per entry of `axis` (time, field angle or index by `kind`).
 pub fn sidecar_xml(h5_name: &str, nodes: usize, axis: &[f64], kind: RunKind) -> String {
     let file = escape(h5_name);
-    let segments = nodes.saturating_sub(1);
+    let quads = nodes.saturating_sub(1);
+    let points = 2 * nodes;
     let mut xml = String::new();
     xml.push_str("<?xml version=\"1.0\" encoding=\"utf-8\"?>\n");
     xml.push_str("<Xdmf Version=\"3.0\">\n  <Domain>\n");
@@ -36,7 +43,7 @@ pub fn sidecar_xml(h5_name: &str, nodes: usize, axis: &[f64], kind: RunKind) -> 
         xml,
         "    <Information Name=\"run_kind\" Value=\"{}\"/>\n    \
          <Information Name=\"time_is\" Value=\"{}\"/>\n    \
-         <Grid Name=\"centreline\" GridType=\"Collection\" CollectionType=\"Temporal\">",
+         <Grid Name=\"sheet\" GridType=\"Collection\" CollectionType=\"Temporal\">",
         kind.as_str(),
         kind.frame_axis()
     );
@@ -45,20 +52,20 @@ pub fn sidecar_xml(h5_name: &str, nodes: usize, axis: &[f64], kind: RunKind) -> 
             xml,
             "      <Grid Name=\"frame_{k:06}\" GridType=\"Uniform\">\n        \
              <Time Value=\"{t:e}\"/>\n        \
-             <Topology TopologyType=\"Polyline\" NumberOfElements=\"{segments}\" NodesPerElement=\"2\">\n          \
-             <DataItem Dimensions=\"{segments} 2\" DataType=\"Int\" Precision=\"8\" Format=\"HDF\">{file}:/mesh/segments</DataItem>\n        \
+             <Topology TopologyType=\"Quadrilateral\" NumberOfElements=\"{quads}\">\n          \
+             <DataItem Dimensions=\"{quads} 4\" DataType=\"Int\" Precision=\"8\" Format=\"HDF\">{file}:/mesh/ribbon_quads</DataItem>\n        \
              </Topology>\n        \
              <Geometry GeometryType=\"XYZ\">\n          \
-             <DataItem Dimensions=\"{nodes} 3\" DataType=\"Float\" Precision=\"8\" Format=\"HDF\">{file}:/xdmf/{p}</DataItem>\n        \
+             <DataItem Dimensions=\"{points} 3\" DataType=\"Float\" Precision=\"8\" Format=\"HDF\">{file}:/xdmf/{p}</DataItem>\n        \
              </Geometry>\n        \
              <Attribute Name=\"position\" AttributeType=\"Vector\" Center=\"Node\">\n          \
-             <DataItem Dimensions=\"{nodes} 3\" DataType=\"Float\" Precision=\"8\" Format=\"HDF\">{file}:/xdmf/{p}</DataItem>\n        \
+             <DataItem Dimensions=\"{points} 3\" DataType=\"Float\" Precision=\"8\" Format=\"HDF\">{file}:/xdmf/{p}</DataItem>\n        \
              </Attribute>\n        \
              <Attribute Name=\"theta\" AttributeType=\"Scalar\" Center=\"Node\">\n          \
-             <DataItem Dimensions=\"{nodes}\" DataType=\"Float\" Precision=\"8\" Format=\"HDF\">{file}:/xdmf/{th}</DataItem>\n        \
+             <DataItem Dimensions=\"{points}\" DataType=\"Float\" Precision=\"8\" Format=\"HDF\">{file}:/xdmf/{th}</DataItem>\n        \
              </Attribute>\n      \
              </Grid>\n",
-            p = points_name(k),
+            p = ribbon_name(k),
             th = theta_name(k),
         );
     }
@@ -98,8 +105,9 @@ mod tests {
     fn one_grid_per_frame_with_escaped_file_name() {
         let xml = sidecar_xml("a&b.h5", 5, &[0.0, 0.5, 1.0], RunKind::Dynamics);
         assert_eq!(xml.matches("GridType=\"Uniform\"").count(), 3);
-        assert!(xml.contains("a&amp;b.h5:/xdmf/points_000002"));
+        assert!(xml.contains("a&amp;b.h5:/xdmf/ribbon_000002"));
         assert!(xml.contains("NumberOfElements=\"4\""));
+        assert!(xml.contains("Dimensions=\"10 3\""));
         assert!(xml.contains("<Time Value=\"5e-1\"/>"));
         assert!(!xml.contains("a&b"));
     }

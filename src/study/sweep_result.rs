@@ -245,12 +245,16 @@ impl SweepResult {
         })
     }
 
-    /// Writes the CSV summary: one row per point, the swept values as given, then the numbers
+    /// Writes the CSV summary: one row per point, each swept value as given and as a number in SI
+    /// (`<key>_si`, empty for words), then the numbers
     /// (SI; empty where a point has no value) and the error text.
     pub fn write_csv(&self, path: &Path) -> Result<(), SweepResultError> {
         let mut out = String::new();
         let mut header: Vec<String> = vec!["index".into()];
-        header.extend(self.definition.keys.iter().cloned());
+        for k in &self.definition.keys {
+            header.push(k.clone());
+            header.push(format!("{k}_si"));
+        }
         header.extend(
             [
                 "frequency_hz",
@@ -284,6 +288,9 @@ impl SweepResult {
                     Some(v) => v.to_string(),
                     None => String::new(),
                 }));
+                // The same value as a number in SI (empty for words such as "rft").
+                let si = p.values.get(k).map(si_value).map(|(v, _)| v);
+                row.push(num(si.filter(|v| v.is_finite())));
             }
             row.push(num(p.frequency_hz));
             row.push(num(Some(p.viscosity_m2_s)));

@@ -67,6 +67,9 @@ pub struct ResultWriter {
     axis_values: Vec<f64>,
     mesh_written: bool,
     provenance_written: bool,
+    /// Width W of the ribbon the XDMF sidecar draws (sheet.width_m of the resolved
+    /// parameters; None: a tenth of the first frame's length).
+    ribbon_width: Option<f64>,
     started: Instant,
     last_flush: Instant,
     flush_interval: Duration,
@@ -121,6 +124,7 @@ impl ResultWriter {
             axis_values: Vec::new(),
             mesh_written: false,
             provenance_written: false,
+            ribbon_width: None,
             started: now,
             last_flush: now,
             flush_interval: Duration::from_secs(1),
@@ -216,6 +220,11 @@ impl ResultWriter {
     /// Writes `/provenance`: the scene text and origin, the resolved parameters (JSON) and the
     /// command line (program version, git commit and start time are written at creation).
     pub fn write_provenance(&mut self, provenance: &Provenance) -> Result<(), OutputError> {
+        self.ribbon_width = provenance
+            .resolved
+            .pointer("/sheet/width_m")
+            .and_then(serde_json::Value::as_f64)
+            .filter(|w| w.is_finite() && *w > 0.0);
         if self.provenance_written {
             return Err(OutputError::AlreadyWritten {
                 path: self.partial.clone(),
@@ -374,12 +383,107 @@ impl ResultWriter {
         set_str_attr(
             &datasets.xdmf,
             "description",
-            "per-frame copies for XDMF readers: points_NNNNNN (node, xyz with y = 0) m, theta_NNNNNN rad",
+            "per-frame virtual datasets (no copies) into /frames for XDMF readers: ribbon_NNNNNN (2N, 3) m, theta_NNNNNN (2N,) rad",
             &path,
         )?;
         let mesh = self.group("mesh")?;
         self.write_segments(&mesh, nodes)?;
         Ok(datasets)
+    }
+
+    /// `/mesh/ribbon_y` (2N,) m: the y of the ribbon's nodes, -W/2 for the first N (edge 0) and
+    /// +W/2 for the next N; `/mesh/ribbon_quads` (N-1, 4) int64: its quadrilaterals
+    /// (j, j+1, N+j+1, N+j).
+    fn write_ribbon_mesh(&self, nodes: usize, width: f64) -> Result<(), OutputError> {
+        let mesh = self.group("mesh")?;
+        let path = &self.partial;
+        let y: Vec<f64> = (0..2 * nodes)
+            .map(|i| if i < nodes { -0.5 * width } else { 0.5 * width })
+            .collect();
+        let ds = mesh
+            .new_dataset_builder()
+            .with_data(&y)
+            .create("ribbon_y")
+            .ctx(path, || "writing /mesh/ribbon_y".into())?;
+        set_str_attr(&ds, "units", "m", path)?;
+        let quads: Vec<i64> = (0..nodes - 1)
+            .flat_map(|j| {
+                let (j, n) = (j as i64, nodes as i64);
+                [j, j + 1, n + j + 1, n + j]
+            })
+            .collect();
+        let ds = mesh
+            .new_dataset::<i64>()
+            .shape((nodes - 1, 4))
+            .create("ribbon_quads")
+            .ctx(path, || "creating /mesh/ribbon_quads".into())?;
+        ds.write_raw(&quads)
+            .ctx(path, || "writing /mesh/ribbon_quads".into())?;
+        set_str_attr(
+            &ds,
+            "description",
+            "node quadruples of the ribbon (XDMF Quadrilateral topology)",
+            path,
+        )?;
+        Ok(())
+    }
+
+    /// Frame `k`'s virtual datasets in `/xdmf` (no data of their own): `ribbon_k` (2N, 3) =
+    /// (x, y, z) with x, z from row k of `/frames/x`, `/frames/z` (twice, one per edge) and y
+    /// from `/mesh/ribbon_y`; `theta_k` (2N,) from row k of `/frames/theta` (twice).
+    fn write_xdmf_views(&self, xdmf_group: &Group, k: usize, n: usize) -> Result<(), OutputError> {
+        let path = &self.partial;
+        let at = |what: &str| format!("creating the virtual dataset /xdmf/{what}");
+        // The source dataspace: rows unlimited, as the frame datasets are, and one row more than
+        // row k, so that the selection stays a hyperslab. (A selection of the whole source space
+        // is stored as "all", which HDF5 reads as every row the source has by then.)
+        let rows = || (k + 2.., n);
+        let row = (k..k + 1, 0..n);
+        let mut ribbon = xdmf_group.new_dataset::<f64>().shape((2 * n, 3));
+        for edge in 0..2 {
+            let nodes = edge * n..(edge + 1) * n;
+            ribbon = ribbon
+                .virtual_map(
+                    ".",
+                    "/frames/x",
+                    rows(),
+                    row.clone(),
+                    (2 * n, 3),
+                    (nodes.clone(), 0..1),
+                )
+                .virtual_map(
+                    ".",
+                    "/frames/z",
+                    rows(),
+                    row.clone(),
+                    (2 * n, 3),
+                    (nodes, 2..3),
+                );
+        }
+        let ribbon = ribbon.virtual_map(
+            ".",
+            "/mesh/ribbon_y",
+            2 * n,
+            0..2 * n,
+            (2 * n, 3),
+            (0..2 * n, 1..2),
+        );
+        let name = xdmf::ribbon_name(k);
+        ribbon.create(name.as_str()).ctx(path, || at(&name))?;
+        let mut theta = xdmf_group.new_dataset::<f64>().shape(2 * n);
+        for edge in 0..2 {
+            theta = theta.virtual_map(
+                ".",
+                "/frames/theta",
+                rows(),
+                row.clone(),
+                2 * n,
+                edge * n..(edge + 1) * n,
+            );
+        }
+        let name = xdmf::theta_name(k);
+        theta.create(name.as_str()).ctx(path, || at(&name))?;
+        Ok(())
     }
 
     /// Appends one frame to `/frames` (and its XDMF copy to `/xdmf`); flushed to disk at most
@@ -417,24 +521,19 @@ impl ResultWriter {
             set.resize((k + 1, n)).ctx(&path, || at(name))?;
             set.write_slice(values, (k, ..)).ctx(&path, || at(name))?;
         }
-        let points: Vec<f64> = frame
-            .x
-            .iter()
-            .zip(frame.z)
-            .flat_map(|(&x, &z)| [x, 0.0, z])
-            .collect();
-        let pts = ds
-            .xdmf
-            .new_dataset::<f64>()
-            .shape((n, 3))
-            .create(xdmf::points_name(k).as_str())
-            .ctx(&path, || at("xdmf points"))?;
-        pts.write_raw(&points).ctx(&path, || at("xdmf points"))?;
-        ds.xdmf
-            .new_dataset_builder()
-            .with_data(frame.theta)
-            .create(xdmf::theta_name(k).as_str())
-            .ctx(&path, || at("xdmf theta"))?;
+        if k == 0 {
+            let width = self.ribbon_width.unwrap_or_else(|| {
+                let (x, z) = (frame.x, frame.z);
+                0.1 * x
+                    .windows(2)
+                    .zip(z.windows(2))
+                    .map(|(a, b)| (a[1] - a[0]).hypot(b[1] - b[0]))
+                    .sum::<f64>()
+            });
+            self.write_ribbon_mesh(n, width)?;
+        }
+        let xdmf_group = self.frames.as_ref().expect("created above").xdmf.clone();
+        self.write_xdmf_views(&xdmf_group, k, n)?;
         let axis = match self.kind {
             RunKind::Statics => frame.field_angle,
             RunKind::Dynamics => frame.time,
@@ -527,6 +626,9 @@ impl ResultWriter {
         Ok(g)
     }
 
+    /// Flushes the file, then (re)writes the sidecar of the frames flushed so far beside the
+    /// temporary file, `"<final>.partial.xdmf"`, so that an unfinished run can be opened in
+    /// ParaView too.
     fn flush(&self) -> Result<(), OutputError> {
         let wall = self.started.elapsed().as_secs_f64();
         if let Ok(prov) = self.file().group("provenance") {
@@ -534,7 +636,17 @@ impl ResultWriter {
         }
         self.file()
             .flush()
-            .ctx(&self.partial, || "flushing to disk".into())
+            .ctx(&self.partial, || "flushing to disk".into())?;
+        if !self.axis_values.is_empty() {
+            xdmf::write_sidecar(
+                &xdmf_path(&self.partial),
+                &file_name(&self.partial),
+                self.nodes.unwrap_or(0),
+                &self.axis_values,
+                self.kind,
+            )?;
+        }
+        Ok(())
     }
 
     /// Completes the run: sets `complete = true` and the wall time, closes the file, renames it
@@ -563,14 +675,9 @@ impl ResultWriter {
         let sidecar_tmp = partial_path(&sidecar);
         let write_sidecar = !self.axis_values.is_empty();
         if write_sidecar {
-            let h5_name = self
-                .final_path
-                .file_name()
-                .map(|n| n.to_string_lossy().into_owned())
-                .unwrap_or_default();
             xdmf::write_sidecar(
                 &sidecar_tmp,
-                &h5_name,
+                &file_name(&self.final_path),
                 self.nodes.unwrap_or(0),
                 &self.axis_values,
                 self.kind,
@@ -581,6 +688,15 @@ impl ResultWriter {
             action: format!("renaming to {}", self.final_path.display()),
             source,
         })?;
+        // The temporary file's sidecar describes a file that no longer exists.
+        let partial_sidecar = xdmf_path(&self.partial);
+        if partial_sidecar.exists() {
+            std::fs::remove_file(&partial_sidecar).map_err(|source| OutputError::Fs {
+                path: partial_sidecar.clone(),
+                action: "removing the sidecar of the temporary file".into(),
+                source,
+            })?;
+        }
         if write_sidecar {
             std::fs::rename(&sidecar_tmp, &sidecar).map_err(|source| OutputError::Fs {
                 path: sidecar_tmp.clone(),
@@ -627,6 +743,13 @@ impl Drop for ResultWriter {
             }
         }
     }
+}
+
+/// The last component of `path` (the name sidecars reference, relative to themselves).
+fn file_name(path: &Path) -> String {
+    path.file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default()
 }
 
 fn check_name(name: &str, what: &'static str, path: &Path) -> Result<(), OutputError> {
