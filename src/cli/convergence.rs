@@ -5,8 +5,9 @@
 use std::path::PathBuf;
 
 use magsheet::dynamics::convergence::{work_precision, ConvergenceStudy};
+use magsheet::io::axis::number_label;
 use magsheet::io::interrupt;
-use magsheet::io::plot::{plot_lines, Curve};
+use magsheet::io::plot::{Curve, LineChart};
 use magsheet::scene::Scene;
 
 use super::CliResult;
@@ -52,15 +53,49 @@ fn plot(path: &std::path::Path, studies: &[ConvergenceStudy]) -> CliResult {
             });
         }
     }
-    plot_lines(
-        path,
-        "work-precision: error against wall time",
-        "wall time per run (s)",
-        "relative error",
-        &curves,
-        true,
-        true,
-    )?;
+    // What each series varies, from the runs themselves.
+    let series_note = |series: &str| -> String {
+        let rows: Vec<_> = studies
+            .iter()
+            .flat_map(|s| &s.rows)
+            .filter(|r| r.series == series)
+            .collect();
+        let (first, last) = match (rows.first(), rows.last()) {
+            (Some(a), Some(b)) => (a, b),
+            _ => return format!("{series}: no runs."),
+        };
+        if series == "elements" {
+            format!(
+                "elements: {} to {} elements at rtol {}.",
+                first.elements,
+                last.elements,
+                number_label(first.rtol)
+            )
+        } else {
+            format!(
+                "rtol: {} to {} at {} elements.",
+                number_label(first.rtol),
+                number_label(last.rtol),
+                first.elements
+            )
+        }
+    };
+    let notes = vec![
+        series_note("elements"),
+        series_note("rtol"),
+        "shape: max node distance / L against the finest run; swim (thrust): relative error of the speed (of the mean thrust)."
+            .to_string(),
+    ];
+    LineChart {
+        notes,
+        ..LineChart::new(
+            "work-precision: error against wall time",
+            "wall time per run (s)",
+            "relative error",
+        )
+        .log(true, true)
+    }
+    .draw(path, &curves)?;
     Ok(())
 }
 
