@@ -107,6 +107,8 @@ pub fn si_value(v: &serde_json::Value) -> (f64, &'static str) {
 
 impl SweepResult {
     /// Writes the HDF5 result (see the module doc) under `path`; `base` provides the provenance.
+    /// `started`, when given, is when the sweep began: `/provenance@start_time` and `@wall_time`
+    /// then cover the whole sweep, not only the writing of its table.
     pub fn write_hdf5(
         &self,
         path: &Path,
@@ -114,8 +116,12 @@ impl SweepResult {
         scene_text: &str,
         resolved: &serde_json::Value,
         command_line: String,
+        started: Option<std::time::SystemTime>,
     ) -> Result<PathBuf, SweepResultError> {
         let mut w = ResultWriter::create(path, RunKind::Sweep, force)?;
+        if let Some(start) = started {
+            w.set_start(start)?;
+        }
         w.write_provenance(&Provenance {
             scene_text,
             scene_origin: &self.definition.scene_file,
@@ -239,12 +245,16 @@ impl SweepResult {
         })
     }
 
-    /// Writes the CSV summary: one row per point, the swept values as given, then the numbers
+    /// Writes the CSV summary: one row per point, each swept value as given and as a number in SI
+    /// (`<key>_si`, empty for words), then the numbers
     /// (SI; empty where a point has no value) and the error text.
     pub fn write_csv(&self, path: &Path) -> Result<(), SweepResultError> {
         let mut out = String::new();
         let mut header: Vec<String> = vec!["index".into()];
-        header.extend(self.definition.keys.iter().cloned());
+        for k in &self.definition.keys {
+            header.push(k.clone());
+            header.push(format!("{k}_si"));
+        }
         header.extend(
             [
                 "frequency_hz",
@@ -278,6 +288,9 @@ impl SweepResult {
                     Some(v) => v.to_string(),
                     None => String::new(),
                 }));
+                // The same value as a number in SI (empty for words such as "rft").
+                let si = p.values.get(k).map(si_value).map(|(v, _)| v);
+                row.push(num(si.filter(|v| v.is_finite())));
             }
             row.push(num(p.frequency_hz));
             row.push(num(Some(p.viscosity_m2_s)));
