@@ -53,9 +53,12 @@ enum Command {
     Merge(cli::merge::Args),
 }
 
-/// `magsheet ... | head` closes stdout early: Rust's print macros then panic with EPIPE. Exit
-/// quietly with the shell's SIGPIPE status instead of printing a panic message.
-fn quiet_broken_pipe() {
+/// Printing results to stdout panics in Rust's print macros when the write fails. Turn that into
+/// an ordinary exit: `magsheet ... | head` (EPIPE) exits quietly with the shell's SIGPIPE status
+/// 141; any other failure (`> /dev/full`: ENOSPC, a closed descriptor) prints one line naming the
+/// cause on stderr and exits 1. Results are printed after every result file is finished, so
+/// nothing written is affected.
+fn stdout_errors_exit_cleanly() {
     let default = std::panic::take_hook();
     std::panic::set_hook(Box::new(move |info| {
         let msg = info
@@ -64,15 +67,25 @@ fn quiet_broken_pipe() {
             .map(String::as_str)
             .or_else(|| info.payload().downcast_ref::<&str>().copied())
             .unwrap_or("");
-        if msg.contains("failed printing to stdout") && msg.contains("Broken pipe") {
-            std::process::exit(141);
+        if let Some(cause) = msg.strip_prefix("failed printing to stdout: ") {
+            if cause.contains("Broken pipe") {
+                std::process::exit(141);
+            }
+            eprintln!("error: cannot write the results to standard output: {cause}");
+            std::process::exit(1);
         }
         default(info);
     }));
 }
 
+/// Flushes stdout at the end, so a failure of the last (unterminated) line is reported too.
+fn flush_stdout() -> Result<(), std::io::Error> {
+    use std::io::Write;
+    std::io::stdout().flush()
+}
+
 fn main() -> ExitCode {
-    quiet_broken_pipe();
+    stdout_errors_exit_cleanly();
     let cli = Cli::parse();
     let result = match cli.command {
         None => cli::run::run(cli::run::Args::default()),
@@ -91,11 +104,19 @@ fn main() -> ExitCode {
         Some(Command::Sweep(a)) => cli::sweep::run(a),
         Some(Command::Merge(a)) => cli::merge::run(a),
     };
+    let result = result.and_then(|()| {
+        flush_stdout()
+            .map_err(|e| format!("cannot write the results to standard output: {e}").into())
+    });
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             cli::report_error(e.as_ref());
-            ExitCode::FAILURE
+            // Stopped by a signal (the command ended early and said why): 128 + its number.
+            match magsheet::io::interrupt::exit_status() {
+                Some(status) => ExitCode::from(status as u8),
+                None => ExitCode::FAILURE,
+            }
         }
     }
 }

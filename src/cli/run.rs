@@ -89,6 +89,14 @@ pub fn run(args: Args) -> CliResult {
         }
         None => None,
     };
+    if let Some(r) = restart.as_ref().filter(|r| r.skipped_frames > 0) {
+        eprintln!(
+            "warning: {}: skipped {} torn frame(s) at the end (a kill during a write); restarting \
+             from the last whole frame",
+            r.path.display(),
+            r.skipped_frames
+        );
+    }
     if let Some(st) = &start {
         eprintln!(
             "restarting from {} at t = {} s",

@@ -119,6 +119,8 @@ pub struct RestartSource {
     /// `/provenance/scene_text` and `/provenance@scene_origin`, when stored.
     pub scene_text: Option<String>,
     pub scene_origin: Option<String>,
+    /// Frames after the one restarted from that were not whole (a torn tail left by a kill).
+    pub skipped_frames: usize,
 }
 
 impl RestartSource {
@@ -141,7 +143,18 @@ impl RestartSource {
                 path: path.to_path_buf(),
             });
         }
-        let frame = file.frame(count - 1).map_err(read_err)?;
+        // The last whole frame: a kill can leave a torn tail (zeros or NaN where the data did not
+        // reach the disk); the writer's frame count already excludes frames whose data were not
+        // flushed, and frames that still fail the shape check are skipped here.
+        let mut k = count - 1;
+        let frame = loop {
+            let frame = file.frame(k).map_err(read_err)?;
+            if is_whole_frame(&frame.x, &frame.z) || k == 0 {
+                break frame;
+            }
+            k -= 1;
+        };
+        let skipped_frames = count - 1 - k;
         let prov = file.provenance().map_err(read_err)?;
         let mesh_length = file
             .mesh_s()
@@ -157,6 +170,7 @@ impl RestartSource {
             mesh_length,
             scene_text: text("scene_text"),
             scene_origin: text("scene_origin"),
+            skipped_frames,
         })
     }
 
@@ -237,6 +251,25 @@ impl RestartSource {
     }
 }
 
+/// A frame of an inextensible centreline: finite positions, segments of one positive length
+/// (within [`SEGMENT_LENGTH_TOL`] of their mean). A torn frame (zeros, NaN) fails.
+pub fn is_whole_frame(x: &[f64], z: &[f64]) -> bool {
+    if x.len() < 2 || x.len() != z.len() {
+        return false;
+    }
+    let lengths: Vec<f64> = x
+        .windows(2)
+        .zip(z.windows(2))
+        .map(|(x, z)| (x[1] - x[0]).hypot(z[1] - z[0]))
+        .collect();
+    let mean = lengths.iter().sum::<f64>() / lengths.len() as f64;
+    mean.is_finite()
+        && mean > 0.0
+        && lengths
+            .iter()
+            .all(|l| (l - mean).abs() <= SEGMENT_LENGTH_TOL * mean)
+}
+
 /// Segment angles from node positions, unwrapped continuously, the first one nearest `hint`.
 pub fn segment_angles(x: &[f64], z: &[f64], hint: f64) -> Vec<f64> {
     let mut out = Vec::with_capacity(x.len().saturating_sub(1));
@@ -281,5 +314,21 @@ mod tests {
             .fold(0.0, f64::max);
         // Rounding of positions ~ 1e-3 m * eps / 1e-4 m ~ 2e-15 rad per angle.
         assert!(err < 1e-12, "max angle error {err:e}");
+    }
+
+    #[test]
+    fn torn_frames_are_not_whole() {
+        let (x, z) = nodes([0.0, 0.0], 1e-4, &[0.1, 0.5, 0.9, 1.2]);
+        assert!(is_whole_frame(&x, &z));
+        // What a kill left in the torn frame: time set, positions all zero.
+        assert!(!is_whole_frame(&[0.0; 5], &[0.0; 5]));
+        let mut nan = x.clone();
+        nan[2] = f64::NAN;
+        assert!(!is_whole_frame(&nan, &z));
+        // Half written: the tail of the row still zero.
+        let mut half = x.clone();
+        half[3] = 0.0;
+        half[4] = 0.0;
+        assert!(!is_whole_frame(&half, &z));
     }
 }

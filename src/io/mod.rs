@@ -6,10 +6,12 @@
 //! - [`inspect`]: a summary of a result file (`magsheet inspect`).
 //! - [`plot`]: PNG plots (shapes, curves, TWC polar plot, maps).
 //! - [`figures`]: the standard figures of a result file (`magsheet plot`).
-//! - [`interrupt`]: SIGINT/SIGTERM set a flag that long loops poll.
+//! - [`interrupt`]: SIGINT/SIGTERM/SIGHUP set a flag that long loops poll.
+//! - [`output_lock`]: one writer per output name (an exclusive lock beside the result).
 pub mod figures;
 pub mod hdf5;
 pub mod inspect;
 pub mod interrupt;
+pub mod output_lock;
 pub mod plot;
 pub mod xdmf;

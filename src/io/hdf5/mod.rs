@@ -85,6 +85,11 @@ fn with_suffix(path: &Path, suffix: &str) -> PathBuf {
 pub enum OutputError {
     #[error("output file {path} already exists (use --force to overwrite it)")]
     Exists { path: PathBuf },
+    #[error(
+        "another process is writing {path} (it holds the lock {lock}); refused before touching \
+         anything: wait for it to end or choose another output name"
+    )]
+    Busy { path: PathBuf, lock: PathBuf },
     #[error("{path}: HDF5 error while {action}")]
     Hdf5 {
         path: PathBuf,

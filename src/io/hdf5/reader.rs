@@ -125,12 +125,35 @@ impl ResultFile {
         self.read_vec("mesh/s").map(Some)
     }
 
-    /// Number of frames written.
+    /// Number of whole frames: the root attribute `frame_count` (updated by the writer only
+    /// after the frames' data were flushed), capped by the extent of every frame dataset. A
+    /// frame torn by a kill during a write (extent grown, data not yet on disk) is not counted.
     pub fn frame_count(&self) -> usize {
-        self.file
+        let extent = ["time", "field_angle", "x", "z", "theta"]
+            .iter()
+            .map(|name| {
+                self.file
+                    .dataset(&format!("frames/{name}"))
+                    .map(|d| d.shape().first().copied().unwrap_or(0))
+                    .unwrap_or(0)
+            })
+            .min()
+            .unwrap_or(0);
+        match num_attr::<u64>(&self.file, "frame_count") {
+            Some(n) => extent.min(usize::try_from(n).unwrap_or(usize::MAX)),
+            None => extent,
+        }
+    }
+
+    /// Frames in the datasets beyond [`ResultFile::frame_count`] (a torn tail: extent grown by a
+    /// write that a kill interrupted before its data and the frame count reached the disk).
+    pub fn torn_frames(&self) -> usize {
+        let extent = self
+            .file
             .dataset("frames/time")
             .map(|d| d.shape().first().copied().unwrap_or(0))
-            .unwrap_or(0)
+            .unwrap_or(0);
+        extent.saturating_sub(self.frame_count())
     }
 
     /// Nodes per frame (0 when there are no frames).

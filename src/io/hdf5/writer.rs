@@ -10,12 +10,17 @@ use super::{
     git_commit, partial_path, program_version, xdmf_path, Hdf5Context, OutputError, RunKind,
     FORMAT_NAME, FORMAT_VERSION,
 };
+use crate::io::interrupt;
+use crate::io::output_lock::OutputLock;
 use crate::io::xdmf;
 
 /// Groups every result file has (created empty at [`ResultWriter::create`]).
 pub const GROUPS: [&str; 5] = ["provenance", "mesh", "frames", "analysis", "solver"];
 /// Frames per chunk of the extendable frame datasets.
 const FRAME_CHUNK: usize = 16;
+/// Default of [`ResultWriter::set_flush_interval`]: a SIGKILL loses at most the frames computed
+/// in the last this-much wall time (the file keeps every frame flushed before).
+pub const FLUSH_INTERVAL: Duration = Duration::from_millis(500);
 
 /// What a run records about where it came from (written to `/provenance`).
 #[derive(Debug, Clone)]
@@ -70,6 +75,12 @@ pub struct ResultWriter {
     started: Instant,
     last_flush: Instant,
     flush_interval: Duration,
+    /// Held from before the `.partial` is created until the writer is finished or dropped.
+    _lock: OutputLock,
+    /// Registration with [`interrupt::register_open`] (flushed before a forced exit).
+    open_id: usize,
+    /// The value of the root attribute `frame_count` on disk: frames whose data were flushed.
+    frames_on_disk: usize,
 }
 
 impl ResultWriter {
@@ -99,8 +110,9 @@ impl ResultWriter {
     }
 
     /// Starts a result file for `final_path`, writing to `"<final>.partial"` (root attribute
-    /// `complete = false`). Refuses, without touching anything, when the final file or a stale
-    /// partial file exists and `force` is false.
+    /// `complete = false`). Refuses, without touching anything, when another writer holds the
+    /// output's lock ([`OutputLock`], taken first, [`OutputError::Busy`]), or when the final file
+    /// or a stale partial file exists and `force` is false.
     pub fn create(
         final_path: &Path,
         kind: RunKind,
@@ -108,9 +120,14 @@ impl ResultWriter {
     ) -> Result<ResultWriter, OutputError> {
         let partial = partial_path(final_path);
         Self::check_target(final_path, force)?;
+        let lock = OutputLock::acquire(final_path)?;
+        // Checked again under the lock: the previous holder may have just finished.
+        Self::check_target(final_path, force)?;
+        let _writing = interrupt::critical_section();
         let file = File::create(&partial).ctx(&partial, || "creating the file".into())?;
+        let open_id = interrupt::register_open(&file);
         let now = Instant::now();
-        let writer = ResultWriter {
+        let mut writer = ResultWriter {
             final_path: final_path.to_path_buf(),
             partial,
             kind,
@@ -123,7 +140,10 @@ impl ResultWriter {
             provenance_written: false,
             started: now,
             last_flush: now,
-            flush_interval: Duration::from_secs(1),
+            flush_interval: FLUSH_INTERVAL,
+            _lock: lock,
+            open_id,
+            frames_on_disk: 0,
         };
         writer.write_header()?;
         writer.flush()?;
@@ -145,7 +165,8 @@ impl ResultWriter {
         self.axis_values.len()
     }
 
-    /// How often frames are flushed to disk at most (default 1 s; zero flushes every frame).
+    /// How often frames are flushed to disk at most (default [`FLUSH_INTERVAL`]; zero flushes
+    /// every frame).
     pub fn set_flush_interval(&mut self, interval: Duration) {
         self.flush_interval = interval;
     }
@@ -164,6 +185,7 @@ impl ResultWriter {
         set_str_attr(file, "run_kind", self.kind.as_str(), path)?;
         set_str_attr(file, "frame_axis", self.kind.frame_axis(), path)?;
         set_attr(file, "complete", &false, path)?;
+        set_attr(file, "frame_count", &0u64, path)?;
         for name in GROUPS {
             file.create_group(name)
                 .ctx(path, || format!("creating group /{name}"))?;
@@ -197,6 +219,7 @@ impl ResultWriter {
     /// Writes `/provenance`: the scene text and origin, the resolved parameters (JSON) and the
     /// command line (program version, git commit and start time are written at creation).
     pub fn write_provenance(&mut self, provenance: &Provenance) -> Result<(), OutputError> {
+        let _writing = interrupt::critical_section();
         if self.provenance_written {
             return Err(OutputError::AlreadyWritten {
                 path: self.partial.clone(),
@@ -226,6 +249,7 @@ impl ResultWriter {
     /// `/provenance@restart_from` (the source file's path as given) and
     /// `/provenance@restart_time` (s, the time of the source's last frame, where this run starts).
     pub fn write_restart_origin(&mut self, source: &Path, time: f64) -> Result<(), OutputError> {
+        let _writing = interrupt::critical_section();
         let path = self.partial.clone();
         let prov = self.group("provenance")?;
         if prov.attr("restart_from").is_ok() {
@@ -242,6 +266,7 @@ impl ResultWriter {
     /// Writes `/mesh/s` (arc-length of the nodes, m) and `/mesh/segments` (the polyline's node
     /// pairs, used by the XDMF sidecar).
     pub fn write_mesh(&mut self, s: &[f64]) -> Result<(), OutputError> {
+        let _writing = interrupt::critical_section();
         if self.mesh_written {
             return Err(OutputError::AlreadyWritten {
                 path: self.partial.clone(),
@@ -366,6 +391,7 @@ impl ResultWriter {
     /// Appends one frame to `/frames` (and its XDMF copy to `/xdmf`); flushed to disk at most
     /// [`ResultWriter::set_flush_interval`] after the previous flush.
     pub fn append_frame(&mut self, frame: &Frame) -> Result<(), OutputError> {
+        let _writing = interrupt::critical_section();
         let n = frame.x.len();
         self.check_nodes("frame x", n)?;
         for (what, len) in [
@@ -422,7 +448,6 @@ impl ResultWriter {
             RunKind::Sweep => k as f64,
         };
         self.axis_values.push(axis);
-        set_attr(self.file(), "frame_count", &(k as u64 + 1), &path)?;
         if k == 0 || self.last_flush.elapsed() >= self.flush_interval {
             self.flush()?;
         }
@@ -438,6 +463,7 @@ impl ResultWriter {
         values: &[f64],
         units: &str,
     ) -> Result<(), OutputError> {
+        let _writing = interrupt::critical_section();
         let g = self.new_entry(group, name)?;
         let path = self.partial.clone();
         let ds = g
@@ -457,6 +483,7 @@ impl ResultWriter {
         value: f64,
         units: &str,
     ) -> Result<(), OutputError> {
+        let _writing = interrupt::critical_section();
         let g = self.new_entry(group, name)?;
         let path = self.partial.clone();
         let ds = g
@@ -477,6 +504,7 @@ impl ResultWriter {
         name: &str,
         value: &serde_json::Value,
     ) -> Result<(), OutputError> {
+        let _writing = interrupt::critical_section();
         let g = self.new_entry(group, name)?;
         let path = self.partial.clone();
         let text = serde_json::to_string_pretty(value).map_err(|source| OutputError::Json {
@@ -508,35 +536,46 @@ impl ResultWriter {
         Ok(g)
     }
 
-    fn flush(&self) -> Result<(), OutputError> {
+    /// Flushes in two steps so that a kill at any moment leaves `frame_count` no larger than the
+    /// frames whose data are on disk: first everything written so far (frame data included), then,
+    /// once that returned, the new `frame_count`. A reader trusts `frame_count` over the
+    /// datasets' extent (which HDF5 may write before the chunks it covers).
+    fn flush(&mut self) -> Result<(), OutputError> {
         let wall = self.started.elapsed().as_secs_f64();
         if let Ok(prov) = self.file().group("provenance") {
             set_attr(&prov, "wall_time", &wall, &self.partial)?;
         }
-        self.file()
-            .flush()
-            .ctx(&self.partial, || "flushing to disk".into())
+        let flush = |file: &File| {
+            file.flush()
+                .ctx(&self.partial, || "flushing to disk".into())
+        };
+        flush(self.file())?;
+        let frames = self.axis_values.len();
+        if frames != self.frames_on_disk {
+            set_attr(self.file(), "frame_count", &(frames as u64), &self.partial)?;
+            flush(self.file())?;
+            self.frames_on_disk = frames;
+        }
+        self.last_flush = Instant::now();
+        Ok(())
     }
 
     /// Completes the run: sets `complete = true` and the wall time, closes the file, renames it
     /// to the final name and writes the XDMF sidecar `"<final>.xdmf"` (when there are frames).
     /// Returns the final path.
     pub fn finish(mut self) -> Result<PathBuf, OutputError> {
+        let _writing = interrupt::critical_section();
         if !self.force && self.final_path.exists() {
             return Err(OutputError::Exists {
                 path: self.final_path.clone(),
             });
         }
         let path = self.partial.clone();
+        self.flush()?;
         set_attr(self.file(), "complete", &true, &path)?;
-        set_attr(
-            self.file(),
-            "frame_count",
-            &(self.axis_values.len() as u64),
-            &path,
-        )?;
         self.flush()?;
         self.frames = None;
+        interrupt::unregister_open(self.open_id);
         let file = self.file.take().expect("open until finish");
         file.close().ctx(&path, || "closing the file".into())?;
 
@@ -586,10 +625,12 @@ impl ResultWriter {
     /// with `complete = false`; returns that path. (Dropping the writer does the same without a
     /// reason.)
     pub fn abandon(mut self, reason: &str) -> Result<PathBuf, OutputError> {
+        let _writing = interrupt::critical_section();
         let path = self.partial.clone();
         set_str_attr(self.file(), "incomplete_reason", reason, &path)?;
         self.flush()?;
         self.frames = None;
+        interrupt::unregister_open(self.open_id);
         let file = self.file.take().expect("open until finish or abandon");
         file.close().ctx(&path, || "closing the file".into())?;
         Ok(path)
@@ -601,8 +642,10 @@ impl Drop for ResultWriter {
     /// stays under its temporary name with `complete = false`.
     fn drop(&mut self) {
         if self.file.is_some() {
+            let _writing = interrupt::critical_section();
             let _ = self.flush();
             self.frames = None;
+            interrupt::unregister_open(self.open_id);
             if let Some(file) = self.file.take() {
                 let _ = file.close();
             }
