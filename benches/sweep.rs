@@ -52,7 +52,7 @@ fn sweep(c: &mut Criterion) {
         format!("floating_3x30_20_periods_{elements}_elements_2_threads"),
         |b| {
             b.iter(|| {
-                let out = run_points(&runs, 2, false, &|| false).expect("sweep");
+                let out = run_points(&runs, 2, false, &|| false, &mut |_| Ok(())).expect("sweep");
                 assert!(out.iter().all(|p| p.error.is_none()));
                 black_box(out.len())
             })

@@ -33,7 +33,7 @@ fn run(spec: &SweepSpec, shard: Option<Shard>) -> SweepResult {
         .collect();
     SweepResult {
         definition: SweepDefinition::new(spec, shard),
-        points: run_points(&runs, 2, false, &|| false).unwrap(),
+        points: run_points(&runs, 2, false, &|| false, &mut |_| Ok(())).unwrap(),
     }
 }
 

@@ -2,14 +2,20 @@
 //! over dotted scene keys run in parallel (issue 7; file format in
 //! `magsheet::study::sweep_spec`). Writes the HDF5 points table, a CSV summary beside it and
 //! (for a whole sweep, not a shard) the PNG figures beside it; `--json` prints one object per
-//! point on stdout. Progress and ETA on stderr. An interrupted sweep (SIGINT/SIGTERM) stops
-//! starting points, reports how many finished and writes nothing.
+//! point on stdout. Progress and ETA on stderr.
+//!
+//! Points are streamed as they finish to `<file>.h5.partial` (one record per point, flushed at
+//! once) and `<file>.csv.partial`; only a finished sweep gets the final names. An interrupted
+//! sweep (SIGINT/SIGTERM/SIGHUP) stops starting points, marks the partial file incomplete and
+//! exits 128 + the signal number; a SIGKILL loses only the points in flight. `--resume` continues
+//! the partial files of the same sweep (same hash of the sweep and scene text, same shard),
+//! running only the points they lack.
 use std::path::{Path, PathBuf};
 
 use magsheet::io::interrupt;
 use magsheet::scene::Scene;
 use magsheet::study::sweep_plot::plot_sweep;
-use magsheet::study::sweep_result::{SweepDefinition, SweepResult};
+use magsheet::study::sweep_result::{SweepDefinition, SweepResult, SweepStream};
 use magsheet::study::sweep_run::run_points;
 use magsheet::study::sweep_spec::{Shard, SweepSpec};
 
@@ -32,9 +38,13 @@ pub struct Args {
     /// Overwrite existing output files.
     #[arg(long)]
     pub force: bool,
-    /// Worker threads (default: all cores).
+    /// Worker threads (default: all cores; at most 4 per core).
     #[arg(long, default_value_t = 0)]
     pub jobs: usize,
+    /// Continue an interrupted run of this sweep from its `.partial` files: only the points they
+    /// lack are run (refused when the partial holds another sweep or shard).
+    #[arg(long, conflicts_with = "force")]
+    pub resume: bool,
     /// Do not write the PNG figures.
     #[arg(long)]
     pub no_plots: bool,
@@ -69,48 +79,77 @@ pub fn run(args: Args) -> CliResult {
         (None, Some(c)) if shard.is_none() => c.clone(),
         _ => h5.with_extension("csv"),
     };
-    if !args.force {
-        // Checked before the runs (the writer checks again at the end).
-        let partial = magsheet::io::hdf5::partial_path(&h5);
-        for p in [&h5, &partial, &csv] {
-            if p.exists() {
-                return Err(format!(
-                    "output file {} already exists (use --force to overwrite it)",
-                    p.display()
-                )
-                .into());
-            }
-        }
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    if args.jobs > MAX_JOBS_PER_CORE * cores {
+        return Err(format!(
+            "--jobs {} is more than {MAX_JOBS_PER_CORE} worker threads per core ({cores} cores): \
+             each point is one thread-bound run, so more threads than points or cores only cost \
+             memory; use at most --jobs {}",
+            args.jobs,
+            MAX_JOBS_PER_CORE * cores
+        )
+        .into());
     }
     let base = Scene::from_toml_str(&spec.scene_text, &spec.scene_path.display().to_string())?;
+    let definition = SweepDefinition::new(&spec, shard);
+    let command_line = std::env::args().collect::<Vec<_>>().join(" ");
+    let mut stream = if args.resume {
+        SweepStream::resume(&h5, &csv, definition)?
+    } else {
+        SweepStream::create(
+            &h5,
+            &csv,
+            args.force,
+            definition,
+            &spec.scene_text,
+            &base.resolved_json(),
+            command_line,
+        )?
+    };
+    let done = stream.done();
+    let planned = runs.len();
+    let todo: Vec<_> = runs
+        .into_iter()
+        .filter(|(p, _)| !done.contains(&p.index))
+        .collect();
     eprintln!(
-        "sweep {} ({}): {} of {} points{}, {} worker threads",
+        "sweep {} ({}): {} of {} points{}{}, {} worker threads",
         spec.origin,
         spec.hash(),
-        runs.len(),
+        todo.len(),
         spec.point_count(),
         shard
             .map(|s| format!(" (shard {}/{})", s.index, s.count))
             .unwrap_or_default(),
+        if args.resume {
+            format!(" ({} done before, resumed)", done.len())
+        } else {
+            String::new()
+        },
         if args.jobs == 0 {
             rayon::current_num_threads()
         } else {
             args.jobs
         }
     );
-    let outcomes = run_points(&runs, args.jobs, true, &interrupt::requested)?;
-    let result = SweepResult {
-        definition: SweepDefinition::new(&spec, shard),
-        points: outcomes,
-    };
-    let written = result.write_hdf5(
-        &h5,
-        args.force,
-        &spec.scene_text,
-        &base.resolved_json(),
-        std::env::args().collect::<Vec<_>>().join(" "),
-    )?;
-    result.write_csv(&csv)?;
+    let outcome = run_points(&todo, args.jobs, true, &interrupt::requested, &mut |p| {
+        stream.record(p).map_err(|e| magsheet::error_chain(&e))
+    });
+    if let Err(e) = outcome {
+        let reason = format!(
+            "{e} of this run; {} of {planned} points finished and kept",
+            stream.finished()
+        );
+        let partial = stream.abandon(&reason)?;
+        eprintln!(
+            "finished points kept in {} and {}; `magsheet sweep {} --resume` runs the rest",
+            partial.display(),
+            magsheet::io::hdf5::partial_path(&csv).display(),
+            args.sweep.display()
+        );
+        return Err(e.into());
+    }
+    let (result, written, csv) = stream.finish()?;
     let mut plots = Vec::new();
     if shard.is_none() && !args.no_plots {
         let dir = written.parent().unwrap_or(Path::new("."));
@@ -127,6 +166,9 @@ pub fn run(args: Args) -> CliResult {
     }
     report(&result, args.json, &written, &csv, &plots)
 }
+
+/// Most worker threads `--jobs` accepts per core.
+const MAX_JOBS_PER_CORE: usize = 4;
 
 /// Prints the `--json` array or the human table, and where the files went (stderr with --json).
 pub fn report(

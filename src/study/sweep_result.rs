@@ -89,6 +89,8 @@ pub enum SweepResultError {
     },
     #[error("nothing to merge: give at least one shard file")]
     NoShards,
+    #[error("cannot resume the sweep from {path}: {reason}")]
+    Resume { path: PathBuf, reason: String },
 }
 
 /// The SI value of a value as given: a number as is, a quantity string in the first dimension
@@ -116,18 +118,15 @@ impl SweepResult {
         command_line: String,
     ) -> Result<PathBuf, SweepResultError> {
         let mut w = ResultWriter::create(path, RunKind::Sweep, force)?;
-        w.write_provenance(&Provenance {
-            scene_text,
-            scene_origin: &self.definition.scene_file,
-            resolved,
-            command_line,
-        })?;
-        let def = serde_json::to_value(&self.definition).map_err(|source| OutputError::Json {
-            path: path.to_path_buf(),
-            what: "the sweep definition".into(),
-            source,
-        })?;
-        w.write_json("analysis", "sweep_definition", &def)?;
+        write_header(&mut w, &self.definition, scene_text, resolved, command_line)?;
+        self.write_table(&mut w)?;
+        Ok(w.finish()?)
+    }
+
+    /// Writes the points table (`/analysis/sweep_points` and the columns under
+    /// `/analysis/sweep/`) into an open sweep result.
+    fn write_table(&self, w: &mut ResultWriter) -> Result<(), SweepResultError> {
+        let path = w.final_path().to_path_buf();
         let table = serde_json::to_value(&self.points).map_err(|source| OutputError::Json {
             path: path.to_path_buf(),
             what: "the points table".into(),
@@ -179,7 +178,7 @@ impl SweepResult {
             }
             w.write_series("analysis/sweep/values", key, &values, unit)?;
         }
-        Ok(w.finish()?)
+        Ok(())
     }
 
     /// Reads a sweep result written by [`SweepResult::write_hdf5`].
@@ -242,60 +241,9 @@ impl SweepResult {
     /// Writes the CSV summary: one row per point, the swept values as given, then the numbers
     /// (SI; empty where a point has no value) and the error text.
     pub fn write_csv(&self, path: &Path) -> Result<(), SweepResultError> {
-        let mut out = String::new();
-        let mut header: Vec<String> = vec!["index".into()];
-        header.extend(self.definition.keys.iter().cloned());
-        header.extend(
-            [
-                "frequency_hz",
-                "viscosity_m2_s",
-                "dynamic_viscosity_pa_s",
-                "swim_speed_m_s",
-                "thrust_x_n",
-                "thrust_z_n",
-                "periodic_from_period",
-                "r_nor",
-                "steps",
-                "wall_s",
-                "error",
-            ]
-            .map(String::from),
-        );
-        out.push_str(
-            &header
-                .iter()
-                .map(|h| csv_field(h))
-                .collect::<Vec<_>>()
-                .join(","),
-        );
-        out.push('\n');
-        let num = |v: Option<f64>| v.map(|x| format!("{x:e}")).unwrap_or_default();
+        let mut out = csv_header(&self.definition.keys);
         for p in &self.points {
-            let mut row = vec![p.index.to_string()];
-            for k in &self.definition.keys {
-                row.push(csv_field(&match p.values.get(k) {
-                    Some(serde_json::Value::String(s)) => s.clone(),
-                    Some(v) => v.to_string(),
-                    None => String::new(),
-                }));
-            }
-            row.push(num(p.frequency_hz));
-            row.push(num(Some(p.viscosity_m2_s)));
-            row.push(num(Some(p.dynamic_viscosity_pa_s)));
-            row.push(num(p.swim_speed_m_s));
-            row.push(num(p.thrust_n.map(|t| t[0])));
-            row.push(num(p.thrust_n.map(|t| t[1])));
-            row.push(
-                p.periodic_from_period
-                    .map(|v| v.to_string())
-                    .unwrap_or_default(),
-            );
-            row.push(num(p.r_nor));
-            row.push(p.steps.map(|v| v.to_string()).unwrap_or_default());
-            row.push(format!("{:.4}", p.wall_s));
-            row.push(csv_field(p.error.as_deref().unwrap_or("")));
-            out.push_str(&row.join(","));
-            out.push('\n');
+            out.push_str(&csv_row(&self.definition.keys, p));
         }
         std::fs::write(path, out).map_err(|source| SweepResultError::Csv {
             path: path.to_path_buf(),
@@ -310,6 +258,289 @@ impl SweepResult {
         (0..self.definition.point_count)
             .filter(|k| !have.contains(k))
             .collect()
+    }
+}
+
+/// The CSV header line (with its line break).
+fn csv_header(keys: &[String]) -> String {
+    let mut out = String::new();
+    let mut header: Vec<String> = vec!["index".into()];
+    header.extend(keys.iter().cloned());
+    header.extend(
+        [
+            "frequency_hz",
+            "viscosity_m2_s",
+            "dynamic_viscosity_pa_s",
+            "swim_speed_m_s",
+            "thrust_x_n",
+            "thrust_z_n",
+            "periodic_from_period",
+            "r_nor",
+            "steps",
+            "wall_s",
+            "error",
+        ]
+        .map(String::from),
+    );
+    out.push_str(
+        &header
+            .iter()
+            .map(|h| csv_field(h))
+            .collect::<Vec<_>>()
+            .join(","),
+    );
+    out.push('\n');
+    out
+}
+
+/// One CSV row (with its line break).
+fn csv_row(keys: &[String], p: &PointOutcome) -> String {
+    let mut out = String::new();
+    let num = |v: Option<f64>| v.map(|x| format!("{x:e}")).unwrap_or_default();
+    {
+        let mut row = vec![p.index.to_string()];
+        for k in keys {
+            row.push(csv_field(&match p.values.get(k) {
+                Some(serde_json::Value::String(s)) => s.clone(),
+                Some(v) => v.to_string(),
+                None => String::new(),
+            }));
+        }
+        row.push(num(p.frequency_hz));
+        row.push(num(Some(p.viscosity_m2_s)));
+        row.push(num(Some(p.dynamic_viscosity_pa_s)));
+        row.push(num(p.swim_speed_m_s));
+        row.push(num(p.thrust_n.map(|t| t[0])));
+        row.push(num(p.thrust_n.map(|t| t[1])));
+        row.push(
+            p.periodic_from_period
+                .map(|v| v.to_string())
+                .unwrap_or_default(),
+        );
+        row.push(num(p.r_nor));
+        row.push(p.steps.map(|v| v.to_string()).unwrap_or_default());
+        row.push(format!("{:.4}", p.wall_s));
+        row.push(csv_field(p.error.as_deref().unwrap_or("")));
+        out.push_str(&row.join(","));
+        out.push('\n');
+    }
+    out
+}
+
+/// Writes `/provenance` and `/analysis/sweep_definition` of a sweep result.
+fn write_header(
+    w: &mut ResultWriter,
+    definition: &SweepDefinition,
+    scene_text: &str,
+    resolved: &serde_json::Value,
+    command_line: String,
+) -> Result<(), SweepResultError> {
+    w.write_provenance(&Provenance {
+        scene_text,
+        scene_origin: &definition.scene_file,
+        resolved,
+        command_line,
+    })?;
+    let def = serde_json::to_value(definition).map_err(|source| OutputError::Json {
+        path: w.final_path().to_path_buf(),
+        what: "the sweep definition".into(),
+        source,
+    })?;
+    w.write_json("analysis", "sweep_definition", &def)?;
+    Ok(())
+}
+
+/// The record of finished points in a sweep result (`ResultWriter::append_record`): one
+/// [`PointOutcome`] per point as it finished, the table a `--resume` continues from.
+pub const DONE_RECORD: (&str, &str) = ("analysis", "sweep_done");
+
+/// A sweep being written as its points finish: `"<h5>.partial"` gets each finished point
+/// ([`DONE_RECORD`], flushed at once) and `"<csv>.partial"` its CSV row. [`SweepStream::finish`]
+/// writes the points table, completes the HDF5 file and the sorted CSV under their final names;
+/// an interrupted sweep ([`SweepStream::abandon`]) keeps both `.partial` files, and
+/// [`SweepStream::resume`] continues them. A SIGKILL loses only the points in flight.
+pub struct SweepStream {
+    writer: ResultWriter,
+    csv: PathBuf,
+    csv_partial: PathBuf,
+    definition: SweepDefinition,
+    points: Vec<PointOutcome>,
+}
+
+impl SweepStream {
+    /// Starts a sweep's files (refused when another writer holds the HDF5 output's lock, or when
+    /// a final name or a partial file exists and `force` is false).
+    pub fn create(
+        h5: &Path,
+        csv: &Path,
+        force: bool,
+        definition: SweepDefinition,
+        scene_text: &str,
+        resolved: &serde_json::Value,
+        command_line: String,
+    ) -> Result<SweepStream, SweepResultError> {
+        let csv_partial = crate::io::hdf5::partial_path(csv);
+        if !force {
+            for p in [csv, csv_partial.as_path()] {
+                if p.exists() {
+                    return Err(OutputError::Exists {
+                        path: p.to_path_buf(),
+                    }
+                    .into());
+                }
+            }
+        }
+        let mut writer = ResultWriter::create(h5, RunKind::Sweep, force)?;
+        write_header(&mut writer, &definition, scene_text, resolved, command_line)?;
+        let stream = SweepStream {
+            writer,
+            csv: csv.to_path_buf(),
+            csv_partial,
+            definition,
+            points: Vec::new(),
+        };
+        stream.write_csv_partial()?;
+        Ok(stream)
+    }
+
+    /// Continues the `"<h5>.partial"` of an interrupted sweep: refused unless it holds the same
+    /// sweep (`definition`'s hash of the sweep and scene text, and the same shard).
+    pub fn resume(
+        h5: &Path,
+        csv: &Path,
+        definition: SweepDefinition,
+    ) -> Result<SweepStream, SweepResultError> {
+        let partial = crate::io::hdf5::partial_path(h5);
+        let refuse = |reason: String| SweepResultError::Resume {
+            path: partial.clone(),
+            reason,
+        };
+        let lock = crate::io::output_lock::OutputLock::acquire(h5)?;
+        if h5.exists() {
+            return Err(refuse(format!(
+                "{} already exists: the sweep is complete",
+                h5.display()
+            )));
+        }
+        if !partial.exists() {
+            return Err(refuse(
+                "the file does not exist (nothing to resume; run without --resume)".into(),
+            ));
+        }
+        let file = ResultFile::open(&partial)?;
+        let stored: SweepDefinition =
+            serde_json::from_value(file.read_json("analysis/sweep_definition")?)
+                .map_err(|e| refuse(format!("/analysis/sweep_definition: {e}")))?;
+        if stored.sweep_hash != definition.sweep_hash {
+            return Err(refuse(format!(
+                "it holds another sweep (hash {}, this sweep {}: the sweep or the scene text \
+                 changed)",
+                stored.sweep_hash, definition.sweep_hash
+            )));
+        }
+        if stored.shards != definition.shards {
+            return Err(refuse(format!(
+                "it holds shards {:?}, this run {:?}",
+                stored.shards, definition.shards
+            )));
+        }
+        let (records, torn) = file.read_records(&format!("{}/{}", DONE_RECORD.0, DONE_RECORD.1))?;
+        if torn > 0 {
+            eprintln!(
+                "warning: {}: {torn} torn point record(s) (a kill during a write); those points run again",
+                partial.display()
+            );
+        }
+        let mut points: Vec<PointOutcome> = Vec::new();
+        let mut seen = BTreeSet::new();
+        for r in records {
+            let p: PointOutcome = serde_json::from_value(r)
+                .map_err(|e| refuse(format!("a record of /analysis/sweep_done: {e}")))?;
+            if seen.insert(p.index) {
+                points.push(p);
+            }
+        }
+        drop(file);
+        let writer = ResultWriter::reopen(h5, RunKind::Sweep, lock)?;
+        let stream = SweepStream {
+            writer,
+            csv: csv.to_path_buf(),
+            csv_partial: crate::io::hdf5::partial_path(csv),
+            definition,
+            points,
+        };
+        stream.write_csv_partial()?;
+        Ok(stream)
+    }
+
+    /// Indices of the points already finished.
+    pub fn done(&self) -> BTreeSet<usize> {
+        self.points.iter().map(|p| p.index).collect()
+    }
+
+    /// Records one finished point (HDF5 record flushed, CSV row appended).
+    pub fn record(&mut self, point: &PointOutcome) -> Result<(), SweepResultError> {
+        let value = serde_json::to_value(point).map_err(|source| OutputError::Json {
+            path: self.writer.partial_path().to_path_buf(),
+            what: format!("point {}", point.index),
+            source,
+        })?;
+        self.writer
+            .append_record(DONE_RECORD.0, DONE_RECORD.1, &value)?;
+        use std::io::Write;
+        std::fs::OpenOptions::new()
+            .append(true)
+            .open(&self.csv_partial)
+            .and_then(|mut f| f.write_all(csv_row(&self.definition.keys, point).as_bytes()))
+            .map_err(|source| SweepResultError::Csv {
+                path: self.csv_partial.clone(),
+                action: "appending a row",
+                source,
+            })?;
+        self.points.push(point.clone());
+        Ok(())
+    }
+
+    fn write_csv_partial(&self) -> Result<(), SweepResultError> {
+        let mut text = csv_header(&self.definition.keys);
+        for p in &self.points {
+            text.push_str(&csv_row(&self.definition.keys, p));
+        }
+        std::fs::write(&self.csv_partial, text).map_err(|source| SweepResultError::Csv {
+            path: self.csv_partial.clone(),
+            action: "writing the CSV rows so far",
+            source,
+        })
+    }
+
+    /// Completes the sweep: the points table into the HDF5 file, which gets its final name, and
+    /// the CSV sorted by point under its final name. Returns the result and the two paths.
+    pub fn finish(mut self) -> Result<(SweepResult, PathBuf, PathBuf), SweepResultError> {
+        self.points.sort_by_key(|p| p.index);
+        let result = SweepResult {
+            definition: self.definition,
+            points: self.points,
+        };
+        result.write_table(&mut self.writer)?;
+        result.write_csv(&self.csv_partial)?;
+        let h5 = self.writer.finish()?;
+        std::fs::rename(&self.csv_partial, &self.csv).map_err(|source| SweepResultError::Csv {
+            path: self.csv_partial.clone(),
+            action: "renaming the CSV summary to its final name",
+            source,
+        })?;
+        Ok((result, h5, self.csv))
+    }
+
+    /// Ends an interrupted sweep: both files stay under their `.partial` names, the HDF5 file
+    /// marked incomplete with `reason`. Returns the HDF5 partial path.
+    pub fn abandon(self, reason: &str) -> Result<PathBuf, SweepResultError> {
+        Ok(self.writer.abandon(reason)?)
+    }
+
+    /// Points finished so far.
+    pub fn finished(&self) -> usize {
+        self.points.len()
     }
 }
 

@@ -10,8 +10,8 @@
 //!
 //! [`DynamicsSetup::run`]: crate::dynamics::setup::DynamicsSetup::run
 use std::io::Write;
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::{mpsc, Mutex};
 use std::time::Instant;
 
 use rayon::prelude::*;
@@ -123,6 +123,8 @@ pub enum SweepRunError {
     },
     #[error("interrupted after {done} of {total} points")]
     Interrupted { done: usize, total: usize },
+    #[error("cannot record point {index}: {message}")]
+    Record { index: usize, message: String },
 }
 
 /// Progress bar and ETA on stderr, redrawn at most every 0.2 s and at the end.
@@ -171,12 +173,16 @@ impl Progress {
 }
 
 /// Runs `points` (with their scenes) on `jobs` threads (0: all cores); results in the order of
-/// `points`. Stops early (skipping the points not started) when `interrupted` turns true.
+/// `points`. Each finished point is handed to `on_done` on the calling thread as soon as it
+/// finishes (in completion order), so a caller can stream it to disk; a point cut short by the
+/// interrupt is in flight, not finished, and is not handed over. Stops early (skipping the points
+/// not started) when `interrupted` turns true or `on_done` fails.
 pub fn run_points(
     points: &[(SweepPoint, Scene)],
     jobs: usize,
     progress: bool,
     interrupted: &(dyn Fn() -> bool + Sync),
+    on_done: &mut dyn FnMut(&PointOutcome) -> Result<(), String>,
 ) -> Result<Vec<PointOutcome>, SweepRunError> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs)
@@ -190,27 +196,62 @@ pub fn run_points(
         last: Mutex::new(None),
         enabled: progress,
     };
-    let results: Vec<Option<PointOutcome>> = pool.install(|| {
-        points
-            .par_iter()
-            .map(|(point, scene)| {
-                if interrupted() {
-                    return None;
-                }
-                let out = run_point(point, scene, interrupted);
-                bar.tick(out.error.is_some());
-                Some(out)
+    // Set when `on_done` fails: the workers stop as on an interrupt.
+    let record_failed = AtomicBool::new(false);
+    let stop = || interrupted() || record_failed.load(Ordering::SeqCst);
+    let (sender, receiver) = mpsc::channel::<PointOutcome>();
+    let mut finished: Vec<PointOutcome> = Vec::with_capacity(points.len());
+    let mut record_error = None;
+    std::thread::scope(|scope| {
+        let (bar, stop) = (&bar, &stop);
+        scope.spawn(move || {
+            pool.install(|| {
+                points
+                    .par_iter()
+                    .for_each_with(sender, |sender, (point, scene)| {
+                        if stop() {
+                            return;
+                        }
+                        let out = run_point(point, scene, stop);
+                        if out.error.is_some() && stop() {
+                            return; // cut short: in flight, not finished
+                        }
+                        bar.tick(out.error.is_some());
+                        let _ = sender.send(out);
+                    })
             })
-            .collect()
+        });
+        // Ends when every worker dropped its sender (the pool finished).
+        for out in receiver {
+            if record_error.is_none() {
+                if let Err(message) = on_done(&out) {
+                    record_failed.store(true, Ordering::SeqCst);
+                    record_error = Some(SweepRunError::Record {
+                        index: out.index,
+                        message,
+                    });
+                }
+            }
+            finished.push(out);
+        }
     });
+    if let Some(e) = record_error {
+        return Err(e);
+    }
     if interrupted() {
         if progress {
             eprintln!();
         }
         return Err(SweepRunError::Interrupted {
-            done: results.iter().filter(|r| r.is_some()).count(),
+            done: finished.len(),
             total: points.len(),
         });
     }
-    Ok(results.into_iter().flatten().collect())
+    let order: std::collections::HashMap<usize, usize> = points
+        .iter()
+        .enumerate()
+        .map(|(k, (p, _))| (p.index, k))
+        .collect();
+    finished.sort_by_key(|p| order.get(&p.index).copied().unwrap_or(usize::MAX));
+    Ok(finished)
 }

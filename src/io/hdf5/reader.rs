@@ -249,6 +249,29 @@ impl ResultFile {
         })
     }
 
+    /// The JSON documents of a record dataset written by `ResultWriter::append_record`, in the
+    /// order written (empty when the dataset does not exist). Elements that do not parse (torn
+    /// by a kill) are left out; their count is the second value.
+    pub fn read_records(&self, name: &str) -> Result<(Vec<serde_json::Value>, usize), OutputError> {
+        if !self.file.link_exists(name) {
+            return Ok((Vec::new(), 0));
+        }
+        let texts: Vec<VarLenUnicode> = self
+            .dataset(name)?
+            .read_raw()
+            .ctx(&self.path, || format!("reading /{name}"))?;
+        let mut torn = 0;
+        let values = texts
+            .iter()
+            .filter_map(|t| {
+                let v = serde_json::from_str(t.as_str()).ok();
+                torn += usize::from(v.is_none());
+                v
+            })
+            .collect();
+        Ok((values, torn))
+    }
+
     fn read_string(&self, name: &str) -> Result<String, OutputError> {
         let v: VarLenUnicode = self
             .dataset(name)?

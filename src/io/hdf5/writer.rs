@@ -150,6 +150,113 @@ impl ResultWriter {
         Ok(writer)
     }
 
+    /// Opens the `"<final>.partial"` of an interrupted run of `kind` to continue it (a sweep's
+    /// `--resume`), under `lock` (taken with [`OutputLock::acquire`] before the caller read the
+    /// file). Only for files without frames (sweeps): frames are not reopened. Refuses when the
+    /// final name already exists, the partial file is missing or is not a `kind` result.
+    pub fn reopen(
+        final_path: &Path,
+        kind: RunKind,
+        lock: OutputLock,
+    ) -> Result<ResultWriter, OutputError> {
+        let partial = partial_path(final_path);
+        if final_path.exists() {
+            return Err(OutputError::Exists {
+                path: final_path.to_path_buf(),
+            });
+        }
+        let found = super::ResultFile::open(&partial)?;
+        if found.kind() != kind || found.frame_count() > 0 {
+            return Err(OutputError::NotAResult {
+                path: partial,
+                reason: format!(
+                    "a {} result{} cannot be continued as a {} result",
+                    found.kind().as_str(),
+                    if found.frame_count() > 0 {
+                        " with frames"
+                    } else {
+                        ""
+                    },
+                    kind.as_str()
+                ),
+            });
+        }
+        let mesh_written = found.hdf5().link_exists("mesh/s");
+        let provenance_written = found.hdf5().link_exists("provenance/scene_text");
+        drop(found);
+        let _writing = interrupt::critical_section();
+        let file = File::open_rw(&partial).ctx(&partial, || "reopening the file".into())?;
+        let open_id = interrupt::register_open(&file);
+        let now = Instant::now();
+        let mut writer = ResultWriter {
+            final_path: final_path.to_path_buf(),
+            partial,
+            kind,
+            force: false,
+            file: Some(file),
+            frames: None,
+            nodes: None,
+            axis_values: Vec::new(),
+            mesh_written,
+            provenance_written,
+            started: now,
+            last_flush: now,
+            flush_interval: FLUSH_INTERVAL,
+            _lock: lock,
+            open_id,
+            frames_on_disk: 0,
+        };
+        let path = writer.partial.clone();
+        if writer.file().attr("incomplete_reason").is_ok() {
+            writer
+                .file()
+                .delete_attr("incomplete_reason")
+                .ctx(&path, || "clearing incomplete_reason".into())?;
+        }
+        writer.flush()?;
+        Ok(writer)
+    }
+
+    /// Appends one JSON document to the extendable string dataset `/<group>/<name>` (created on
+    /// first use, attribute `content_type = "application/x-ndjson"`: one JSON text per element)
+    /// and flushes: a record of things as they finish (a sweep's points), each on disk before the
+    /// next one starts. A kill during an append can tear only that element.
+    pub fn append_record(
+        &mut self,
+        group: &str,
+        name: &str,
+        value: &serde_json::Value,
+    ) -> Result<(), OutputError> {
+        let _writing = interrupt::critical_section();
+        check_name(name, "dataset", &self.partial)?;
+        let path = self.partial.clone();
+        let g = self.group(group)?;
+        let ds = if g.link_exists(name) {
+            g.dataset(name)
+                .ctx(&path, || format!("opening /{group}/{name}"))?
+        } else {
+            let ds = g
+                .new_dataset::<VarLenUnicode>()
+                .chunk(64)
+                .shape(0..)
+                .create(name)
+                .ctx(&path, || format!("creating /{group}/{name}"))?;
+            set_str_attr(&ds, "content_type", "application/x-ndjson", &path)?;
+            ds
+        };
+        let text = serde_json::to_string(value).map_err(|source| OutputError::Json {
+            path: path.clone(),
+            what: format!("/{group}/{name}"),
+            source,
+        })?;
+        let k = ds.shape().first().copied().unwrap_or(0);
+        let at = || format!("appending record {k} to /{group}/{name}");
+        ds.resize(k + 1).ctx(&path, at)?;
+        ds.write_slice(&[unicode(&text, &path)?], k..k + 1)
+            .ctx(&path, at)?;
+        self.flush()
+    }
+
     /// The final path given to [`ResultWriter::create`].
     pub fn final_path(&self) -> &Path {
         &self.final_path
