@@ -1,0 +1,257 @@
+"""Fault suite: the release binary under concurrent writers, signals, kills, full disks and
+absurd sizes. Every case asserts that nothing under a final name is corrupt (a final name either
+does not exist or opens as a complete result) and that nothing finished is lost (frames flushed
+before a kill, sweep points finished before an interrupt, are still there and are reused).
+
+Timing: long runs are a 300-period dynamics scene (about 30 s) stopped after a second or two;
+sweeps are 12 short points (about 5 s on two threads). The suite takes well under two minutes.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import time
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pytest
+
+REPO = Path(__file__).resolve().parent.parent
+SCENE = (REPO / "scenes" / "run_floating_table1.toml").read_text()
+
+SWEEP = """scene = "scene.toml"
+[grid]
+"field.frequency" = ["10 Hz", "20 Hz", "30 Hz", "40 Hz", "50 Hz", "60 Hz"]
+"environment.viscosity" = ["1 cSt", "2 cSt"]
+[solver]
+periods = 3
+frames_per_period = 10
+"""
+
+
+def scene_with_periods(periods: int) -> str:
+    assert "periods = 6" in SCENE
+    return SCENE.replace("periods = 6", f"periods = {periods}")
+
+
+@pytest.fixture
+def work(tmp_path):
+    (tmp_path / "long.toml").write_text(scene_with_periods(300))
+    (tmp_path / "short.toml").write_text(scene_with_periods(2))
+    (tmp_path / "scene.toml").write_text(SCENE)
+    (tmp_path / "sw.toml").write_text(SWEEP)
+    return tmp_path
+
+
+def start(magsheet_bin, *args, cwd):
+    return subprocess.Popen([str(magsheet_bin), *map(str, args)], cwd=cwd,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+def wait_for(path: Path, timeout: float = 20.0):
+    end = time.monotonic() + timeout
+    while not path.exists():
+        assert time.monotonic() < end, f"{path} never appeared"
+        time.sleep(0.02)
+
+
+def assert_final_sound(path: Path):
+    """A final name is either absent or a complete, readable result."""
+    if not path.exists():
+        return
+    with h5py.File(path, "r") as f:
+        assert f.attrs["complete"], f"{path} is under its final name but not complete"
+        if "frames" in f and "time" in f["frames"]:
+            n = int(f.attrs["frame_count"])
+            assert f["frames/x"].shape[0] == n
+            assert np.all(np.isfinite(f["frames/x"][:]))
+
+
+def frames_of(path: Path):
+    with h5py.File(path, "r") as f:
+        return int(f.attrs["frame_count"]), f["frames/time"][: int(f.attrs["frame_count"])]
+
+
+def test_second_writer_is_refused_before_touching_anything(magsheet_bin, work):
+    a = start(magsheet_bin, "run", "short.toml", "-o", "out.h5", "--force", cwd=work)
+    wait_for(work / "out.h5.lock")
+    b = subprocess.run([str(magsheet_bin), "run", "short.toml", "-o", "out.h5", "--force"],
+                       cwd=work, capture_output=True, text=True, timeout=60)
+    assert b.returncode == 1, b.stderr
+    assert "another process is writing out.h5" in b.stderr
+    out, err = a.communicate(timeout=120)
+    assert a.returncode == 0, err
+    assert_final_sound(work / "out.h5")
+    with h5py.File(work / "out.h5", "r") as f:
+        assert f.attrs["complete"] and f.attrs["frame_count"] == 21
+    assert not (work / "out.h5.lock").exists()
+
+
+@pytest.mark.parametrize("args", [["table1"], ["run", "--json"], ["meniscus"]])
+def test_stdout_write_error_is_an_error_not_a_panic(magsheet_bin, work, args):
+    with open("/dev/full", "w") as full:
+        p = subprocess.run([str(magsheet_bin), *args], cwd=work, stdout=full,
+                           stderr=subprocess.PIPE, text=True, timeout=120)
+    assert p.returncode == 1, p.stderr
+    assert "cannot write the results to standard output" in p.stderr
+    assert "No space left on device" in p.stderr
+    assert "panicked" not in p.stderr
+
+
+@pytest.mark.parametrize("sig,status", [(signal.SIGINT, 130), (signal.SIGTERM, 143),
+                                        (signal.SIGHUP, 129)])
+def test_signal_stops_run_with_its_status_and_keeps_frames(magsheet_bin, work, sig, status):
+    p = start(magsheet_bin, "run", "long.toml", "-o", "out.h5", cwd=work)
+    wait_for(work / "out.h5.partial")
+    time.sleep(1.0)
+    p.send_signal(sig)
+    _, err = p.communicate(timeout=60)
+    assert p.returncode == status, err
+    assert not (work / "out.h5").exists()
+    with h5py.File(work / "out.h5.partial", "r") as f:
+        assert not f.attrs["complete"]
+        assert "interrupted" in f.attrs["incomplete_reason"]
+        n = int(f.attrs["frame_count"])
+        assert n >= 2 and f["frames/x"].shape[0] == n  # nothing computed is dropped on a signal
+
+
+@pytest.mark.parametrize("gap", [0.0, 0.002, 0.005, 0.05])
+def test_second_signal_during_cleanup_leaves_a_readable_partial(magsheet_bin, work, gap):
+    p = start(magsheet_bin, "run", "long.toml", "-o", "out.h5", cwd=work)
+    wait_for(work / "out.h5.partial")
+    time.sleep(1.0)
+    p.send_signal(signal.SIGINT)
+    time.sleep(gap)
+    p.send_signal(signal.SIGINT)
+    p.communicate(timeout=60)
+    assert p.returncode == 130
+    assert not (work / "out.h5").exists()
+    n, t = frames_of(work / "out.h5.partial")
+    assert n >= 2 and np.all(np.diff(t) > 0)
+    with h5py.File(work / "out.h5.partial", "r") as f:
+        assert np.all(np.isfinite(f["frames/x"][:n]))
+
+
+def test_sigkill_then_restart_continues_from_the_last_whole_frame(magsheet_bin, work):
+    p = start(magsheet_bin, "run", "long.toml", "-o", "out.h5", cwd=work)
+    wait_for(work / "out.h5.partial")
+    time.sleep(2.0)
+    p.kill()
+    p.communicate(timeout=30)
+    partial = work / "out.h5.partial"
+    n, t = frames_of(partial)
+    # Flushed at least every 0.5 s of wall time: about 1.5 s of the 2 s run are on disk.
+    assert n >= 10
+    with h5py.File(partial, "r") as f:
+        assert np.all(np.isfinite(f["frames/x"][:n]))
+    r = subprocess.run([str(magsheet_bin), "run", "--restart", str(partial), "short.toml", "-o",
+                        "r.h5"], cwd=work, capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    with h5py.File(work / "r.h5", "r") as f:
+        assert f.attrs["complete"]
+        assert f["frames/time"][0] == t[-1]
+
+
+def test_restart_skips_a_torn_tail(magsheet_bin, work):
+    # What a kill left in an older file: the datasets grown by one frame whose data never
+    # reached the disk (time set, positions zero) and the frame count covering it.
+    p = start(magsheet_bin, "run", "long.toml", "-o", "out.h5", cwd=work)
+    wait_for(work / "out.h5.partial")
+    time.sleep(1.0)
+    p.send_signal(signal.SIGINT)
+    p.communicate(timeout=60)
+    partial = work / "out.h5.partial"
+    n, t = frames_of(partial)
+    with h5py.File(partial, "r+") as f:
+        for name in ("time", "field_angle"):
+            f["frames"][name].resize((n + 1,))
+        f["frames/time"][n] = t[-1] + 0.0025
+        for name in ("x", "z", "theta"):
+            ds = f["frames"][name]
+            ds.resize((n + 1, ds.shape[1]))
+            ds[n, :] = 0.0
+        f.attrs["frame_count"] = np.uint64(n + 1)
+    r = subprocess.run([str(magsheet_bin), "run", "--restart", str(partial), "short.toml", "-o",
+                        "r.h5"], cwd=work, capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert "skipped 1 torn frame" in r.stderr
+    with h5py.File(work / "r.h5", "r") as f:
+        assert f["frames/time"][0] == t[-1]
+
+
+def sweep_points(path: Path):
+    with h5py.File(path, "r") as f:
+        return {int(i): float(v) for i, v in zip(f["analysis/sweep/index"][:],
+                                                 f["analysis/sweep/swim_speed"][:])}
+
+
+def recorded(path: Path) -> int:
+    with h5py.File(path, "r") as f:
+        return f["analysis/sweep_done"].shape[0] if "analysis/sweep_done" in f else 0
+
+
+def csv_rows(path: Path) -> int:
+    return max(0, len(path.read_text().splitlines()) - 1) if path.exists() else 0
+
+
+@pytest.fixture(scope="module")
+def full_sweep(magsheet_bin, tmp_path_factory):
+    """The uninterrupted sweep: the reference the resumed ones must reproduce."""
+    d = tmp_path_factory.mktemp("full")
+    (d / "scene.toml").write_text(SCENE)
+    (d / "sw.toml").write_text(SWEEP)
+    p = subprocess.run([str(magsheet_bin), "sweep", "sw.toml", "-o", "sw.h5", "--no-plots",
+                        "--jobs", "2"], cwd=d, capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr
+    return sweep_points(d / "sw.h5")
+
+
+@pytest.mark.parametrize("how", ["SIGINT", "SIGKILL"])
+def test_interrupted_sweep_keeps_its_points_and_resumes(magsheet_bin, work, full_sweep, how):
+    p = start(magsheet_bin, "sweep", "sw.toml", "-o", "sw.h5", "--no-plots", "--jobs", "2",
+              cwd=work)
+    csv_partial = work / "sw.csv.partial"
+    end = time.monotonic() + 60
+    while csv_rows(csv_partial) < 3:
+        assert time.monotonic() < end and p.poll() is None, "sweep made no progress"
+        time.sleep(0.02)
+    if how == "SIGINT":
+        p.send_signal(signal.SIGINT)
+    else:
+        p.kill()
+    _, err = p.communicate(timeout=60)
+    assert p.returncode == (130 if how == "SIGINT" else -9), err
+    assert not (work / "sw.h5").exists() and not (work / "sw.csv").exists()
+    kept = recorded(work / "sw.h5.partial")
+    assert kept >= 3 and kept < 12  # every point whose CSV row was written is in the file
+    if how == "SIGINT":
+        with h5py.File(work / "sw.h5.partial", "r") as f:
+            assert not f.attrs["complete"] and "interrupted" in f.attrs["incomplete_reason"]
+    r = subprocess.run([str(magsheet_bin), "sweep", "sw.toml", "-o", "sw.h5", "--no-plots",
+                        "--jobs", "2", "--resume"], cwd=work, capture_output=True, text=True,
+                       timeout=300)
+    assert r.returncode == 0, r.stderr
+    assert f"{12 - kept} of 12 points ({kept} done before, resumed)" in r.stderr
+    assert_final_sound(work / "sw.h5")
+    # Every point is there once, with the very numbers of the uninterrupted sweep.
+    assert sweep_points(work / "sw.h5") == full_sweep
+    assert csv_rows(work / "sw.csv") == 12 and not csv_partial.exists()
+
+
+def test_resume_refuses_another_sweep(magsheet_bin, work):
+    p = start(magsheet_bin, "sweep", "sw.toml", "-o", "sw.h5", "--no-plots", "--jobs", "2",
+              cwd=work)
+    while csv_rows(work / "sw.csv.partial") < 1:
+        assert p.poll() is None
+        time.sleep(0.02)
+    p.send_signal(signal.SIGINT)
+    p.communicate(timeout=60)
+    (work / "sw.toml").write_text(SWEEP.replace("periods = 3", "periods = 4"))
+    r = subprocess.run([str(magsheet_bin), "sweep", "sw.toml", "-o", "sw.h5", "--resume"],
+                       cwd=work, capture_output=True, text=True, timeout=60)
+    assert r.returncode == 1
+    assert "holds another sweep" in r.stderr
+    assert recorded(work / "sw.h5.partial") >= 1  # the refused resume did not touch it
