@@ -8,6 +8,7 @@
 pub mod analysis;
 pub mod dynamics;
 pub mod io;
+pub mod limits;
 pub mod mesh;
 pub mod physics;
 pub mod scene;

@@ -2,7 +2,7 @@
 //! only dispatches and reports errors (the error's chain of causes, no backtrace).
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 
 mod cli;
 
@@ -16,6 +16,11 @@ mod cli;
                   wave. Without a subcommand, runs the built-in default scene."
 )]
 struct Cli {
+    /// Largest memory a command may plan to allocate (e.g. 4GB, 512MiB; `none`: no check).
+    /// Default: 80 % of the machine's memory. Scenes and options above it are refused before
+    /// anything is built, naming the key and the estimate.
+    #[arg(long, global = true, value_name = "SIZE")]
+    max_memory: Option<String>,
     #[command(subcommand)]
     command: Option<Command>,
 }
@@ -86,7 +91,25 @@ fn flush_stdout() -> Result<(), std::io::Error> {
 
 fn main() -> ExitCode {
     stdout_errors_exit_cleanly();
-    let cli = Cli::parse();
+    magsheet::io::interrupt::install_immediate();
+    // Negative numbers are values, not unknown flags: `--points -1` then gets the option's own
+    // message ("invalid value '-1' for '--points'") instead of "unexpected argument '-1'".
+    let matches = Cli::command()
+        .mut_subcommands(|c| c.allow_negative_numbers(true))
+        .get_matches();
+    let cli = match Cli::from_arg_matches(&matches) {
+        Ok(cli) => cli,
+        Err(e) => e.exit(),
+    };
+    if let Some(text) = &cli.max_memory {
+        match magsheet::limits::parse_size(text) {
+            Ok(limit) => magsheet::limits::set_memory_limit(limit),
+            Err(e) => {
+                eprintln!("error: --max-memory: {e}");
+                return ExitCode::from(2);
+            }
+        }
+    }
     let result = match cli.command {
         None => cli::run::run(cli::run::Args::default()),
         Some(Command::Run(a)) => cli::run::run(a),

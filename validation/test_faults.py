@@ -255,3 +255,111 @@ def test_resume_refuses_another_sweep(magsheet_bin, work):
     assert r.returncode == 1
     assert "holds another sweep" in r.stderr
     assert recorded(work / "sw.h5.partial") >= 1  # the refused resume did not touch it
+
+
+def refused(magsheet_bin, cwd, *args, timeout=30):
+    """Runs a command that must be refused at once: exit 1 (2 for the parser), one clear error,
+    no panic, no output file."""
+    p = subprocess.run([str(magsheet_bin), *map(str, args)], cwd=cwd, capture_output=True,
+                       text=True, timeout=timeout)
+    assert p.returncode in (1, 2), (args, p.returncode, p.stderr)
+    assert "panicked" not in p.stderr and "memory allocation" not in p.stderr, p.stderr
+    return p.stderr
+
+
+@pytest.mark.parametrize("key,value,named", [
+    ("elements", "200000", "`solver.elements` = 200000 needs about 31.360 TB"),
+    ("elements", "1000000000", "`solver.elements` = 1000000000"),
+])
+def test_huge_scene_is_refused_before_allocation(magsheet_bin, work, key, value, named):
+    (work / "big.toml").write_text(SCENE.replace("elements = 64", f"{key} = {value}"))
+    for cmd in (["run", "big.toml"], ["statics", "big.toml"]):
+        err = refused(magsheet_bin, work, *cmd)
+        assert "big.toml" in err and named in err and "--max-memory" in err
+
+
+def test_huge_stokeslet_grid_and_sweep_are_refused(magsheet_bin, work):
+    text = SCENE.replace('model = "rft"', 'model = "stokeslet"\ngrid = [2000, 2000]')
+    (work / "stokes.toml").write_text(text)
+    err = refused(magsheet_bin, work, "run", "stokes.toml")
+    assert "`fluid.grid` = [2000, 2000]" in err
+    values = ", ".join(f'"{k} Hz"' for k in range(1, 1001))
+    (work / "huge_sweep.toml").write_text(
+        f'scene = "scene.toml"\n[grid]\n"field.frequency" = [{values}]\n'
+        f'"environment.viscosity" = [{values.replace("Hz", "cSt")}]\n'
+        f'"sheet.width" = [{values.replace("Hz", "um")}]\n')
+    err = refused(magsheet_bin, work, "sweep", "huge_sweep.toml")
+    assert "`[grid]` = 1000000000 points" in err
+    assert not list(work.glob("huge_sweep*.h5*"))
+
+
+@pytest.mark.parametrize("args,named", [
+    (["meniscus", "--points", "1000000000"], "`--points` = 1000000000"),
+    (["mesh", "--length", "1mm", "--width", "1mm", "--grid", "100000x100000", "-o", "m.msh"],
+     "`--grid` = 100000x100000"),
+    (["field", "--cells", "1000000000", "--model", "dipoles"], "`--cells` = 1000000000"),
+    (["field", "--nx", "100000", "--ny", "100000"], "`--nx x --ny` = 100000 x 100000"),
+    (["compare-fluids", "--grid", "2000x2000"], "`--grid` = 2000x2000"),
+    (["sweep", "sw.toml", "--jobs", "100000"], "--jobs 100000 is more than"),
+])
+def test_huge_options_are_refused(magsheet_bin, work, args, named):
+    err = refused(magsheet_bin, work, *args)
+    assert named in err
+    assert not (work / "m.msh").exists()
+
+
+def test_max_memory_overrides_the_limit(magsheet_bin, work):
+    # The default scene fits the machine but not 1 kB.
+    err = refused(magsheet_bin, work, "--max-memory", "1kB", "run")
+    assert "set by --max-memory" in err
+    assert "parsecs" in refused(magsheet_bin, work, "run", "--max-memory", "4parsecs")
+
+
+@pytest.mark.parametrize("args,named", [
+    (["meniscus", "--surface-tension", "0"], "--surface-tension 0: must be a positive"),
+    (["meniscus", "--gravity", "0"], "--gravity 0: must be a positive"),
+    (["meniscus", "--density", "inf"], "--density inf: must be a positive"),
+    (["meniscus", "--points", "-1"], "invalid value '-1' for '--points"),
+    (["convergence", "scene.toml", "--periods", "0"], "--periods 0: must be a positive"),
+    (["compare-fluids", "--nodes", "0"], "--nodes 0: the centreline needs at least 3 nodes"),
+    (["compare-fluids", "--viscosity", "-0.001"], "--viscosity -0.001: must be a positive"),
+])
+def test_nonsense_options_are_refused(magsheet_bin, work, args, named):
+    assert named in refused(magsheet_bin, work, *args)
+
+
+@pytest.mark.parametrize("old,new,named", [
+    ("rtol = 1e-6", "rtol = 1e300", "`solver.rtol` = 1e300: must be at most 0.1"),
+    ("rtol = 1e-6", "rtol = 1e-6\natol = 0.5", "`solver.atol` = 5e-1: must be at most 0.1"),
+    ("frames_per_period = 10", "frames_per_period = 1", "`solver.frames_per_period` = 1"),
+    ('length = "4.59 mm"', 'length = "4.59 mm', "line 4, column "),
+])
+def test_nonsense_scenes_are_refused_with_key_or_line(magsheet_bin, work, old, new, named):
+    assert old in SCENE
+    (work / "bad.toml").write_text(SCENE.replace(old, new, 1))
+    err = refused(magsheet_bin, work, "run", "bad.toml")
+    assert "bad.toml" in err and named in err, err
+
+
+def test_modulus_of_a_constant_displacement_record_is_refused(magsheet_bin, work):
+    # Force rising while the displacement stays put: no stiffness can be read off it (before:
+    # "E = -49.96 MPa, R^2 = 0.0000").
+    rows = "\n".join(f"1e-4,{(k * k) * 1e-6:e}" for k in range(1, 41))
+    (work / "const.csv").write_text(rows + "\n")
+    err = refused(magsheet_bin, work, "modulus", "const.csv", "--span", "3mm", "--width",
+                  "1.38mm", "--thickness", "0.134mm")
+    assert "carries no information on the stiffness" in err and "constant displacement" in err
+
+
+def test_sigint_stops_a_command_started_with_sigint_ignored(magsheet_bin, work):
+    # A shell starts background jobs with SIGINT ignored; `field` on a large map (tens of
+    # seconds) must still stop at once with status 130, writing nothing.
+    p = subprocess.Popen([str(magsheet_bin), "field", "--nx", "1500", "--ny", "1500", "--png",
+                          "map.png"], cwd=work, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_IGN))
+    time.sleep(1.0)
+    assert p.poll() is None, "the map finished too soon to test the interrupt"
+    p.send_signal(signal.SIGINT)
+    p.communicate(timeout=10)
+    assert p.returncode == 130
+    assert not (work / "map.png").exists()

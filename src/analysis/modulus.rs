@@ -124,7 +124,15 @@ pub enum ModulusError {
     },
     #[error("invalid cantilever: {0}")]
     Geometry(String),
+    #[error("the {branch} branch carries no information on the stiffness: {reason}")]
+    NoInformation {
+        branch: &'static str,
+        reason: String,
+    },
 }
+
+/// Smallest R^2 of a branch fit that counts as a measured stiffness (see `fit_branch`).
+pub const MIN_R_SQUARED: f64 = 0.5;
 
 /// Finds contact and fits both branches (module doc).
 pub fn fit_modulus(
@@ -190,14 +198,12 @@ pub fn fit_modulus(
     let loading_fit = fit_branch(d, f, &load_idx, cantilever, "loading", window)?;
     let unload_idx: Vec<usize> = (turn + 1..d.len()).filter(in_window).collect();
     let unloading_fit = if unload_idx.len() >= 3 {
-        Some(fit_branch(
-            d,
-            f,
-            &unload_idx,
-            cantilever,
-            "unloading",
-            window,
-        )?)
+        match fit_branch(d, f, &unload_idx, cantilever, "unloading", window) {
+            Ok(fit) => Some(fit),
+            // An unloading branch is optional: one without information is reported as absent.
+            Err(ModulusError::NoInformation { .. }) => None,
+            Err(e) => return Err(e),
+        }
     } else {
         None
     };
@@ -251,6 +257,35 @@ fn fit_branch(
         0.0
     };
     let r2 = if syy > 0.0 { 1.0 - sse / syy } else { 1.0 };
+    // A slope needs displacements that vary across the window and forces that follow them: a
+    // record whose displacement is constant (spread below 0.1 % of the window) or whose line
+    // explains less than half the force variance (R^2 < 0.5; measured records fit at R^2 > 0.9)
+    // determines no stiffness, whatever number the formula gives.
+    let (lo, hi) = idx
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &i| {
+            (lo.min(d[i]), hi.max(d[i]))
+        });
+    if hi - lo < 1e-3 * (window.1 - window.0) {
+        return Err(ModulusError::NoInformation {
+            branch,
+            reason: format!(
+                "its {n} displacements span {:.3e} m of the {:.3e} m fit window (constant \
+                 displacement)",
+                hi - lo,
+                window.1 - window.0
+            ),
+        });
+    }
+    if r2 < MIN_R_SQUARED {
+        return Err(ModulusError::NoInformation {
+            branch,
+            reason: format!(
+                "its straight-line fit explains R^2 = {r2:.3} of the force variance (at least \
+                 {MIN_R_SQUARED} needed)"
+            ),
+        });
+    }
     Ok(BranchFit {
         stiffness: slope,
         stiffness_stderr: stderr,

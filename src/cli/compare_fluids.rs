@@ -152,7 +152,36 @@ pub fn run(args: Args) -> CliResult {
         ),
     };
     let (nl, nw) = super::mesh::parse_grid(&args.grid)?;
-    let n = args.nodes.max(3);
+    if args.nodes < 3 {
+        return Err(format!(
+            "--nodes {}: the centreline needs at least 3 nodes",
+            args.nodes
+        )
+        .into());
+    }
+    for (name, v) in [
+        ("--viscosity", args.viscosity),
+        ("--blob", args.blob),
+        ("--periods", args.periods),
+    ] {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(format!("{name} {v}: must be a positive finite number").into());
+        }
+    }
+    // The dense Stokeslet resistance matrix: 3 unknowns per grid point (at least one point a
+    // cell), squared, in doubles.
+    let unknowns = 3.0 * nl as f64 * nw as f64;
+    magsheet::limits::check(
+        "magsheet compare-fluids",
+        "--grid",
+        &args.grid,
+        "the dense Stokeslet resistance matrix (3 unknowns a grid point, squared)",
+        8.0 * unknowns * unknowns,
+    )?;
+    if let Some(sc) = &scene {
+        magsheet::limits::check_scene(sc)?;
+    }
+    let n = args.nodes;
     let mut rows: Vec<(String, Coefficients)> = Vec::new();
     eprintln!("slender-body theory ...");
     let mut sbt = SlenderBodyRod::new(SlenderBody::ribbon(mu, width));

@@ -28,6 +28,9 @@ pub struct Args {
     /// Print JSON on stdout.
     #[arg(long)]
     pub json: bool,
+    /// Overwrite an existing --plot file.
+    #[arg(long)]
+    pub force: bool,
 }
 
 fn plot(path: &std::path::Path, studies: &[ConvergenceStudy]) -> CliResult {
@@ -66,7 +69,16 @@ fn plot(path: &std::path::Path, studies: &[ConvergenceStudy]) -> CliResult {
 
 pub fn run(args: Args) -> CliResult {
     interrupt::install();
+    if !(args.periods.is_finite() && args.periods > 0.0) {
+        return Err(format!(
+            "--periods {}: must be a positive number of field periods",
+            args.periods
+        )
+        .into());
+    }
     let scene = Scene::from_file(&args.scene)?;
+    magsheet::limits::check_scene(&scene)?;
+    magsheet::io::output_file::check_new_files(args.plot.iter().map(PathBuf::as_path), args.force)?;
     eprintln!(
         "work-precision study of {} over {} period(s), fluid model(s): {}...",
         scene.origin,

@@ -57,6 +57,9 @@ pub struct Args {
     /// Write the map as a PNG.
     #[arg(long)]
     pub png: Option<PathBuf>,
+    /// Overwrite existing --csv / --png files.
+    #[arg(long)]
+    pub force: bool,
 }
 
 fn length(name: &str, text: &str) -> Result<f64, Box<dyn std::error::Error>> {
@@ -72,6 +75,10 @@ pub fn run(args: Args) -> CliResult {
         Some(p) => Scene::from_file(p)?,
         None => Scene::builtin_default(),
     };
+    magsheet::io::output_file::check_new_files(
+        args.csv.iter().chain(&args.png).map(PathBuf::as_path),
+        args.force,
+    )?;
     let height = length("height", &args.height)?;
     if height <= 0.0 {
         return Err("--height must be > 0: the plane must lie outside the sheet".into());
@@ -80,6 +87,31 @@ pub fn run(args: Args) -> CliResult {
     if args.nx < 2 || args.ny < 1 || args.cells < 1 {
         return Err("need --nx >= 2, --ny >= 1 and --cells >= 1".into());
     }
+    if args.dipoles_across < 1 || args.dipoles_through < 1 {
+        return Err("need --dipoles-across >= 1 and --dipoles-through >= 1".into());
+    }
+    // The map (x, y, Bx, By, Bz per point, plus its JSON/CSV text) and the slabs' sources.
+    let points = args.nx as f64 * args.ny as f64;
+    magsheet::limits::check(
+        "magsheet field",
+        "--nx x --ny",
+        format!("{} x {}", args.nx, args.ny),
+        "the field map (5 doubles a point, and its text)",
+        points * (5.0 * 8.0 + 64.0),
+    )?;
+    magsheet::limits::check(
+        "magsheet field",
+        "--cells",
+        args.cells,
+        "the slabs' sources",
+        args.cells as f64
+            * match args.model {
+                Model::Prism => 1.0,
+                Model::Dipoles => args.dipoles_across as f64 * args.dipoles_through as f64,
+            }
+            * 6.0
+            * 8.0,
+    )?;
     let sheet = ProgrammedSheet {
         length: scene.sheet.length,
         width: scene.sheet.width,

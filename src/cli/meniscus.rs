@@ -31,6 +31,22 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> CliResult {
+    for (name, v) in [
+        ("--surface-tension", args.surface_tension),
+        ("--density", args.density),
+        ("--gravity", args.gravity),
+    ] {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(format!("{name} {v}: must be a positive finite number (SI units)").into());
+        }
+    }
+    magsheet::limits::check(
+        "magsheet meniscus",
+        "--points",
+        args.points,
+        "the table (angle, height and text per row)",
+        args.points as f64 * (2.0 * 8.0 + 64.0),
+    )?;
     if args.points < 3 || !(args.max_angle_deg > 0.0 && args.max_angle_deg < 89.0) {
         return Err("need --points >= 3 and 0 < --max-angle-deg < 89".into());
     }

@@ -27,6 +27,9 @@ pub struct Args {
     /// Print a JSON summary on stdout.
     #[arg(long)]
     pub json: bool,
+    /// Overwrite an existing output file.
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// Errors of the mesh command (bad arguments).
@@ -94,6 +97,16 @@ pub fn run(args: Args) -> CliResult {
     let length = parse_length("length", &args.length)?;
     let width = parse_length("width", &args.width)?;
     let (nl, nw) = parse_grid(&args.grid)?;
+    magsheet::io::output_file::check_new_files([args.output.as_path()], args.force)?;
+    // Nodes (3 doubles) and quadrilateral cells (4 indices), held in memory and as MSH text.
+    let nodes = (nl as f64 + 1.0) * (nw as f64 + 1.0);
+    magsheet::limits::check(
+        "magsheet mesh",
+        "--grid",
+        &args.grid,
+        "the mesh's nodes and cells and their MSH text",
+        nodes * (3.0 * 8.0 + 4.0 * 8.0 + 96.0),
+    )?;
     let spacing = if args.spacing == "cosine" {
         GridSpacing::Cosine
     } else {

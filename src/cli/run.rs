@@ -37,6 +37,9 @@ pub struct Args {
     /// Overwrite an existing output file.
     #[arg(long)]
     pub force: bool,
+    /// No progress bar (it is shown only when stderr is a terminal).
+    #[arg(short, long)]
+    pub quiet: bool,
 }
 
 const RESTART_HELP: &str = "Restart (--restart FILE.h5 [SCENE]):
@@ -62,12 +65,14 @@ pub fn run(args: Args) -> CliResult {
         (None, Some(r)) => r.stored_scene()?,
         (None, None) => Scene::builtin_default(),
     };
+    magsheet::limits::check_scene(&scene)?;
     let (mut setup, warnings) = setup_from_scene(&scene)?;
     let start = match &restart {
         Some(r) => Some(r.initial_state(setup.elements, setup.sheet.length)?),
         None => None,
     };
-    setup.progress = true;
+    setup.progress = false;
+    let bar = magsheet::io::progress::Bar::for_run(args.quiet, setup.periods * setup.period);
     for w in &warnings {
         eprintln!("warning: {w}");
     }
@@ -107,7 +112,9 @@ pub fn run(args: Args) -> CliResult {
             st.time
         );
     }
+    let t0 = start.as_ref().map_or(0.0, |s| s.time);
     let outcome = setup.run_from(start.as_ref(), &interrupt::requested, &mut |f| {
+        bar.set_time(f.time - t0, f.time);
         if let Some(w) = writer.as_mut() {
             let n = f.theta.len();
             let theta_node: Vec<f64> = (0..=n)
@@ -131,6 +138,7 @@ pub fn run(args: Args) -> CliResult {
         }
         Ok(())
     });
+    bar.finish();
     let run = match outcome {
         Ok(run) => run,
         Err(e) => {

@@ -84,6 +84,7 @@ pub fn sweep_json(scene: &Scene, sweep: &StaticSweep, shapes: bool) -> serde_jso
 
 pub fn run(args: Args) -> CliResult {
     let scene = Scene::from_file(&args.scene)?;
+    magsheet::limits::check_scene(&scene)?;
     if args.verbose {
         for k in scene.ignored_by_statics() {
             eprintln!("note: key `{k}` is not used by a statics run");

@@ -48,18 +48,32 @@ pub struct Args {
     /// Do not write the PNG figures.
     #[arg(long)]
     pub no_plots: bool,
+    /// No progress bar (it is shown only when stderr is a terminal).
+    #[arg(short, long)]
+    pub quiet: bool,
 }
 
 pub fn run(args: Args) -> CliResult {
     interrupt::install();
     let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
     let spec = SweepSpec::from_file(&args.sweep)?;
+    // Each point holds its scene (table and text) and its outcome while the sweep runs.
+    magsheet::limits::check(
+        &spec.origin,
+        "[grid]",
+        format!("{} points", spec.point_count()),
+        "the points' scenes and outcomes (about 16 kB a point)",
+        spec.point_count() as f64 * 16e3,
+    )?;
     let points = spec.points(shard);
     // Every point's scene is validated before anything runs: a bad key or value stops here.
     let runs: Vec<(_, Scene)> = points
         .into_iter()
         .map(|p| spec.scene(&p).map(|s| (p, s)))
         .collect::<Result<_, _>>()?;
+    for (_, scene) in &runs {
+        magsheet::limits::check_scene(scene)?;
+    }
     let stem = args
         .sweep
         .file_stem()
@@ -132,9 +146,14 @@ pub fn run(args: Args) -> CliResult {
             args.jobs
         }
     );
-    let outcome = run_points(&todo, args.jobs, true, &interrupt::requested, &mut |p| {
-        stream.record(p).map_err(|e| magsheet::error_chain(&e))
-    });
+    let progress = magsheet::io::progress::visible(args.quiet);
+    let outcome = run_points(
+        &todo,
+        args.jobs,
+        progress,
+        &interrupt::requested,
+        &mut |p| stream.record(p).map_err(|e| magsheet::error_chain(&e)),
+    );
     if let Err(e) = outcome {
         let reason = format!(
             "{e} of this run; {} of {planned} points finished and kept",

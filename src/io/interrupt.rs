@@ -21,6 +21,9 @@ use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
 pub const SIGNALS: [i32; 3] = [SIGINT, SIGTERM, SIGHUP];
 
 static FLAG: OnceLock<Arc<AtomicBool>> = OnceLock::new();
+/// Whether the running command polls [`requested`] ([`install`]); otherwise the first signal
+/// ends the process ([`install_immediate`]).
+static GRACEFUL: AtomicBool = AtomicBool::new(false);
 /// The first signal received (0: none).
 static FIRST: AtomicI32 = AtomicI32::new(0);
 /// Held while a result file is being written (see [`critical_section`]).
@@ -34,15 +37,28 @@ static NEXT_ID: AtomicUsize = AtomicUsize::new(1);
 #[error("cannot install the SIGINT/SIGTERM/SIGHUP handlers")]
 pub struct InstallError(#[source] std::io::Error);
 
-/// Installs the handlers (idempotent: later calls do nothing). On the unlikely failure to
-/// register them, prints a warning on stderr; signals then keep their default action.
+/// Installs the handlers for a command that polls [`requested`]: the first signal sets the flag
+/// (idempotent; also switches an [`install_immediate`] process to this mode). On the unlikely
+/// failure to register them, prints a warning on stderr; signals then keep their default action.
 pub fn install() {
+    GRACEFUL.store(true, Ordering::SeqCst);
     if let Err(e) = try_install() {
         eprintln!("warning: {e}: {}", e.0);
     }
 }
 
-/// [`install`], reporting a registration failure.
+/// Installs the handlers for a command that does not poll: the first signal ends the process
+/// at once with 128 + its number (after any write in progress, flushing open result files). The
+/// binary calls this first for every command, so a signal also stops a command started in the
+/// background, where a shell leaves SIGINT ignored.
+pub fn install_immediate() {
+    if let Err(e) = try_install() {
+        eprintln!("warning: {e}: {}", e.0);
+    }
+}
+
+/// Registers the handlers (once), reporting a failure; [`install`] and [`install_immediate`]
+/// choose what the first signal does.
 pub fn try_install() -> Result<(), InstallError> {
     let mut result = Ok(());
     FLAG.get_or_init(|| {
@@ -54,10 +70,10 @@ pub fn try_install() -> Result<(), InstallError> {
                     .name("magsheet-signals".into())
                     .spawn(move || {
                         for signal in signals.forever() {
-                            if FIRST
+                            let first = FIRST
                                 .compare_exchange(0, signal, Ordering::SeqCst, Ordering::SeqCst)
-                                .is_ok()
-                            {
+                                .is_ok();
+                            if first && GRACEFUL.load(Ordering::SeqCst) {
                                 seen.store(true, Ordering::SeqCst);
                             } else {
                                 exit_now();
@@ -75,16 +91,19 @@ pub fn try_install() -> Result<(), InstallError> {
     result
 }
 
-/// The second signal: wait until no writer is mid-write, flush the open result files, exit.
+/// A signal that ends the process: wait until no writer is mid-write, flush the open result
+/// files, exit.
 fn exit_now() -> ! {
     let _writing = critical_section();
     let open = OPEN.lock().unwrap_or_else(|e| e.into_inner());
-    eprintln!(
-        "second signal: flushed {} open result file(s), exiting now",
-        open.len()
-    );
     for (_, file) in open.iter() {
         let _ = file.flush();
+    }
+    if GRACEFUL.load(Ordering::SeqCst) {
+        eprintln!(
+            "second signal: flushed {} open result file(s), exiting now",
+            open.len()
+        );
     }
     std::process::exit(exit_status().unwrap_or(130));
 }

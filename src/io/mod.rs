@@ -8,10 +8,14 @@
 //! - [`figures`]: the standard figures of a result file (`magsheet plot`).
 //! - [`interrupt`]: SIGINT/SIGTERM/SIGHUP set a flag that long loops poll.
 //! - [`output_lock`]: one writer per output name (an exclusive lock beside the result).
+//! - [`progress`]: progress bars with ETA on a terminal.
+//! - [`output_file`]: the `--force` rule for the other files a command writes.
 pub mod figures;
 pub mod hdf5;
 pub mod inspect;
 pub mod interrupt;
+pub mod output_file;
 pub mod output_lock;
 pub mod plot;
+pub mod progress;
 pub mod xdmf;

@@ -526,7 +526,7 @@ impl Scene {
     pub fn from_toml_str(text: &str, origin: &str) -> Result<Scene, SceneError> {
         let table: Table = toml::from_str(text).map_err(|e| SceneError::Syntax {
             file: origin.into(),
-            message: e.message().to_string(),
+            message: toml_error_message(text, &e),
         })?;
         Scene::from_table(table, text.to_string(), origin)
     }
@@ -780,7 +780,9 @@ impl Scene {
             periods: r
                 .quantity("solver.periods", D::Dimensionless, Positive)?
                 .unwrap_or(5.0),
-            frames_per_period: r.count("solver.frames_per_period", 1)?.unwrap_or(10),
+            // The TWC analysis fits each node's first harmonic over a period: two frames alias
+            // the travelling wave onto a standing one, one leaves it undefined.
+            frames_per_period: r.count("solver.frames_per_period", 3)?.unwrap_or(10),
             statics_method: r
                 .choice(
                     "solver.statics_method",
@@ -797,6 +799,22 @@ impl Scene {
             large_deflection,
             inertia: r.boolean("solver.inertia")?.unwrap_or(false),
         };
+        for (key, v) in [
+            ("solver.rtol", solver.rtol),
+            ("solver.atol", solver.atol),
+            ("solver.tolerance", solver.tolerance),
+        ] {
+            if v > MAX_TOLERANCE {
+                return Err(r.bad(
+                    key,
+                    format!("{v:e}"),
+                    format!(
+                        "must be at most {MAX_TOLERANCE}: a tolerance this loose lets the solver \
+                         accept steps with errors of the size of the solution (results would be noise)"
+                    ),
+                ));
+            }
+        }
         let output = OutputSpec {
             file: r.path("output.file")?,
         };
@@ -986,6 +1004,24 @@ impl Scene {
         (0..n)
             .map(|k| start + sign * 2.0 * std::f64::consts::PI * k as f64 / n as f64)
             .collect()
+    }
+}
+
+/// Largest accepted `[solver]` rtol, atol and tolerance (relative or scaled quantities: above
+/// 0.1 an accepted step may be wrong by a tenth of the solution).
+pub const MAX_TOLERANCE: f64 = 0.1;
+
+/// A TOML parse error as `"line L, column C: message"` (1-based, counted in characters), from
+/// the error's byte span in `text`.
+pub fn toml_error_message(text: &str, e: &toml::de::Error) -> String {
+    match e.span() {
+        Some(span) => {
+            let before = &text[..span.start.min(text.len())];
+            let line = before.matches('\n').count() + 1;
+            let column = before.rsplit('\n').next().unwrap_or("").chars().count() + 1;
+            format!("line {line}, column {column}: {}", e.message())
+        }
+        None => e.message().to_string(),
     }
 }
 

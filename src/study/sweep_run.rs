@@ -1,6 +1,6 @@
 //! Running the points of a sweep in parallel (rayon): one dynamics run per point, built inside
 //! its task (the IDA handle is not `Send`), a failing point recorded with its error text while
-//! the others go on, progress and ETA on stderr.
+//! the others go on, a progress bar with ETA on stderr ([`Bar`]).
 //!
 //! Each point is run exactly like `magsheet run` on its scene ([`setup_from_scene`],
 //! [`DynamicsSetup::run`], [`summarize_run`]); its swim speed is the mean speed along the
@@ -9,9 +9,8 @@
 //! [`crate::analysis::swim`]; `null` means the run was too short to become periodic).
 //!
 //! [`DynamicsSetup::run`]: crate::dynamics::setup::DynamicsSetup::run
-use std::io::Write;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-use std::sync::{mpsc, Mutex};
+use std::sync::mpsc;
 use std::time::Instant;
 
 use rayon::prelude::*;
@@ -19,6 +18,7 @@ use rayon::prelude::*;
 use crate::dynamics::scene_setup::setup_from_scene;
 use crate::dynamics::summary::summarize_run;
 use crate::error_chain;
+use crate::io::progress::Bar;
 use crate::scene::{FieldKind, Scene};
 use crate::study::sweep_spec::SweepPoint;
 
@@ -127,51 +127,6 @@ pub enum SweepRunError {
     Record { index: usize, message: String },
 }
 
-/// Progress bar and ETA on stderr, redrawn at most every 0.2 s and at the end.
-struct Progress {
-    total: usize,
-    done: AtomicUsize,
-    failed: AtomicUsize,
-    start: Instant,
-    last: Mutex<Option<Instant>>,
-    enabled: bool,
-}
-
-impl Progress {
-    fn tick(&self, failed: bool) {
-        let done = self.done.fetch_add(1, Ordering::SeqCst) + 1;
-        if failed {
-            self.failed.fetch_add(1, Ordering::SeqCst);
-        }
-        if !self.enabled {
-            return;
-        }
-        let mut last = self.last.lock().unwrap_or_else(|e| e.into_inner());
-        if done < self.total && last.is_some_and(|l| l.elapsed().as_secs_f64() < 0.2) {
-            return;
-        }
-        *last = Some(Instant::now());
-        let elapsed = self.start.elapsed().as_secs_f64();
-        let eta = elapsed / done as f64 * (self.total - done) as f64;
-        let width = 30;
-        let filled = width * done / self.total.max(1);
-        let mut err = std::io::stderr().lock();
-        let _ = write!(
-            err,
-            "\r[{}{}] {done}/{} points, {} failed, {:.1} s elapsed, ETA {:.1} s   ",
-            "#".repeat(filled),
-            ".".repeat(width - filled),
-            self.total,
-            self.failed.load(Ordering::SeqCst),
-            elapsed,
-            eta
-        );
-        if done == self.total {
-            let _ = writeln!(err);
-        }
-    }
-}
-
 /// Runs `points` (with their scenes) on `jobs` threads (0: all cores); results in the order of
 /// `points`. Each finished point is handed to `on_done` on the calling thread as soon as it
 /// finishes (in completion order), so a caller can stream it to disk; a point cut short by the
@@ -188,14 +143,8 @@ pub fn run_points(
         .num_threads(jobs)
         .build()
         .map_err(|source| SweepRunError::Pool { jobs, source })?;
-    let bar = Progress {
-        total: points.len(),
-        done: AtomicUsize::new(0),
-        failed: AtomicUsize::new(0),
-        start: Instant::now(),
-        last: Mutex::new(None),
-        enabled: progress,
-    };
+    let bar = Bar::for_points(progress, points.len());
+    let failed = AtomicUsize::new(0);
     // Set when `on_done` fails: the workers stop as on an interrupt.
     let record_failed = AtomicBool::new(false);
     let stop = || interrupted() || record_failed.load(Ordering::SeqCst);
@@ -203,7 +152,7 @@ pub fn run_points(
     let mut finished: Vec<PointOutcome> = Vec::with_capacity(points.len());
     let mut record_error = None;
     std::thread::scope(|scope| {
-        let (bar, stop) = (&bar, &stop);
+        let (bar, stop, failed) = (&bar, &stop, &failed);
         scope.spawn(move || {
             pool.install(|| {
                 points
@@ -216,7 +165,10 @@ pub fn run_points(
                         if out.error.is_some() && stop() {
                             return; // cut short: in flight, not finished
                         }
-                        bar.tick(out.error.is_some());
+                        let failed_so_far = failed
+                            .fetch_add(usize::from(out.error.is_some()), Ordering::SeqCst)
+                            + usize::from(out.error.is_some());
+                        bar.point_done(failed_so_far);
                         let _ = sender.send(out);
                     })
             })
@@ -238,10 +190,8 @@ pub fn run_points(
     if let Some(e) = record_error {
         return Err(e);
     }
+    bar.finish();
     if interrupted() {
-        if progress {
-            eprintln!();
-        }
         return Err(SweepRunError::Interrupted {
             done: finished.len(),
             total: points.len(),

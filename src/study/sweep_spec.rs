@@ -164,7 +164,7 @@ impl SweepSpec {
         };
         let table: Table = toml::from_str(text).map_err(|e| SweepSpecError::Syntax {
             file: origin.into(),
-            message: e.message().to_string(),
+            message: crate::scene::toml_error_message(text, &e),
         })?;
         for key in table.keys() {
             if !["scene", "grid", "solver", "output"].contains(&key.as_str()) {
@@ -186,7 +186,7 @@ impl SweepSpec {
             })?;
         let base: Table = toml::from_str(&scene_text).map_err(|e| SweepSpecError::Syntax {
             file: scene_path.display().to_string(),
-            message: e.message().to_string(),
+            message: crate::scene::toml_error_message(&scene_text, &e),
         })?;
         let grid_table = match table.get("grid") {
             None => {
@@ -262,7 +262,10 @@ impl SweepSpec {
 
     /// Number of points of the whole grid.
     pub fn point_count(&self) -> usize {
-        self.grid.iter().map(|(_, v)| v.len()).product()
+        // Saturating: a grid too large to count is refused by its memory estimate.
+        self.grid
+            .iter()
+            .fold(1usize, |n, (_, v)| n.saturating_mul(v.len()))
     }
 
     /// The swept keys in order.

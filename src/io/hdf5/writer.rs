@@ -88,25 +88,7 @@ impl ResultWriter {
     /// exists, and neither it nor its `.partial` exists unless `force`.
     pub fn check_target(final_path: &Path, force: bool) -> Result<(), OutputError> {
         let partial = partial_path(final_path);
-        if !force {
-            for existing in [final_path, partial.as_path()] {
-                if existing.exists() {
-                    return Err(OutputError::Exists {
-                        path: existing.to_path_buf(),
-                    });
-                }
-            }
-        }
-        if let Some(dir) = final_path.parent().filter(|d| !d.as_os_str().is_empty()) {
-            if !dir.is_dir() {
-                return Err(OutputError::Fs {
-                    path: final_path.to_path_buf(),
-                    action: format!("output directory {} does not exist", dir.display()),
-                    source: std::io::Error::from(std::io::ErrorKind::NotFound),
-                });
-            }
-        }
-        Ok(())
+        crate::io::output_file::check_new_files([final_path, partial.as_path()], force)
     }
 
     /// Starts a result file for `final_path`, writing to `"<final>.partial"` (root attribute

@@ -1,0 +1,92 @@
+//! Progress bars with an ETA on stderr (`indicatif`), for `magsheet run` (simulated time) and
+//! `magsheet sweep` (points). Shown only when stderr is a terminal and `--quiet` is not given, so
+//! log files of batch jobs get no progress lines; a hidden bar costs nothing.
+use std::io::IsTerminal;
+use std::time::Duration;
+
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+
+/// A progress bar, or nothing when hidden.
+pub struct Bar {
+    bar: Option<ProgressBar>,
+    /// Units of the bar per unit of progress (run: steps per second of simulated time).
+    scale: f64,
+}
+
+/// Whether progress is shown: stderr is a terminal and not `--quiet`.
+pub fn visible(quiet: bool) -> bool {
+    !quiet && std::io::stderr().is_terminal()
+}
+
+/// Resolution of the run bar: its length in steps.
+const RUN_STEPS: u64 = 1000;
+
+impl Bar {
+    fn new(show: bool, length: u64, template: &str) -> Option<ProgressBar> {
+        if !show {
+            return None;
+        }
+        let bar = ProgressBar::with_draw_target(Some(length), ProgressDrawTarget::stderr());
+        let style = ProgressStyle::with_template(template)
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("#>.");
+        bar.set_style(style);
+        bar.enable_steady_tick(Duration::from_millis(250));
+        Some(bar)
+    }
+
+    /// A bar over `span` seconds of simulated time.
+    pub fn for_run(quiet: bool, span: f64) -> Bar {
+        Bar {
+            bar: Self::new(
+                visible(quiet) && span > 0.0,
+                RUN_STEPS,
+                "{bar:30} {percent:>3}%  t = {msg}  {elapsed} elapsed, ETA {eta}",
+            ),
+            scale: RUN_STEPS as f64 / span,
+        }
+    }
+
+    /// A bar over `total` sweep points.
+    pub fn for_points(show: bool, total: usize) -> Bar {
+        Bar {
+            bar: Self::new(
+                show,
+                total as u64,
+                "{bar:30} {pos}/{len} points{msg}  {elapsed} elapsed, ETA {eta}",
+            ),
+            scale: 1.0,
+        }
+    }
+
+    /// Run bar: `elapsed` seconds of simulated time done, now at absolute time `t`.
+    pub fn set_time(&self, elapsed: f64, t: f64) {
+        if let Some(b) = &self.bar {
+            b.set_position(((elapsed * self.scale).max(0.0) as u64).min(RUN_STEPS));
+            b.set_message(format!("{t:.4e} s"));
+        }
+    }
+
+    /// Points bar: one more point done; `failed` points so far.
+    pub fn point_done(&self, failed: usize) {
+        if let Some(b) = &self.bar {
+            if failed > 0 {
+                b.set_message(format!(", {failed} failed"));
+            }
+            b.inc(1);
+        }
+    }
+
+    /// Removes the bar (before the results are printed).
+    pub fn finish(&self) {
+        if let Some(b) = &self.bar {
+            b.finish_and_clear();
+        }
+    }
+}
+
+impl Drop for Bar {
+    fn drop(&mut self) {
+        self.finish();
+    }
+}
