@@ -141,10 +141,11 @@ pub fn check(
     value: impl std::fmt::Display,
     what: &str,
     bytes: f64,
-) -> Result<(), LimitError> {
+) -> Result<(), Box<LimitError>> {
     let (limit, limit_source) = memory_limit();
     match limit {
-        Some(limit) if !(bytes <= limit) => Err(LimitError {
+        // NaN counts as too large.
+        Some(limit) if bytes > limit || bytes.is_nan() => Err(Box::new(LimitError {
             origin: origin.into(),
             key: key.into(),
             value: value.to_string(),
@@ -152,7 +153,7 @@ pub fn check(
             bytes,
             limit,
             limit_source,
-        }),
+        })),
         _ => Ok(()),
     }
 }
@@ -163,7 +164,7 @@ const UNKNOWNS_PER_NODE: f64 = 7.0;
 
 /// The dominant allocations of running `scene` (dynamics, and statics when `angles` frames),
 /// each checked against the limit (module doc for the formulas).
-pub fn check_scene(scene: &Scene) -> Result<(), LimitError> {
+pub fn check_scene(scene: &Scene) -> Result<(), Box<LimitError>> {
     let origin = scene.origin.as_str();
     let elements = scene.solver.elements;
     let nodes = elements as f64 + 1.0;

@@ -252,7 +252,7 @@ impl RestartSource {
 }
 
 /// A frame of an inextensible centreline: finite positions, segments of one positive length
-/// (within [`SEGMENT_LENGTH_TOL`] of their mean). A torn frame (zeros, NaN) fails.
+/// (within `SEGMENT_LENGTH_TOL`, 1 %, of their mean). A torn frame (zeros, NaN) fails.
 pub fn is_whole_frame(x: &[f64], z: &[f64]) -> bool {
     if x.len() < 2 || x.len() != z.len() {
         return false;

@@ -22,7 +22,7 @@ pub fn visible(quiet: bool) -> bool {
 const RUN_STEPS: u64 = 1000;
 
 impl Bar {
-    fn new(show: bool, length: u64, template: &str) -> Option<ProgressBar> {
+    fn build(show: bool, length: u64, template: &str) -> Option<ProgressBar> {
         if !show {
             return None;
         }
@@ -38,7 +38,7 @@ impl Bar {
     /// A bar over `span` seconds of simulated time.
     pub fn for_run(quiet: bool, span: f64) -> Bar {
         Bar {
-            bar: Self::new(
+            bar: Self::build(
                 visible(quiet) && span > 0.0,
                 RUN_STEPS,
                 "{bar:30} {percent:>3}%  t = {msg}  {elapsed} elapsed, ETA {eta}",
@@ -50,7 +50,7 @@ impl Bar {
     /// A bar over `total` sweep points.
     pub fn for_points(show: bool, total: usize) -> Bar {
         Bar {
-            bar: Self::new(
+            bar: Self::build(
                 show,
                 total as u64,
                 "{bar:30} {pos}/{len} points{msg}  {elapsed} elapsed, ETA {eta}",

@@ -16,7 +16,7 @@ mod writer;
 use std::path::{Path, PathBuf};
 
 pub use reader::{read_last_frame, DatasetSummary, FrameData, ResultFile};
-pub use writer::{Frame, Provenance, ResultWriter};
+pub use writer::{Frame, Provenance, ResultWriter, FLUSH_INTERVAL};
 
 /// Name of the file format, stored in the root attribute `format`.
 pub const FORMAT_NAME: &str = "magsheet-result";
