@@ -2,7 +2,7 @@
 //! only dispatches and reports errors (the error's chain of causes, no backtrace).
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 
 mod cli;
 
@@ -16,6 +16,11 @@ mod cli;
                   wave. Without a subcommand, runs the built-in default scene."
 )]
 struct Cli {
+    /// Largest memory a command may plan to allocate (e.g. 4GB, 512MiB; `none`: no check).
+    /// Default: 80 % of the machine's memory. Scenes and options above it are refused before
+    /// anything is built, naming the key and the estimate.
+    #[arg(long, global = true, value_name = "SIZE")]
+    max_memory: Option<String>,
     #[command(subcommand)]
     command: Option<Command>,
 }
@@ -56,9 +61,12 @@ enum Command {
     Merge(cli::merge::Args),
 }
 
-/// `magsheet ... | head` closes stdout early: Rust's print macros then panic with EPIPE. Exit
-/// quietly with the shell's SIGPIPE status instead of printing a panic message.
-fn quiet_broken_pipe() {
+/// Printing results to stdout panics in Rust's print macros when the write fails. Turn that into
+/// an ordinary exit: `magsheet ... | head` (EPIPE) exits quietly with the shell's SIGPIPE status
+/// 141; any other failure (`> /dev/full`: ENOSPC, a closed descriptor) prints one line naming the
+/// cause on stderr and exits 1. Results are printed after every result file is finished, so
+/// nothing written is affected.
+fn stdout_errors_exit_cleanly() {
     let default = std::panic::take_hook();
     std::panic::set_hook(Box::new(move |info| {
         let msg = info
@@ -67,16 +75,44 @@ fn quiet_broken_pipe() {
             .map(String::as_str)
             .or_else(|| info.payload().downcast_ref::<&str>().copied())
             .unwrap_or("");
-        if msg.contains("failed printing to stdout") && msg.contains("Broken pipe") {
-            std::process::exit(141);
+        if let Some(cause) = msg.strip_prefix("failed printing to stdout: ") {
+            if cause.contains("Broken pipe") {
+                std::process::exit(141);
+            }
+            eprintln!("error: cannot write the results to standard output: {cause}");
+            std::process::exit(1);
         }
         default(info);
     }));
 }
 
+/// Flushes stdout at the end, so a failure of the last (unterminated) line is reported too.
+fn flush_stdout() -> Result<(), std::io::Error> {
+    use std::io::Write;
+    std::io::stdout().flush()
+}
+
 fn main() -> ExitCode {
-    quiet_broken_pipe();
-    let cli = Cli::parse();
+    stdout_errors_exit_cleanly();
+    magsheet::io::interrupt::install_immediate();
+    // Negative numbers are values, not unknown flags: `--points -1` then gets the option's own
+    // message ("invalid value '-1' for '--points'") instead of "unexpected argument '-1'".
+    let matches = Cli::command()
+        .mut_subcommands(|c| c.allow_negative_numbers(true))
+        .get_matches();
+    let cli = match Cli::from_arg_matches(&matches) {
+        Ok(cli) => cli,
+        Err(e) => e.exit(),
+    };
+    if let Some(text) = &cli.max_memory {
+        match magsheet::limits::parse_size(text) {
+            Ok(limit) => magsheet::limits::set_memory_limit(limit),
+            Err(e) => {
+                eprintln!("error: --max-memory: {e}");
+                return ExitCode::from(2);
+            }
+        }
+    }
     let result = match cli.command {
         None => cli::run::run(cli::run::Args::default()),
         Some(Command::Run(a)) => cli::run::run(a),
@@ -95,11 +131,19 @@ fn main() -> ExitCode {
         Some(Command::Sweep(a)) => cli::sweep::run(a),
         Some(Command::Merge(a)) => cli::merge::run(a),
     };
+    let result = result.and_then(|()| {
+        flush_stdout()
+            .map_err(|e| format!("cannot write the results to standard output: {e}").into())
+    });
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             cli::report_error(e.as_ref());
-            ExitCode::FAILURE
+            // Stopped by a signal (the command ended early and said why): 128 + its number.
+            match magsheet::io::interrupt::exit_status() {
+                Some(status) => ExitCode::from(status as u8),
+                None => ExitCode::FAILURE,
+            }
         }
     }
 }

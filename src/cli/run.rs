@@ -34,6 +34,9 @@ pub struct Args {
     /// Overwrite an existing output file.
     #[arg(long)]
     pub force: bool,
+    /// No progress bar (it is shown only when stderr is a terminal).
+    #[arg(short, long)]
+    pub quiet: bool,
 }
 
 const RESTART_HELP: &str = "Restart (--restart FILE.h5 [SCENE]):
@@ -59,8 +62,18 @@ pub fn run(args: Args) -> CliResult {
         (None, Some(r)) => r.stored_scene()?,
         (None, None) => Scene::builtin_default(),
     };
+    magsheet::limits::check_scene(&scene)?;
     let mut prepared = PreparedRun::new(&scene, restart.as_ref())?;
-    prepared.setup.progress = true;
+    // IDA's progress line, on a terminal only (not into log files), unless --quiet.
+    prepared.setup.progress = !args.quiet && std::io::IsTerminal::is_terminal(&std::io::stderr());
+    if let Some(r) = restart.as_ref().filter(|r| r.skipped_frames > 0) {
+        eprintln!(
+            "warning: {}: skipped {} torn frame(s) at the end (a kill during a write); restarting \
+             from the last whole frame",
+            r.path.display(),
+            r.skipped_frames
+        );
+    }
     for w in &prepared.warnings {
         eprintln!("warning: {w}");
     }

@@ -33,6 +33,7 @@ pub struct Args {
 
 pub fn run(args: Args) -> CliResult {
     let scene = Scene::from_file(&args.scene)?;
+    magsheet::limits::check_scene(&scene)?;
     if args.verbose {
         for k in scene.ignored_by_statics() {
             eprintln!("note: key `{k}` is not used by a statics run");

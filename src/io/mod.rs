@@ -6,11 +6,18 @@
 //! - [`inspect`]: a summary of a result file (`magsheet inspect`).
 //! - [`plot`]: PNG plots (shapes, curves, TWC polar plot, maps).
 //! - [`figures`]: the standard figures of a result file (`magsheet plot`).
-//! - [`interrupt`]: SIGINT/SIGTERM set a flag that long loops poll.
+//! - [`interrupt`]: SIGINT/SIGTERM/SIGHUP set a flag that long loops poll.
+//! - [`output_lock`]: one writer per output name (an exclusive lock beside the result).
+//! - [`progress`]: progress bars with ETA on a terminal.
+//! - [`output_file`]: the `--force` rule for the other files a command writes.
+//! - [`axis`]: tick positions and labels shared by every plot.
 pub mod axis;
 pub mod figures;
 pub mod hdf5;
 pub mod inspect;
 pub mod interrupt;
+pub mod output_file;
+pub mod output_lock;
 pub mod plot;
+pub mod progress;
 pub mod xdmf;

@@ -16,7 +16,7 @@ mod writer;
 use std::path::{Path, PathBuf};
 
 pub use reader::{read_last_frame, DatasetSummary, FrameData, ResultFile};
-pub use writer::{Frame, Provenance, ResultWriter};
+pub use writer::{Frame, Provenance, ResultWriter, FLUSH_INTERVAL};
 
 /// Name of the file format, stored in the root attribute `format`.
 pub const FORMAT_NAME: &str = "magsheet-result";
@@ -85,6 +85,11 @@ fn with_suffix(path: &Path, suffix: &str) -> PathBuf {
 pub enum OutputError {
     #[error("output file {path} already exists (use --force to overwrite it)")]
     Exists { path: PathBuf },
+    #[error(
+        "another process is writing {path} (it holds the lock {lock}); refused before touching \
+         anything: wait for it to end or choose another output name"
+    )]
+    Busy { path: PathBuf, lock: PathBuf },
     #[error("{path}: HDF5 error while {action}")]
     Hdf5 {
         path: PathBuf,

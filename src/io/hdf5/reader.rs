@@ -125,12 +125,35 @@ impl ResultFile {
         self.read_vec("mesh/s").map(Some)
     }
 
-    /// Number of frames written.
+    /// Number of whole frames: the root attribute `frame_count` (updated by the writer only
+    /// after the frames' data were flushed), capped by the extent of every frame dataset. A
+    /// frame torn by a kill during a write (extent grown, data not yet on disk) is not counted.
     pub fn frame_count(&self) -> usize {
-        self.file
+        let extent = ["time", "field_angle", "x", "z", "theta"]
+            .iter()
+            .map(|name| {
+                self.file
+                    .dataset(&format!("frames/{name}"))
+                    .map(|d| d.shape().first().copied().unwrap_or(0))
+                    .unwrap_or(0)
+            })
+            .min()
+            .unwrap_or(0);
+        match num_attr::<u64>(&self.file, "frame_count") {
+            Some(n) => extent.min(usize::try_from(n).unwrap_or(usize::MAX)),
+            None => extent,
+        }
+    }
+
+    /// Frames in the datasets beyond [`ResultFile::frame_count`] (a torn tail: extent grown by a
+    /// write that a kill interrupted before its data and the frame count reached the disk).
+    pub fn torn_frames(&self) -> usize {
+        let extent = self
+            .file
             .dataset("frames/time")
             .map(|d| d.shape().first().copied().unwrap_or(0))
-            .unwrap_or(0)
+            .unwrap_or(0);
+        extent.saturating_sub(self.frame_count())
     }
 
     /// Nodes per frame (0 when there are no frames).
@@ -224,6 +247,29 @@ impl ResultFile {
             what: format!("/{name}"),
             source,
         })
+    }
+
+    /// The JSON documents of a record dataset written by `ResultWriter::append_record`, in the
+    /// order written (empty when the dataset does not exist). Elements that do not parse (torn
+    /// by a kill) are left out; their count is the second value.
+    pub fn read_records(&self, name: &str) -> Result<(Vec<serde_json::Value>, usize), OutputError> {
+        if !self.file.link_exists(name) {
+            return Ok((Vec::new(), 0));
+        }
+        let texts: Vec<VarLenUnicode> = self
+            .dataset(name)?
+            .read_raw()
+            .ctx(&self.path, || format!("reading /{name}"))?;
+        let mut torn = 0;
+        let values = texts
+            .iter()
+            .filter_map(|t| {
+                let v = serde_json::from_str(t.as_str()).ok();
+                torn += usize::from(v.is_none());
+                v
+            })
+            .collect();
+        Ok((values, torn))
     }
 
     fn read_string(&self, name: &str) -> Result<String, OutputError> {

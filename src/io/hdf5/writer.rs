@@ -10,12 +10,17 @@ use super::{
     git_commit, partial_path, program_version, xdmf_path, Hdf5Context, OutputError, RunKind,
     FORMAT_NAME, FORMAT_VERSION,
 };
+use crate::io::interrupt;
+use crate::io::output_lock::OutputLock;
 use crate::io::xdmf;
 
 /// Groups every result file has (created empty at [`ResultWriter::create`]).
 pub const GROUPS: [&str; 5] = ["provenance", "mesh", "frames", "analysis", "solver"];
 /// Frames per chunk of the extendable frame datasets.
 const FRAME_CHUNK: usize = 16;
+/// Default of [`ResultWriter::set_flush_interval`]: a SIGKILL loses at most the frames computed
+/// in the last this-much wall time (the file keeps every frame flushed before).
+pub const FLUSH_INTERVAL: Duration = Duration::from_millis(500);
 
 /// What a run records about where it came from (written to `/provenance`).
 #[derive(Debug, Clone)]
@@ -73,6 +78,12 @@ pub struct ResultWriter {
     started: Instant,
     last_flush: Instant,
     flush_interval: Duration,
+    /// Held from before the `.partial` is created until the writer is finished or dropped.
+    _lock: OutputLock,
+    /// Registration with [`interrupt::register_open`] (flushed before a forced exit).
+    open_id: usize,
+    /// The value of the root attribute `frame_count` on disk: frames whose data were flushed.
+    frames_on_disk: usize,
 }
 
 impl ResultWriter {
@@ -80,30 +91,13 @@ impl ResultWriter {
     /// exists, and neither it nor its `.partial` exists unless `force`.
     pub fn check_target(final_path: &Path, force: bool) -> Result<(), OutputError> {
         let partial = partial_path(final_path);
-        if !force {
-            for existing in [final_path, partial.as_path()] {
-                if existing.exists() {
-                    return Err(OutputError::Exists {
-                        path: existing.to_path_buf(),
-                    });
-                }
-            }
-        }
-        if let Some(dir) = final_path.parent().filter(|d| !d.as_os_str().is_empty()) {
-            if !dir.is_dir() {
-                return Err(OutputError::Fs {
-                    path: final_path.to_path_buf(),
-                    action: format!("output directory {} does not exist", dir.display()),
-                    source: std::io::Error::from(std::io::ErrorKind::NotFound),
-                });
-            }
-        }
-        Ok(())
+        crate::io::output_file::check_new_files([final_path, partial.as_path()], force)
     }
 
     /// Starts a result file for `final_path`, writing to `"<final>.partial"` (root attribute
-    /// `complete = false`). Refuses, without touching anything, when the final file or a stale
-    /// partial file exists and `force` is false.
+    /// `complete = false`). Refuses, without touching anything, when another writer holds the
+    /// output's lock ([`OutputLock`], taken first, [`OutputError::Busy`]), or when the final file
+    /// or a stale partial file exists and `force` is false.
     pub fn create(
         final_path: &Path,
         kind: RunKind,
@@ -111,9 +105,14 @@ impl ResultWriter {
     ) -> Result<ResultWriter, OutputError> {
         let partial = partial_path(final_path);
         Self::check_target(final_path, force)?;
+        let lock = OutputLock::acquire(final_path)?;
+        // Checked again under the lock: the previous holder may have just finished.
+        Self::check_target(final_path, force)?;
+        let _writing = interrupt::critical_section();
         let file = File::create(&partial).ctx(&partial, || "creating the file".into())?;
+        let open_id = interrupt::register_open(&file);
         let now = Instant::now();
-        let writer = ResultWriter {
+        let mut writer = ResultWriter {
             final_path: final_path.to_path_buf(),
             partial,
             kind,
@@ -127,11 +126,123 @@ impl ResultWriter {
             ribbon_width: None,
             started: now,
             last_flush: now,
-            flush_interval: Duration::from_secs(1),
+            flush_interval: FLUSH_INTERVAL,
+            _lock: lock,
+            open_id,
+            frames_on_disk: 0,
         };
         writer.write_header()?;
         writer.flush()?;
         Ok(writer)
+    }
+
+    /// Opens the `"<final>.partial"` of an interrupted run of `kind` to continue it (a sweep's
+    /// `--resume`), under `lock` (taken with [`OutputLock::acquire`] before the caller read the
+    /// file). Only for files without frames (sweeps): frames are not reopened. Refuses when the
+    /// final name already exists, the partial file is missing or is not a `kind` result.
+    pub fn reopen(
+        final_path: &Path,
+        kind: RunKind,
+        lock: OutputLock,
+    ) -> Result<ResultWriter, OutputError> {
+        let partial = partial_path(final_path);
+        if final_path.exists() {
+            return Err(OutputError::Exists {
+                path: final_path.to_path_buf(),
+            });
+        }
+        let found = super::ResultFile::open(&partial)?;
+        if found.kind() != kind || found.frame_count() > 0 {
+            return Err(OutputError::NotAResult {
+                path: partial,
+                reason: format!(
+                    "a {} result{} cannot be continued as a {} result",
+                    found.kind().as_str(),
+                    if found.frame_count() > 0 {
+                        " with frames"
+                    } else {
+                        ""
+                    },
+                    kind.as_str()
+                ),
+            });
+        }
+        let mesh_written = found.hdf5().link_exists("mesh/s");
+        let provenance_written = found.hdf5().link_exists("provenance/scene_text");
+        drop(found);
+        let _writing = interrupt::critical_section();
+        let file = File::open_rw(&partial).ctx(&partial, || "reopening the file".into())?;
+        let open_id = interrupt::register_open(&file);
+        let now = Instant::now();
+        let mut writer = ResultWriter {
+            final_path: final_path.to_path_buf(),
+            partial,
+            kind,
+            force: false,
+            file: Some(file),
+            frames: None,
+            nodes: None,
+            axis_values: Vec::new(),
+            mesh_written,
+            provenance_written,
+            started: now,
+            last_flush: now,
+            flush_interval: FLUSH_INTERVAL,
+            _lock: lock,
+            open_id,
+            frames_on_disk: 0,
+            // A reopened result (a sweep's): no frames, so no ribbon in its sidecar.
+            ribbon_width: None,
+        };
+        let path = writer.partial.clone();
+        if writer.file().attr("incomplete_reason").is_ok() {
+            writer
+                .file()
+                .delete_attr("incomplete_reason")
+                .ctx(&path, || "clearing incomplete_reason".into())?;
+        }
+        writer.flush()?;
+        Ok(writer)
+    }
+
+    /// Appends one JSON document to the extendable string dataset `/<group>/<name>` (created on
+    /// first use, attribute `content_type = "application/x-ndjson"`: one JSON text per element)
+    /// and flushes: a record of things as they finish (a sweep's points), each on disk before the
+    /// next one starts. A kill during an append can tear only that element.
+    pub fn append_record(
+        &mut self,
+        group: &str,
+        name: &str,
+        value: &serde_json::Value,
+    ) -> Result<(), OutputError> {
+        let _writing = interrupt::critical_section();
+        check_name(name, "dataset", &self.partial)?;
+        let path = self.partial.clone();
+        let g = self.group(group)?;
+        let ds = if g.link_exists(name) {
+            g.dataset(name)
+                .ctx(&path, || format!("opening /{group}/{name}"))?
+        } else {
+            let ds = g
+                .new_dataset::<VarLenUnicode>()
+                .chunk(64)
+                .shape(0..)
+                .create(name)
+                .ctx(&path, || format!("creating /{group}/{name}"))?;
+            set_str_attr(&ds, "content_type", "application/x-ndjson", &path)?;
+            ds
+        };
+        let text = serde_json::to_string(value).map_err(|source| OutputError::Json {
+            path: path.clone(),
+            what: format!("/{group}/{name}"),
+            source,
+        })?;
+        let k = ds.shape().first().copied().unwrap_or(0);
+        let at = || format!("appending record {k} to /{group}/{name}");
+        ds.resize(k + 1).ctx(&path, at)?;
+        ds.write_slice(&[unicode(&text, &path)?], k..k + 1)
+            .ctx(&path, at)?;
+        self.flush()
     }
 
     /// The final path given to [`ResultWriter::create`].
@@ -168,7 +279,8 @@ impl ResultWriter {
         self.flush()
     }
 
-    /// How often frames are flushed to disk at most (default 1 s; zero flushes every frame).
+    /// How often frames are flushed to disk at most (default [`FLUSH_INTERVAL`]; zero flushes
+    /// every frame).
     pub fn set_flush_interval(&mut self, interval: Duration) {
         self.flush_interval = interval;
     }
@@ -187,6 +299,7 @@ impl ResultWriter {
         set_str_attr(file, "run_kind", self.kind.as_str(), path)?;
         set_str_attr(file, "frame_axis", self.kind.frame_axis(), path)?;
         set_attr(file, "complete", &false, path)?;
+        set_attr(file, "frame_count", &0u64, path)?;
         for name in GROUPS {
             file.create_group(name)
                 .ctx(path, || format!("creating group /{name}"))?;
@@ -220,6 +333,7 @@ impl ResultWriter {
     /// Writes `/provenance`: the scene text and origin, the resolved parameters (JSON) and the
     /// command line (program version, git commit and start time are written at creation).
     pub fn write_provenance(&mut self, provenance: &Provenance) -> Result<(), OutputError> {
+        let _writing = interrupt::critical_section();
         self.ribbon_width = provenance
             .resolved
             .pointer("/sheet/width_m")
@@ -254,6 +368,7 @@ impl ResultWriter {
     /// `/provenance@restart_from` (the source file's path as given) and
     /// `/provenance@restart_time` (s, the time of the source's last frame, where this run starts).
     pub fn write_restart_origin(&mut self, source: &Path, time: f64) -> Result<(), OutputError> {
+        let _writing = interrupt::critical_section();
         let path = self.partial.clone();
         let prov = self.group("provenance")?;
         if prov.attr("restart_from").is_ok() {
@@ -270,6 +385,7 @@ impl ResultWriter {
     /// Writes `/mesh/s` (arc-length of the nodes, m) and `/mesh/segments` (the polyline's node
     /// pairs, used by the XDMF sidecar).
     pub fn write_mesh(&mut self, s: &[f64]) -> Result<(), OutputError> {
+        let _writing = interrupt::critical_section();
         if self.mesh_written {
             return Err(OutputError::AlreadyWritten {
                 path: self.partial.clone(),
@@ -489,6 +605,7 @@ impl ResultWriter {
     /// Appends one frame to `/frames` (and its XDMF copy to `/xdmf`); flushed to disk at most
     /// [`ResultWriter::set_flush_interval`] after the previous flush.
     pub fn append_frame(&mut self, frame: &Frame) -> Result<(), OutputError> {
+        let _writing = interrupt::critical_section();
         let n = frame.x.len();
         self.check_nodes("frame x", n)?;
         for (what, len) in [
@@ -540,7 +657,6 @@ impl ResultWriter {
             RunKind::Sweep => k as f64,
         };
         self.axis_values.push(axis);
-        set_attr(self.file(), "frame_count", &(k as u64 + 1), &path)?;
         if k == 0 || self.last_flush.elapsed() >= self.flush_interval {
             self.flush()?;
         }
@@ -556,6 +672,7 @@ impl ResultWriter {
         values: &[f64],
         units: &str,
     ) -> Result<(), OutputError> {
+        let _writing = interrupt::critical_section();
         let g = self.new_entry(group, name)?;
         let path = self.partial.clone();
         let ds = g
@@ -575,6 +692,7 @@ impl ResultWriter {
         value: f64,
         units: &str,
     ) -> Result<(), OutputError> {
+        let _writing = interrupt::critical_section();
         let g = self.new_entry(group, name)?;
         let path = self.partial.clone();
         let ds = g
@@ -595,6 +713,7 @@ impl ResultWriter {
         name: &str,
         value: &serde_json::Value,
     ) -> Result<(), OutputError> {
+        let _writing = interrupt::critical_section();
         let g = self.new_entry(group, name)?;
         let path = self.partial.clone();
         let text = serde_json::to_string_pretty(value).map_err(|source| OutputError::Json {
@@ -626,23 +745,35 @@ impl ResultWriter {
         Ok(g)
     }
 
-    /// Flushes the file, then (re)writes the sidecar of the frames flushed so far beside the
-    /// temporary file, `"<final>.partial.xdmf"`, so that an unfinished run can be opened in
-    /// ParaView too.
-    fn flush(&self) -> Result<(), OutputError> {
+    /// Flushes in two steps so that a kill at any moment leaves `frame_count` no larger than the
+    /// frames whose data are on disk: first everything written so far (frame data included), then,
+    /// once that returned, the new `frame_count`. A reader trusts `frame_count` over the
+    /// datasets' extent (which HDF5 may write before the chunks it covers). Then (re)writes the
+    /// sidecar of the frames flushed so far beside the temporary file, `"<final>.partial.xdmf"`,
+    /// so that an unfinished run can be opened in ParaView too.
+    fn flush(&mut self) -> Result<(), OutputError> {
         let wall = self.started.elapsed().as_secs_f64();
         if let Ok(prov) = self.file().group("provenance") {
             set_attr(&prov, "wall_time", &wall, &self.partial)?;
         }
-        self.file()
-            .flush()
-            .ctx(&self.partial, || "flushing to disk".into())?;
-        if !self.axis_values.is_empty() {
+        let flush = |file: &File| {
+            file.flush()
+                .ctx(&self.partial, || "flushing to disk".into())
+        };
+        flush(self.file())?;
+        let frames = self.axis_values.len();
+        if frames != self.frames_on_disk {
+            set_attr(self.file(), "frame_count", &(frames as u64), &self.partial)?;
+            flush(self.file())?;
+            self.frames_on_disk = frames;
+        }
+        self.last_flush = Instant::now();
+        if frames > 0 {
             xdmf::write_sidecar(
                 &xdmf_path(&self.partial),
                 &file_name(&self.partial),
                 self.nodes.unwrap_or(0),
-                &self.axis_values,
+                &self.axis_values[..frames],
                 self.kind,
             )?;
         }
@@ -653,21 +784,18 @@ impl ResultWriter {
     /// to the final name and writes the XDMF sidecar `"<final>.xdmf"` (when there are frames).
     /// Returns the final path.
     pub fn finish(mut self) -> Result<PathBuf, OutputError> {
+        let _writing = interrupt::critical_section();
         if !self.force && self.final_path.exists() {
             return Err(OutputError::Exists {
                 path: self.final_path.clone(),
             });
         }
         let path = self.partial.clone();
+        self.flush()?;
         set_attr(self.file(), "complete", &true, &path)?;
-        set_attr(
-            self.file(),
-            "frame_count",
-            &(self.axis_values.len() as u64),
-            &path,
-        )?;
         self.flush()?;
         self.frames = None;
+        interrupt::unregister_open(self.open_id);
         let file = self.file.take().expect("open until finish");
         file.close().ctx(&path, || "closing the file".into())?;
 
@@ -721,10 +849,12 @@ impl ResultWriter {
     /// with `complete = false`; returns that path. (Dropping the writer does the same without a
     /// reason.)
     pub fn abandon(mut self, reason: &str) -> Result<PathBuf, OutputError> {
+        let _writing = interrupt::critical_section();
         let path = self.partial.clone();
         set_str_attr(self.file(), "incomplete_reason", reason, &path)?;
         self.flush()?;
         self.frames = None;
+        interrupt::unregister_open(self.open_id);
         let file = self.file.take().expect("open until finish or abandon");
         file.close().ctx(&path, || "closing the file".into())?;
         Ok(path)
@@ -736,8 +866,10 @@ impl Drop for ResultWriter {
     /// stays under its temporary name with `complete = false`.
     fn drop(&mut self) {
         if self.file.is_some() {
+            let _writing = interrupt::critical_section();
             let _ = self.flush();
             self.frames = None;
+            interrupt::unregister_open(self.open_id);
             if let Some(file) = self.file.take() {
                 let _ = file.close();
             }
