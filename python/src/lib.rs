@@ -341,7 +341,7 @@ fn sweep(
         .collect::<Result<Vec<_>, _>>()
         .map_err(|e| scene_error(py, &e))?;
     let outcome = detached(py, move |cancel| {
-        run_points(&runs, jobs, false, &|| cancel.load(Ordering::SeqCst))
+        run_points(&runs, jobs, false, &|| cancel.load(Ordering::SeqCst), &mut |_| Ok(()))
     })?;
     let points = outcome.map_err(|e| error(py, "RunError", error_chain(&e)))?;
     serde_json::to_string(&points).map_err(|e| error(py, "MagsheetError", e.to_string()))
