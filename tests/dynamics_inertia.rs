@@ -39,6 +39,7 @@ fn rotor(elements: usize, youngs_scale: f64) -> (DynamicsSetup, f64, f64, f64) {
         frames_per_period: 1,
         progress: false,
         mass_per_length: Some(rho_a),
+        max_order: None,
         sheet,
     };
     let n = elements;

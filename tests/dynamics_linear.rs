@@ -92,6 +92,7 @@ fn driven_filament_matches_linear_hyperdiffusion() {
         frames_per_period: 20,
         progress: false,
         mass_per_length: None,
+        max_order: None,
     };
     let w_lin = linear_filament(ei, drag.xi_n, omega, tau, l);
     let run = setup.run(&no_interrupt, &mut |_| Ok(())).unwrap();

@@ -65,6 +65,7 @@ fn uniformly_magnetized_free_rod_does_not_translate() {
         frames_per_period: 10,
         progress: false,
         mass_per_length: None,
+        max_order: None,
     };
     let run = setup.run(&no_interrupt, &mut |_| Ok(())).unwrap();
     let c0 = centroid(&run.frames[0].x, &run.frames[0].z);

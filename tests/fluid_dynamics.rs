@@ -215,6 +215,7 @@ fn fluid_failure_is_a_typed_error_naming_model_and_time() {
         frame_interval: 1e-3,
         time_scale: 0.025,
         max_steps: None,
+        max_order: 5,
         progress: false,
     };
     let err = magsheet::dynamics::integrate::integrate(
@@ -290,6 +291,7 @@ fn rigid_rod_turned_by_a_couple_rotates_at_couple_over_resistance() {
             frame_interval: t_end / 10.0,
             time_scale: t_end,
             max_steps: None,
+            max_order: 5,
             progress: false,
         };
         integrate(

@@ -50,6 +50,7 @@ fn run_capped(setup: &DynamicsSetup) -> Result<DynamicsRun, DynamicsError> {
         frame_interval: setup.period / setup.frames_per_period as f64,
         time_scale: setup.period,
         max_steps: Some(MAX_STEPS),
+        max_order: 5,
         progress: false,
     };
     let mut frames = Vec::new();

@@ -52,6 +52,8 @@ impl Vector {
         // SAFETY: the context is valid; N_VNew_Serial allocates `n` reals it owns.
         let raw = unsafe { sys::N_VNew_Serial(n, ctx.as_raw()) };
         let raw = NonNull::new(raw).ok_or(IdaError::Allocation("N_VNew_Serial"))?;
+        // SAFETY: a fresh serial vector with its own ops table.
+        unsafe { crate::vector_ops::install(raw.as_ptr()) };
         let mut v = Vector { raw, len };
         v.as_mut_slice().copy_from_slice(values);
         Ok(v)

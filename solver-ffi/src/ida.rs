@@ -8,7 +8,10 @@ use crate::callback::{
 use crate::error::{return_code_info, IdaError};
 use crate::handle::{Context, IdaMemory, LinearSolver, Matrix, MatrixLayout, Vector};
 use crate::jacobian::DiscardingJacobian;
-use crate::linear_solver::{custom_linear_solver, custom_matrix, CustomContent, RustLinearSolver};
+use crate::linear_solver::{
+    custom_linear_solver, custom_matrix, CustomContent, CustomSolver, RustBandLinearSolver,
+    RustLinearSolver,
+};
 use crate::problem::DaeProblem;
 use std::os::raw::{c_int, c_long, c_void};
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -30,6 +33,13 @@ pub enum LinearSolverKind {
     Band { upper: usize, lower: usize },
     /// A Rust solver on the dense iteration matrix (see [`crate::linear_solver`]).
     Custom(Box<dyn RustLinearSolver>),
+    /// A Rust solver on the band iteration matrix with `upper` and `lower` half-bandwidths
+    /// (the same band storage and Jacobian writes as [`LinearSolverKind::Band`]).
+    CustomBand {
+        upper: usize,
+        lower: usize,
+        solver: Box<dyn RustBandLinearSolver>,
+    },
 }
 
 impl std::fmt::Debug for LinearSolverKind {
@@ -40,6 +50,9 @@ impl std::fmt::Debug for LinearSolverKind {
                 write!(f, "Band {{ upper: {upper}, lower: {lower} }}")
             }
             LinearSolverKind::Custom(_) => write!(f, "Custom(..)"),
+            LinearSolverKind::CustomBand { upper, lower, .. } => {
+                write!(f, "CustomBand {{ upper: {upper}, lower: {lower}, .. }}")
+            }
         }
     }
 }
@@ -192,7 +205,10 @@ impl<P: DaeProblem> Ida<P> {
         let yp = Vector::from_slice(yp0, &ctx)?;
         let layout = match opts.linear_solver {
             LinearSolverKind::Dense | LinearSolverKind::Custom(_) => MatrixLayout::Dense,
-            LinearSolverKind::Band { upper, lower } => MatrixLayout::Band { upper, lower },
+            LinearSolverKind::Band { upper, lower }
+            | LinearSolverKind::CustomBand { upper, lower, .. } => {
+                MatrixLayout::Band { upper, lower }
+            }
         };
         let mut data = UserData::new(CallbackData::new(problem, n, nroots, layout));
         let (matrix, linear_solver, custom) = match opts.linear_solver {
@@ -207,7 +223,22 @@ impl<P: DaeProblem> Ida<P> {
                 (matrix, ls, None)
             }
             LinearSolverKind::Custom(solver) => {
-                let matrix = custom_matrix(n, &ctx)?;
+                let solver = CustomSolver::Dense(solver);
+                let matrix = custom_matrix(&solver, n, &ctx)?;
+                let (ls, content) = custom_linear_solver(solver, n, &ctx)?;
+                (matrix, ls, NonNull::new(content))
+            }
+            LinearSolverKind::CustomBand {
+                upper,
+                lower,
+                solver,
+            } => {
+                let solver = CustomSolver::Band {
+                    solver,
+                    upper,
+                    lower,
+                };
+                let matrix = custom_matrix(&solver, n, &ctx)?;
                 let (ls, content) = custom_linear_solver(solver, n, &ctx)?;
                 (matrix, ls, NonNull::new(content))
             }

@@ -75,13 +75,14 @@ mod jacobian;
 pub mod linear_solver;
 mod problem;
 pub mod test_models;
+mod vector_ops;
 
 pub use error::{return_code_info, CallbackError, IdaError};
 pub use ida::{
     IcMode, Ida, IdaOptions, IdaStats, LinearSolverKind, OutcomeKind, SolveOutcome, Tolerance,
 };
 pub use jacobian::{DenseJacobian, JacobianMut};
-pub use linear_solver::RustLinearSolver;
+pub use linear_solver::{BandMatrixRef, RustBandLinearSolver, RustLinearSolver};
 pub use problem::DaeProblem;
 
 /// Version of the SUNDIALS headers this crate was built against.

@@ -47,6 +47,72 @@ pub trait RustLinearSolver {
     fn solve(&mut self, x: &mut [f64]) -> Result<(), CallbackError>;
 }
 
+/// The band iteration matrix as IDA filled it: entry (i, j) for
+/// `j - upper <= i <= j + lower`, stored by columns (SUNDIALS' band layout, `column(j)[i - j +
+/// upper]` in the view below).
+#[derive(Debug, Clone, Copy)]
+pub struct BandMatrixRef<'a> {
+    pub n: usize,
+    pub upper: usize,
+    pub lower: usize,
+    cols: &'a [*mut f64],
+    /// Offset of the diagonal inside a column of SUNDIALS' storage (s_mu >= upper).
+    diagonal_offset: usize,
+}
+
+impl<'a> BandMatrixRef<'a> {
+    /// Column j's band, rows j - upper ..= j + lower (upper + lower + 1 entries; those outside
+    /// the matrix are zero).
+    pub fn column(&self, j: usize) -> &'a [f64] {
+        assert!(j < self.n, "column {j} of a matrix of size {}", self.n);
+        // SAFETY: `cols[j]` points at a column of s_mu + lower + 1 reals (SUNBandMatrix
+        // storage) and s_mu - upper + upper + lower + 1 <= s_mu + lower + 1 fit in it; the
+        // matrix is not written while the solver's setup reads it.
+        unsafe {
+            std::slice::from_raw_parts(
+                self.cols[j].add(self.diagonal_offset - self.upper),
+                self.upper + self.lower + 1,
+            )
+        }
+    }
+    /// Entry (i, j); zero outside the band.
+    pub fn get(&self, i: usize, j: usize) -> f64 {
+        if i + self.upper < j || i > j + self.lower || i >= self.n {
+            0.0
+        } else {
+            self.column(j)[i + self.upper - j]
+        }
+    }
+}
+
+/// A banded linear solver written in Rust, for IDA's band iteration matrix
+/// ([`crate::LinearSolverKind::CustomBand`]).
+pub trait RustBandLinearSolver {
+    /// Factorize the band iteration matrix.
+    fn setup(&mut self, a: BandMatrixRef<'_>) -> Result<(), CallbackError>;
+    /// Overwrite `x` (holding b on entry) with the solution of A x = b.
+    fn solve(&mut self, x: &mut [f64]) -> Result<(), CallbackError>;
+}
+
+/// The Rust solver a custom SUNLinearSolver drives.
+pub enum CustomSolver {
+    Dense(Box<dyn RustLinearSolver>),
+    Band {
+        solver: Box<dyn RustBandLinearSolver>,
+        upper: usize,
+        lower: usize,
+    },
+}
+
+impl CustomSolver {
+    fn solve(&mut self, x: &mut [f64]) -> Result<(), CallbackError> {
+        match self {
+            CustomSolver::Dense(s) => s.solve(x),
+            CustomSolver::Band { solver, .. } => solver.solve(x),
+        }
+    }
+}
+
 /// A failure inside the custom solver, kept until the IDA call that caused it returns.
 pub(crate) struct LinearSolverFailure {
     pub callback: &'static str,
@@ -74,7 +140,7 @@ impl LinearSolverFailure {
 
 /// What the custom SUNLinearSolver's `content` points at.
 pub(crate) struct CustomContent {
-    solver: Box<dyn RustLinearSolver>,
+    solver: CustomSolver,
     n: usize,
     last_flag: i64,
     /// First fatal failure or panic since the last [`CustomContent::take_failure`].
@@ -91,10 +157,10 @@ impl CustomContent {
     fn guarded(
         &mut self,
         callback: &'static str,
-        f: impl FnOnce(&mut dyn RustLinearSolver) -> Result<(), CallbackError>,
+        f: impl FnOnce(&mut CustomSolver) -> Result<(), CallbackError>,
         recoverable_code: u32,
     ) -> c_int {
-        let solver = &mut *self.solver;
+        let solver = &mut self.solver;
         let code = match catch_unwind(AssertUnwindSafe(|| f(solver))) {
             Ok(Ok(())) => 0,
             Ok(Err(CallbackError::Recoverable(message))) => {
@@ -125,10 +191,10 @@ impl CustomContent {
     }
 }
 
-/// Build the custom SUNLinearSolver around `solver` for an n x n dense matrix. Returns the
+/// Build the custom SUNLinearSolver around `solver` for an n x n dense or band matrix. Returns the
 /// owning handle and a pointer to its content, valid as long as the handle lives.
 pub(crate) fn custom_linear_solver(
-    solver: Box<dyn RustLinearSolver>,
+    solver: CustomSolver,
     n: usize,
     ctx: &Context,
 ) -> Result<(LinearSolver, *mut CustomContent), IdaError> {
@@ -175,23 +241,57 @@ unsafe extern "C" fn op_getid(_s: sys::SUNLinearSolver) -> sys::SUNLinearSolver_
 }
 
 unsafe extern "C" fn op_setup(s: sys::SUNLinearSolver, a: sys::SUNMatrix) -> c_int {
-    // SAFETY: IDALS passes our solver and the dense SUNMatrix we attached with it (n x n,
-    // column-major contiguous data of n*n reals), during an IDA call.
+    // SAFETY: IDALS passes our solver and the SUNMatrix we attached with it, during an IDA
+    // call: dense (n x n, column-major contiguous data of n*n reals) for a dense solver, band
+    // (n columns of s_mu + lower + 1 reals) for a band one.
     let c = unsafe { content(s) };
     let n = c.n;
-    let data = unsafe {
-        let dense = (*a).content as sys::SUNMatrixContent_Dense;
-        if n == 0 {
-            &[][..]
-        } else {
-            std::slice::from_raw_parts((*dense).data, n * n)
+    match &c.solver {
+        CustomSolver::Dense(_) => {
+            let data = unsafe {
+                let dense = (*a).content as sys::SUNMatrixContent_Dense;
+                if n == 0 {
+                    &[][..]
+                } else {
+                    std::slice::from_raw_parts((*dense).data, n * n)
+                }
+            };
+            c.guarded(
+                "linear solver setup",
+                |solver| match solver {
+                    CustomSolver::Dense(s) => s.setup(n, data),
+                    CustomSolver::Band { .. } => unreachable!("checked above"),
+                },
+                sys::SUNLS_LUFACT_FAIL,
+            )
         }
-    };
-    c.guarded(
-        "linear solver setup",
-        |solver| solver.setup(n, data),
-        sys::SUNLS_LUFACT_FAIL,
-    )
+        &CustomSolver::Band { upper, lower, .. } => {
+            let (cols, diagonal_offset) = unsafe {
+                let band = (*a).content as sys::SUNMatrixContent_Band;
+                let cols: &[*mut f64] = if n == 0 {
+                    &[]
+                } else {
+                    std::slice::from_raw_parts((*band).cols, n)
+                };
+                (cols, (*band).s_mu as usize)
+            };
+            let view = BandMatrixRef {
+                n,
+                upper,
+                lower,
+                cols,
+                diagonal_offset,
+            };
+            c.guarded(
+                "linear solver setup",
+                |solver| match solver {
+                    CustomSolver::Band { solver, .. } => solver.setup(view),
+                    CustomSolver::Dense(_) => unreachable!("checked above"),
+                },
+                sys::SUNLS_LUFACT_FAIL,
+            )
+        }
+    }
 }
 
 unsafe extern "C" fn op_solve(
@@ -237,7 +337,15 @@ unsafe extern "C" fn op_free(s: sys::SUNLinearSolver) -> c_int {
     0
 }
 
-/// The dense matrix the custom solver's setup receives (IDA fills it).
-pub(crate) fn custom_matrix(n: usize, ctx: &Context) -> Result<Matrix, IdaError> {
-    Matrix::dense(n, ctx)
+/// The matrix the custom solver's setup receives (IDA fills it): dense, or band for a band
+/// solver.
+pub(crate) fn custom_matrix(
+    solver: &CustomSolver,
+    n: usize,
+    ctx: &Context,
+) -> Result<Matrix, IdaError> {
+    match *solver {
+        CustomSolver::Dense(_) => Matrix::dense(n, ctx),
+        CustomSolver::Band { upper, lower, .. } => Matrix::band(n, upper, lower, ctx),
+    }
 }

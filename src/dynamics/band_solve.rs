@@ -1,49 +1,184 @@
-//! Gaussian elimination with partial pivoting restricted to a band (the structure of the rod
-//! Jacobian): O(n kl (ku + kl)) work instead of O(n^3), on dense row-major storage. Used for the
-//! consistent initial conditions; IDA's own band LU does the time stepping.
+//! LU factorization with partial pivoting of a band matrix in compact storage (LAPACK's
+//! `dgbtf2` / `dgbtrs` layout), the linear solver of the rod DAE: IDA's Newton iteration
+//! ([`BandLu`] as a [`solver_ffi::RustBandLinearSolver`]) and the consistent initial conditions
+//! ([`solve_banded`]).
+//!
+//! # Why not SUNDIALS' band LU
+//! The rod's iteration matrix has some 450 (massless) to 700 (inertial) unknowns at 64 elements
+//! and half-bandwidths <= 8. SUNDIALS' `SUNDlsMat_bandGBTRF/GBTRS` do the same arithmetic as
+//! here, but the Debian build of libsundials 6.4 is compiled without optimization (every loop
+//! variable lives on the stack: `perf annotate` shows a load and a store around each
+//! multiply-add), and the back-substitution alone took 42 to 56 % of a run's time. This is the
+//! same algorithm, compiled with the crate: the L and U columns are contiguous, the solve runs
+//! over them with multiply-adds and no divisions (the reciprocal pivots are kept).
+//!
+//! # Storage and algorithm
+//! A has lower bandwidth kl and upper bandwidth ku. Row interchanges of partial pivoting widen
+//! U's upper bandwidth to kv = kl + ku, so each column j stores rows j - kv ..= j + kl:
+//! `ab[j * ldab + kv + i - j]` holds A(i, j), ldab = 2 kl + ku + 1. Column j of the
+//! factorization: pick the largest |A(j + p, j)|, p <= kl, swap rows j and j + p over the
+//! columns the band reaches, scale the multipliers, rank-1 update of the trailing band. The
+//! solve applies the interchanges and L column by column (forward), then U (backward), as
+//! `dgbtrs` does. Work O(n kl (kl + ku)) to factor, O(n (2 kl + ku)) per solve.
+use solver_ffi::{BandMatrixRef, CallbackError, RustBandLinearSolver};
 
-/// Solves A x = b in place (`a` row-major n x n, overwritten; `b` becomes x) for a matrix with
-/// lower bandwidth `kl` and upper bandwidth `ku`. Returns false when a pivot is zero.
-pub fn solve_banded(a: &mut [f64], b: &mut [f64], n: usize, kl: usize, ku: usize) -> bool {
-    for k in 0..n {
-        let last_row = (k + kl).min(n - 1);
-        // Row swaps may widen the upper band to ku + kl.
-        let last_col = (k + ku + kl).min(n - 1);
-        let mut p = k;
-        for r in k + 1..=last_row {
-            if a[r * n + k].abs() > a[p * n + k].abs() {
-                p = r;
+/// A band LU factorization with partial pivoting, its buffers kept between factorizations.
+#[derive(Debug, Clone, Default)]
+pub struct BandLu {
+    n: usize,
+    kl: usize,
+    ku: usize,
+    /// Compact column storage, `ldab` reals per column.
+    ab: Vec<f64>,
+    /// Row interchanged with row j at step j.
+    pivots: Vec<usize>,
+    /// 1 / U(j, j).
+    inv_diag: Vec<f64>,
+    ready: bool,
+}
+
+/// A zero pivot: the matrix is singular (to working precision) at this column.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[error("zero pivot in column {column}: the band matrix is singular")]
+pub struct SingularBand {
+    pub column: usize,
+}
+
+impl BandLu {
+    fn ldab(&self) -> usize {
+        2 * self.kl + self.ku + 1
+    }
+    fn kv(&self) -> usize {
+        self.kl + self.ku
+    }
+
+    /// Factorizes the n x n matrix with lower bandwidth `kl` and upper bandwidth `ku` whose
+    /// entry (i, j) inside the band is `entry(i, j)` (entries outside it are zero).
+    pub fn factor(
+        &mut self,
+        n: usize,
+        kl: usize,
+        ku: usize,
+        entry: impl Fn(usize, usize) -> f64,
+    ) -> Result<(), SingularBand> {
+        self.n = n;
+        self.kl = kl;
+        self.ku = ku;
+        self.ready = false;
+        let (ldab, kv) = (self.ldab(), self.kv());
+        self.ab.clear();
+        self.ab.resize(n * ldab, 0.0);
+        self.pivots.resize(n, 0);
+        self.inv_diag.resize(n, 0.0);
+        for j in 0..n {
+            let col = &mut self.ab[j * ldab..(j + 1) * ldab];
+            for i in j.saturating_sub(ku)..=(j + kl).min(n.saturating_sub(1)) {
+                col[kv + i - j] = entry(i, j);
             }
         }
-        if a[p * n + k] == 0.0 {
-            return false;
-        }
-        if p != k {
-            for c in k..=last_col {
-                a.swap(k * n + c, p * n + c);
-            }
-            b.swap(k, p);
-        }
-        let piv = a[k * n + k];
-        for r in k + 1..=last_row {
-            let f = a[r * n + k] / piv;
-            if f != 0.0 {
-                a[r * n + k] = 0.0;
-                for c in k + 1..=last_col {
-                    a[r * n + c] -= f * a[k * n + c];
+        let ab = &mut self.ab;
+        // Last column the rows touched so far reach (grows with the interchanges).
+        let mut ju = 0usize;
+        for j in 0..n {
+            let km = kl.min(n - 1 - j);
+            let dj = j * ldab + kv;
+            let mut p = 0;
+            let mut best = ab[dj].abs();
+            for i in 1..=km {
+                let v = ab[dj + i].abs();
+                if v > best {
+                    best = v;
+                    p = i;
                 }
-                b[r] -= f * b[k];
+            }
+            self.pivots[j] = j + p;
+            if best == 0.0 || !best.is_finite() {
+                return Err(SingularBand { column: j });
+            }
+            ju = ju.max((j + ku + p).min(n - 1));
+            if p != 0 {
+                // Swap rows j and j + p over columns j..=ju; A(r, c) sits at c ldab + kv + r - c.
+                for c in j..=ju {
+                    let base = c * ldab + kv - c;
+                    ab.swap(base + j, base + j + p);
+                }
+            }
+            let inv = 1.0 / ab[dj];
+            self.inv_diag[j] = inv;
+            for i in 1..=km {
+                ab[dj + i] *= inv;
+            }
+            if km > 0 {
+                for c in j + 1..=ju {
+                    let base = c * ldab + kv - c;
+                    let u = ab[base + j];
+                    if u != 0.0 {
+                        for i in 1..=km {
+                            ab[base + j + i] -= ab[dj + i] * u;
+                        }
+                    }
+                }
+            }
+        }
+        self.ready = true;
+        Ok(())
+    }
+
+    /// Overwrites `b` with the solution of A x = b for the last factorization.
+    pub fn solve(&self, b: &mut [f64]) {
+        assert!(self.ready, "BandLu::solve before a successful factor");
+        assert_eq!(b.len(), self.n, "right-hand side length");
+        let (n, kl, ldab, kv) = (self.n, self.kl, self.ldab(), self.kv());
+        let ab = &self.ab;
+        for j in 0..n {
+            let p = self.pivots[j];
+            if p != j {
+                b.swap(j, p);
+            }
+            let km = kl.min(n - 1 - j);
+            let bj = b[j];
+            if bj != 0.0 {
+                let l = &ab[j * ldab + kv + 1..j * ldab + kv + 1 + km];
+                for (bi, li) in b[j + 1..j + 1 + km].iter_mut().zip(l) {
+                    *bi -= li * bj;
+                }
+            }
+        }
+        for j in (0..n).rev() {
+            let bj = b[j] * self.inv_diag[j];
+            b[j] = bj;
+            let first = j.saturating_sub(kv);
+            if bj != 0.0 {
+                let u = &ab[j * ldab + kv - (j - first)..j * ldab + kv];
+                for (bi, ui) in b[first..j].iter_mut().zip(u) {
+                    *bi -= ui * bj;
+                }
             }
         }
     }
-    for k in (0..n).rev() {
-        let last_col = (k + ku + kl).min(n - 1);
-        let mut s = b[k];
-        for c in k + 1..=last_col {
-            s -= a[k * n + c] * b[c];
-        }
-        b[k] = s / a[k * n + k];
+}
+
+impl RustBandLinearSolver for BandLu {
+    fn setup(&mut self, a: BandMatrixRef<'_>) -> Result<(), CallbackError> {
+        let up = a.upper;
+        self.factor(a.n, a.lower, a.upper, |i, j| a.column(j)[i + up - j])
+            .map_err(|e| CallbackError::Recoverable(e.to_string()))
     }
+    fn solve(&mut self, x: &mut [f64]) -> Result<(), CallbackError> {
+        BandLu::solve(self, x);
+        Ok(())
+    }
+}
+
+/// Solves A x = b in place (`a` row-major n x n, read only inside the band; `b` becomes x) for
+/// a matrix with lower bandwidth `kl` and upper bandwidth `ku`. Returns false when a pivot is
+/// zero.
+pub fn solve_banded(a: &[f64], b: &mut [f64], n: usize, kl: usize, ku: usize) -> bool {
+    let mut lu = BandLu::default();
+    if lu.factor(n, kl, ku, |i, j| a[i * n + j]).is_err() {
+        return false;
+    }
+    lu.solve(b);
     true
 }
 
@@ -51,10 +186,7 @@ pub fn solve_banded(a: &mut [f64], b: &mut [f64], n: usize, kl: usize, ku: usize
 mod tests {
     use super::*;
 
-    #[test]
-    fn matches_a_dense_solve_on_a_banded_matrix_needing_pivoting() {
-        let n = 12;
-        let (kl, ku) = (2, 3);
+    fn banded_matrix(n: usize, kl: usize, ku: usize) -> Vec<f64> {
         let mut a = vec![0.0; n * n];
         for r in 0..n {
             for c in r.saturating_sub(kl)..=(r + ku).min(n - 1) {
@@ -66,19 +198,41 @@ mod tests {
                 };
             }
         }
-        let x_true: Vec<f64> = (0..n).map(|i| (i as f64 * 0.7).sin()).collect();
-        let mut b: Vec<f64> = (0..n)
-            .map(|r| (0..n).map(|c| a[r * n + c] * x_true[c]).sum())
-            .collect();
-        let mut a2 = a.clone();
-        assert!(solve_banded(&mut a2, &mut b, n, kl, ku));
-        for i in 0..n {
-            assert!(
-                (b[i] - x_true[i]).abs() < 1e-10,
-                "{i}: {} vs {}",
-                b[i],
-                x_true[i]
-            );
+        a
+    }
+
+    #[test]
+    fn matches_the_exact_solution_on_a_banded_matrix_needing_pivoting() {
+        for (n, kl, ku) in [(12, 2, 3), (40, 8, 8), (30, 5, 1), (9, 0, 2), (5, 4, 4)] {
+            let a = banded_matrix(n, kl, ku);
+            let x_true: Vec<f64> = (0..n).map(|i| (i as f64 * 0.7).sin()).collect();
+            let mut b: Vec<f64> = (0..n)
+                .map(|r| (0..n).map(|c| a[r * n + c] * x_true[c]).sum())
+                .collect();
+            assert!(solve_banded(&a, &mut b, n, kl, ku));
+            for i in 0..n {
+                // Condition numbers of these matrices are below 1e5: 1e-9 is ample.
+                assert!(
+                    (b[i] - x_true[i]).abs() < 1e-9,
+                    "n {n} kl {kl} ku {ku} entry {i}: {} vs {}",
+                    b[i],
+                    x_true[i]
+                );
+            }
         }
+    }
+
+    #[test]
+    fn reports_a_singular_band() {
+        let n = 6;
+        let mut a = banded_matrix(n, 1, 1);
+        for c in 0..n {
+            a[3 * n + c] = 0.0;
+        }
+        for r in 0..n {
+            a[r * n + 3] = 0.0;
+        }
+        let mut lu = BandLu::default();
+        assert!(lu.factor(n, 1, 1, |i, j| a[i * n + j]).is_err());
     }
 }

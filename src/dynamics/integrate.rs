@@ -98,6 +98,8 @@ pub struct IntegrationSettings {
     /// Time scale used to scale velocity and force tolerances (the field period), s.
     pub time_scale: f64,
     pub max_steps: Option<i64>,
+    /// Highest BDF order IDA may use (1..=5), see [`default_max_order`].
+    pub max_order: usize,
     /// Show progress on stderr once the run has lasted a second.
     pub progress: bool,
 }
@@ -221,13 +223,20 @@ pub fn integrate(
     let linear_solver = if !model.is_banded() || upper + lower + 1 >= model.size() / 2 {
         LinearSolverKind::Custom(Box::new(crate::dynamics::dense_lu::FaerDenseLu::default()))
     } else {
-        LinearSolverKind::Band { upper, lower }
+        // SUNDIALS' band LU is correct but slow in the Debian build (crate::dynamics::band_solve):
+        // the same algorithm compiled here.
+        LinearSolverKind::CustomBand {
+            upper,
+            lower,
+            solver: Box::new(crate::dynamics::band_solve::BandLu::default()),
+        }
     };
     let opts = IdaOptions {
         rtol: settings.rtol,
         atol: Tolerance::Vector(atol_vector(&model, settings.atol, settings.time_scale)),
         linear_solver,
         max_steps: settings.max_steps.or(Some(100_000)),
+        max_order: Some(settings.max_order as i32),
         differential: Some(model.layout.differential()),
         // The algebraic unknowns (velocities, internal forces) are functions of the differential
         // state and of theta': leaving them out of the local error test keeps BDF from treating
@@ -318,4 +327,13 @@ pub fn integrate(
             .chain(ida.warnings().iter().cloned())
             .collect(),
     })
+}
+
+/// The default highest BDF order: 2 for a rod with inertia, 5 (IDA's own) without.
+pub fn default_max_order(inertia: bool) -> usize {
+    if inertia {
+        2
+    } else {
+        5
+    }
 }

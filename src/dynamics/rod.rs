@@ -663,7 +663,7 @@ impl RodModel {
                 a[i] += with_cj[i] - without_cj[i];
             }
             let mut du = r.clone();
-            if !crate::dynamics::band_solve::solve_banded(&mut a, &mut du, size, kl, ku) {
+            if !crate::dynamics::band_solve::solve_banded(&a, &mut du, size, kl, ku) {
                 return None;
             }
             for (c, &d) in diff.iter().enumerate() {

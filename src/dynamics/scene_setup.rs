@@ -336,6 +336,7 @@ pub fn setup_from_scene(scene: &Scene) -> Result<(DynamicsSetup, Vec<String>), S
         frames_per_period: scene.solver.frames_per_period,
         progress: true,
         mass_per_length,
+        max_order: scene.solver.max_order,
     };
     Ok((setup, warnings))
 }

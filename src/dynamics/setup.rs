@@ -12,7 +12,8 @@ use std::sync::Arc;
 
 use crate::dynamics::boundary::{Boundary, EndKind};
 use crate::dynamics::integrate::{
-    integrate, DynamicsError, FrameRecord, IntegrationReport, IntegrationSettings,
+    default_max_order, integrate, DynamicsError, FrameRecord, IntegrationReport,
+    IntegrationSettings,
 };
 use crate::dynamics::nonlocal_drag::NonlocalFluid;
 use crate::dynamics::rod::RodModel;
@@ -86,6 +87,8 @@ pub struct DynamicsSetup {
     /// Mass per length rho A of the sheet, kg/m, when rod inertia is on (None: Stokes flow
     /// without inertia, the default).
     pub mass_per_length: Option<f64>,
+    /// Highest BDF order (1..=5); None: [`default_max_order`] for the physics.
+    pub max_order: Option<usize>,
 }
 
 /// A given start of a run instead of [`DynamicsSetup::initial_shape`] at t = 0: the state a
@@ -253,6 +256,9 @@ impl DynamicsSetup {
             frame_interval: self.period / self.frames_per_period as f64,
             time_scale: self.period,
             max_steps: None,
+            max_order: self
+                .max_order
+                .unwrap_or_else(|| default_max_order(self.mass_per_length.is_some())),
             progress: self.progress,
         };
         let mut frames = Vec::new();

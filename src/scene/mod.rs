@@ -254,6 +254,9 @@ pub struct SolverSpec {
     /// Geometrically exact statics (theta(s) unknowns).
     pub large_deflection: bool,
     pub inertia: bool,
+    /// Highest BDF order IDA may use (`[solver] max_order`, 1..=5); None: the default of
+    /// [`crate::dynamics::integrate::default_max_order`] (2 with rod inertia, 5 without).
+    pub max_order: Option<usize>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -373,6 +376,7 @@ const KNOWN: &[(&str, &[&str])] = &[
             "tolerance",
             "large_deflection",
             "inertia",
+            "max_order",
         ],
     ),
     ("output", &["file"]),
@@ -796,6 +800,16 @@ impl Scene {
                 .unwrap_or(1e-10),
             large_deflection,
             inertia: r.boolean("solver.inertia")?.unwrap_or(false),
+            max_order: match r.count("solver.max_order", 1)? {
+                Some(q) if q > 5 => {
+                    return Err(r.bad(
+                        "solver.max_order",
+                        q,
+                        "IDA's BDF orders are 1 to 5 (2: A-stable, the default with inertia)",
+                    ))
+                }
+                q => q,
+            },
         };
         let output = OutputSpec {
             file: r.path("output.file")?,
@@ -917,6 +931,7 @@ impl Scene {
             "solver.periods",
             "solver.frames_per_period",
             "solver.inertia",
+            "solver.max_order",
         ] {
             if r.has(k) && !keys.iter().any(|x| x == k) {
                 keys.push(k.into());
@@ -969,7 +984,8 @@ impl Scene {
                        "frames_per_period": v.frames_per_period,
                        "statics_method": match v.statics_method { StaticsMethod::Newton => "newton", StaticsMethod::SeedRelaxation => "seed-relaxation" },
                        "step_size": v.step_size, "tolerance": v.tolerance,
-                       "large_deflection": v.large_deflection, "inertia": v.inertia},
+                       "large_deflection": v.large_deflection, "inertia": v.inertia,
+                       "max_order": v.max_order},
             "output": {"file": self.output.file.as_ref().map(|p| p.display().to_string())},
             "ignored_keys": self.ignored_keys,
         })

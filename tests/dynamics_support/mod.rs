@@ -53,6 +53,7 @@ pub fn floating(b: f64, f: f64, sense: f64, elements: usize) -> DynamicsSetup {
         frames_per_period: 20,
         progress: false,
         mass_per_length: None,
+        max_order: None,
     }
 }
 
