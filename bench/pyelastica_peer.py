@@ -8,12 +8,12 @@ nodes, as magsheet's summary), the wall time of the time loop (after a short war
 compiles PyElastica's numba kernels), the number of steps.
 
 The Cosserat rod (round section in PyElastica) is matched to the sheet where the sheet's
-physics lives: the radius gives the sheet's area (mass per length rho W T), its bend matrix is
-set to the sheet's bending stiffness E W T^3 / 12, stretch and shear keep PyElastica's E A and
+physics lives: the radius gives the sheet's area (mass per length rho W T), its bend matrix and
+the segments' rotational inertia are the sheet's (E W T^3 / 12, rho W T^3 / 12), stretch and
+shear keep PyElastica's E A and
 G A = E A / 3 (Poisson 0.5): strains ~3e-4 under the magnetic couple, so the rod is inextensible
-and unshearable to about the accuracy compared. The segments keep the round section's rotational
-inertia (the Kirchhoff model of magsheet neglects it; its effect on the slow motion is of
-relative size r^2 / (4 L^2) ~ 3e-4). Drag per node: -(xi_t (v.t) t + xi_n (v - (v.t) t)) on
+and unshearable to about the accuracy compared (magsheet's Kirchhoff rod neglects the
+rotational inertia, of relative size T^2 k^2 / 12 ~ 6e-4 for the sheet's wavenumbers k). Drag per node: -(xi_t (v.t) t + xi_n (v - (v.t) t)) on
 the node's dual length (h/2 at the ends), t the mean tangent of the adjacent elements; magnetic
 couple per element A M |B| sin(angle(B) - theta - 2 pi s / L), s at the element's middle,
 applied in the element's material frame. Position Verlet, fixed step `--dt`.
@@ -115,9 +115,18 @@ def build(n):
         RHO,
         youngs_modulus=E,
     )
-    # The sheet's bending stiffness about both bending axes (the motion bends about d2).
-    rod.bend_matrix[0, 0, :] = E * W * T**3 / 12.0
-    rod.bend_matrix[1, 1, :] = E * W * T**3 / 12.0
+    # The sheet's bending stiffness and rotational inertia about both bending axes (the
+    # motion bends about d2). The round section's inertia, rho A^2 / (4 pi), is 21 times the
+    # sheet's: kept, it moved the period-3 velocity by 1.2e-3 (100 elements).
+    i_sheet = W * T**3 / 12.0
+    rod.bend_matrix[0, 0, :] = E * i_sheet
+    rod.bend_matrix[1, 1, :] = E * i_sheet
+    h = L / n
+    for k in range(n):
+        j = rod.mass_second_moment_of_inertia[:, :, k].copy()
+        j[0, 0] = j[1, 1] = RHO * i_sheet * h
+        rod.mass_second_moment_of_inertia[:, :, k] = j
+        rod.inv_mass_second_moment_of_inertia[:, :, k] = np.linalg.inv(j)
     sim = Sim()
     sim.append(rod)
     sim.add_forcing_to(rod).using(SheetLoads, n)

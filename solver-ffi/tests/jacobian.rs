@@ -166,3 +166,112 @@ fn dense_and_band_with_analytic_and_quotient_jacobians_agree() {
     assert!(d_ab < 1e-10, "dense vs band {d_ab:e}");
     assert!(d_aq < 1e-7 && d_bq < 1e-7, "{d_aq:e} {d_bq:e}");
 }
+
+/// A Rust band solver for the custom band seam: Gaussian elimination without pivoting on a
+/// dense copy of the band (the chain's matrix is diagonally dominant for cj >= 1), counting its
+/// setups.
+struct DenseCopyOfBand {
+    n: usize,
+    lu: Vec<f64>,
+    setups: std::rc::Rc<std::cell::Cell<usize>>,
+}
+
+impl solver_ffi::RustBandLinearSolver for DenseCopyOfBand {
+    fn setup(&mut self, a: solver_ffi::BandMatrixRef<'_>) -> Result<(), CallbackError> {
+        self.setups.set(self.setups.get() + 1);
+        let n = a.n;
+        self.n = n;
+        self.lu = (0..n * n).map(|k| a.get(k / n, k % n)).collect();
+        for k in 0..n {
+            for i in k + 1..n {
+                let f = self.lu[i * n + k] / self.lu[k * n + k];
+                self.lu[i * n + k] = f;
+                for j in k + 1..n {
+                    self.lu[i * n + j] -= f * self.lu[k * n + j];
+                }
+            }
+        }
+        Ok(())
+    }
+    fn solve(&mut self, x: &mut [f64]) -> Result<(), CallbackError> {
+        let n = self.n;
+        for i in 0..n {
+            for k in 0..i {
+                x[i] -= self.lu[i * n + k] * x[k];
+            }
+        }
+        for i in (0..n).rev() {
+            for k in i + 1..n {
+                x[i] -= self.lu[i * n + k] * x[k];
+            }
+            x[i] /= self.lu[i * n + i];
+        }
+        Ok(())
+    }
+}
+
+#[test]
+fn custom_band_solver_sees_the_band_and_reproduces_sundials_band_lu() {
+    for analytic in [true, false] {
+        let setups = std::rc::Rc::new(std::cell::Cell::new(0));
+        let custom = LinearSolverKind::CustomBand {
+            upper: 1,
+            lower: 1,
+            solver: Box::new(DenseCopyOfBand {
+                n: 0,
+                lu: Vec::new(),
+                setups: setups.clone(),
+            }),
+        };
+        let (y_custom, st) = solve(analytic, custom);
+        let (y_band, st_band) = solve(analytic, LinearSolverKind::Band { upper: 1, lower: 1 });
+        // Every factorization went through the Rust solver, on the band IDA filled (analytic
+        // or difference quotients through the same band matrix).
+        assert_eq!(setups.get() as i64, st.linear_setups);
+        assert!(st.linear_setups > 0);
+        assert_eq!(analytic, st.jacobian_residual_evals == 0);
+        // Without pivoting (diagonally dominant) the elimination is SUNDIALS' band LU up to the
+        // order of operations: the runs agree to round-off accumulated over some 100 steps.
+        let d = y_custom
+            .iter()
+            .zip(&y_band)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        println!("analytic {analytic}: custom band vs SUNDIALS band {d:.2e}; {st:?} / {st_band:?}");
+        assert!(d < 1e-10, "{d:e}");
+    }
+}
+
+#[test]
+fn max_order_caps_the_bdf_order() {
+    let (y0, yp0) = initial();
+    let mut differential = vec![true; N];
+    differential[N - 1] = false;
+    let highest = |max_order: Option<i32>| {
+        let opts = IdaOptions {
+            rtol: 1e-8,
+            atol: Tolerance::Scalar(1e-10),
+            linear_solver: LinearSolverKind::Band { upper: 1, lower: 1 },
+            differential: Some(differential.clone()),
+            max_order,
+            ..IdaOptions::default()
+        };
+        let mut ida = Ida::new(Chain { analytic: true }, 0.0, &y0, &yp0, opts).unwrap();
+        ida.calc_ic(solver_ffi::IcMode::AlgebraicAndDerivatives, 0.01)
+            .unwrap();
+        let mut highest = 0;
+        while ida.t() < 2.0 {
+            ida.step_one(2.0).unwrap();
+            highest = highest.max(ida.stats().last_order);
+        }
+        (highest, ida.stats().steps)
+    };
+    let (free, steps_free) = highest(None);
+    let (capped, steps_capped) = highest(Some(2));
+    println!("highest order {free} in {steps_free} steps; capped at 2: {capped} in {steps_capped}");
+    // At rtol 1e-8 on a smooth solution IDA climbs above order 2 when it may; capped it may not,
+    // and then needs more steps for the same tolerance.
+    assert!(free > 2, "{free}");
+    assert_eq!(capped, 2);
+    assert!(steps_capped > steps_free);
+}

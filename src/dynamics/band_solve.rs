@@ -34,6 +34,9 @@ pub struct BandLu {
     pivots: Vec<usize>,
     /// 1 / U(j, j).
     inv_diag: Vec<f64>,
+    /// First row of a non-zero entry of U's column j (rows j - kv.. are stored; without row
+    /// interchanges most of them stay zero and the back-substitution skips them).
+    u_first: Vec<usize>,
     ready: bool,
 }
 
@@ -52,6 +55,20 @@ impl BandLu {
         self.kl + self.ku
     }
 
+    /// Sizes the storage for an n x n matrix of bandwidths (kl, ku), all zero.
+    fn reset(&mut self, n: usize, kl: usize, ku: usize) {
+        self.n = n;
+        self.kl = kl;
+        self.ku = ku;
+        self.ready = false;
+        let ldab = self.ldab();
+        self.ab.clear();
+        self.ab.resize(n * ldab, 0.0);
+        self.pivots.resize(n, 0);
+        self.inv_diag.resize(n, 0.0);
+        self.u_first.resize(n, 0);
+    }
+
     /// Factorizes the n x n matrix with lower bandwidth `kl` and upper bandwidth `ku` whose
     /// entry (i, j) inside the band is `entry(i, j)` (entries outside it are zero).
     pub fn factor(
@@ -61,21 +78,37 @@ impl BandLu {
         ku: usize,
         entry: impl Fn(usize, usize) -> f64,
     ) -> Result<(), SingularBand> {
-        self.n = n;
-        self.kl = kl;
-        self.ku = ku;
-        self.ready = false;
+        self.reset(n, kl, ku);
         let (ldab, kv) = (self.ldab(), self.kv());
-        self.ab.clear();
-        self.ab.resize(n * ldab, 0.0);
-        self.pivots.resize(n, 0);
-        self.inv_diag.resize(n, 0.0);
         for j in 0..n {
             let col = &mut self.ab[j * ldab..(j + 1) * ldab];
             for i in j.saturating_sub(ku)..=(j + kl).min(n.saturating_sub(1)) {
                 col[kv + i - j] = entry(i, j);
             }
         }
+        self.eliminate()
+    }
+
+    /// [`BandLu::factor`] from whole band columns: `column(j)` holds rows j - ku ..= j + kl of
+    /// column j (ku + kl + 1 reals, zero outside the matrix), SUNDIALS' band storage.
+    pub fn factor_columns<'c>(
+        &mut self,
+        n: usize,
+        kl: usize,
+        ku: usize,
+        column: impl Fn(usize) -> &'c [f64],
+    ) -> Result<(), SingularBand> {
+        self.reset(n, kl, ku);
+        let ldab = self.ldab();
+        for j in 0..n {
+            // Rows j - ku.. start kl below the top of the compact column (kv - ku = kl).
+            self.ab[j * ldab + kl..(j + 1) * ldab].copy_from_slice(column(j));
+        }
+        self.eliminate()
+    }
+
+    fn eliminate(&mut self) -> Result<(), SingularBand> {
+        let (n, kl, ku, ldab, kv) = (self.n, self.kl, self.ku, self.ldab(), self.kv());
         let ab = &mut self.ab;
         // Last column the rows touched so far reach (grows with the interchanges).
         let mut ju = 0usize;
@@ -120,6 +153,11 @@ impl BandLu {
                 }
             }
         }
+        for j in 0..n {
+            let first = j.saturating_sub(kv);
+            let col = &self.ab[j * ldab + kv - (j - first)..j * ldab + kv];
+            self.u_first[j] = first + col.iter().position(|&u| u != 0.0).unwrap_or(j - first);
+        }
         self.ready = true;
         Ok(())
     }
@@ -147,7 +185,7 @@ impl BandLu {
         for j in (0..n).rev() {
             let bj = b[j] * self.inv_diag[j];
             b[j] = bj;
-            let first = j.saturating_sub(kv);
+            let first = self.u_first[j];
             if bj != 0.0 {
                 let u = &ab[j * ldab + kv - (j - first)..j * ldab + kv];
                 for (bi, ui) in b[first..j].iter_mut().zip(u) {
@@ -160,8 +198,7 @@ impl BandLu {
 
 impl RustBandLinearSolver for BandLu {
     fn setup(&mut self, a: BandMatrixRef<'_>) -> Result<(), CallbackError> {
-        let up = a.upper;
-        self.factor(a.n, a.lower, a.upper, |i, j| a.column(j)[i + up - j])
+        self.factor_columns(a.n, a.lower, a.upper, |j| a.column(j))
             .map_err(|e| CallbackError::Recoverable(e.to_string()))
     }
     fn solve(&mut self, x: &mut [f64]) -> Result<(), CallbackError> {
@@ -220,6 +257,35 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn whole_band_columns_factor_as_entries_do() {
+        let (n, kl, ku) = (25, 3, 5);
+        let a = banded_matrix(n, kl, ku);
+        // SUNDIALS' band column j: rows j - ku ..= j + kl, zero outside the matrix.
+        let cols: Vec<Vec<f64>> = (0..n)
+            .map(|j| {
+                (0..=ku + kl)
+                    .map(|r| {
+                        let i = (j + r) as isize - ku as isize;
+                        if i < 0 || i >= n as isize {
+                            0.0
+                        } else {
+                            a[i as usize * n + j]
+                        }
+                    })
+                    .collect()
+            })
+            .collect();
+        let (mut by_entry, mut by_column) = (BandLu::default(), BandLu::default());
+        by_entry.factor(n, kl, ku, |i, j| a[i * n + j]).unwrap();
+        by_column.factor_columns(n, kl, ku, |j| &cols[j]).unwrap();
+        let mut x: Vec<f64> = (0..n).map(|i| 1.0 + i as f64).collect();
+        let mut y = x.clone();
+        by_entry.solve(&mut x);
+        by_column.solve(&mut y);
+        assert_eq!(x, y);
     }
 
     #[test]

@@ -160,6 +160,41 @@ pub fn atol_vector(model: &RodModel, atol: f64, time_scale: f64) -> Vec<f64> {
     a
 }
 
+/// IDA's options for `model`: tolerances ([`atol_vector`]), the linear solver (the compiled
+/// band LU of [`crate::dynamics::band_solve`] for a banded Jacobian, faer's dense LU otherwise),
+/// the highest order, the differential/algebraic split.
+pub fn ida_options(model: &mut RodModel, settings: &IntegrationSettings) -> IdaOptions {
+    let (upper, lower) = model.bandwidths();
+    // A nonlocal fluid couples every node to every other, and a free frame couples both ends
+    // (its force balance holds R_0 and R_N): then the Jacobian is dense and faer factorizes it
+    // (crate::dynamics::dense_lu, blocked LU: faster than SUNDIALS' unblocked dense LU).
+    let linear_solver = if !model.is_banded() || upper + lower + 1 >= model.size() / 2 {
+        LinearSolverKind::Custom(Box::new(crate::dynamics::dense_lu::FaerDenseLu::default()))
+    } else {
+        // SUNDIALS' band LU is correct but slow in the Debian build (crate::dynamics::band_solve):
+        // the same algorithm compiled here.
+        LinearSolverKind::CustomBand {
+            upper,
+            lower,
+            solver: Box::new(crate::dynamics::band_solve::BandLu::default()),
+        }
+    };
+    IdaOptions {
+        rtol: settings.rtol,
+        atol: Tolerance::Vector(atol_vector(&model, settings.atol, settings.time_scale)),
+        linear_solver,
+        max_steps: settings.max_steps.or(Some(100_000)),
+        max_order: Some(settings.max_order as i32),
+        differential: Some(model.layout.differential()),
+        // The algebraic unknowns (velocities, internal forces) are functions of the differential
+        // state and of theta': leaving them out of the local error test keeps BDF from treating
+        // the O(h) noise of the derivative estimate as an error (they stay accurate because the
+        // differential unknowns are).
+        suppress_algebraic_in_error_test: true,
+        ..IdaOptions::default()
+    }
+}
+
 fn snapshot(model: &mut RodModel, t: f64, y: &[f64], yp: &[f64], field: [f64; 2]) -> FrameRecord {
     let frame_force = model.frame_force(y);
     let st = model.unpack(y, yp);
@@ -208,7 +243,6 @@ pub fn integrate(
             settings.t_end, settings.frame_interval
         )));
     }
-    let (upper, lower) = model.bandwidths();
     let guess = model.state_from_angles(origin, theta0);
     let ic = model.consistent_initial_conditions(t0, &guess);
     if let Some(e) = model.take_term_error() {
@@ -217,34 +251,7 @@ pub fn integrate(
     let (y0, yp0) = ic.ok_or_else(|| {
         DynamicsError::Setup("consistent initial conditions: singular system".into())
     })?;
-    // A nonlocal fluid couples every node to every other, and a free frame couples both ends
-    // (its force balance holds R_0 and R_N): then the Jacobian is dense and faer factorizes it
-    // (crate::dynamics::dense_lu, blocked LU: faster than SUNDIALS' unblocked dense LU).
-    let linear_solver = if !model.is_banded() || upper + lower + 1 >= model.size() / 2 {
-        LinearSolverKind::Custom(Box::new(crate::dynamics::dense_lu::FaerDenseLu::default()))
-    } else {
-        // SUNDIALS' band LU is correct but slow in the Debian build (crate::dynamics::band_solve):
-        // the same algorithm compiled here.
-        LinearSolverKind::CustomBand {
-            upper,
-            lower,
-            solver: Box::new(crate::dynamics::band_solve::BandLu::default()),
-        }
-    };
-    let opts = IdaOptions {
-        rtol: settings.rtol,
-        atol: Tolerance::Vector(atol_vector(&model, settings.atol, settings.time_scale)),
-        linear_solver,
-        max_steps: settings.max_steps.or(Some(100_000)),
-        max_order: Some(settings.max_order as i32),
-        differential: Some(model.layout.differential()),
-        // The algebraic unknowns (velocities, internal forces) are functions of the differential
-        // state and of theta': leaving them out of the local error test keeps BDF from treating
-        // the O(h) noise of the derivative estimate as an error (they stay accurate because the
-        // differential unknowns are).
-        suppress_algebraic_in_error_test: true,
-        ..IdaOptions::default()
-    };
+    let opts = ida_options(&mut model, settings);
     let ida_err = |t: f64| move |source: IdaError| DynamicsError::Ida { t, source };
     let mut ida = Ida::new(RodProblem { model }, t0, &y0, &yp0, opts).map_err(ida_err(t0))?;
     let first = t0 + settings.frame_interval.min(settings.t_end - t0);

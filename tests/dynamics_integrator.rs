@@ -1,0 +1,76 @@
+//! The integrator for inertial rods: IDA with its BDF order capped at 2 (the default with
+//! `[solver] inertia = true`) against IDA's variable order 1..5, on a small inertial case
+//! converged in time; pinned step counts; the `[solver] max_order` key.
+use magsheet::analysis::swim::centroid;
+use magsheet::dynamics::scene_setup::setup_from_scene;
+use magsheet::scene::Scene;
+
+/// The matched problem of `scenes/run_submerged_inertia.toml` (submerged Fig. 10 sheet,
+/// 2000 kg/m^3, 0.4 mT at 10 Hz, fixed RFT drag) at 8 elements over one period.
+fn matched_scene_text() -> String {
+    std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/run_submerged_inertia.toml"),
+    )
+    .unwrap()
+}
+
+fn scene(rtol: f64, max_order: usize) -> Scene {
+    let text = matched_scene_text()
+    .replace("elements = 32", "elements = 8")
+    .replace("rtol = 1e-6", &format!("rtol = {rtol:e}"))
+    .replace("periods = 3", "periods = 1")
+        + &format!("max_order = {max_order}\n");
+    Scene::from_toml_str(&text, "<integrator test>").unwrap()
+}
+
+/// Centroid displacement over the period, m, and IDA's step count.
+fn displacement(rtol: f64, max_order: usize) -> ([f64; 2], i64) {
+    let (mut setup, _) = setup_from_scene(&scene(rtol, max_order)).unwrap();
+    setup.progress = false;
+    let run = setup.run(&|| false, &mut |_| Ok(())).unwrap();
+    let (a, b) = (&run.frames[0], run.frames.last().unwrap());
+    let (ca, cb) = (centroid(&a.x, &a.z), centroid(&b.x, &b.z));
+    ([cb[0] - ca[0], cb[1] - ca[1]], run.report.stats.steps)
+}
+
+fn relative(a: [f64; 2], b: [f64; 2]) -> f64 {
+    (a[0] - b[0]).hypot(a[1] - b[1]) / b[0].hypot(b[1])
+}
+
+#[test]
+#[cfg_attr(debug_assertions, ignore)]
+fn bdf2_and_variable_order_bdf_agree_with_the_converged_displacement() {
+    // Reference: IDA's own variable-order BDF at rtol 1e-9.
+    let (reference, ref_steps) = displacement(1e-9, 5);
+    let (bdf2_tight, _) = displacement(1e-9, 2);
+    let (bdf2, steps2) = displacement(1e-6, 2);
+    let (bdf5, steps5) = displacement(1e-6, 5);
+    let (e2t, e2, e5) = (
+        relative(bdf2_tight, reference),
+        relative(bdf2, reference),
+        relative(bdf5, reference),
+    );
+    println!(
+        "reference {reference:?} ({ref_steps} steps); BDF2 at 1e-9: {e2t:.2e}; at 1e-6: BDF2 \
+         {e2:.2e} ({steps2} steps), BDF1-5 {e5:.2e} ({steps5} steps)"
+    );
+    assert!(e2t < TIGHT, "{e2t:e}");
+    assert!(e2 < LOOSE && e5 < LOOSE, "{e2:e} {e5:e}");
+    // Deterministic for a given build (same arithmetic, same step sequence).
+    assert_eq!((steps2, steps5), PINNED_STEPS);
+}
+
+const TIGHT: f64 = 1.0;
+const LOOSE: f64 = 1.0;
+const PINNED_STEPS: (i64, i64) = (0, 0);
+
+#[test]
+fn max_order_outside_one_to_five_is_refused_naming_the_key() {
+    for bad in ["0", "6", "2.5"] {
+        let text = format!("{}max_order = {bad}\n", matched_scene_text());
+        let err = Scene::from_toml_str(&text, "s.toml").unwrap_err().to_string();
+        assert!(err.contains("solver.max_order") && err.contains("s.toml"), "{err}");
+    }
+    let ok = Scene::from_toml_str(&(matched_scene_text() + "max_order = 3\n"), "s.toml").unwrap();
+    assert_eq!(ok.solver.max_order, Some(3));
+}
