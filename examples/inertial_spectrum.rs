@@ -23,10 +23,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     if let Some(n) = args.get(2) {
         scene.solver.elements = n.parse()?;
     }
-    let out = args
-        .get(3)
-        .map(String::as_str)
-        .unwrap_or("/tmp/pencil.txt");
+    let out = args.get(3).map(String::as_str).unwrap_or("/tmp/pencil.txt");
     let (setup, _) = setup_from_scene(&scene)?;
     let mut model = setup.build_model();
     let (origin, theta) = setup.initial_shape()?;
@@ -64,7 +61,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let mut model = setup.build_model();
         let opts = ida_options(&mut model, &settings);
         let mut ida = Ida::new(RodProblem { model }, 0.0, &y0, &yp0, opts)?;
-        if ida.calc_ic(IcMode::AlgebraicAndDerivatives, setup.period).is_err() {
+        if ida
+            .calc_ic(IcMode::AlgebraicAndDerivatives, setup.period)
+            .is_err()
+        {
             ida.reinit(0.0, &y0, &yp0)?;
         }
         let mut orders = [0usize; 6];

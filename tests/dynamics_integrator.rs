@@ -16,9 +16,9 @@ fn matched_scene_text() -> String {
 
 fn scene(rtol: f64, max_order: usize) -> Scene {
     let text = matched_scene_text()
-    .replace("elements = 32", "elements = 8")
-    .replace("rtol = 1e-6", &format!("rtol = {rtol:e}"))
-    .replace("periods = 3", "periods = 1")
+        .replace("elements = 32", "elements = 8")
+        .replace("rtol = 1e-6", &format!("rtol = {rtol:e}"))
+        .replace("periods = 3", "periods = 1")
         + &format!("max_order = {max_order}\n");
     Scene::from_toml_str(&text, "<integrator test>").unwrap()
 }
@@ -60,16 +60,28 @@ fn bdf2_and_variable_order_bdf_agree_with_the_converged_displacement() {
     assert_eq!((steps2, steps5), PINNED_STEPS);
 }
 
-const TIGHT: f64 = 1.0;
-const LOOSE: f64 = 1.0;
-const PINNED_STEPS: (i64, i64) = (0, 0);
+/// BDF2 at rtol 1e-9 against BDF1..5 at rtol 1e-9: measured 1.06e-4 (BDF2's own time error at
+/// that tolerance, second order); 3e-4 leaves a factor 3.
+const TIGHT: f64 = 3e-4;
+/// Both orders at rtol 1e-6 against the reference: measured 2.8e-3 (BDF2) and 3.8e-4 (BDF1..5)
+/// on this transient-dominated first period; 1e-2 leaves a factor 3.5 over the worse.
+const LOOSE: f64 = 1e-2;
+/// IDA steps at rtol 1e-6, (BDF2, BDF1..5), at 8 elements over one period. On so coarse a mesh
+/// the highest bending mode is slow (about 4e3 rad/s) and the variable order still wins; the
+/// order cap pays from 32 elements on (README, "Rod inertia: the integrator").
+const PINNED_STEPS: (i64, i64) = (6390, 1463);
 
 #[test]
 fn max_order_outside_one_to_five_is_refused_naming_the_key() {
     for bad in ["0", "6", "2.5"] {
         let text = format!("{}max_order = {bad}\n", matched_scene_text());
-        let err = Scene::from_toml_str(&text, "s.toml").unwrap_err().to_string();
-        assert!(err.contains("solver.max_order") && err.contains("s.toml"), "{err}");
+        let err = Scene::from_toml_str(&text, "s.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("solver.max_order") && err.contains("s.toml"),
+            "{err}"
+        );
     }
     let ok = Scene::from_toml_str(&(matched_scene_text() + "max_order = 3\n"), "s.toml").unwrap();
     assert_eq!(ok.solver.max_order, Some(3));

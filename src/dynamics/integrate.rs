@@ -1,4 +1,5 @@
-//! Integration of the rod DAE with SUNDIALS IDA (variable-order BDF) through `solver-ffi`:
+//! Integration of the rod DAE with SUNDIALS IDA (BDF, highest order [`default_max_order`])
+//! through `solver-ffi`:
 //! consistent initial conditions (IDACalcIC, given r_0 and theta compute everything else), banded
 //! analytic Jacobian, frames stored at fixed intervals, interrupt polling and progress on stderr.
 use std::time::Instant;
@@ -336,7 +337,17 @@ pub fn integrate(
     })
 }
 
-/// The default highest BDF order: 2 for a rod with inertia, 5 (IDA's own) without.
+/// The default highest BDF order (`[solver] max_order`): 2 for a rod with inertia, 5 (IDA's
+/// own) without.
+///
+/// With inertia the rod's bending modes are lightly damped: the drag is proportional to the
+/// mass, so every mode decays at the same rate xi_n / (2 rho A) (51 1/s on the submerged Fig. 10
+/// sheet) while the highest frequency grows as n^2 (65 N^2 rad/s there), and its damping ratio
+/// falls as 1/N^2 (7.8e-4 at 32 elements). Such eigenvalues lie outside the stability region of
+/// BDF3..5; IDA, free to choose, runs at order 5 and holds its step down to stay stable on them,
+/// so its steps grew 9.8k, 32k, 107k at 16, 32, 64 elements (3 periods, rtol 1e-6). BDF2 is
+/// A-stable and damps the unresolved modes: 15.9k, 22.1k, 24.1k steps. Without inertia the rod
+/// is overdamped (real eigenvalues) and the higher orders are cheaper.
 pub fn default_max_order(inertia: bool) -> usize {
     if inertia {
         2
