@@ -182,7 +182,7 @@ pub fn ida_options(model: &mut RodModel, settings: &IntegrationSettings) -> IdaO
     };
     IdaOptions {
         rtol: settings.rtol,
-        atol: Tolerance::Vector(atol_vector(&model, settings.atol, settings.time_scale)),
+        atol: Tolerance::Vector(atol_vector(model, settings.atol, settings.time_scale)),
         linear_solver,
         max_steps: settings.max_steps.or(Some(100_000)),
         max_order: Some(settings.max_order as i32),
