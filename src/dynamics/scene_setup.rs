@@ -398,6 +398,7 @@ pub fn setup_from_scene(scene: &Scene) -> Result<(DynamicsSetup, Vec<String>), S
         progress: true,
         mass_per_length,
         unsteady,
+        max_order: scene.solver.max_order,
     };
     Ok((setup, warnings))
 }

@@ -13,7 +13,7 @@ use std::sync::Arc;
 use crate::analysis::record::FrameRecord;
 use crate::dynamics::boundary::{Boundary, EndKind};
 use crate::dynamics::integrate::{
-    integrate, DynamicsError, IntegrationReport, IntegrationSettings,
+    default_max_order, integrate, DynamicsError, IntegrationReport, IntegrationSettings,
 };
 use crate::dynamics::nonlocal_drag::NonlocalFluid;
 use crate::dynamics::rod::RodModel;
@@ -89,6 +89,8 @@ pub struct DynamicsSetup {
     /// The water's inertia and memory (`[fluid] model = "unsteady"`): replaces the RFT drag
     /// (its quasi-steady limit); needs `mass_per_length`.
     pub unsteady: Option<UnsteadyFluid>,
+    /// Highest BDF order (1..=5); None: [`default_max_order`] for the physics.
+    pub max_order: Option<usize>,
 }
 
 /// A given start of a run instead of [`DynamicsSetup::initial_shape`] at t = 0: the state a
@@ -248,6 +250,9 @@ impl DynamicsSetup {
             frame_interval: self.period / self.frames_per_period as f64,
             time_scale: self.period,
             max_steps: None,
+            max_order: self
+                .max_order
+                .unwrap_or_else(|| default_max_order(self.mass_per_length.is_some())),
             progress: self.progress,
         };
         let mut frames = Vec::new();

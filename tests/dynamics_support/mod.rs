@@ -56,6 +56,7 @@ pub fn floating(b: f64, f: f64, sense: f64, elements: usize) -> DynamicsSetup {
         progress: false,
         mass_per_length: None,
         unsteady: None,
+        max_order: None,
     }
 }
 
