@@ -216,9 +216,14 @@ def _toml_value(v) -> str:
 
 
 def write_scene(path: Path, case: Case) -> Path:
-    """The template with the case's Young's modulus and liquid (plain SI values)."""
+    """The template (boundary, fluid model, solver settings) with the reference's sheet, field
+    and the case's liquid, all written as plain SI values."""
     scene = tomllib.loads(TEMPLATE.read_text())
-    scene["sheet"]["youngs_modulus"] = case.youngs_modulus
+    scene["sheet"].update(length=SHEET["length"], width=SHEET["width"],
+                          thickness=SHEET["thickness"], density=SHEET["density"],
+                          youngs_modulus=case.youngs_modulus)
+    scene["magnetization"]["magnitude"] = SHEET["magnetization"]
+    scene["field"].update(magnitude=SHEET["field"], angle=float(SHEET["field_angle"]))
     scene.setdefault("environment", {}).update(viscosity=case.viscosity,
                                                fluid_density=case.fluid_density)
     lines = []
@@ -279,7 +284,8 @@ def magsheet_response(run_magsheet, tmp_path_factory, case: Case) -> dict:
         freqs, _, fit = reference_sweep(case)
         scene = write_scene(tmp_path_factory.mktemp(case.name) / "scene.toml", case)
         out = run_magsheet("response", scene, "--frequencies", ",".join(f"{f:.6g}" for f in freqs),
-                           "--periods", periods_for(fit["quality_factor"]), "--json")
+                           "--periods", periods_for(fit["quality_factor"]), "--json",
+                           timeout=3600.0)
         _RESPONSES[case.name] = out
     return _RESPONSES[case.name]
 
@@ -306,6 +312,10 @@ def test_magsheet_response_matches_sader_reference(case, run_magsheet, tmp_path_
               f"phase {p:+.4f} (ref {pr:+.4f}, {wrap(p - pr):+.4f})")
     f0_err = abs(out["resonance_Hz"] / ref_fit["resonance_Hz"] - 1)
     q_err = abs(out["quality_factor"] / ref_fit["quality_factor"] - 1)
+    print(f"  magsheet periodic change over the last period: "
+          f"{max(out.get('periodic_change', [np.nan])):.1e} (max), steps "
+          f"{sum(out.get('steps', [0]))}, wall {sum(out.get('wall_s', [0])):.0f} s; warnings: "
+          f"{out.get('warnings')}")
     own = fit_resonance(f_ms, amp)
     print(f"  magsheet: f0 = {out['resonance_Hz']:.5g} Hz, Q = {out['quality_factor']:.4g}; "
           f"this module's fit of magsheet's amplitudes: f0 = {own['resonance_Hz']:.5g} Hz, "
