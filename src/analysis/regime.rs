@@ -45,13 +45,16 @@ impl RegimeNumbers {
         }
     }
 
-    /// Warnings when the run is outside Stokes flow.
-    pub fn warnings(&self) -> Vec<String> {
+    /// Warnings when the run is outside Stokes flow and its fluid model has no fluid inertia
+    /// (`fluid_inertia = false`); with the unsteady fluid the regime is the one it is made for.
+    pub fn warnings(&self, fluid_inertia: bool) -> Vec<String> {
         let mut w = Vec::new();
-        if self.reynolds > 0.1 || self.frequency_reynolds > 1.0 {
+        if !fluid_inertia && (self.reynolds > 0.1 || self.frequency_reynolds > 1.0) {
             w.push(format!(
                 "outside Stokes flow: Re = {:.3e}, omega L^2/nu = {:.3e} (both should be << 1); \
-                 the liquid's inertia is neglected, so speeds and forces are indicative only",
+                 the liquid's inertia is neglected, so speeds and forces are indicative only; \
+                 [fluid] model = \"unsteady\" includes it (added mass, Stokes layer, Lighthill's \
+                 reactive thrust)",
                 self.reynolds, self.frequency_reynolds
             ));
         }
@@ -76,7 +79,8 @@ mod tests {
             magnetic_couple: 5.6e-5,
         });
         assert!((r.frequency_reynolds - 5295.0).abs() < 1.0);
-        assert_eq!(r.warnings().len(), 1);
+        assert_eq!(r.warnings(false).len(), 1);
+        assert!(r.warnings(true).is_empty());
         // Mn = 5.6e-5 * 2.107e-5 / 2.14e-11 = 55.1.
         assert!((r.magnetoelastic_number - 55.14).abs() < 0.1);
     }
@@ -92,6 +96,6 @@ mod tests {
             bending_stiffness: 1e-12,
             magnetic_couple: 0.0,
         });
-        assert!(r.warnings().is_empty());
+        assert!(r.warnings(false).is_empty());
     }
 }

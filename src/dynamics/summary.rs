@@ -72,7 +72,7 @@ pub fn summarize_run(
         bending_stiffness: setup.sheet.bending_stiffness(),
         magnetic_couple: setup.sheet.magnetic_couple().area_times_m * b0,
     });
-    warnings.extend(regime.warnings());
+    warnings.extend(regime.warnings(setup.unsteady.is_some()));
     Ok(RunSummary {
         swim,
         twc_vectors,
