@@ -26,7 +26,7 @@ impl Ticks {
     pub fn linear(range: &Range<f64>, target: usize) -> Ticks {
         let (lo, hi) = (range.start.min(range.end), range.start.max(range.end));
         let width = hi - lo;
-        if !(width > 0.0) || !width.is_finite() {
+        if width.is_nan() || width <= 0.0 || !width.is_finite() {
             return Ticks {
                 major: vec![lo],
                 minor: Vec::new(),
@@ -45,7 +45,7 @@ impl Ticks {
     /// Ticks of a log axis over a positive `range`.
     pub fn log(range: &Range<f64>) -> Ticks {
         let (lo, hi) = (range.start.min(range.end), range.start.max(range.end));
-        if !(lo > 0.0) || !(hi > lo) || !hi.is_finite() {
+        if lo.is_nan() || lo <= 0.0 || hi.is_nan() || hi <= lo || !hi.is_finite() {
             return Ticks {
                 major: vec![lo.max(f64::MIN_POSITIVE)],
                 minor: Vec::new(),
@@ -211,7 +211,7 @@ pub fn si_scale(max_abs: f64, unit: &str) -> (f64, String) {
         (0, ""),
         (3, "k"),
     ];
-    if !(max_abs > 0.0) || !max_abs.is_finite() {
+    if max_abs.is_nan() || max_abs <= 0.0 || !max_abs.is_finite() {
         return (1.0, unit.to_string());
     }
     // The prefix whose 1..1000 band holds max_abs (a little slack so 999.9999 stays put).

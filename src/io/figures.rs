@@ -224,7 +224,7 @@ fn field_period(f: &ResultFile) -> Result<Option<f64>, OutputError> {
     Ok(per_period.and_then(|p| {
         let n = times.len();
         let dt = (times[n - 1] - times[0]) / (n - 1) as f64;
-        (dt > 0.0).then(|| dt * p as f64)
+        (dt > 0.0).then_some(dt * p as f64)
     }))
 }
 
@@ -292,7 +292,8 @@ fn dynamics_figures(
     }
 
     let h5 = f.hdf5();
-    let series = |a: &str, b: &str| -> Result<Option<(Vec<f64>, Vec<f64>)>, OutputError> {
+    type Series = Option<(Vec<f64>, Vec<f64>)>;
+    let series = |a: &str, b: &str| -> Result<Series, OutputError> {
         if h5.link_exists(&format!("analysis/{a}")) && h5.link_exists(&format!("analysis/{b}")) {
             Ok(Some((
                 f.read_vec(&format!("analysis/{a}"))?,

@@ -269,7 +269,7 @@ fn log_bounds<'a>(values: impl Iterator<Item = &'a f64>) -> Option<Range<f64>> {
 /// `range` widened about its centre to at least `span` (no change when already wider).
 fn at_least(range: Range<f64>, span: f64) -> Range<f64> {
     let width = range.end - range.start;
-    if !(span > width) {
+    if span.is_nan() || width.is_nan() || span <= width {
         return range;
     }
     let c = 0.5 * (range.start + range.end);
@@ -503,7 +503,7 @@ pub fn plot_shapes_coloured(
 ) -> Result<(), PlotError> {
     check_curves(path, curves)?;
     let max = max_abs(curves.iter().flat_map(|c| c.x.iter().chain(&c.y)));
-    if !(max > 0.0) {
+    if max.is_nan() || max <= 0.0 {
         return Err(PlotError::Empty {
             path: path.to_path_buf(),
             what: "the shapes".into(),
