@@ -75,7 +75,7 @@ fn oscillator(p: [f64; 3], f: f64) -> f64 {
     a0 / ((1.0 - r * r).powi(2) + (r / q).powi(2)).sqrt()
 }
 
-/// Fits [`oscillator`] to (f, A); needs at least 4 points with a maximum inside the range.
+/// Fits the damped-oscillator amplitude of the module doc to (f, A); needs at least 4 points with a maximum inside the range.
 pub fn fit_resonance(frequencies: &[f64], amplitudes: &[f64]) -> Option<Resonance> {
     let n = frequencies.len();
     if n < 4 || amplitudes.len() != n || amplitudes.iter().any(|&a| !(a > 0.0 && a.is_finite())) {
