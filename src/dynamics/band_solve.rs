@@ -227,9 +227,15 @@ mod tests {
         let mut a = vec![0.0; n * n];
         for r in 0..n {
             for c in r.saturating_sub(kl)..=(r + ku).min(n - 1) {
-                // Small diagonal: pivoting is required.
+                // Small diagonal: pivoting is required, when there is a lower band to pivot
+                // from. Without one (kl = 0) the matrix is triangular and a small diagonal would
+                // make it ill-conditioned ((4.5 / 1e-3)^n), so it gets a dominant one.
                 a[r * n + c] = if r == c {
-                    1e-3
+                    if kl == 0 {
+                        10.0
+                    } else {
+                        1e-3
+                    }
                 } else {
                     ((r * 7 + c * 3) % 5) as f64 + 0.5
                 };
