@@ -141,13 +141,18 @@ impl UnsteadyFluid {
         }
     }
 
-    fn memory_sums(&self, l: &Layout, y: &[f64], k: usize) -> (f64, f64) {
+    /// The viscous loads per length at node k, normal K_n w - sum p_n and tangential
+    /// K_t u - sum p_t (K = d load / d v, the memory states p read from y).
+    fn viscous_loads(&self, l: &Layout, y: &[f64], k: usize, q: &NodeKinematics) -> (f64, f64) {
         let kn = self.normal.states();
         let pn: f64 = (0..kn).map(|i| y[l.memory(k, i)]).sum();
         let pt: f64 = (0..self.tangential.states())
             .map(|i| y[l.memory(k, kn + i)])
             .sum();
-        (pn, pt)
+        (
+            self.normal.load_dv() * q.w - pn,
+            self.tangential.load_dv() * q.u - pt,
+        )
     }
 
     /// Adds the loads to (fx, fz) and writes the memory-state rows of r.
@@ -164,14 +169,11 @@ impl UnsteadyFluid {
     ) {
         let nodes = st.x.len();
         let m = self.added_mass();
-        let (kn_dv, kt_dv) = (self.normal.load_dv(), self.tangential.load_dv());
         let kn = self.normal.states();
         let mut flux = vec![[0.0; 2]; nodes];
         for k in 0..nodes {
             let q = self.kinematics(l, st, y, k);
-            let (pn, pt) = self.memory_sums(l, y, k);
-            let ln = kn_dv * q.w - pn;
-            let lt = kt_dv * q.u - pt;
+            let (ln, lt) = self.viscous_loads(l, y, k, &q);
             let h = st.weight[k];
             for c in 0..2 {
                 let f = h * (ln * q.n[c] + lt * q.t[c])
@@ -219,9 +221,7 @@ impl UnsteadyFluid {
         let angle_cols = |k: usize| st.node_angle_weights(k);
         for k in 0..nodes {
             let q = self.kinematics(l, st, y, k);
-            let (pn, pt) = self.memory_sums(l, y, k);
-            let ln = kn_dv * q.w - pn;
-            let lt = kt_dv * q.u - pt;
+            let (ln, lt) = self.viscous_loads(l, y, k, &q);
             let h = st.weight[k];
             let v_cols = [l.vx(k), l.vz(k)];
             let a_cols = [l.ax(k), l.ax(k) + 1];
