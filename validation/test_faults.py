@@ -341,6 +341,18 @@ def test_nonsense_scenes_are_refused_with_key_or_line(magsheet_bin, work, old, n
     assert "bad.toml" in err and named in err, err
 
 
+def test_mesh_of_another_length_names_both_lengths_the_right_way_round(magsheet_bin, work):
+    # The 2.2 mm under-water mesh given to the 4.59 mm floating sheet (before: the message called
+    # the scene's length the centreline's and the mesh's the sheet's).
+    mesh = REPO / "meshes" / "underwater_32x8.msh"
+    assert 'model = "rft"' in SCENE
+    (work / "bad.toml").write_text(
+        SCENE.replace('model = "rft"', f'model = "stokeslet"\nmesh = "{mesh}"', 1))
+    err = refused(magsheet_bin, work, "run", "bad.toml")
+    assert "fluid.mesh" in err or "mesh" in err, err
+    assert "surface mesh spans 0.0022 m in x" in err and "sheet is 0.00459 m long" in err, err
+
+
 def test_modulus_of_a_constant_displacement_record_is_refused(magsheet_bin, work):
     # Force rising while the displacement stays put: no stiffness can be read off it (before:
     # "E = -49.96 MPa, R^2 = 0.0000").

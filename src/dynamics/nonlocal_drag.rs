@@ -638,9 +638,9 @@ impl NonlocalFluid {
     ) -> Result<Self, StokesletSheetError> {
         let sheet = StokesletSheet::from_mesh(&mesh, viscosity, blob, Domain::Unbounded)?;
         if (sheet.length() - length).abs() > 1e-6 * length {
-            return Err(StokesletSheetError::LengthMismatch {
-                sheet: sheet.length(),
-                centreline: length,
+            return Err(StokesletSheetError::MeshLength {
+                mesh: sheet.length(),
+                sheet: length,
             });
         }
         Ok(NonlocalFluid {

@@ -81,6 +81,17 @@ pub enum StokesletSheetError {
         /// Length of the centreline.
         centreline: f64,
     },
+    /// The reference surface (a mesh or grid) is not as long as the sheet it stands for.
+    #[error(
+        "Stokeslet sheet: the surface mesh spans {mesh} m in x (arc length) but the sheet is \
+         {sheet} m long ([sheet] length); mesh the sheet's own length"
+    )]
+    MeshLength {
+        /// Extent of the reference surface along x.
+        mesh: f64,
+        /// The sheet's length from the scene.
+        sheet: f64,
+    },
 }
 
 /// Cumulative wall time of the sheet's phases since it was made (profiling: the per-phase
