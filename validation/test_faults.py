@@ -353,6 +353,23 @@ def test_mesh_of_another_length_names_both_lengths_the_right_way_round(magsheet_
     assert "surface mesh spans 0.0022 m in x" in err and "sheet is 0.00459 m long" in err, err
 
 
+@pytest.mark.parametrize("old,new,named", [
+    # a density 1e12 times too small: IDA's Newton fails at t ~ 2e-17 s
+    ('"2000 kg/m^3"', '"1e-9 kg/m^3"', "check [sheet] density"),
+    # a modulus 6e6 times too large: the first bending mode rings at 22 kHz, mxstep is hit
+    ('"0.165 MPa"', '"1e12 Pa"', "check [sheet] youngs_modulus"),
+])
+def test_solver_failure_names_the_scene_quantity_behind_it(magsheet_bin, work, old, new, named):
+    scene = (REPO / "scenes" / "run_submerged_inertia.toml").read_text()
+    assert old in scene
+    (work / "bad.toml").write_text(scene.replace(old, new, 1))
+    p = subprocess.run([str(magsheet_bin), "run", "bad.toml"], cwd=work, capture_output=True,
+                       text=True, timeout=120)
+    assert p.returncode == 1, p.stderr
+    assert "IDA failed" in p.stderr and "hint: time scales of this scene" in p.stderr, p.stderr
+    assert named in p.stderr, p.stderr
+
+
 def test_modulus_of_a_constant_displacement_record_is_refused(magsheet_bin, work):
     # Force rising while the displacement stays put: no stiffness can be read off it (before:
     # "E = -49.96 MPa, R^2 = 0.0000").

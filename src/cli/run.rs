@@ -9,12 +9,14 @@
 //! `.partial`): see [`magsheet::dynamics::restart`] for the semantics.
 use std::path::PathBuf;
 
+use magsheet::dynamics::integrate::DynamicsError;
 use magsheet::dynamics::restart::RestartSource;
-use magsheet::dynamics::scene_run::{OutputRequest, PreparedRun};
+use magsheet::dynamics::scene_run::{OutputRequest, PreparedRun, SceneRunError};
+use magsheet::dynamics::time_scales::TimeScales;
 use magsheet::io::interrupt;
 use magsheet::scene::Scene;
 
-use super::CliResult;
+use super::{CliResult, Hinted};
 
 #[derive(clap::Args, Debug, Default)]
 #[command(after_long_help = RESTART_HELP)]
@@ -85,7 +87,10 @@ pub fn run(args: Args) -> CliResult {
         force: args.force,
         command_line: std::env::args().collect::<Vec<_>>().join(" "),
     };
-    let done = prepared.execute(&output, &interrupt::requested)?;
+    let done = match prepared.execute(&output, &interrupt::requested) {
+        Ok(done) => done,
+        Err(e) => return Err(with_time_scale_hint(e, &prepared)),
+    };
     if args.json {
         println!("{}", serde_json::to_string_pretty(&done.to_json())?);
     } else {
@@ -96,4 +101,20 @@ pub fn run(args: Args) -> CliResult {
         }
     }
     Ok(())
+}
+
+/// A solver failure gets the scene's time scales as a hint when one of them stands out
+/// ([`TimeScales::hint`]): an extreme but finite value otherwise fails deep in IDA unnamed.
+fn with_time_scale_hint(e: SceneRunError, prepared: &PreparedRun) -> Box<dyn std::error::Error> {
+    let solver_failure = matches!(
+        e,
+        SceneRunError::Dynamics(DynamicsError::Ida { .. } | DynamicsError::Setup(_))
+    );
+    match TimeScales::of(&prepared.setup).hint() {
+        Some(hint) if solver_failure => Box::new(Hinted {
+            error: Box::new(e),
+            hint,
+        }),
+        _ => Box::new(e),
+    }
 }

@@ -103,6 +103,7 @@ pub mod scene_setup;
 pub mod setup;
 pub mod summary;
 pub mod terms;
+pub mod time_scales;
 pub mod unsteady_fluid;
 
 pub use boundary::{Boundary, EndKind};
