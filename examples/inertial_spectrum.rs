@@ -7,7 +7,7 @@
 //! it and prints the finite eigenvalues lambda of det(F_y + lambda F_y') = 0. Then it integrates
 //! one field period with IDA's order capped at 5 and at 2, one step at a time, and prints the
 //! steps taken, the share of steps at each order and the median step.
-use magsheet::dynamics::integrate::{ida_options, IntegrationSettings, RodProblem};
+use magsheet::dynamics::driver::{ida_options, IntegrationSettings, RodProblem};
 use magsheet::dynamics::scene_setup::setup_from_scene;
 use magsheet::scene::Scene;
 use solver_ffi::{IcMode, Ida};
@@ -29,7 +29,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let (origin, theta) = setup.initial_shape()?;
     let guess = model.state_from_angles(origin, &theta);
     let (y0, yp0) = model
-        .consistent_initial_conditions(0.0, &guess)
+        .consistent_initial_conditions(0.0, &guess)?
         .ok_or("singular consistent initial conditions")?;
     let n = model.size();
     let mut fy = vec![0.0; n * n];

@@ -1,8 +1,8 @@
 //! Observed convergence orders of the dynamics (floating Table 1 sheet, one field period):
 //! second order in the element size (the staggered scheme), about first order in rtol (IDA's
 //! local error control gives a global error roughly proportional to rtol).
-use magsheet::dynamics::convergence::study;
 use magsheet::scene::Scene;
+use magsheet::study::convergence::study;
 
 #[test]
 #[cfg_attr(debug_assertions, ignore = "heavy: run with --release")]

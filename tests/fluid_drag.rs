@@ -35,7 +35,7 @@ fn drag(grid: &SurfaceGrid, ratio: f64, u: [f64; 3], domain: Domain) -> [f64; 3]
 /// Least-squares slope of log(err) against log(h): the observed order of convergence.
 fn order(h: &[f64], err: &[f64]) -> f64 {
     let abs: Vec<f64> = err.iter().map(|e| e.abs()).collect();
-    magsheet::dynamics::convergence::log_slope(h, &abs)
+    magsheet::study::convergence::log_slope(h, &abs)
 }
 
 /// Sphere: error against 6 pi mu a U falls with the grid, under 2 % on the finest grid

@@ -83,7 +83,7 @@ fn jacobian_error(m: &mut RodModel, y: &[f64], yp: &[f64], cols: &[usize]) -> f6
     let size = y.len();
     let (t, cj) = (1.3e-3, 7.5e3);
     let mut r = vec![0.0; size];
-    m.residual(t, y, yp, &mut r); // builds the geometry
+    m.residual(t, y, yp, &mut r).unwrap(); // builds the geometry
     let mut analytic = vec![0.0; size * size];
     m.jacobian(t, cj, y, yp, &mut |row, c, v| analytic[row * size + c] += v);
     let mut rp = vec![0.0; size];
@@ -98,8 +98,8 @@ fn jacobian_error(m: &mut RodModel, y: &[f64], yp: &[f64], cols: &[usize]) -> f6
         y2[c] -= eps;
         p1[c] += cj * eps;
         p2[c] -= cj * eps;
-        m.residual(t, &y1, &p1, &mut rp);
-        m.residual(t, &y2, &p2, &mut rm);
+        m.residual(t, &y1, &p1, &mut rp).unwrap();
+        m.residual(t, &y2, &p2, &mut rm).unwrap();
         for row in 0..size {
             let fd = (rp[row] - rm[row]) / (2.0 * eps);
             let an = analytic[row * size + c];
@@ -146,7 +146,7 @@ fn worst_dissipation(fluid: &NonlocalFluid, n: usize, length: f64) -> f64 {
     let y = m.state_from_angles([0.0, 0.0], &vec![0.0; n]);
     let yp = vec![0.0; size];
     let mut r = vec![0.0; size];
-    m.residual(0.0, &y, &yp, &mut r);
+    m.residual(0.0, &y, &yp, &mut r).unwrap();
     let mut jac = vec![0.0; size * size];
     m.jacobian(0.0, 0.0, &y, &yp, &mut |a, b, v| jac[a * size + b] += v);
     let l = m.layout;
@@ -188,7 +188,7 @@ fn coupled_fluid_is_dissipative() {
 /// reaches IDA as a recoverable callback error (bad trial state) or a fatal one.
 #[test]
 fn fluid_failure_is_a_typed_error_naming_model_and_time() {
-    use magsheet::dynamics::integrate::RodProblem;
+    use magsheet::dynamics::driver::RodProblem;
     use solver_ffi::{CallbackError, DaeProblem};
     let (l, w) = (4.59e-3, 1.31e-3);
     // Non-finite positions at a trial state: recoverable, named.
@@ -209,10 +209,10 @@ fn fluid_failure_is_a_typed_error_naming_model_and_time() {
         other => panic!("expected a recoverable error, got {other:?}"),
     }
     // A slender-body radius not small against the length: fatal, and a typed error out of
-    // integrate() at t = 0.
+    // the integrator at t = 0.
     let stubby = NonlocalFluid::slender_body(SlenderBody::ribbon(MU, 4.0 * l), 2, false, 0.01);
     let m = rod_with(&stubby, 8, l, Boundary::Free);
-    let settings = magsheet::dynamics::integrate::IntegrationSettings {
+    let settings = magsheet::dynamics::driver::IntegrationSettings {
         rtol: 1e-6,
         atol: 1e-10,
         t_end: 1e-3,
@@ -222,17 +222,9 @@ fn fluid_failure_is_a_typed_error_naming_model_and_time() {
         max_order: 5,
         progress: false,
     };
-    let err = magsheet::dynamics::integrate::integrate(
-        m,
-        0.0,
-        [0.0, 0.0],
-        &[0.0; 8],
-        &settings,
-        &|_| [0.0, 0.0],
-        &|| false,
-        &mut |_| Ok(()),
-    )
-    .unwrap_err();
+    let err = magsheet::dynamics::driver::Integrator::new(m, settings)
+        .run(&mut [])
+        .unwrap_err();
     let text = err.to_string();
     assert!(
         text.contains("sbt fluid at t = 0") && text.contains("not small"),
@@ -251,7 +243,8 @@ fn fluid_failure_is_a_typed_error_naming_model_and_time() {
 fn rigid_rod_turned_by_a_couple_rotates_at_couple_over_resistance() {
     use magsheet::dynamics::contract::NodalForce;
     use magsheet::dynamics::contract::RodState;
-    use magsheet::dynamics::integrate::{integrate, IntegrationSettings};
+    use magsheet::dynamics::driver::observers::FrameCollector;
+    use magsheet::dynamics::driver::{IntegrationSettings, Integrator};
     let (l, w) = (4.59e-3, 1.31e-3);
     let n = 16;
     let am = 6.2e-3; // A M, N/T
@@ -288,7 +281,7 @@ fn rigid_rod_turned_by_a_couple_rotates_at_couple_over_resistance() {
                 Box::new(move |_t: f64| [0.0, b]),
             )));
         let t_end = 0.01 / omega; // 0.01 rad: the couple falls by cos(0.01) - 1 = 5e-5
-        let mut frames = Vec::new();
+        let mut frames = FrameCollector::default();
         let settings = IntegrationSettings {
             rtol: 1e-9,
             atol: 1e-14,
@@ -299,20 +292,11 @@ fn rigid_rod_turned_by_a_couple_rotates_at_couple_over_resistance() {
             max_order: 5,
             progress: false,
         };
-        integrate(
-            model,
-            0.0,
-            [0.0, 0.0],
-            &vec![0.0; n],
-            &settings,
-            &|_| [0.0, b],
-            &|| false,
-            &mut |f| {
-                frames.push(f.clone());
-                Ok(())
-            },
-        )
-        .unwrap();
+        Integrator::new(model, settings)
+            .with_field(&|_| [0.0, b])
+            .run(&mut [&mut frames])
+            .unwrap();
+        let frames = frames.frames;
         let mean = |i: usize| frames[i].theta.iter().sum::<f64>() / n as f64;
         // Over the second half (the bending transient, EI/zeta_n L^4 ~ 1e-6 s, is long gone):
         let rate = (mean(10) - mean(5)) / (frames[10].time - frames[5].time);

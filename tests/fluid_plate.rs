@@ -87,7 +87,7 @@ fn resistances(grid: &SurfaceGrid) -> Resistances {
 /// Least-squares slope of log|err| against log h: the observed order against an exact value.
 fn order_against_exact(h: &[f64], err: &[f64]) -> f64 {
     let abs: Vec<f64> = err.iter().map(|e| e.abs()).collect();
-    magsheet::dynamics::convergence::log_slope(h, &abs)
+    magsheet::study::convergence::log_slope(h, &abs)
 }
 
 /// Fit `F(h) = F_inf + C h^p` to a ladder WITHOUT knowing the answer: for each p on a fine scan

@@ -112,3 +112,79 @@ fn not_requested_without_a_signal() {
     interrupt::install(); // idempotent
     assert!(!interrupt::requested());
 }
+
+/// An interrupt inside a long frame interval stops the integration within one residual (the
+/// flag is polled by every residual, not only between frames) as `Interrupted` at a time inside
+/// the interval, and the result keeps the frames so far in `.partial`.
+///
+/// The run has one frame interval (a whole field period), so polling between frames alone sees
+/// the flag once, before the interval starts, and would finish the run. The flag turns true at
+/// half the number of polls an uninterrupted run makes.
+#[test]
+fn interrupt_inside_a_frame_interval_stops_at_the_next_residual() {
+    use std::cell::Cell;
+
+    use magsheet::dynamics::driver::DynamicsError;
+    use magsheet::dynamics::scene_run::{OutputRequest, PreparedRun, SceneRunError};
+    use magsheet::scene::Scene;
+
+    let scene = Scene::builtin_default();
+    let mut prepared = PreparedRun::new(&scene, None).unwrap();
+    prepared.setup.frames_per_period = 1;
+    prepared.setup.periods = 1.0;
+    prepared.setup.elements = 8;
+    let period = prepared.setup.period;
+    let polls = Cell::new(0usize);
+    let counting = || {
+        polls.set(polls.get() + 1);
+        false
+    };
+    let whole = prepared
+        .execute(&OutputRequest::default(), &counting)
+        .unwrap();
+    let total = polls.get();
+    // The polls are one before the interval plus one per residual IDA asked for.
+    assert!(
+        total >= whole.run.report.stats.residual_evals as usize,
+        "{total} polls for {} residuals",
+        whole.run.report.stats.residual_evals
+    );
+    assert!(
+        total > 20,
+        "too short a run to interrupt inside: {total} polls"
+    );
+
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run.h5");
+    let output = OutputRequest {
+        file: Some(out.clone()),
+        force: false,
+        command_line: "test".into(),
+    };
+    polls.set(0);
+    let at_half = || {
+        polls.set(polls.get() + 1);
+        polls.get() >= total / 2
+    };
+    let err = prepared
+        .execute(&output, &at_half)
+        .err()
+        .expect("interrupted");
+    let t = match err {
+        SceneRunError::Dynamics(DynamicsError::Interrupted { t }) => t,
+        other => panic!("expected an interrupt, got {other}"),
+    };
+    assert!(
+        t > 0.0 && t < period,
+        "stopped at t = {t:e} s of {period:e} s"
+    );
+    // No poll after the one that saw the flag: that residual stopped the run.
+    assert_eq!(polls.get(), total / 2);
+    assert!(
+        !out.exists(),
+        "the final name must not exist after an interrupt"
+    );
+    let f = ResultFile::open(&partial_path(&out)).unwrap();
+    assert!(!f.complete());
+    assert_eq!(f.frame_count(), 1, "only the start frame was written");
+}

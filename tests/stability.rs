@@ -6,7 +6,8 @@
 //! row of the table in docs/stability.md (`cargo test --release --test stability -- --nocapture`).
 use std::path::Path;
 
-use magsheet::dynamics::integrate::{integrate, DynamicsError, IntegrationSettings};
+use magsheet::dynamics::driver::observers::FrameCollector;
+use magsheet::dynamics::driver::{DynamicsError, IntegrationSettings, Integrator};
 use magsheet::dynamics::scene_setup::setup_from_scene;
 use magsheet::dynamics::setup::{DynamicsRun, DynamicsSetup};
 use magsheet::dynamics::summary::{summarize_run, RunSummary};
@@ -53,23 +54,14 @@ fn run_capped(setup: &DynamicsSetup) -> Result<DynamicsRun, DynamicsError> {
         max_order: 5,
         progress: false,
     };
-    let mut frames = Vec::new();
+    let mut frames = FrameCollector::default();
     let field = setup.field.clone();
-    let report = integrate(
-        model,
-        0.0,
-        origin,
-        &theta0,
-        &settings,
-        &move |t| field(t),
-        &|| false,
-        &mut |f| {
-            frames.push(f.clone());
-            Ok(())
-        },
-    )?;
+    let report = Integrator::new(model, settings)
+        .with_start(0.0, origin, &theta0)
+        .with_field(&move |t| field(t))
+        .run(&mut [&mut frames])?;
     Ok(DynamicsRun {
-        frames,
+        frames: frames.frames,
         report,
         node_s,
     })

@@ -1,7 +1,7 @@
 //! Work-precision per fluid model: a model the dynamics cannot run, or one the scene format does
 //! not know, is a typed error naming it before any run starts (no panic, nothing computed).
-use magsheet::dynamics::convergence::{with_fluid_model, work_precision, ConvergenceError};
 use magsheet::scene::{FluidModel, Scene};
+use magsheet::study::convergence::{with_fluid_model, work_precision, ConvergenceError};
 
 fn floating() -> Scene {
     Scene::from_file(std::path::Path::new(concat!(

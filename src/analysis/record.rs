@@ -18,7 +18,7 @@ pub struct FrameRecord {
     pub frame_force: Option<[f64; 2]>,
     /// Time integral of `frame_force` since the previous frame, N s (None at t = 0 and without
     /// a held frame): trapezoidal over
-    /// [`THRUST_SUBSAMPLES`](crate::dynamics::integrate::THRUST_SUBSAMPLES) points per frame
+    /// [`THRUST_SUBSAMPLES`](crate::dynamics::driver::THRUST_SUBSAMPLES) points per frame
     /// interval read from IDA's interpolant, so that the mean thrust is not aliased by sharp
     /// force peaks between frames (the buckled sheet's snap between its convex and concave
     /// shapes).

@@ -1,14 +1,14 @@
 //! `magsheet convergence SCENE [--periods P] [--fluid rft,sbt,stokeslet] [--plot FILE.png]
 //! [--json]`: a work-precision report of a dynamics scene: the error of the end shape and of the
 //! swim speed (thrust for a sheet on a fixed frame) against wall time over elements and rtol,
-//! with the observed orders, per fluid model (see `magsheet::dynamics::convergence`).
+//! with the observed orders, per fluid model (see `magsheet::study::convergence`).
 use std::path::PathBuf;
 
-use magsheet::dynamics::convergence::{work_precision, ConvergenceStudy};
 use magsheet::io::axis::number_label;
 use magsheet::io::interrupt;
 use magsheet::io::plot::{Curve, LineChart};
 use magsheet::scene::Scene;
+use magsheet::study::convergence::{work_precision, ConvergenceStudy};
 
 use super::CliResult;
 

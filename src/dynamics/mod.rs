@@ -91,9 +91,8 @@
 pub mod band_solve;
 pub mod boundary;
 pub mod contract;
-pub mod convergence;
 pub mod dense_lu;
-pub mod integrate;
+pub mod driver;
 pub mod layout;
 pub mod nonlocal_drag;
 pub mod restart;
@@ -104,6 +103,9 @@ pub mod setup;
 pub mod summary;
 pub mod terms;
 pub mod unsteady_fluid;
+
+/// The driver's former name, kept as a path for existing callers.
+pub use driver as integrate;
 
 pub use boundary::{Boundary, EndKind};
 pub use contract::RodState;

@@ -29,9 +29,6 @@ pub struct RodModel {
     fx: Vec<f64>,
     fz: Vec<f64>,
     tau: Vec<f64>,
-    /// The first failure of a term's [`NodalForce::refresh`] since the last
-    /// [`RodModel::take_term_error`].
-    term_error: Option<TermError>,
 }
 
 struct RowMap<'a, F: FnMut(usize, usize, f64)> {
@@ -89,26 +86,16 @@ impl RodModel {
             fx: vec![0.0; segments + 1],
             fz: vec![0.0; segments + 1],
             tau: vec![0.0; segments],
-            term_error: None,
         }
     }
 
-    /// Lets every nodal term update its own state at the unpacked state; keeps the first
-    /// failure (see [`RodModel::take_term_error`]).
-    fn refresh_terms(&mut self, t: f64) -> bool {
+    /// Lets every nodal term update its own state at the unpacked state; stops at the first
+    /// failure.
+    fn refresh_terms(&mut self, t: f64) -> Result<(), TermError> {
         for term in &mut self.nodal {
-            if let Err(e) = term.refresh(t, &self.state) {
-                self.term_error.get_or_insert(e);
-                return false;
-            }
+            term.refresh(t, &self.state)?;
         }
-        true
-    }
-
-    /// The failure of a term's state update in the last residual (the residual was then filled
-    /// with NaN), if any.
-    pub fn take_term_error(&mut self) -> Option<TermError> {
-        self.term_error.take()
+        Ok(())
     }
 
     /// Whether every nodal term is local (banded Jacobian); false with a nonlocal fluid model.
@@ -234,12 +221,19 @@ impl RodModel {
         }
     }
 
-    /// r = F(t, y, y').
-    pub fn residual(&mut self, t: f64, y: &[f64], yp: &[f64], r: &mut [f64]) {
+    /// r = F(t, y, y'). A term whose state update fails (a fluid model's mobility at a bad trial
+    /// state) fails the residual: `r` is then filled with NaN and the error returned.
+    pub fn residual(
+        &mut self,
+        t: f64,
+        y: &[f64],
+        yp: &[f64],
+        r: &mut [f64],
+    ) -> Result<(), TermError> {
         self.unpack(y, yp);
-        if !self.refresh_terms(t) {
+        if let Err(e) = self.refresh_terms(t) {
             r.iter_mut().for_each(|v| *v = f64::NAN);
-            return;
+            return Err(e);
         }
         let l = self.layout;
         let n = l.segments;
@@ -318,6 +312,7 @@ impl RodModel {
             r[l.moment_row(j)] = m1 - m0 + h * (cs * st.nz[j] - sn * st.nx[j]) + h * self.tau[j];
         }
         self.frame_residual(y, r);
+        Ok(())
     }
 
     /// The frame rows (see [`crate::dynamics::boundary`]). With P_N = (span, 0) the far
@@ -619,12 +614,12 @@ impl RodModel {
     /// Consistent initial conditions at time t for the differential state in `y` (r_0, theta):
     /// the residual is linear in u = (differential y', algebraic y) once the positions follow
     /// the kinematics, so two Newton steps on u (banded elimination) solve it to round-off.
-    /// Returns (y, y') with F(t, y, y') = 0.
+    /// Returns (y, y') with F(t, y, y') = 0 (None: a singular system), or the failure of a term.
     pub fn consistent_initial_conditions(
         &mut self,
         t: f64,
         y: &[f64],
-    ) -> Option<(Vec<f64>, Vec<f64>)> {
+    ) -> Result<Option<(Vec<f64>, Vec<f64>)>, TermError> {
         let size = self.size();
         let diff = self.layout.differential();
         let mut y = y.to_vec();
@@ -633,7 +628,7 @@ impl RodModel {
         // Linear in u: the second step only removes round-off.
         let (ku, kl) = self.bandwidths();
         for _ in 0..2 {
-            self.residual(t, &y, &yp, &mut r);
+            self.residual(t, &y, &yp, &mut r)?;
             let mut a = vec![0.0; size * size];
             // Columns of differential unknowns: dF/dy' (the cj = 1 part minus the cj = 0 part).
             self.jacobian(t, 0.0, &y, &yp, &mut |row, col, v| {
@@ -658,7 +653,7 @@ impl RodModel {
             }
             let mut du = r.clone();
             if !crate::dynamics::band_solve::solve_banded(&a, &mut du, size, kl, ku) {
-                return None;
+                return Ok(None);
             }
             for (c, &d) in diff.iter().enumerate() {
                 if d {
@@ -668,8 +663,8 @@ impl RodModel {
                 }
             }
         }
-        self.residual(t, &y, &yp, &mut r);
-        r.iter().all(|v| v.is_finite()).then_some((y, yp))
+        self.residual(t, &y, &yp, &mut r)?;
+        Ok(r.iter().all(|v| v.is_finite()).then_some((y, yp)))
     }
 
     /// Force the sheet exerts on a held frame, -(R_0 + R_N), N: the thrust (None without a frame
@@ -755,8 +750,8 @@ mod tests {
             ym_[c] -= eps;
             ypp[c] += cj * eps;
             ypm[c] -= cj * eps;
-            m.residual(t, &yp_, &ypp, &mut r_plus);
-            m.residual(t, &ym_, &ypm, &mut r_minus);
+            m.residual(t, &yp_, &ypp, &mut r_plus).unwrap();
+            m.residual(t, &ym_, &ypm, &mut r_minus).unwrap();
             for r in 0..size {
                 let fd = (r_plus[r] - r_minus[r]) / (2.0 * eps);
                 let an = analytic[r * size + c];
@@ -893,7 +888,7 @@ mod tests {
                 let y = vec![0.01; size];
                 let yp = vec![0.02; size];
                 let mut r = vec![f64::NAN; size];
-                m.residual(0.0, &y, &yp, &mut r);
+                m.residual(0.0, &y, &yp, &mut r).unwrap();
                 assert!(r.iter().all(|v| v.is_finite()), "{b:?} {inertia:?}: {r:?}");
             }
         }

@@ -1,25 +1,22 @@
 //! A scene's dynamics run from start to finish, as `magsheet run` and the Python bindings do it:
 //! the setup ([`setup_from_scene`]), an optional restart state, the integration with every frame
-//! appended to an HDF5 result file as it comes, the summary ([`summarize_run`]) and the analysis
-//! written at the end.
+//! appended to an HDF5 result file ([`DynamicsResult`], an observer of the integration) as it
+//! comes, the summary ([`summarize_run`]) and the analysis written at the end.
 //!
 //! Two steps, so that a caller can show the setup's warnings before a long integration:
 //! [`PreparedRun::new`] builds the setup (and the restart state), [`PreparedRun::execute`] runs
 //! it. A failed or interrupted run after its first frame leaves its frames in
 //! `<file>.partial` with the reason; one that fails before its first frame leaves no file.
-//!
-//! Frames store the tangent angle per node (`/frames/theta`, [`crate::staggered::node_angles`]): the mean of the two
-//! adjacent segment angles inside, the end segment's angle at the two ends.
 use std::path::{Path, PathBuf};
 
 use crate::analysis::record::FrameRecord;
-use crate::analysis::swim::centroid;
-use crate::dynamics::integrate::DynamicsError;
+use crate::dynamics::driver::observers::Observer;
+use crate::dynamics::driver::DynamicsError;
 use crate::dynamics::restart::{RestartError, RestartSource};
 use crate::dynamics::scene_setup::{setup_from_scene, SceneSetupError};
 use crate::dynamics::setup::{DynamicsRun, DynamicsSetup, InitialState};
 use crate::dynamics::summary::{summarize_run, RunSummary};
-use crate::io::hdf5::{Frame, OutputError, Provenance, ResultWriter, RunKind};
+use crate::io::hdf5::{DynamicsResult, OutputError, Provenance, RestartOrigin};
 use crate::scene::Scene;
 
 /// Why a scene's dynamics run did not finish.
@@ -92,35 +89,26 @@ impl<'a> PreparedRun<'a> {
         output: &OutputRequest,
         interrupted: &dyn Fn() -> bool,
     ) -> Result<SceneRun, SceneRunError> {
-        let mut writer = match &output.file {
-            Some(p) => Some(self.create_writer(p, output)?),
+        let mut sink = ResultSink(match &output.file {
+            Some(p) => Some(self.create_result(p, output)?),
             None => None,
-        };
-        let start = self.restart.as_ref().map(|(_, st)| st);
-        let outcome = self.setup.run_from(start, interrupted, &mut |f| {
-            if let Some(w) = writer.as_mut() {
-                append(w, f).map_err(|e| DynamicsError::Output {
-                    t: f.time,
-                    message: e.to_string(),
-                })?;
-            }
-            Ok(())
         });
-        let run = match outcome {
+        let start = self.restart.as_ref().map(|(_, st)| st);
+        let run = match self
+            .setup
+            .run_observed(start, interrupted, &mut [&mut sink])
+        {
             Ok(run) => run,
             Err(e) => {
-                if let Some(w) = writer {
-                    keep_partial(w, &e);
+                if let Some(p) = sink.0.and_then(|r| r.keep_partial(&e.to_string())) {
+                    eprintln!("frames so far kept in {}", p.display());
                 }
                 return Err(e.into());
             }
         };
         let summary = summarize_run(&self.setup, &run)?;
-        let written = match writer {
-            Some(mut w) => {
-                write_analysis(&mut w, &run, &summary)?;
-                Some(w.finish()?)
-            }
+        let written = match sink.0 {
+            Some(r) => Some(r.finish(&run.frames, &summary)?),
             None => None,
         };
         Ok(SceneRun {
@@ -134,24 +122,43 @@ impl<'a> PreparedRun<'a> {
         })
     }
 
-    fn create_writer(
+    fn create_result(
         &self,
         path: &Path,
         output: &OutputRequest,
-    ) -> Result<ResultWriter, OutputError> {
+    ) -> Result<DynamicsResult, OutputError> {
         let scene = self.scene;
-        let mut w = ResultWriter::create(path, RunKind::Dynamics, output.force)?;
-        w.write_provenance(&Provenance {
-            scene_text: &scene.text,
-            scene_origin: &scene.origin,
-            resolved: &scene.resolved_json(),
-            command_line: output.command_line.clone(),
-        })?;
-        if let Some((r, st)) = &self.restart {
-            w.write_restart_origin(&r.path, st.time)?;
+        let restart = self.restart.as_ref().map(|(r, st)| RestartOrigin {
+            file: &r.path,
+            time: st.time,
+        });
+        DynamicsResult::create(
+            path,
+            output.force,
+            &Provenance {
+                scene_text: &scene.text,
+                scene_origin: &scene.origin,
+                resolved: &scene.resolved_json(),
+                command_line: output.command_line.clone(),
+            },
+            restart,
+            &self.setup.build_model().node_s(),
+        )
+    }
+}
+
+/// The result file as an observer of the integration: each frame appended as it comes.
+struct ResultSink(Option<DynamicsResult>);
+
+impl Observer for ResultSink {
+    fn on_frame(&mut self, f: &mut FrameRecord) -> Result<(), DynamicsError> {
+        match self.0.as_mut() {
+            Some(r) => r.append(f).map_err(|e| DynamicsError::Output {
+                t: f.time,
+                message: e.to_string(),
+            }),
+            None => Ok(()),
         }
-        w.write_mesh(&self.setup.build_model().node_s())?;
-        Ok(w)
     }
 }
 
@@ -168,67 +175,4 @@ impl SceneRun {
         }
         j
     }
-}
-
-fn append(w: &mut ResultWriter, f: &FrameRecord) -> Result<(), OutputError> {
-    w.append_frame(&Frame {
-        time: f.time,
-        field_angle: f.field[1].atan2(f.field[0]),
-        x: &f.x,
-        z: &f.z,
-        theta: &f.node_angles(),
-    })
-}
-
-/// Keeps the frames so far under `<file>.partial` with the reason (`run --restart` continues from
-/// its last frame); a run that stopped before its first frame leaves nothing.
-fn keep_partial(w: ResultWriter, e: &DynamicsError) {
-    if w.frame_count() == 0 {
-        let partial = w.partial_path().to_path_buf();
-        drop(w);
-        let _ = std::fs::remove_file(partial);
-    } else if let Ok(p) = w.abandon(&e.to_string()) {
-        eprintln!("frames so far kept in {}", p.display());
-    }
-}
-
-/// `/analysis`: centroid and frame force per frame, TWC of the last period, swim speed, summary.
-fn write_analysis(
-    w: &mut ResultWriter,
-    run: &DynamicsRun,
-    summary: &RunSummary,
-) -> Result<(), OutputError> {
-    let series = |value: &dyn Fn(&FrameRecord) -> f64| -> Vec<f64> {
-        run.frames.iter().map(value).collect()
-    };
-    w.write_series("analysis", "time", &series(&|f| f.time), "s")?;
-    w.write_series(
-        "analysis",
-        "centroid_x",
-        &series(&|f| centroid(&f.x, &f.z)[0]),
-        "m",
-    )?;
-    w.write_series(
-        "analysis",
-        "centroid_z",
-        &series(&|f| centroid(&f.x, &f.z)[1]),
-        "m",
-    )?;
-    if run.frames.iter().all(|f| f.frame_force.is_some()) {
-        let force = |i: usize| series(&|f| f.frame_force.map_or(f64::NAN, |v| v[i]));
-        w.write_series("analysis", "frame_force_x", &force(0), "N")?;
-        w.write_series("analysis", "frame_force_z", &force(1), "N")?;
-    }
-    let r: Vec<f64> = summary.twc_vectors.iter().map(|v| v.r).collect();
-    let ph: Vec<f64> = summary.twc_vectors.iter().map(|v| v.phase).collect();
-    w.write_series("analysis", "twc_r", &r, "m")?;
-    w.write_series("analysis", "twc_phase", &ph, "rad")?;
-    w.write_scalar(
-        "analysis",
-        "swim_speed",
-        summary.swim.speed_along_axis,
-        "m/s",
-    )?;
-    w.write_json("analysis", "summary", &summary.to_json())?;
-    Ok(())
 }

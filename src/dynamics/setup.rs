@@ -12,8 +12,9 @@ use std::sync::Arc;
 
 use crate::analysis::record::FrameRecord;
 use crate::dynamics::boundary::{Boundary, EndKind};
-use crate::dynamics::integrate::{
-    default_max_order, integrate, DynamicsError, IntegrationReport, IntegrationSettings,
+use crate::dynamics::driver::observers::{FrameCallback, FrameCollector, Observer};
+use crate::dynamics::driver::{
+    default_max_order, DynamicsError, IntegrationReport, IntegrationSettings, Integrator,
 };
 use crate::dynamics::nonlocal_drag::NonlocalFluid;
 use crate::dynamics::rod::RodModel;
@@ -208,6 +209,63 @@ impl DynamicsSetup {
         interrupted: &dyn Fn() -> bool,
         on_frame: &mut dyn FnMut(&FrameRecord) -> Result<(), DynamicsError>,
     ) -> Result<DynamicsRun, DynamicsError> {
+        self.run_observed(start, interrupted, &mut [&mut FrameCallback(on_frame)])
+    }
+
+    /// [`Self::run_from`] with any [`Observer`]s of the frames (after the frame impulse, before
+    /// the progress line); every frame is also kept in the returned run.
+    pub fn run_observed(
+        &self,
+        start: Option<&InitialState>,
+        interrupted: &dyn Fn() -> bool,
+        observers: &mut [&mut dyn Observer],
+    ) -> Result<DynamicsRun, DynamicsError> {
+        self.check_runnable(start.is_some())?;
+        let (t0, origin, theta0) = match start {
+            Some(s) => (s.time, s.origin, s.theta.clone()),
+            None => {
+                let (origin, theta) = self.initial_shape()?;
+                (0.0, origin, theta)
+            }
+        };
+        let model = self.build_model();
+        let node_s = model.node_s();
+        let field = self.field.clone();
+        let field = move |t: f64| field(t);
+        let mut frames = FrameCollector::default();
+        let mut all: Vec<&mut dyn Observer> = vec![&mut frames];
+        all.extend(observers.iter_mut().map(|o| &mut **o as &mut dyn Observer));
+        let report = Integrator::new(model, self.integration_settings(t0))
+            .with_start(t0, origin, &theta0)
+            .with_field(&field)
+            .with_interrupt(interrupted)
+            .run(&mut all)?;
+        Ok(DynamicsRun {
+            frames: frames.frames,
+            report,
+            node_s,
+        })
+    }
+
+    /// IDA's settings for a run from `t0`: `periods` periods, `frames_per_period` frames each.
+    pub fn integration_settings(&self, t0: f64) -> IntegrationSettings {
+        IntegrationSettings {
+            rtol: self.rtol,
+            atol: self.atol,
+            t_end: t0 + self.periods * self.period,
+            frame_interval: self.period / self.frames_per_period as f64,
+            time_scale: self.period,
+            max_steps: None,
+            max_order: self
+                .max_order
+                .unwrap_or_else(|| default_max_order(self.mass_per_length.is_some())),
+            progress: self.progress,
+        }
+    }
+
+    /// Refuses what cannot run: too few elements or frames, a frame as long as the sheet, a
+    /// restart (`restart`) with rod inertia.
+    fn check_runnable(&self, restart: bool) -> Result<(), DynamicsError> {
         if self.elements < 2 || self.frames_per_period == 0 {
             return Err(DynamicsError::Setup(format!(
                 "need at least 2 elements and 1 frame per period (elements = {}, frames_per_period = {})",
@@ -227,54 +285,14 @@ impl DynamicsSetup {
                 )));
             }
         }
-        if start.is_some() && self.mass_per_length.is_some() {
+        if restart && self.mass_per_length.is_some() {
             return Err(DynamicsError::Setup(
                 "a restart of a run with rod inertia ([solver] inertia = true) would need the \
                  node velocities and angular rates, which result frames do not store"
                     .into(),
             ));
         }
-        let (t0, origin, theta0) = match start {
-            Some(s) => (s.time, s.origin, s.theta.clone()),
-            None => {
-                let (origin, theta) = self.initial_shape()?;
-                (0.0, origin, theta)
-            }
-        };
-        let model = self.build_model();
-        let node_s = model.node_s();
-        let settings = IntegrationSettings {
-            rtol: self.rtol,
-            atol: self.atol,
-            t_end: t0 + self.periods * self.period,
-            frame_interval: self.period / self.frames_per_period as f64,
-            time_scale: self.period,
-            max_steps: None,
-            max_order: self
-                .max_order
-                .unwrap_or_else(|| default_max_order(self.mass_per_length.is_some())),
-            progress: self.progress,
-        };
-        let mut frames = Vec::new();
-        let field = self.field.clone();
-        let report = integrate(
-            model,
-            t0,
-            origin,
-            &theta0,
-            &settings,
-            &move |t| field(t),
-            interrupted,
-            &mut |f| {
-                frames.push(f.clone());
-                on_frame(f)
-            },
-        )?;
-        Ok(DynamicsRun {
-            frames,
-            report,
-            node_s,
-        })
+        Ok(())
     }
 }
 
@@ -328,7 +346,7 @@ pub fn buckled_equilibrium(model: &mut RodModel) -> Result<Vec<f64>, DynamicsErr
     let l = model.layout;
     let mut r = vec![0.0; size];
     for _iter in 0..50 {
-        model.residual(0.0, &y, &yp, &mut r);
+        model.residual(0.0, &y, &yp, &mut r)?;
         // Row x(0), z(0) (r_0' = v_0) become r_0 = origin for the static problem.
         r[l.x(0)] = y[l.x(0)];
         r[l.z(0)] = y[l.z(0)];

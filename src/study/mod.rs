@@ -1,6 +1,8 @@
-//! Studies on top of the dynamics: parameter sweeps over any scene keys
+//! Studies on top of the dynamics: spatial and temporal convergence and work precision
+//! ([`convergence`]), the frequency response ([`response`]), parameter sweeps over any scene keys
 //! ([`sweep_spec`] the file and its points, [`sweep_run`] running them in parallel,
 //! [`sweep_result`] the HDF5/CSV table and shard merging, [`sweep_plot`] the figures).
+pub mod convergence;
 pub mod response;
 pub mod sweep_plot;
 pub mod sweep_result;

@@ -9,7 +9,7 @@
 use rayon::prelude::*;
 
 use crate::analysis::response::{fit_resonance, harmonic, Harmonic, Resonance};
-use crate::dynamics::integrate::DynamicsError;
+use crate::dynamics::driver::DynamicsError;
 use crate::dynamics::scene_setup::{setup_from_scene, SceneSetupError};
 use crate::scene::{FieldKind, Scene};
 

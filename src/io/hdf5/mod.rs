@@ -5,16 +5,21 @@
 //!   renames it to the final name (plus the XDMF sidecar `"<final>.xdmf"`). A writer dropped
 //!   without `finish` (an error, an interrupt) leaves a readable file marked `complete = false`
 //!   under the temporary name; the final name is never touched.
+//! - [`DynamicsResult`] owns the schema of a dynamics result (frames as they come, `/analysis`
+//!   at the end); the statics schema is `StaticSweep::write_hdf5` (`crate::statics`), the
+//!   sweep schema `SweepResult` and `SweepStream` (`crate::study::sweep_result`).
 //! - [`ResultFile`] reads any result file (complete or not) back: provenance, mesh, frames,
 //!   analysis and solver records; [`read_last_frame`] is the restart entry point.
 //!
 //! Statics, dynamics and sweeps share one layout; they differ in the root attribute `run_kind` and
 //! in what indexes the frames (`frame_axis`: field angle for statics, time for dynamics).
+mod dynamics_result;
 mod reader;
 mod writer;
 
 use std::path::{Path, PathBuf};
 
+pub use dynamics_result::{DynamicsResult, RestartOrigin};
 pub use reader::{read_last_frame, DatasetSummary, FrameData, ResultFile};
 pub use writer::{Frame, Provenance, ResultWriter, FLUSH_INTERVAL};
 

@@ -20,7 +20,7 @@
 use std::time::Instant;
 
 use crate::analysis::record::FrameRecord;
-use crate::dynamics::integrate::DynamicsError;
+use crate::dynamics::driver::DynamicsError;
 use crate::dynamics::scene_setup::{setup_from_scene, SceneSetupError};
 use crate::dynamics::summary::summarize_run;
 use crate::names::Named;

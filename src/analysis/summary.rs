@@ -1,0 +1,213 @@
+//! The outcome of a dynamics run as numbers: swim velocity and speed, rotation rate, thrust,
+//! periodicity, TWC of the last period, regime numbers, IDA statistics — and its JSON form
+//! (the keys of `magsheet run --json`).
+//!
+//! It reads the frames and the few sheet, field and fluid numbers of [`SummaryInputs`], not the
+//! solver: the dynamics fills the inputs (`crate::dynamics::summary`).
+use serde_json::{json, Value};
+
+use crate::analysis::record::FrameRecord;
+use crate::analysis::regime::{RegimeInputs, RegimeNumbers};
+use crate::analysis::swim::{normal_deflection, summarize, SwimSummary};
+use crate::analysis::twc::{twc_summary, twc_vector, PhaseSense, TwcSummary, TwcVector};
+
+/// What a summary needs to know besides the frames.
+#[derive(Debug, Clone)]
+pub struct SummaryInputs {
+    /// Sheet length L, m.
+    pub length: f64,
+    /// Field period T, s.
+    pub period: f64,
+    pub frames_per_period: usize,
+    /// Kinematic viscosity nu of the liquid, m^2/s.
+    pub kinematic_viscosity: f64,
+    /// Normal drag coefficient actually applied (half-space on water), Pa s.
+    pub xi_n: f64,
+    /// EI, N m^2.
+    pub bending_stiffness: f64,
+    /// A M, the magnetic couple per length and field, N/T.
+    pub area_times_m: f64,
+    /// Whether the fluid model carries the water's inertia (regime warnings).
+    pub fluid_inertia: bool,
+}
+
+/// The solver's side of a finished run.
+#[derive(Debug, Clone)]
+pub struct SolverRecord<'a> {
+    pub stats: solver_ffi::IdaStats,
+    pub wall_s: f64,
+    pub warnings: &'a [String],
+}
+
+/// Why a run has no summary.
+#[derive(thiserror::Error, Debug, Clone, PartialEq)]
+pub enum SummaryError {
+    #[error("the run is shorter than one field period: nothing to summarize")]
+    TooShort,
+}
+
+/// Everything reported about a run.
+#[derive(Debug, Clone)]
+pub struct RunSummary {
+    pub swim: SwimSummary,
+    /// TWC vectors of the last period (10 frames when frames_per_period is a multiple of 10).
+    pub twc_vectors: Vec<TwcVector>,
+    pub twc: TwcSummary,
+    pub regime: RegimeNumbers,
+    pub warnings: Vec<String>,
+    pub length: f64,
+    pub period: f64,
+    pub stats: solver_ffi::IdaStats,
+    pub wall_s: f64,
+}
+
+/// Computes the summary of a finished run from its frames (at `node_s`, m).
+pub fn summarize_frames(
+    inputs: &SummaryInputs,
+    frames: &[FrameRecord],
+    node_s: &[f64],
+    solver: &SolverRecord,
+) -> Result<RunSummary, SummaryError> {
+    let fpp = inputs.frames_per_period;
+    let length = inputs.length;
+    let swim = summarize(frames, fpp, inputs.period, length).ok_or(SummaryError::TooShort)?;
+    let mut warnings = solver.warnings.to_vec();
+    match swim.periodic_from {
+        Some(_) => {}
+        None => warnings.push(format!(
+            "the motion was not periodic by the end of the run (shape repeat error {:.2e}, \
+             displacement change {:.2e}); the last period is reported anyway — run more periods",
+            swim.shape_error, swim.displacement_change
+        )),
+    }
+    let last_start = frames.len() - 1 - fpp;
+    let stride = if fpp.is_multiple_of(10) { fpp / 10 } else { 1 };
+    let twc_vectors: Vec<TwcVector> = (0..fpp)
+        .step_by(stride)
+        .map(|i| {
+            let f = &frames[last_start + i];
+            twc_vector(node_s, &normal_deflection(f, swim.axis), length)
+        })
+        .collect();
+    let sense = PhaseSense::detect(&twc_vectors);
+    let twc = twc_summary(&twc_vectors, length, sense);
+    let b0 = (0..fpp)
+        .map(|i| {
+            let b = frames[last_start + i].field;
+            (b[0] * b[0] + b[1] * b[1]).sqrt()
+        })
+        .fold(0.0, f64::max);
+    let omega = 2.0 * std::f64::consts::PI / inputs.period;
+    let regime = RegimeNumbers::new(&RegimeInputs {
+        length,
+        kinematic_viscosity: inputs.kinematic_viscosity,
+        swim_speed: (swim.velocity[0].powi(2) + swim.velocity[1].powi(2)).sqrt(),
+        omega,
+        xi_n: inputs.xi_n,
+        bending_stiffness: inputs.bending_stiffness,
+        magnetic_couple: inputs.area_times_m * b0,
+    });
+    warnings.extend(regime.warnings(inputs.fluid_inertia));
+    Ok(RunSummary {
+        swim,
+        twc_vectors,
+        twc,
+        regime,
+        warnings,
+        length,
+        period: inputs.period,
+        stats: solver.stats,
+        wall_s: solver.wall_s,
+    })
+}
+
+impl RunSummary {
+    /// The `--json` summary.
+    pub fn to_json(&self) -> Value {
+        let s = &self.swim;
+        json!({
+            "swim_velocity_m_s": s.velocity,
+            "swim_speed_m_s": s.speed_along_axis,
+            "swim_speed_body_lengths_s": s.speed_along_axis / self.length,
+            "mean_axis": s.axis,
+            "rotation_rate_rad_s": s.rotation_rate,
+            "displacement_per_period_m": s.displacement_per_period,
+            "thrust_N": s.thrust,
+            "periodic_from_period": s.periodic_from,
+            "periodicity": {"shape_error": s.shape_error, "displacement_change": s.displacement_change},
+            "period_s": self.period,
+            "twc": {
+                "R_nor": self.twc.r_nor,
+                "epsilon": self.twc.epsilon,
+                "psi": self.twc.psi,
+                "R_e_m": self.twc.r_e,
+                "vectors": self.twc_vectors.iter().map(|v| json!({"R_m": v.r, "phase_rad": v.phase})).collect::<Vec<_>>(),
+            },
+            "regime": self.regime,
+            "solver": {
+                "steps": self.stats.steps,
+                "residual_evals": self.stats.residual_evals,
+                "jacobian_evals": self.stats.jacobian_evals,
+                "nonlinear_iters": self.stats.nonlinear_iters,
+                "nonlinear_conv_failures": self.stats.nonlinear_conv_failures,
+                "error_test_failures": self.stats.error_test_failures,
+                "wall_s": self.wall_s,
+            },
+            "warnings": self.warnings,
+        })
+    }
+
+    /// Short human summary.
+    pub fn to_text(&self) -> String {
+        let s = &self.swim;
+        let mut out = String::new();
+        let mm = |v: f64| v * 1e3;
+        out.push_str(&format!(
+            "swim velocity      ({:+.4}, {:+.4}) mm/s\n\
+             speed along axis   {:+.4} mm/s = {:+.3} body lengths/s (towards s = L positive)\n\
+             rotation rate      {:+.4e} rad/s\n\
+             displacement/period ({:+.4e}, {:+.4e}) m\n",
+            mm(s.velocity[0]),
+            mm(s.velocity[1]),
+            mm(s.speed_along_axis),
+            s.speed_along_axis / self.length,
+            s.rotation_rate,
+            s.displacement_per_period[0],
+            s.displacement_per_period[1]
+        ));
+        if let Some(t) = s.thrust {
+            out.push_str(&format!(
+                "thrust on frame    ({:+.4e}, {:+.4e}) N\n",
+                t[0], t[1]
+            ));
+        }
+        out.push_str(&format!(
+            "periodic           {}\n\
+             TWC (last period)  R_nor = {:.4}, epsilon = {:.3}, psi = {:.3}, R_e = {:.1} um\n\
+             regime             Re = {:.3e}, omega L^2/nu = {:.3e}, Sp = {:.3}, Mn = {:.3}\n\
+             IDA                {} steps, {} residuals, {} Jacobians, {} Newton iterations, {} error-test failures, {:.3} s wall\n",
+            match s.periodic_from {
+                Some(p) => format!("from period {p}"),
+                None => "not reached".into(),
+            },
+            self.twc.r_nor,
+            self.twc.epsilon,
+            self.twc.psi,
+            self.twc.r_e * 1e6,
+            self.regime.reynolds,
+            self.regime.frequency_reynolds,
+            self.regime.sperm_number,
+            self.regime.magnetoelastic_number,
+            self.stats.steps,
+            self.stats.residual_evals,
+            self.stats.jacobian_evals,
+            self.stats.nonlinear_iters,
+            self.stats.error_test_failures,
+            self.wall_s
+        ));
+        for w in &self.warnings {
+            out.push_str(&format!("warning: {w}\n"));
+        }
+        out
+    }
+}

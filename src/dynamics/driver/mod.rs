@@ -1,0 +1,399 @@
+//! The solver driver: integration of the rod DAE with SUNDIALS IDA (BDF, highest order
+//! [`default_max_order`]) through `solver-ffi`.
+//!
+//! [`Integrator::new`]`(model, settings)` then [`Integrator::run`]`(&mut observers)`: consistent
+//! initial conditions (IDACalcIC, given r_0 and theta compute everything else), the banded or
+//! dense analytic Jacobian ([`ida_options`]), frames at fixed intervals handed to the
+//! [`observers`] in order. The frame impulse ([`observers::ThrustImpulse`]) is always the first
+//! observer and the progress line ([`observers::Progress`], with `settings.progress`) the last.
+//!
+//! Interrupts: the `interrupted` flag is polled before each frame interval and at every residual
+//! evaluation, so that a long step (a dense Stokeslet mobility per residual) stops within one
+//! residual. An interrupted residual returns IDA's unrecoverable callback error and the run ends
+//! with [`DynamicsError::Interrupted`] at the time of that residual.
+use std::time::Instant;
+
+use solver_ffi::{CallbackError, DaeProblem, IcMode, Ida, IdaError, IdaStats, JacobianMut};
+
+use crate::analysis::record::FrameRecord;
+use crate::dynamics::rod::RodModel;
+
+pub mod observers;
+mod options;
+
+pub use observers::Observer;
+pub use options::{atol_vector, default_max_order, ida_options};
+
+/// The rod model as an IDA problem.
+pub struct RodProblem {
+    pub model: RodModel,
+}
+
+impl DaeProblem for RodProblem {
+    fn size(&self) -> usize {
+        self.model.size()
+    }
+
+    fn residual(
+        &mut self,
+        t: f64,
+        y: &[f64],
+        yp: &[f64],
+        r: &mut [f64],
+    ) -> Result<(), CallbackError> {
+        if let Err(e) = self.model.residual(t, y, yp, r) {
+            return Err(if e.recoverable {
+                CallbackError::Recoverable(e.to_string())
+            } else {
+                CallbackError::Fatal(e.to_string())
+            });
+        }
+        if r.iter().all(|v| v.is_finite()) {
+            Ok(())
+        } else {
+            Err(CallbackError::Recoverable(format!(
+                "non-finite residual at t = {t:e} s"
+            )))
+        }
+    }
+
+    fn jacobian(
+        &mut self,
+        t: f64,
+        cj: f64,
+        y: &[f64],
+        yp: &[f64],
+        _r: &[f64],
+        jac: &mut dyn JacobianMut,
+    ) -> Result<bool, CallbackError> {
+        self.model
+            .jacobian(t, cj, y, yp, &mut |row, col, v| jac.add(row, col, v));
+        Ok(true)
+    }
+}
+
+/// Sub-samples per frame interval for the frame impulse ([`observers::ThrustImpulse`]). With 10 frames per period the mean of
+/// the frames alone was 7.5 % low on the under-water swimmer (3.358e-9 against 3.6305e-9 N);
+/// 16 sub-samples (160 per period) agree with 200 frames per period to 1e-4.
+pub const THRUST_SUBSAMPLES: usize = 16;
+
+/// Tolerances and output times of a run.
+#[derive(Debug, Clone)]
+pub struct IntegrationSettings {
+    pub rtol: f64,
+    /// Absolute tolerance on positions, m; scaled for the other unknowns (see [`atol_vector`]).
+    pub atol: f64,
+    /// End time, s (absolute: a run started at t0 integrates over t0..t_end).
+    pub t_end: f64,
+    /// Time between stored frames, s.
+    pub frame_interval: f64,
+    /// Time scale used to scale velocity and force tolerances (the field period), s.
+    pub time_scale: f64,
+    pub max_steps: Option<i64>,
+    /// Highest BDF order IDA may use (1..=5), see [`default_max_order`].
+    pub max_order: usize,
+    /// Show progress on stderr once the run has lasted a second.
+    pub progress: bool,
+}
+
+/// Why a dynamics run stopped early.
+#[derive(thiserror::Error, Debug)]
+pub enum DynamicsError {
+    #[error("IDA failed at t = {t:.6e} s of the dynamics run")]
+    Ida {
+        t: f64,
+        #[source]
+        source: IdaError,
+    },
+    #[error("interrupted at t = {t:.6e} s")]
+    Interrupted { t: f64 },
+    #[error("dynamics setup: {0}")]
+    Setup(String),
+    #[error("{0}")]
+    Term(#[from] crate::dynamics::contract::TermError),
+    #[error("frame output at t = {t:.6e} s failed: {message}")]
+    Output { t: f64, message: String },
+}
+
+/// What a finished integration returns.
+#[derive(Debug, Clone)]
+pub struct IntegrationReport {
+    pub stats: IdaStats,
+    pub wall_s: f64,
+    pub warnings: Vec<String>,
+}
+
+/// [`RodProblem`] that also polls an interrupt flag at every residual.
+struct Watched<'a> {
+    rod: RodProblem,
+    interrupted: &'a dyn Fn() -> bool,
+    /// The time of the residual that saw the interrupt.
+    stopped_at: Option<f64>,
+}
+
+impl DaeProblem for Watched<'_> {
+    fn size(&self) -> usize {
+        self.rod.size()
+    }
+
+    fn residual(
+        &mut self,
+        t: f64,
+        y: &[f64],
+        yp: &[f64],
+        r: &mut [f64],
+    ) -> Result<(), CallbackError> {
+        if (self.interrupted)() {
+            self.stopped_at.get_or_insert(t);
+            return Err(CallbackError::Fatal(format!("interrupted at t = {t:e} s")));
+        }
+        self.rod.residual(t, y, yp, r)
+    }
+
+    fn jacobian(
+        &mut self,
+        t: f64,
+        cj: f64,
+        y: &[f64],
+        yp: &[f64],
+        r: &[f64],
+        jac: &mut dyn JacobianMut,
+    ) -> Result<bool, CallbackError> {
+        self.rod.jacobian(t, cj, y, yp, r, jac)
+    }
+}
+
+/// The start of an integration: time, reference-node position and segment angles.
+#[derive(Debug, Clone)]
+struct Start {
+    t0: f64,
+    origin: [f64; 2],
+    theta: Vec<f64>,
+}
+
+/// An integration of a rod model, configured then [`run`](Integrator::run) once.
+pub struct Integrator<'a> {
+    model: RodModel,
+    settings: IntegrationSettings,
+    start: Start,
+    field: &'a dyn Fn(f64) -> [f64; 2],
+    interrupted: &'a dyn Fn() -> bool,
+}
+
+fn no_field(_t: f64) -> [f64; 2] {
+    [0.0, 0.0]
+}
+
+fn never() -> bool {
+    false
+}
+
+impl<'a> Integrator<'a> {
+    /// Integrates `model` from the straight rod at the origin at t = 0 to `settings.t_end`, with
+    /// no field recorded in the frames and no interrupt (see the `with_*` methods).
+    pub fn new(model: RodModel, settings: IntegrationSettings) -> Integrator<'a> {
+        let n = model.segments();
+        Integrator {
+            model,
+            settings,
+            start: Start {
+                t0: 0.0,
+                origin: [0.0, 0.0],
+                theta: vec![0.0; n],
+            },
+            field: &no_field,
+            interrupted: &never,
+        }
+    }
+
+    /// Starts at time `t0` (absolute: `settings.t_end` > t0) from the shape (`origin`, `theta`).
+    /// A fresh run starts at t0 = 0; a restart (`magsheet run --restart`) at the time of the
+    /// frame it continues, so the field program keeps its phase.
+    pub fn with_start(mut self, t0: f64, origin: [f64; 2], theta: &[f64]) -> Integrator<'a> {
+        self.start = Start {
+            t0,
+            origin,
+            theta: theta.to_vec(),
+        };
+        self
+    }
+
+    /// The field B(t) stored with each frame.
+    pub fn with_field(mut self, field: &'a dyn Fn(f64) -> [f64; 2]) -> Integrator<'a> {
+        self.field = field;
+        self
+    }
+
+    /// The interrupt flag, polled between frames and at every residual.
+    pub fn with_interrupt(mut self, interrupted: &'a dyn Fn() -> bool) -> Integrator<'a> {
+        self.interrupted = interrupted;
+        self
+    }
+
+    /// Integrates, handing the samples and frames (at t0 and t0 + k `frame_interval`) to the
+    /// observers in order, after the built-in frame impulse and before the progress line.
+    pub fn run(
+        self,
+        observers: &mut [&mut dyn Observer],
+    ) -> Result<IntegrationReport, DynamicsError> {
+        let clock = Instant::now();
+        self.check()?;
+        let Integrator {
+            model,
+            settings,
+            start,
+            field,
+            interrupted,
+        } = self;
+        let (mut ida, mut warnings) = start_solver(model, &settings, &start, interrupted)?;
+        let mut thrust = observers::ThrustImpulse::default();
+        let mut progress = settings
+            .progress
+            .then(|| observers::Progress::new(start.t0, settings.t_end));
+        let mut all: Vec<&mut dyn Observer> = vec![&mut thrust];
+        all.extend(observers.iter_mut().map(|o| &mut **o as &mut dyn Observer));
+        if let Some(p) = progress.as_mut() {
+            all.push(p);
+        }
+        let frames = ((settings.t_end - start.t0) / settings.frame_interval).round() as usize;
+        emit_frame(&mut ida, start.t0, field, &mut all)?;
+        for i in 1..=frames {
+            if interrupted() {
+                return Err(DynamicsError::Interrupted { t: ida.t() });
+            }
+            let t_out = start.t0 + i as f64 * settings.frame_interval;
+            advance(&mut ida, t_out, settings.frame_interval, &mut all)?;
+            emit_frame(&mut ida, t_out, field, &mut all)?;
+        }
+        all.iter_mut().for_each(|o| o.on_finish());
+        warnings.extend(ida.warnings().iter().cloned());
+        Ok(IntegrationReport {
+            stats: ida.stats(),
+            wall_s: clock.elapsed().as_secs_f64(),
+            warnings,
+        })
+    }
+
+    fn check(&self) -> Result<(), DynamicsError> {
+        let (s, t0) = (&self.settings, self.start.t0);
+        if self.start.theta.len() != self.model.segments() {
+            return Err(DynamicsError::Setup(format!(
+                "initial shape has {} angles, the model {} segments",
+                self.start.theta.len(),
+                self.model.segments()
+            )));
+        }
+        if !(s.frame_interval > 0.0 && s.t_end > t0 && t0.is_finite()) {
+            return Err(DynamicsError::Setup(format!(
+                "need an end time after the start and a positive frame interval (t0 = {t0}, \
+                 t_end = {}, interval = {})",
+                s.t_end, s.frame_interval
+            )));
+        }
+        Ok(())
+    }
+}
+
+/// Consistent initial conditions and IDA set up at the start; the warnings of IDACalcIC.
+fn start_solver<'a>(
+    mut model: RodModel,
+    settings: &IntegrationSettings,
+    start: &Start,
+    interrupted: &'a dyn Fn() -> bool,
+) -> Result<(Ida<Watched<'a>>, Vec<String>), DynamicsError> {
+    let t0 = start.t0;
+    let guess = model.state_from_angles(start.origin, &start.theta);
+    let (y0, yp0) = model
+        .consistent_initial_conditions(t0, &guess)?
+        .ok_or_else(|| {
+            DynamicsError::Setup("consistent initial conditions: singular system".into())
+        })?;
+    let opts = ida_options(&mut model, settings);
+    let ida_err = |source: IdaError| DynamicsError::Ida { t: t0, source };
+    let problem = Watched {
+        rod: RodProblem { model },
+        interrupted,
+        stopped_at: None,
+    };
+    let mut ida = Ida::new(problem, t0, &y0, &yp0, opts).map_err(ida_err)?;
+    let first = t0 + settings.frame_interval.min(settings.t_end - t0);
+    // IDACalcIC polishes the (already consistent) start; when its damped Newton gives up on the
+    // badly scaled unknowns, the direct solve above stands and the run says so.
+    let mut warnings = Vec::new();
+    if let Err(e) = ida.calc_ic(IcMode::AlgebraicAndDerivatives, first) {
+        warnings.push(format!(
+            "IDACalcIC did not converge ({e}); using the directly solved consistent initial conditions"
+        ));
+        ida.reinit(t0, &y0, &yp0).map_err(ida_err)?;
+    }
+    Ok((ida, warnings))
+}
+
+/// Steps to `t_out` through the sub-samples the observers ask for.
+fn advance(
+    ida: &mut Ida<Watched<'_>>,
+    t_out: f64,
+    interval: f64,
+    observers: &mut [&mut dyn Observer],
+) -> Result<(), DynamicsError> {
+    let t_prev = t_out - interval;
+    let samples = observers
+        .iter()
+        .map(|o| o.samples_per_interval())
+        .max()
+        .unwrap_or(1)
+        .max(1);
+    for q in 1..=samples {
+        let t_q = if q == samples {
+            t_out
+        } else {
+            t_prev + interval * q as f64 / samples as f64
+        };
+        let t_now = ida.t();
+        if let Err(source) = ida.solve_to(t_q) {
+            return Err(match ida.problem().stopped_at {
+                Some(t) => DynamicsError::Interrupted { t },
+                None => DynamicsError::Ida {
+                    t: match &source {
+                        IdaError::Ida { t, .. } => *t,
+                        _ => t_now,
+                    },
+                    source,
+                },
+            });
+        }
+        let dt = interval / samples as f64;
+        for o in observers.iter_mut() {
+            o.on_sample(t_q, dt, &ida.problem().rod.model, ida.y());
+        }
+    }
+    Ok(())
+}
+
+/// The frame at `t` from IDA's current state, handed to every observer.
+fn emit_frame(
+    ida: &mut Ida<Watched<'_>>,
+    t: f64,
+    field: &dyn Fn(f64) -> [f64; 2],
+    observers: &mut [&mut dyn Observer],
+) -> Result<(), DynamicsError> {
+    let (y, yp) = (ida.y().to_vec(), ida.yp().to_vec());
+    let model = &mut ida.problem_mut().rod.model;
+    let frame_force = model.frame_force(&y);
+    let st = model.unpack(&y, &yp);
+    let mut rec = FrameRecord {
+        time: t,
+        field: field(t),
+        x: st.x.clone(),
+        z: st.z.clone(),
+        vx: st.vx.clone(),
+        vz: st.vz.clone(),
+        theta: st.theta.clone(),
+        frame_force,
+        frame_impulse: None,
+    };
+    for o in observers.iter_mut() {
+        o.on_frame(&mut rec)?;
+    }
+    Ok(())
+}

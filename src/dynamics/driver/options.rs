@@ -1,0 +1,96 @@
+//! IDA's options for the rod DAE: per-unknown absolute tolerances, the linear solver (banded or
+//! dense), the highest BDF order and the differential/algebraic split.
+use solver_ffi::{IdaOptions, LinearSolverKind, Tolerance};
+
+use super::IntegrationSettings;
+use crate::dynamics::rod::RodModel;
+
+/// Per-unknown absolute tolerances: `atol` (m) for positions, atol/L for angles, atol/T_s for
+/// velocities, atol/T_s^2 for accelerations, atol/(L T_s) for angular rates, (atol/L) EI/L^2
+/// for forces (EI/L^2 is the rod's natural force scale) and that over L for the memory states
+/// of the unsteady fluid (loads per length).
+pub fn atol_vector(model: &RodModel, atol: f64, time_scale: f64) -> Vec<f64> {
+    let l = model.layout;
+    let len = model.length;
+    let force = atol / len * model.bending.stiffness / (len * len);
+    let mut a = vec![force; model.size()];
+    for k in 0..=l.segments {
+        a[l.x(k)] = atol;
+        a[l.z(k)] = atol;
+        a[l.vx(k)] = atol / time_scale;
+        a[l.vz(k)] = atol / time_scale;
+    }
+    for j in 0..l.segments {
+        a[l.theta(j)] = atol / len;
+    }
+    if l.inertia {
+        for k in 0..=l.segments {
+            a[l.ax(k)] = atol / (time_scale * time_scale);
+            a[l.ax(k) + 1] = atol / (time_scale * time_scale);
+        }
+        for j in 0..l.segments {
+            a[l.omega(j)] = atol / (len * time_scale);
+        }
+    }
+    // Memory states of the unsteady fluid are loads per length.
+    for k in 0..=l.segments {
+        for i in 0..l.memory {
+            a[l.memory(k, i)] = force / len;
+        }
+    }
+    a
+}
+
+/// IDA's options for `model`: tolerances ([`atol_vector`]), the linear solver (the compiled
+/// band LU of [`crate::dynamics::band_solve`] for a banded Jacobian, faer's dense LU otherwise),
+/// the highest order, the differential/algebraic split.
+pub fn ida_options(model: &mut RodModel, settings: &IntegrationSettings) -> IdaOptions {
+    let (upper, lower) = model.bandwidths();
+    // A nonlocal fluid couples every node to every other, and a free frame couples both ends
+    // (its force balance holds R_0 and R_N): then the Jacobian is dense and faer factorizes it
+    // (crate::dynamics::dense_lu, blocked LU: faster than SUNDIALS' unblocked dense LU).
+    let linear_solver = if !model.is_banded() || upper + lower + 1 >= model.size() / 2 {
+        LinearSolverKind::Custom(Box::new(crate::dynamics::dense_lu::FaerDenseLu::default()))
+    } else {
+        // SUNDIALS' band LU is correct but slow in the Debian build (crate::dynamics::band_solve):
+        // the same algorithm compiled here.
+        LinearSolverKind::CustomBand {
+            upper,
+            lower,
+            solver: Box::new(crate::dynamics::band_solve::BandLu::default()),
+        }
+    };
+    IdaOptions {
+        rtol: settings.rtol,
+        atol: Tolerance::Vector(atol_vector(model, settings.atol, settings.time_scale)),
+        linear_solver,
+        max_steps: settings.max_steps.or(Some(100_000)),
+        max_order: Some(settings.max_order as i32),
+        differential: Some(model.layout.differential()),
+        // The algebraic unknowns (velocities, internal forces) are functions of the differential
+        // state and of theta': leaving them out of the local error test keeps BDF from treating
+        // the O(h) noise of the derivative estimate as an error (they stay accurate because the
+        // differential unknowns are).
+        suppress_algebraic_in_error_test: true,
+        ..IdaOptions::default()
+    }
+}
+
+/// The default highest BDF order (`[solver] max_order`): 2 for a rod with inertia, 5 (IDA's
+/// own) without.
+///
+/// With inertia the rod's bending modes are lightly damped: the drag is proportional to the
+/// mass, so every mode decays at the same rate xi_n / (2 rho A) (51 1/s on the submerged Fig. 10
+/// sheet) while the highest frequency grows as n^2 (65 N^2 rad/s there), and its damping ratio
+/// falls as 1/N^2 (7.8e-4 at 32 elements). Such eigenvalues lie outside the stability region of
+/// BDF3..5; IDA, free to choose, runs at order 5 and holds its step down to stay stable on them,
+/// so its steps grew 9.8k, 32k, 107k at 16, 32, 64 elements (3 periods, rtol 1e-6). BDF2 is
+/// A-stable and damps the unresolved modes: 15.9k, 22.1k, 24.1k steps. Without inertia the rod
+/// is overdamped (real eigenvalues) and the higher orders are cheaper.
+pub fn default_max_order(inertia: bool) -> usize {
+    if inertia {
+        2
+    } else {
+        5
+    }
+}
