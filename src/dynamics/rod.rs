@@ -10,6 +10,9 @@ use crate::dynamics::layout::Layout;
 use crate::dynamics::unsteady_fluid::UnsteadyFluid;
 use crate::physics::elasticity::BendingLaw;
 
+/// A state y and its rates y'.
+pub type StateAndRates = (Vec<f64>, Vec<f64>);
+
 /// The rod DAE assembled from its terms.
 pub struct RodModel {
     pub length: f64,
@@ -619,7 +622,7 @@ impl RodModel {
         &mut self,
         t: f64,
         y: &[f64],
-    ) -> Result<Option<(Vec<f64>, Vec<f64>)>, TermError> {
+    ) -> Result<Option<StateAndRates>, TermError> {
         let size = self.size();
         let diff = self.layout.differential();
         let mut y = y.to_vec();
