@@ -40,6 +40,7 @@ import pytest
 import scipy.integrate as si
 import scipy.special as sps
 
+import scene_toml
 from reference_beams import Beam
 from reference_sader import (EB_BETA1, Blade, Cantilever, CantileverFE, fit_resonance,
                              gamma_circular, gamma_rectangular, resonance_model,
@@ -207,14 +208,6 @@ def test_resonance_fit_recovers_one_dof_model(report):
 # magsheet against the reference
 
 
-def _toml_value(v) -> str:
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, (int, float)):
-        return repr(v)
-    return '"' + str(v).replace('"', '\\"') + '"'
-
-
 def write_scene(path: Path, case: Case) -> Path:
     """The template (boundary, fluid model, solver settings) with the reference's sheet, field
     and the case's liquid, all written as plain SI values."""
@@ -226,12 +219,7 @@ def write_scene(path: Path, case: Case) -> Path:
     scene["field"].update(magnitude=SHEET["field"], angle=float(SHEET["field_angle"]))
     scene.setdefault("environment", {}).update(viscosity=case.viscosity,
                                                fluid_density=case.fluid_density)
-    lines = []
-    for table, keys in scene.items():
-        lines.append(f"[{table}]")
-        lines += [f"{k} = {_toml_value(v)}" for k, v in keys.items()]
-        lines.append("")
-    path.write_text("\n".join(lines))
+    path.write_text(scene_toml.dumps(scene))
     return path
 
 
