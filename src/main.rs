@@ -57,6 +57,12 @@ enum Command {
     /// Frequency response of a sheet in an oscillating field: tip amplitude and phase per
     /// frequency, fitted resonance frequency and quality factor.
     Response(cli::response::Args),
+    /// Write a commented scene with every key, its unit and default (`--example NAME`).
+    Init(cli::init::Args),
+    /// Validate a scene and print every key's resolved value, unit and source.
+    Check(cli::check::Args),
+    /// The JSON Schema of scene files (`--markdown`: the key reference), from the key tables.
+    Schema(cli::schema::Args),
     /// Join the shard results of one sweep (`sweep --shard i/n`) into one result.
     Merge(cli::merge::Args),
 }
@@ -130,6 +136,9 @@ fn main() -> ExitCode {
         Some(Command::Convergence(a)) => cli::convergence::run(a),
         Some(Command::Sweep(a)) => cli::sweep::run(a),
         Some(Command::Merge(a)) => cli::merge::run(a),
+        Some(Command::Init(a)) => cli::init::run(a),
+        Some(Command::Check(a)) => cli::check::run(a),
+        Some(Command::Schema(a)) => cli::schema::run(a),
     };
     let result = result.and_then(|()| {
         flush_stdout()

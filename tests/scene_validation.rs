@@ -126,3 +126,79 @@ fn grid_spacing_is_validated() {
         "{msg}"
     );
 }
+
+/// Misspelled keys, sections and values are refused with the nearest spelling.
+#[test]
+fn typos_get_a_did_you_mean() {
+    let (_, msg) = refuse(&BUILTIN_DEFAULT.replace("[sheet]", "[sheet]\nlenght = \"1 mm\""));
+    assert!(msg.contains("did you mean `sheet.length`?"), "{msg}");
+    let (_, msg) = refuse(&BUILTIN_DEFAULT.replace("[fluid]", "[fluid]\nviscosity = \"1 cSt\""));
+    assert!(
+        msg.contains("did you mean `environment.viscosity`?"),
+        "{msg}"
+    );
+    let (_, msg) = refuse(&BUILTIN_DEFAULT.replace("[boundary]", "[boundry]"));
+    assert!(msg.contains("did you mean `[boundary]`?"), "{msg}");
+    let (_, msg) = refuse(&BUILTIN_DEFAULT.replace("\"on-water\"", "\"on water\""));
+    assert!(msg.contains("did you mean \"on-water\"?"), "{msg}");
+    // Nothing close: no suggestion.
+    let (_, msg) = refuse(&format!("{BUILTIN_DEFAULT}\n[physics]\nx = 1\n"));
+    assert!(!msg.contains("did you mean"), "{msg}");
+}
+
+/// A plain number far outside its key's plausible range is read (SI) with a warning naming the
+/// key, the value and the unit it was probably meant in; unit strings and the shipped values
+/// give none.
+#[test]
+fn implausible_plain_numbers_warn() {
+    let s = Scene::from_toml_str(BUILTIN_DEFAULT, "ok.toml").unwrap();
+    assert!(s.warnings.is_empty(), "{:?}", s.warnings);
+    for (old, new, key, hint) in [
+        ("\"9 mT\"", "9", "field.magnitude", "\"9 mT\""),
+        ("\"4.59 mm\"", "4.59", "sheet.length", "\"4.59 mm\""),
+        (
+            "\"0.165 MPa\"",
+            "0.165",
+            "sheet.youngs_modulus",
+            "\"0.165 MPa\"",
+        ),
+        ("\"0.106 mm\"", "106", "sheet.thickness", "\"106 um\""),
+        (
+            "\"45 kA/m\"",
+            "45",
+            "magnetization.magnitude",
+            "\"45 kA/m\"",
+        ),
+    ] {
+        let s = Scene::from_toml_str(&BUILTIN_DEFAULT.replace(old, new), "w.toml").unwrap();
+        assert_eq!(s.warnings.len(), 1, "{key}: {:?}", s.warnings);
+        let w = &s.warnings[0];
+        assert!(
+            w.contains(key) && w.contains(new) && w.contains(hint),
+            "{w}"
+        );
+    }
+    // The same numbers in SI are plausible: no warning.
+    let si = BUILTIN_DEFAULT
+        .replace("\"9 mT\"", "0.009")
+        .replace("\"4.59 mm\"", "4.59e-3")
+        .replace("\"0.165 MPa\"", "165000");
+    let s = Scene::from_toml_str(&si, "si.toml").unwrap();
+    assert!(s.warnings.is_empty(), "{:?}", s.warnings);
+}
+
+/// The unsteady fluid's `trailing_edge` and `band`, documented in the README, are accepted (the
+/// old key list refused them) and listed as unused by other fluid models.
+#[test]
+fn unsteady_fluid_keys_are_accepted() {
+    let text = BUILTIN_DEFAULT.replace(
+        "model = \"rft\"",
+        "model = \"rft\"\ntrailing_edge = \"start\"\nband = [\"10 Hz\", \"800 Hz\"]",
+    );
+    let s = Scene::from_toml_str(&text, "t.toml").unwrap();
+    assert_eq!(s.fluid.band, Some((10.0, 800.0)));
+    assert_eq!(
+        s.ignored_keys,
+        vec!["fluid.trailing_edge".to_string(), "fluid.band".to_string()]
+    );
+}

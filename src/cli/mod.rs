@@ -1,8 +1,10 @@
 //! Subcommands of the `magsheet` binary, one file each.
+pub mod check;
 pub mod compare_fluids;
 pub mod convergence;
 pub mod field;
 pub mod info;
+pub mod init;
 pub mod inspect;
 pub mod meniscus;
 pub mod merge;
@@ -11,6 +13,7 @@ pub mod modulus;
 pub mod plot;
 pub mod response;
 pub mod run;
+pub mod schema;
 pub mod statics;
 pub mod sweep;
 pub mod table1;
@@ -26,4 +29,46 @@ pub fn report_error(e: &dyn std::error::Error) {
         eprintln!("  caused by: {cause}");
         source = cause.source();
     }
+}
+
+/// Reads a scene file, applies the `--set section.key=value` assignments in order and prints the
+/// scene's warnings (implausible plain numbers) on stderr.
+pub fn load_scene(
+    path: &std::path::Path,
+    sets: &[String],
+) -> Result<magsheet::scene::Scene, Box<dyn std::error::Error>> {
+    with_sets(magsheet::scene::Scene::from_file(path)?, sets)
+}
+
+/// `scene` with the `--set` assignments applied (unchanged without any), its warnings printed.
+pub fn with_sets(
+    scene: magsheet::scene::Scene,
+    sets: &[String],
+) -> Result<magsheet::scene::Scene, Box<dyn std::error::Error>> {
+    let scene = if sets.is_empty() {
+        scene
+    } else {
+        let values = sets
+            .iter()
+            .map(|s| magsheet::scene::overrides::parse_assignment(s))
+            .collect::<Result<Vec<_>, String>>()?;
+        scene.with_values(&values)?
+    };
+    for w in &scene.warnings {
+        eprintln!("warning: {}: {w}", scene.origin);
+    }
+    Ok(scene)
+}
+
+/// Writes `text` to `output` (the `--force` and `.partial` rules of every output) or prints it on
+/// stdout when there is no output file.
+pub fn write_or_print(output: Option<&std::path::Path>, text: &str, force: bool) -> CliResult {
+    match output {
+        Some(path) => {
+            magsheet::io::output_file::write_text_file(path, text, force)?;
+            eprintln!("wrote {}", path.display());
+        }
+        None => print!("{text}"),
+    }
+    Ok(())
 }

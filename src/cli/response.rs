@@ -9,11 +9,14 @@ use serde_json::json;
 
 use super::CliResult;
 use magsheet::io::interrupt;
-use magsheet::scene::Scene;
 use magsheet::study::response::{frequency_response, Response};
 
 #[derive(clap::Args)]
 pub struct Args {
+    /// Change a scene key (`section.key=value`, units allowed: `field.magnitude=9 mT`,
+    /// `solver.periods=2`); repeatable, applied in order.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
     /// Scene file (TOML) with `[field] kind = "oscillating"`.
     pub scene: PathBuf,
     /// Drive frequencies: a list "50,70,90" (Hz, or with units "50 Hz,0.1 kHz") or a range
@@ -80,7 +83,7 @@ pub fn parse_frequencies(text: &str) -> Result<Vec<f64>, String> {
 
 pub fn run(args: Args) -> CliResult {
     interrupt::install();
-    let scene = Scene::from_file(&args.scene)?;
+    let scene = super::load_scene(&args.scene, &args.set)?;
     let frequencies = parse_frequencies(&args.frequencies)?;
     if let Some(png) = &args.png {
         if png.exists() && !args.force {

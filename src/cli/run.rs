@@ -37,6 +37,10 @@ pub struct Args {
     /// No progress bar (it is shown only when stderr is a terminal).
     #[arg(short, long)]
     pub quiet: bool,
+    /// Change a scene key (`section.key=value`, units allowed: `field.magnitude=9 mT`,
+    /// `solver.periods=2`); repeatable, applied in order.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
 }
 
 const RESTART_HELP: &str = "Restart (--restart FILE.h5 [SCENE]):
@@ -62,6 +66,7 @@ pub fn run(args: Args) -> CliResult {
         (None, Some(r)) => r.stored_scene()?,
         (None, None) => Scene::builtin_default(),
     };
+    let scene = super::with_sets(scene, &args.set)?;
     magsheet::limits::check_scene(&scene)?;
     let mut prepared = PreparedRun::new(&scene, restart.as_ref())?;
     // IDA's progress line, on a terminal only (not into log files), unless --quiet.

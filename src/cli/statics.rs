@@ -29,10 +29,14 @@ pub struct Args {
     /// List the scene keys the statics run does not use.
     #[arg(long)]
     pub verbose: bool,
+    /// Change a scene key (`section.key=value`, units allowed: `field.magnitude=9 mT`,
+    /// `solver.periods=2`); repeatable, applied in order.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
 }
 
 pub fn run(args: Args) -> CliResult {
-    let scene = Scene::from_file(&args.scene)?;
+    let scene = super::load_scene(&args.scene, &args.set)?;
     magsheet::limits::check_scene(&scene)?;
     if args.verbose {
         for k in scene.ignored_by_statics() {

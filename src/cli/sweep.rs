@@ -51,12 +51,24 @@ pub struct Args {
     /// No progress bar (it is shown only when stderr is a terminal).
     #[arg(short, long)]
     pub quiet: bool,
+    /// Change a scene key (`section.key=value`, units allowed: `field.magnitude=9 mT`,
+    /// `solver.periods=2`); repeatable, applied in order.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
 }
 
 pub fn run(args: Args) -> CliResult {
     interrupt::install();
     let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
-    let spec = SweepSpec::from_file(&args.sweep)?;
+    let mut spec = SweepSpec::from_file(&args.sweep)?;
+    if !args.set.is_empty() {
+        let values = args
+            .set
+            .iter()
+            .map(|s| magsheet::scene::overrides::parse_assignment(s))
+            .collect::<Result<Vec<_>, String>>()?;
+        spec.set_base_values(&values)?;
+    }
     // Each point holds its scene (table and text) and its outcome while the sweep runs.
     magsheet::limits::check(
         &spec.origin,

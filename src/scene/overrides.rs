@@ -30,6 +30,27 @@ pub fn set_dotted(table: &mut Table, key: &str, value: Value) {
     }
 }
 
+/// Reads a command-line assignment `section.key=value` (`--set`): the value is TOML when it
+/// parses as a TOML value (`2`, `1e-6`, `true`, `[48, 12]`, `"9 mT"`), a string otherwise
+/// (`9 mT`, `pinned`).
+pub fn parse_assignment(text: &str) -> Result<(String, Value), String> {
+    let Some((key, value)) = text.split_once('=') else {
+        return Err(format!(
+            "--set {text}: expected section.key=value, e.g. solver.periods=2"
+        ));
+    };
+    let key = key.trim();
+    check_dotted(key).map_err(|e| format!("--set {text}: {e}"))?;
+    let value = value.trim();
+    let parsed = toml::from_str::<Table>(&format!("v = {value}"))
+        .ok()
+        .and_then(|mut t| t.remove("v"));
+    Ok((
+        key.to_string(),
+        parsed.unwrap_or_else(|| Value::String(value.to_string())),
+    ))
+}
+
 impl Scene {
     /// This scene with `values` set under their dotted keys (in order), re-validated; the new
     /// scene's text is the changed table as TOML and its origin this scene's.
@@ -56,6 +77,7 @@ impl Scene {
             check_dotted(key).map_err(|_| SceneError::UnknownKey {
                 file: origin.into(),
                 key: key.clone(),
+                suggestion: crate::scene::keys::suggest_key(key),
             })?;
             set_dotted(&mut table, key, value.clone());
         }
@@ -72,6 +94,28 @@ impl Scene {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn assignments_read_toml_values_or_strings() {
+        assert_eq!(
+            parse_assignment("solver.periods=2").unwrap(),
+            ("solver.periods".into(), Value::Integer(2))
+        );
+        assert_eq!(
+            parse_assignment("field.magnitude = 9 mT").unwrap(),
+            ("field.magnitude".into(), Value::String("9 mT".into()))
+        );
+        assert_eq!(
+            parse_assignment("boundary.kind=\"pinned\"").unwrap().1,
+            Value::String("pinned".into())
+        );
+        assert_eq!(
+            parse_assignment("fluid.grid=[24, 6]").unwrap().1,
+            Value::Array(vec![Value::Integer(24), Value::Integer(6)])
+        );
+        assert!(parse_assignment("solver.periods").is_err());
+        assert!(parse_assignment("periods=2").is_err());
+    }
 
     #[test]
     fn with_values_sets_and_validates_dotted_keys() {

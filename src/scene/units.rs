@@ -71,6 +71,11 @@ impl Dimension {
         }
     }
 
+    /// The accepted unit symbols, SI first.
+    pub fn unit_symbols(self) -> impl Iterator<Item = &'static str> {
+        self.units().iter().map(|(u, _)| *u)
+    }
+
     /// Accepted unit symbols and their factor to SI.
     fn units(self) -> &'static [(&'static str, f64)] {
         match self {

@@ -313,6 +313,26 @@ impl SweepSpec {
             .collect()
     }
 
+    /// Sets dotted keys in the base scene (`magsheet sweep --set`), for every point; the base
+    /// scene's text (recorded in the results and hashed for `--resume`) becomes the changed
+    /// table, so a resumed sweep with other values is refused.
+    pub fn set_base_values(&mut self, values: &[(String, Value)]) -> Result<(), SweepSpecError> {
+        let origin = self.scene_path.display().to_string();
+        for (key, value) in values {
+            crate::scene::overrides::check_dotted(key).map_err(|message| {
+                SweepSpecError::Invalid {
+                    file: origin.clone(),
+                    message: format!("--set {key}: {message}"),
+                }
+            })?;
+            set_dotted(&mut self.base, key, value.clone());
+            // The command line wins over the sweep file's [solver] keys.
+            self.solver.retain(|(k, _)| k != key);
+        }
+        self.scene_text = toml::to_string(&self.base).unwrap_or_default();
+        Ok(())
+    }
+
     /// The scene of a point: the base table with the `[solver]` overrides and the point's values.
     pub fn scene(&self, point: &SweepPoint) -> Result<Scene, SweepSpecError> {
         let mut table = self.base.clone();

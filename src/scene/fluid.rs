@@ -1,0 +1,237 @@
+//! `[fluid]`: the fluid model of the dynamics (resistive-force theory, slender-body theory,
+//! regularized Stokeslets, or the unsteady load of the water's inertia).
+use std::path::PathBuf;
+
+use super::keys::{names, Key, Kind, Section};
+use super::reader::Reader;
+use super::units::Dimension as D;
+use super::{Scene, SceneError};
+use crate::mesh::GridSpacing;
+use crate::names::Named;
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct FluidSpec {
+    pub model: FluidModel,
+    /// RFT normal drag per length per speed, Pa s (default: from geometry).
+    pub drag_normal: Option<f64>,
+    pub drag_tangential: Option<f64>,
+    /// Rod radius equivalent to the ribbon, m (default W/4).
+    pub effective_radius: Option<f64>,
+    /// Stokeslet grid (along length, along width).
+    pub grid: Option<(usize, usize)>,
+    /// Spacing of the Stokeslet grid lines (`"uniform"`, default, or `"cosine"`,
+    /// edge-clustered); only with `grid`, not with `mesh`.
+    pub grid_spacing: Option<GridSpacing>,
+    pub mesh: Option<PathBuf>,
+    /// Regularization blob size, m.
+    pub blob: Option<f64>,
+    /// Nonlocal models: rebuild the resistance when the shape has moved by more than this
+    /// fraction of the length (dimensionless; default in `dynamics::scene_setup`).
+    pub geometry_tolerance: Option<f64>,
+    /// Unsteady fluid: the end that sheds the fluid momentum.
+    pub trailing_edge: TrailingEdgeSpec,
+    /// Unsteady fluid: the frequency band (Hz) its memory kernel is fitted over (default: from
+    /// the field frequency f, f/2 to 40 f).
+    pub band: Option<(f64, f64)>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FluidModel {
+    None,
+    Rft,
+    Sbt,
+    /// Slender-body theory as a line of regularized Stokeslets (`"sbt-regularized"`).
+    SbtRegularized,
+    Stokeslet,
+    /// The water's inertia: Sader's oscillating-blade load as a memory kernel plus Lighthill's
+    /// reactive load (`"unsteady"`, needs `[sheet] density`).
+    Unsteady,
+}
+
+crate::named_enum!(FluidModel {
+    None => "none",
+    Rft => "rft",
+    Sbt => "sbt",
+    SbtRegularized => "sbt-regularized",
+    Stokeslet => "stokeslet",
+    Unsteady => "unsteady",
+});
+
+/// Which end of the sheet sheds the fluid momentum (unsteady fluid).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TrailingEdgeSpec {
+    /// The end the bending wave travels to: s = L for a ccw field, a cantilever, an
+    /// oscillating or constant field; s = 0 for a cw field.
+    Auto,
+    Start,
+    End,
+}
+
+crate::named_enum!(TrailingEdgeSpec {
+    Auto => "auto",
+    Start => "start",
+    End => "end",
+});
+
+fn no_fluid(s: &Scene) -> bool {
+    s.fluid.model == FluidModel::None
+}
+
+fn not_stokeslet(s: &Scene) -> bool {
+    s.fluid.model != FluidModel::Stokeslet
+}
+
+fn not_unsteady(s: &Scene) -> bool {
+    s.fluid.model != FluidModel::Unsteady
+}
+
+/// Drag coefficients of a millimetre sheet in water are near 1e-3 Pa*s.
+const DRAG_RANGE: (f64, f64) = (1e-6, 10.0);
+
+pub const MODEL: Key = Key::new(
+    "fluid.model",
+    Kind::Choice(names::<FluidModel>),
+    "fluid load: none, resistive-force theory, slender-body theory (plain or as regularized \
+     Stokeslets), Stokeslets on the sheet surface, or the unsteady load of the water's inertia \
+     (needs [sheet] density, switches rod inertia on)",
+)
+.default("\"none\"")
+.dynamics_only();
+pub const DRAG_NORMAL: Key = Key::quantity(
+    "fluid.drag_normal",
+    D::DragCoefficient,
+    "RFT normal drag per length per speed",
+)
+.positive()
+.derived("from the geometry")
+.dynamics_only()
+.plausible(DRAG_RANGE.0, DRAG_RANGE.1, "mPa*s")
+.unused_when(no_fluid);
+pub const DRAG_TANGENTIAL: Key = Key::quantity(
+    "fluid.drag_tangential",
+    D::DragCoefficient,
+    "RFT tangential drag per length per speed",
+)
+.positive()
+.derived("from the geometry")
+.dynamics_only()
+.plausible(DRAG_RANGE.0, DRAG_RANGE.1, "mPa*s")
+.unused_when(no_fluid);
+pub const EFFECTIVE_RADIUS: Key = Key::quantity(
+    "fluid.effective_radius",
+    D::Length,
+    "radius of the slender rod equivalent to the ribbon",
+)
+.positive()
+.derived("a quarter of the sheet width")
+.dynamics_only()
+.plausible(1e-7, 0.1, "mm")
+.unused_when(no_fluid);
+pub const GRID: Key = Key::new(
+    "fluid.grid",
+    Kind::Grid,
+    "Stokeslet grid: cells along the length and across the width, \"NxM\" or [N, M]",
+)
+.derived("48x12")
+.dynamics_only()
+.unused_when(not_stokeslet);
+pub const GRID_SPACING: Key = Key::new(
+    "fluid.grid_spacing",
+    Kind::Choice(names::<GridSpacing>),
+    "spacing of the Stokeslet grid lines: uniform, or cosine (edge-clustered); not with mesh",
+)
+.derived("uniform")
+.dynamics_only()
+.unused_when(not_stokeslet);
+pub const MESH: Key = Key::new(
+    "fluid.mesh",
+    Kind::Path,
+    "Stokeslet surface mesh, a flat Gmsh file with x = arc length (instead of grid)",
+)
+.derived("none (the grid)")
+.dynamics_only()
+.unused_when(not_stokeslet);
+pub const BLOB: Key = Key::quantity(
+    "fluid.blob",
+    D::Length,
+    "regularization blob size of the Stokeslets",
+)
+.positive()
+.derived("half the grid spacing")
+.dynamics_only()
+.plausible(1e-8, 0.1, "mm")
+.unused_when(not_stokeslet);
+pub const GEOMETRY_TOLERANCE: Key = Key::quantity(
+    "fluid.geometry_tolerance",
+    D::Dimensionless,
+    "nonlocal models: rebuild the resistance when the shape has moved by more than this \
+     fraction of the length",
+)
+.non_negative()
+.derived("0.01")
+.dynamics_only()
+.unused_when(|s| matches!(s.fluid.model, FluidModel::None | FluidModel::Rft));
+pub const TRAILING_EDGE: Key = Key::new(
+    "fluid.trailing_edge",
+    Kind::Choice(names::<TrailingEdgeSpec>),
+    "unsteady fluid: the end that sheds the fluid momentum (auto: the end the bending wave \
+     travels to)",
+)
+.default("\"auto\"")
+.dynamics_only()
+.unused_when(not_unsteady);
+pub const BAND: Key = Key::new(
+    "fluid.band",
+    Kind::Band,
+    "unsteady fluid: frequency band [low, high] its memory kernel is fitted over",
+)
+.derived("[f/2, 40 f] from the field frequency f")
+.dynamics_only()
+.unused_when(not_unsteady);
+
+pub const SECTION: Section = Section {
+    name: "fluid",
+    doc: "The fluid model of the dynamics (statics uses none).",
+    required: false,
+    keys: &[
+        MODEL,
+        DRAG_NORMAL,
+        DRAG_TANGENTIAL,
+        EFFECTIVE_RADIUS,
+        GRID,
+        GRID_SPACING,
+        MESH,
+        BLOB,
+        GEOMETRY_TOLERANCE,
+        TRAILING_EDGE,
+        BAND,
+    ],
+};
+
+pub fn read(r: &Reader) -> Result<FluidSpec, SceneError> {
+    let grid = r.grid(&GRID)?;
+    let fluid = FluidSpec {
+        model: r.required_choice(&MODEL)?,
+        drag_normal: r.quantity(&DRAG_NORMAL)?,
+        drag_tangential: r.quantity(&DRAG_TANGENTIAL)?,
+        effective_radius: r.quantity(&EFFECTIVE_RADIUS)?,
+        grid,
+        grid_spacing: r.choice(&GRID_SPACING)?,
+        mesh: r.path(&MESH)?,
+        blob: r.quantity(&BLOB)?,
+        geometry_tolerance: r.quantity(&GEOMETRY_TOLERANCE)?,
+        trailing_edge: r.required_choice(&TRAILING_EDGE)?,
+        band: r.band(&BAND)?,
+    };
+    if let (Some(spacing), Some(mesh)) = (fluid.grid_spacing, &fluid.mesh) {
+        return Err(r.bad(
+            GRID_SPACING.key,
+            format!("\"{}\"", spacing.name()),
+            format!(
+                "applies to `grid`, not to the mesh file {} (its node positions fix the spacing)",
+                mesh.display()
+            ),
+        ));
+    }
+    Ok(fluid)
+}
