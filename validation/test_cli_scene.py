@@ -163,3 +163,17 @@ def test_shipped_scenes_validate_against_the_schema(magsheet_bin):
         bad = json.loads(json.dumps(base))
         bad.setdefault(section, {})[key] = value
         assert list(validator.iter_errors(bad)), (section, key, value)
+
+
+def test_sweep_set_wins_over_the_sweep_file(magsheet_bin, tmp_path):
+    import h5py
+    scene = (REPO / "scenes" / "run_floating_table1.toml").read_text()
+    (tmp_path / "sc.toml").write_text(scene.replace("elements = 64", "elements = 16"))
+    (tmp_path / "sw.toml").write_text('scene = "sc.toml"\n[grid]\n"field.frequency" = ["20 Hz", '
+                                      '"40 Hz"]\n[solver]\nperiods = 3\n')
+    mag(magsheet_bin, "sweep", "sw.toml", "-o", "sw.h5", "--no-plots", "--quiet", "--set",
+        "solver.periods=2", "--set", "field.magnitude=5 mT", cwd=tmp_path)
+    with h5py.File(tmp_path / "sw.h5", "r") as f:
+        r = json.loads(f["provenance/resolved_parameters"][()])
+    assert r["field"]["magnitude_t"] == pytest.approx(5e-3, rel=1e-15)
+    assert r["solver"]["periods"] == 2

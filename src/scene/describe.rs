@@ -315,7 +315,6 @@ pub fn json_schema() -> Json {
         .collect();
     json!({
         "$schema": "https://json-schema.org/draft/2020-12/schema",
-        "$id": "https://github.com/magsheet/magsheet/docs/scene.schema.json",
         "title": "magsheet scene",
         "description": "A magsheet scene file (TOML). Generated from the key tables in src/scene/ \
                         by `magsheet schema`; do not edit by hand.",
