@@ -57,6 +57,10 @@ enum Command {
     /// Frequency response of a sheet in an oscillating field: tip amplitude and phase per
     /// frequency, fitted resonance frequency and quality factor.
     Response(cli::response::Args),
+    /// Closed-loop path following of a floating sheet along the scene's [path] (seed Fig. 9).
+    Track(cli::track::Args),
+    /// The two-swimmer mill: a beam's angular velocity against the field frequency (seed Fig. S5).
+    Mill(cli::mill::Args),
     /// Join the shard results of one sweep (`sweep --shard i/n`) into one result.
     Merge(cli::merge::Args),
 }
@@ -130,6 +134,8 @@ fn main() -> ExitCode {
         Some(Command::Convergence(a)) => cli::convergence::run(a),
         Some(Command::Sweep(a)) => cli::sweep::run(a),
         Some(Command::Merge(a)) => cli::merge::run(a),
+        Some(Command::Track(a)) => cli::track::run(a),
+        Some(Command::Mill(a)) => cli::mill::run(a),
     };
     let result = result.and_then(|()| {
         flush_stdout()

@@ -7,6 +7,7 @@ pub mod inspect;
 pub mod meniscus;
 pub mod merge;
 pub mod mesh;
+pub mod mill;
 pub mod modulus;
 pub mod plot;
 pub mod response;
@@ -14,6 +15,7 @@ pub mod run;
 pub mod statics;
 pub mod sweep;
 pub mod table1;
+pub mod track;
 
 /// What a subcommand returns: any library error, reported by `main` without a backtrace.
 pub type CliResult = Result<(), Box<dyn std::error::Error>>;

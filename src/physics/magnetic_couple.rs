@@ -31,6 +31,15 @@ impl MagneticCouple {
         self.area_times_m * (a.cos() * b[1] - a.sin() * b[0])
     }
 
+    /// Magnetic moment per length [m_x, m_z] = A M (cos(theta + phi), sin(theta + phi)), A m:
+    /// the couple per length is the planar cross product m_x B_z - m_z B_x of this moment with
+    /// the field ([`Self::couple`]). Integrated over the sheet it gives the net moment that a
+    /// uniform field turns as a whole (the steering of [`crate::physics::yaw`]).
+    pub fn moment(&self, s: f64, theta: f64) -> [f64; 2] {
+        let a = theta + self.profile.angle(s);
+        [self.area_times_m * a.cos(), self.area_times_m * a.sin()]
+    }
+
     /// d couple / d theta = -A M |B| cos(beta).
     pub fn dcouple_dtheta(&self, s: f64, theta: f64, b: [f64; 2]) -> f64 {
         let a = theta + self.profile.angle(s);
@@ -55,5 +64,15 @@ mod tests {
         let (t, h) = (0.3, 1e-6);
         let fd = (c.couple(0.1, t + h, [1.0, 2.0]) - c.couple(0.1, t - h, [1.0, 2.0])) / (2.0 * h);
         assert!((fd - c.dcouple_dtheta(0.1, t, [1.0, 2.0])).abs() < 1e-8);
+    }
+
+    #[test]
+    fn couple_is_the_moment_crossed_with_the_field() {
+        let c = MagneticCouple::new(1.5, MagnetizationProfile::Sinusoidal { wavelength: 2.0 });
+        for (s, th, b) in [(0.3, 0.2, [1.0, -2.0]), (1.7, -1.1, [0.4, 0.9])] {
+            let m = c.moment(s, th);
+            assert!((m[0] * b[1] - m[1] * b[0] - c.couple(s, th, b)).abs() < 1e-14);
+            assert!((m[0].hypot(m[1]) - 1.5).abs() < 1e-14);
+        }
     }
 }

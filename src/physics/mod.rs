@@ -10,6 +10,9 @@
 //! - [`interface`]: buoyancy and surface-tension loads on a floating sheet (seed Eqs. 3-6).
 //! - [`fluid`]: the liquid's force on the moving sheet (resistive-force theory, ...).
 //! - [`stray_field`]: the stray field of the programmed flat sheet (seed Fig. 3).
+//! - [`yaw`]: turning a floating sheet in the water plane: steering couple and yaw drag (seed 3.1.6).
+//! - [`beam_drag`]: the drag torque on a beam turning about its centre in a liquid (seed Fig. S5).
+pub mod beam_drag;
 pub mod elasticity;
 pub mod field;
 pub mod fluid;
@@ -18,3 +21,4 @@ pub mod magnetic_couple;
 pub mod magnetization;
 pub mod meniscus;
 pub mod stray_field;
+pub mod yaw;

@@ -12,7 +12,9 @@
 //! rotating field). Everything else has a default (water at room temperature, seed-linear
 //! meniscus, wavelength = length, sense ccw, free boundary, no fluid, solver settings giving
 //! about 1e-6 relative accuracy).
+pub mod mill;
 pub mod overrides;
+pub mod path;
 pub mod units;
 
 use std::path::{Path, PathBuf};
@@ -470,6 +472,10 @@ const KNOWN: &[(&str, &[&str])] = &[
     ("output", &["file"]),
 ];
 
+/// Sections read only by one experiment command ([`path`]: `magsheet track`, [`mill`]:
+/// `magsheet mill`); the other commands ignore them.
+const EXPERIMENT_SECTIONS: &[&str] = &["path", "mill"];
+
 /// Reads typed values out of the table, with the file name for errors.
 struct Reader<'a> {
     table: &'a Table,
@@ -628,6 +634,10 @@ impl Scene {
         let file = origin;
         // Unknown sections and keys.
         for (sec, v) in &table {
+            // Sections of one experiment, parsed (keys checked) by the command that uses them.
+            if EXPERIMENT_SECTIONS.contains(&sec.as_str()) {
+                continue;
+            }
             let Some((_, keys)) = KNOWN.iter().find(|(s, _)| s == sec) else {
                 return Err(SceneError::UnknownKey {
                     file: file.into(),

@@ -32,6 +32,8 @@ pub enum RunKind {
     Dynamics,
     /// A parameter sweep: frames (if any) are indexed by the sweep point, results in /analysis.
     Sweep,
+    /// A simulated path following (`magsheet track`): no frames, the trajectory in /analysis.
+    Track,
 }
 
 impl RunKind {
@@ -41,6 +43,7 @@ impl RunKind {
             RunKind::Statics => "statics",
             RunKind::Dynamics => "dynamics",
             RunKind::Sweep => "sweep",
+            RunKind::Track => "track",
         }
     }
 
@@ -50,6 +53,7 @@ impl RunKind {
             "statics" => Some(RunKind::Statics),
             "dynamics" => Some(RunKind::Dynamics),
             "sweep" => Some(RunKind::Sweep),
+            "track" => Some(RunKind::Track),
             _ => None,
         }
     }
@@ -60,6 +64,7 @@ impl RunKind {
             RunKind::Statics => "field_angle",
             RunKind::Dynamics => "time",
             RunKind::Sweep => "index",
+            RunKind::Track => "time",
         }
     }
 }

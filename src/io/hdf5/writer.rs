@@ -653,7 +653,7 @@ impl ResultWriter {
         self.write_xdmf_views(&xdmf_group, k, n)?;
         let axis = match self.kind {
             RunKind::Statics => frame.field_angle,
-            RunKind::Dynamics => frame.time,
+            RunKind::Dynamics | RunKind::Track => frame.time,
             RunKind::Sweep => k as f64,
         };
         self.axis_values.push(axis);

@@ -1,0 +1,118 @@
+//! `magsheet mill SCENE [--json] [--png F] [--force]`: the two-swimmer mill (seed 3.2.3,
+//! Fig. S5) with the model of [`magsheet::study::mill`]: per field frequency of `[mill]
+//! frequencies`, one dynamics run of the framed swimmer (its thrust on the held frame), then the
+//! torque balance of the beam on its needle.
+//!
+//! Prints, per frequency, the thrust, the beam's angular velocity, its tip Reynolds number and
+//! the shares of the drag law; `--json` prints `frequencies_Hz`, `angular_velocity_rad_s` and
+//! besides them `thrust_N`, `reynolds`, `drag_parts_N_m` (`[linear, skin, form]` per frequency),
+//! `shape_error` and `sense`. `--png F` draws the angular velocity against the frequency (and its
+//! SVG).
+use std::path::PathBuf;
+
+use magsheet::io::interrupt;
+use magsheet::io::output_file::check_new_files;
+use magsheet::io::plot::{svg_path, Curve, LineChart};
+use magsheet::names::Named;
+use magsheet::scene::mill::MillSpec;
+use magsheet::scene::{FieldKind, Scene};
+use magsheet::study::mill::compute;
+use serde_json::json;
+
+use super::CliResult;
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Scene file (TOML) with a [mill] section.
+    pub scene: PathBuf,
+    /// Print the results as JSON on stdout.
+    #[arg(long)]
+    pub json: bool,
+    /// Write the angular velocity against the frequency to this PNG (and its SVG).
+    #[arg(long, value_name = "F.png")]
+    pub png: Option<PathBuf>,
+    /// Overwrite existing output files.
+    #[arg(long)]
+    pub force: bool,
+}
+
+pub fn run(args: Args) -> CliResult {
+    interrupt::install();
+    let scene = Scene::from_file(&args.scene)?;
+    let spec = MillSpec::from_scene(&scene)?.ok_or_else(|| {
+        format!(
+            "{}: no [mill] section: `magsheet mill` needs the beam and the swimmers' arms \
+             (see README, \"The two-swimmer mill\")",
+            scene.origin
+        )
+    })?;
+    magsheet::limits::check_scene(&scene)?;
+    if let Some(p) = &args.png {
+        check_new_files([p.as_path(), svg_path(p).as_path()], args.force)?;
+    }
+    let sense = match scene.field.kind {
+        FieldKind::Rotating { sense, .. } => sense.name(),
+        _ => "",
+    };
+    eprintln!(
+        "mill: {} dynamics runs of {} ...",
+        spec.frequencies.len(),
+        scene.origin
+    );
+    let points = compute(&scene, &spec)?;
+    if let Some(p) = &args.png {
+        let curve = Curve {
+            label: format!("field {sense}"),
+            x: points.iter().map(|q| q.frequency).collect(),
+            y: points.iter().map(|q| q.angular_velocity).collect(),
+        };
+        let f = scene.field.magnitude * 1e3;
+        LineChart {
+            notes: vec![
+                format!(
+                    "{f:.0} mT rotating field; beam {:.0} mm",
+                    spec.beam_length * 1e3
+                ),
+                "positive: counter-clockwise seen from above".into(),
+            ],
+            ..LineChart::new(
+                "Two-swimmer mill: beam angular velocity",
+                "field frequency (Hz)",
+                "angular velocity (rad/s)",
+            )
+        }
+        .draw(p, &[curve])?;
+    }
+    if args.json {
+        println!(
+            "{}",
+            json!({
+                "frequencies_Hz": points.iter().map(|q| q.frequency).collect::<Vec<_>>(),
+                "angular_velocity_rad_s": points.iter().map(|q| q.angular_velocity).collect::<Vec<_>>(),
+                "thrust_N": points.iter().map(|q| q.thrust).collect::<Vec<_>>(),
+                "reynolds": points.iter().map(|q| q.reynolds).collect::<Vec<_>>(),
+                "drag_parts_N_m": points.iter().map(|q| q.drag_parts).collect::<Vec<_>>(),
+                "shape_error": points.iter().map(|q| q.shape_error).collect::<Vec<_>>(),
+                "sense": sense,
+            })
+        );
+    } else {
+        println!("mill of {} (field {sense}):", scene.origin);
+        println!(
+            "{:>8} {:>12} {:>12} {:>9} {:>24}",
+            "f Hz", "thrust N", "Omega rad/s", "Re tip", "drag lin/skin/form %"
+        );
+        for q in &points {
+            let total: f64 = q.drag_parts.iter().sum();
+            let pc = q.drag_parts.map(|v| 100.0 * v / total);
+            println!(
+                "{:>8.2} {:>12.4e} {:>12.5} {:>9.2} {:>8.0}/{:>4.0}/{:>4.0}",
+                q.frequency, q.thrust, q.angular_velocity, q.reynolds, pc[0], pc[1], pc[2]
+            );
+        }
+        if let Some(p) = &args.png {
+            println!("wrote {}", p.display());
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,173 @@
+//! The `[mill]` section: two (or more) framed swimmers on a beam turning on a needle, for
+//! `magsheet mill` (seed 3.2.3, Fig. S5).
+//!
+//! ```toml
+//! [mill]
+//! beam_length = "50 mm"           # tip to tip; the needle is at its centre
+//! beam_width = "5 mm"             # horizontal, along the motion
+//! beam_thickness = "1.5 mm"       # vertical: the edge that meets the liquid
+//! arms = ["24 mm", "-24 mm"]      # signed position of each swimmer's centre along the beam
+//! mountings = ["upright", "flipped"]  # per swimmer: "flipped" = turned over about the beam axis
+//! frequencies = ["5 Hz", "10 Hz", "20 Hz", "40 Hz"]  # field frequencies of the sweep
+//! drag_coefficient = 1.0          # optional: form drag coefficient of the beam's edge
+//! ```
+//!
+//! The swimmer itself (sheet, magnetization, clamped frame, fluid model) and the field amplitude
+//! and sense are the scene's other sections; `field.kind` must be "rotating" and
+//! `boundary.frame` "fixed" (the thrust on a held frame).
+use super::path::{check_keys, quantity_value, table_of};
+use super::units::Dimension;
+use super::{Bound, Reader, Scene, SceneError};
+
+/// The keys of `[mill]`.
+pub const KEYS: &[&str] = &[
+    "beam_length",
+    "beam_width",
+    "beam_thickness",
+    "arms",
+    "mountings",
+    "frequencies",
+    "drag_coefficient",
+];
+
+/// How a swimmer sits on the beam.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mounting {
+    /// Its s axis along the beam's direction of positive rotation at a positive arm.
+    Upright,
+    /// Turned over by half a turn about the beam axis: its s axis points the other way (and its
+    /// normal down); the field's sense in its own plane is unchanged.
+    Flipped,
+}
+
+impl Mounting {
+    /// +1 (upright) or -1 (flipped): the sign of the swimmer's axis along the beam's tangent.
+    pub fn sign(self) -> f64 {
+        match self {
+            Mounting::Upright => 1.0,
+            Mounting::Flipped => -1.0,
+        }
+    }
+}
+
+/// A validated `[mill]` section, SI units.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MillSpec {
+    pub beam_length: f64,
+    pub beam_width: f64,
+    pub beam_thickness: f64,
+    /// (arm, mounting) per swimmer; arm in m, signed.
+    pub swimmers: Vec<(f64, Mounting)>,
+    /// Hz, increasing.
+    pub frequencies: Vec<f64>,
+    pub drag_coefficient: f64,
+}
+
+impl MillSpec {
+    /// The scene's `[mill]` section (`None` without one).
+    pub fn from_scene(scene: &Scene) -> Result<Option<MillSpec>, SceneError> {
+        let table = table_of(scene)?;
+        if !table.contains_key("mill") {
+            return Ok(None);
+        }
+        let file = scene.origin.as_str();
+        check_keys(&table, "mill", KEYS, file)?;
+        let r = Reader {
+            table: &table,
+            file,
+        };
+        use Bound::*;
+        use Dimension as D;
+        let beam_length = r.required("mill.beam_length", D::Length, Positive)?;
+        let list = |key: &str| -> Result<&Vec<toml::Value>, SceneError> {
+            r.get(key)
+                .ok_or_else(|| r.missing(key))?
+                .as_array()
+                .filter(|a| !a.is_empty())
+                .ok_or_else(|| r.wrong(key, "a non-empty list"))
+        };
+        let arms: Vec<f64> = list("mill.arms")?
+            .iter()
+            .enumerate()
+            .map(|(i, v)| quantity_value(v, D::Length, file, &format!("mill.arms[{i}]")))
+            .collect::<Result<_, _>>()?;
+        let mountings = list("mill.mountings")?;
+        if mountings.len() != arms.len() {
+            return Err(r.bad(
+                "mill.mountings",
+                mountings.len(),
+                format!("needs one entry per swimmer of mill.arms ({})", arms.len()),
+            ));
+        }
+        let mut swimmers = Vec::new();
+        for (i, (arm, m)) in arms.iter().zip(mountings).enumerate() {
+            let key = format!("mill.arms[{i}]");
+            if arm.abs() > 0.5 * beam_length {
+                return Err(r.bad(
+                    &key,
+                    arm,
+                    format!("beyond the beam's end (mill.beam_length = {beam_length} m)"),
+                ));
+            }
+            let mounting = match m.as_str() {
+                Some("upright") => Mounting::Upright,
+                Some("flipped") => Mounting::Flipped,
+                _ => {
+                    return Err(r.bad(
+                        &format!("mill.mountings[{i}]"),
+                        m,
+                        "must be \"upright\" or \"flipped\"",
+                    ))
+                }
+            };
+            swimmers.push((*arm, mounting));
+        }
+        let frequencies: Vec<f64> = list("mill.frequencies")?
+            .iter()
+            .enumerate()
+            .map(|(i, v)| {
+                let key = format!("mill.frequencies[{i}]");
+                let f = quantity_value(v, D::Frequency, file, &key)?;
+                if f > 0.0 {
+                    Ok(f)
+                } else {
+                    Err(r.bad(&key, f, "must be positive"))
+                }
+            })
+            .collect::<Result<_, _>>()?;
+        if frequencies.windows(2).any(|w| w[1] <= w[0]) {
+            return Err(r.bad(
+                "mill.frequencies",
+                format!("{frequencies:?}"),
+                "must increase",
+            ));
+        }
+        if !matches!(scene.field.kind, super::FieldKind::Rotating { .. }) {
+            return Err(r.bad(
+                "field.kind",
+                "not \"rotating\"",
+                "the mill is driven by a rotating field (kind = \"rotating\")",
+            ));
+        }
+        if scene.boundary.kind == super::BoundaryKind::Free
+            || scene.boundary.frame != super::FrameMotion::Fixed
+        {
+            return Err(r.bad(
+                "boundary.frame",
+                "not a fixed frame",
+                "the mill needs each swimmer's thrust on a held frame: boundary.kind \
+                 \"clamped\" or \"pinned\" with frame = \"fixed\"",
+            ));
+        }
+        Ok(Some(MillSpec {
+            beam_length,
+            beam_width: r.required("mill.beam_width", D::Length, Positive)?,
+            beam_thickness: r.required("mill.beam_thickness", D::Length, Positive)?,
+            swimmers,
+            frequencies,
+            drag_coefficient: r
+                .quantity("mill.drag_coefficient", D::Dimensionless, Positive)?
+                .unwrap_or(1.0),
+        }))
+    }
+}

@@ -1,0 +1,406 @@
+//! Closed-loop path following of a floating sheet (seed 3.1.6, Fig. 9): a planar model of the
+//! swimmer in the water plane, driven by a proportional controller that reads the swimmer's
+//! position at the camera rate and lays the field along a commanded direction.
+//!
+//! State: the centroid (X, Y) in the water plane and the heading psi of the sheet's axis.
+//! Between two camera readings the controller holds the actuation amplitude B_a and the
+//! direction chi of the field's vertical plane (steering field B_s along chi, rotating field in
+//! the vertical plane through chi; [`crate::physics::yaw`]). The motion is
+//!
+//! ```text
+//!     D dpsi/dt = K(B_a) sin(chi - psi)                 (heading law, physics::yaw)
+//!     d(X, Y)/dt = U(B_a) (cos psi, sin psi)            (swimming along the axis)
+//! ```
+//!
+//! with U the period-mean swim speed along the axis (signed: negative swims towards s = 0) and K
+//! the steering stiffness <m_x B_x> of the periodic shape, both from real dynamics runs of the
+//! scene (`PreparedRun`, the rod dynamics of `magsheet run`) at `path.speed_levels` actuation
+//! amplitudes from `path.min_field` to `field.magnitude` at the scene's frequency and steering
+//! field: the table [`SpeedTable`], computed once per command (a few tenths of a second a run at
+//! the scene's resolution) and interpolated linearly in B_a. D = xi_n L^3 / 12 from the scene's
+//! RFT coefficients (half-space on water), whatever fluid model the rod dynamics uses.
+//!
+//! Validity. The period-mean law assumes the heading changes little within a field period,
+//! tau = D/K >> T. For the seed's swimmer it does not: K is dominated by the rotating field's
+//! part |B_a| <m_x cos a> (the sheet's moment turns with the field, so the rotating field alone
+//! pulls the sheet's plane into its own plane), and tau is about 1 ms against T = 25 ms. The
+//! model then says only that the heading locks onto the field's plane within about one field
+//! period; the path is shaped by the controller (camera rate, lookahead, speed), not by the
+//! turning. The sub-period wobble of the heading is not resolved.
+//!
+//! Controller (proportional, at `path.camera_rate`): on the current segment from W_i to W_i+1
+//! (unit direction u, left normal n), with the reading p (plus Gaussian noise of standard
+//! deviation `path.noise` when given),
+//!
+//! ```text
+//!     e = (p - W_i) . n                                   (signed deviation)
+//!     d = atan2(u) - atan(e / lookahead)                  (desired travel direction)
+//!     chi = d (+ pi when U < 0: the sheet then swims tail first)
+//!     B_a = clamp(field.magnitude * remaining / slowdown_distance, min_field, field.magnitude)
+//! ```
+//!
+//! (remaining = distance left along the segment). The segment ends when the reading is within
+//! `arrival_radius` of W_i+1 or past it along u; the path is complete at the last waypoint. The
+//! deviation reported is the distance of the true centroid from the nearest point of the path.
+//! The equations are integrated with classical Runge-Kutta, at least 8 steps a camera interval
+//! and at least 40 a heading time constant.
+use crate::dynamics::scene_run::{OutputRequest, PreparedRun, SceneRunError};
+use crate::physics::yaw::{net_moment_x, rft_yaw_drag, steering_stiffness, HeadingModel};
+use crate::scene::path::PathSpec;
+use crate::scene::Scene;
+
+/// Why path following could not be simulated.
+#[derive(thiserror::Error, Debug)]
+pub enum TrackError {
+    #[error(transparent)]
+    Run(#[from] SceneRunError),
+    #[error("{file}: {message}")]
+    Model { file: String, message: String },
+}
+
+/// One row of the speed table: a dynamics run at actuation amplitude `field`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpeedPoint {
+    /// B_a, T.
+    pub field: f64,
+    /// U, m/s, along the sheet's axis (signed).
+    pub speed: f64,
+    /// K = <m_x B_x>, N m.
+    pub stiffness: f64,
+    /// Shape repeat error of the last period of the run.
+    pub shape_error: f64,
+    /// Wall time of the run, s.
+    pub wall_s: f64,
+}
+
+/// U(B_a) and K(B_a) at the scene's frequency and steering field, and the yaw drag D.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpeedTable {
+    pub points: Vec<SpeedPoint>,
+    /// D, N m s.
+    pub drag: f64,
+}
+
+impl SpeedTable {
+    /// Runs the scene's dynamics at each amplitude of `fields` (T), in order.
+    pub fn compute(scene: &Scene, fields: &[f64]) -> Result<SpeedTable, TrackError> {
+        let mut points = Vec::new();
+        let mut drag = f64::NAN;
+        for &b in fields {
+            let mut sc = scene.clone();
+            sc.field.magnitude = b;
+            let mut prepared = PreparedRun::new(&sc, None)?;
+            prepared.setup.progress = false;
+            let run =
+                prepared.execute(&OutputRequest::default(), &crate::io::interrupt::requested)?;
+            let setup = &prepared.setup;
+            drag = rft_yaw_drag(setup.effective_drag().xi_n, setup.sheet.length);
+            let couple = setup.sheet.magnetic_couple();
+            let fpp = setup.frames_per_period;
+            let frames = &run.run.frames;
+            let last = &frames[frames.len() - 1 - fpp..frames.len() - 1];
+            let samples: Vec<(f64, f64)> = last
+                .iter()
+                .map(|f| (net_moment_x(&couple, &run.run.node_s, &f.theta), f.field[0]))
+                .collect();
+            points.push(SpeedPoint {
+                field: b,
+                speed: run.summary.swim.speed_along_axis,
+                stiffness: steering_stiffness(&samples).unwrap_or(f64::NAN),
+                shape_error: run.summary.swim.shape_error,
+                wall_s: run.summary.wall_s,
+            });
+        }
+        Ok(SpeedTable { points, drag })
+    }
+
+    /// (U, K) at amplitude `b`, linear between the table's amplitudes (clamped at its ends).
+    pub fn at(&self, b: f64) -> (f64, f64) {
+        let p = &self.points;
+        if b <= p[0].field || p.len() == 1 {
+            return (p[0].speed, p[0].stiffness);
+        }
+        for w in p.windows(2) {
+            if b <= w[1].field {
+                let t = (b - w[0].field) / (w[1].field - w[0].field);
+                return (
+                    w[0].speed + t * (w[1].speed - w[0].speed),
+                    w[0].stiffness + t * (w[1].stiffness - w[0].stiffness),
+                );
+            }
+        }
+        let l = p[p.len() - 1];
+        (l.speed, l.stiffness)
+    }
+
+    /// The heading model at amplitude `b`.
+    pub fn heading(&self, b: f64) -> HeadingModel {
+        HeadingModel {
+            stiffness: self.at(b).1,
+            drag: self.drag,
+        }
+    }
+}
+
+/// The amplitudes of the table: `n` from `min` to `max`, equally spaced.
+pub fn table_fields(min: f64, max: f64, n: usize) -> Vec<f64> {
+    if n < 2 || max <= min {
+        return vec![max];
+    }
+    (0..n)
+        .map(|i| min + (max - min) * i as f64 / (n - 1) as f64)
+        .collect()
+}
+
+/// A simulated path following.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Track {
+    /// Camera reading times, s, and the true state at each.
+    pub time: Vec<f64>,
+    pub x: Vec<f64>,
+    pub y: Vec<f64>,
+    pub heading: Vec<f64>,
+    /// |U| at the amplitude set at that reading, m/s.
+    pub speed: Vec<f64>,
+    /// Distance from the path, m.
+    pub deviation: Vec<f64>,
+    /// Time at which each segment was begun, s (first: 0).
+    pub segment_start: Vec<f64>,
+    pub completed: bool,
+    /// Why the simulation stopped short ("" when completed).
+    pub stopped_because: String,
+}
+
+impl Track {
+    pub fn max_deviation(&self) -> f64 {
+        self.deviation.iter().copied().fold(0.0, f64::max)
+    }
+    pub fn mean_deviation(&self) -> f64 {
+        self.deviation.iter().sum::<f64>() / self.deviation.len().max(1) as f64
+    }
+}
+
+/// SplitMix64 with Box-Muller: reproducible Gaussian reading noise from `path.seed`.
+struct Noise {
+    state: u64,
+}
+
+impl Noise {
+    fn uniform(&mut self) -> f64 {
+        self.state = self.state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        ((z >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+    }
+    fn gaussian(&mut self) -> f64 {
+        let (a, b) = (self.uniform(), self.uniform());
+        (-2.0 * a.ln()).sqrt() * (2.0 * std::f64::consts::PI * b).cos()
+    }
+}
+
+/// Distance from `p` to the segment from `a` to `b`.
+fn segment_distance(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+    let (ux, uy) = (b[0] - a[0], b[1] - a[1]);
+    let l2 = ux * ux + uy * uy;
+    let t = (((p[0] - a[0]) * ux + (p[1] - a[1]) * uy) / l2).clamp(0.0, 1.0);
+    (p[0] - a[0] - t * ux).hypot(p[1] - a[1] - t * uy)
+}
+
+/// Distance from `p` to the nearest point of the polyline `w`.
+pub fn path_distance(p: [f64; 2], w: &[[f64; 2]]) -> f64 {
+    w.windows(2)
+        .map(|s| segment_distance(p, s[0], s[1]))
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The field amplitude the controller sets at `remaining` metres before the segment's end.
+pub fn commanded_field(spec: &PathSpec, b_max: f64, remaining: f64) -> f64 {
+    (b_max * remaining / spec.slowdown_distance).clamp(spec.min_field, b_max)
+}
+
+/// Simulates the path following from the first waypoint, heading `psi0` (rad), with the
+/// controller of the module doc. The state is recorded at each camera reading, and with
+/// `every_step` also after every integration step in between (to resolve a heading relaxation
+/// faster than the camera).
+pub fn follow(
+    spec: &PathSpec,
+    table: &SpeedTable,
+    b_max: f64,
+    psi0: f64,
+    every_step: bool,
+) -> Track {
+    let w = &spec.waypoints;
+    let dt_cam = 1.0 / spec.camera_rate;
+    let tau_min = table
+        .points
+        .iter()
+        .map(|p| table.drag / p.stiffness.abs())
+        .fold(f64::INFINITY, f64::min);
+    let sub = ((dt_cam * 40.0 / tau_min).ceil() as usize).max(8);
+    let h = dt_cam / sub as f64;
+    let mut noise = Noise {
+        state: spec.seed ^ 0x5DEE_CE66_D1CE_4E5B,
+    };
+    let (mut p, mut psi, mut t) = (w[0], psi0, 0.0);
+    let mut seg = 0usize;
+    let mut out = Track {
+        time: Vec::new(),
+        x: Vec::new(),
+        y: Vec::new(),
+        heading: Vec::new(),
+        speed: Vec::new(),
+        deviation: Vec::new(),
+        segment_start: vec![0.0],
+        completed: false,
+        stopped_because: String::new(),
+    };
+    let inside =
+        |q: [f64; 2]| (0..2).all(|k| q[k] >= spec.workspace[0][k] && q[k] <= spec.workspace[1][k]);
+    loop {
+        // Camera reading.
+        let read = if spec.noise > 0.0 {
+            [
+                p[0] + spec.noise * noise.gaussian(),
+                p[1] + spec.noise * noise.gaussian(),
+            ]
+        } else {
+            p
+        };
+        // Segment switching on the reading.
+        loop {
+            let (a, b) = (w[seg], w[seg + 1]);
+            let len = (b[0] - a[0]).hypot(b[1] - a[1]);
+            let u = [(b[0] - a[0]) / len, (b[1] - a[1]) / len];
+            let along = (read[0] - a[0]) * u[0] + (read[1] - a[1]) * u[1];
+            let near = (read[0] - b[0]).hypot(read[1] - b[1]) < spec.arrival_radius;
+            if near || along >= len {
+                if seg + 2 == w.len() {
+                    out.completed = true;
+                    break;
+                }
+                seg += 1;
+                out.segment_start.push(t);
+            } else {
+                break;
+            }
+        }
+        let (a, b) = (w[seg], w[seg + 1]);
+        let len = (b[0] - a[0]).hypot(b[1] - a[1]);
+        let u = [(b[0] - a[0]) / len, (b[1] - a[1]) / len];
+        let along = (read[0] - a[0]) * u[0] + (read[1] - a[1]) * u[1];
+        let e = -(read[0] - a[0]) * u[1] + (read[1] - a[1]) * u[0];
+        let ba = commanded_field(spec, b_max, len - along);
+        let (speed, _) = table.at(ba);
+        let model = table.heading(ba);
+        let d = u[1].atan2(u[0]) - (e / spec.lookahead).atan();
+        let chi = if speed < 0.0 {
+            d + std::f64::consts::PI
+        } else {
+            d
+        };
+        out.time.push(t);
+        out.x.push(p[0]);
+        out.y.push(p[1]);
+        out.heading.push(psi);
+        out.speed.push(speed.abs());
+        out.deviation.push(path_distance(p, w));
+        if out.completed {
+            break;
+        }
+        if !inside(p) {
+            out.stopped_because = format!(
+                "the swimmer left the workspace at t = {t:.2} s (x = {:.3} mm, y = {:.3} mm)",
+                p[0] * 1e3,
+                p[1] * 1e3
+            );
+            break;
+        }
+        if t >= spec.max_time {
+            out.stopped_because = format!(
+                "path.max_time = {} s reached on segment {} of {}",
+                spec.max_time,
+                seg + 1,
+                w.len() - 1
+            );
+            break;
+        }
+        // Hold the commands until the next reading: RK4 on (X, Y, psi).
+        let f =
+            |psi: f64| -> [f64; 3] { [speed * psi.cos(), speed * psi.sin(), model.rate(psi, chi)] };
+        let mut t_step = t;
+        for _ in 0..sub {
+            let k1 = f(psi);
+            let k2 = f(psi + 0.5 * h * k1[2]);
+            let k3 = f(psi + 0.5 * h * k2[2]);
+            let k4 = f(psi + h * k3[2]);
+            for i in 0..2 {
+                p[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+            }
+            psi += h / 6.0 * (k1[2] + 2.0 * k2[2] + 2.0 * k3[2] + k4[2]);
+            t_step += h;
+            if every_step {
+                out.time.push(t_step);
+                out.x.push(p[0]);
+                out.y.push(p[1]);
+                out.heading.push(psi);
+                out.speed.push(speed.abs());
+                out.deviation.push(path_distance(p, w));
+            }
+        }
+        t += dt_cam;
+        if every_step {
+            // The next reading records this state again.
+            for v in [
+                &mut out.time,
+                &mut out.x,
+                &mut out.y,
+                &mut out.heading,
+                &mut out.speed,
+                &mut out.deviation,
+            ] {
+                v.pop();
+            }
+        }
+    }
+    out
+}
+
+/// Checks that the model can follow the path: a stable heading (K > 0 at every amplitude) and
+/// time enough at the largest speed. `file` names the scene in the message.
+pub fn check_reachable(spec: &PathSpec, table: &SpeedTable, file: &str) -> Result<(), TrackError> {
+    let model = |message: String| TrackError::Model {
+        file: file.into(),
+        message,
+    };
+    if let Some(p) = table
+        .points
+        .iter()
+        .find(|p| p.stiffness.is_nan() || p.stiffness <= 0.0)
+    {
+        return Err(model(format!(
+            "key `field.steering`: at B_a = {} T the steering stiffness <m_x B_x> is {:.3e} N m \
+             (not positive): the field laid along the commanded direction turns the sheet away \
+             from it; reverse the sign of field.steering",
+            p.field, p.stiffness
+        )));
+    }
+    let u_max = table
+        .points
+        .iter()
+        .map(|p| p.speed.abs())
+        .fold(0.0, f64::max);
+    let need = spec.length() / u_max;
+    if need.is_nan() || need > spec.max_time {
+        return Err(model(format!(
+            "key `path.waypoints`: unreachable within path.max_time = {} s: the path is {:.3} mm \
+             long and the fastest speed (B_a = field.magnitude) is {:.4} mm/s, so it needs at \
+             least {need:.1} s",
+            spec.max_time,
+            spec.length() * 1e3,
+            u_max * 1e3
+        )));
+    }
+    Ok(())
+}
