@@ -172,6 +172,15 @@ pub struct Track {
 }
 
 impl Track {
+    fn record(&mut self, t: f64, p: [f64; 2], psi: f64, speed: f64, deviation: f64) {
+        self.time.push(t);
+        self.x.push(p[0]);
+        self.y.push(p[1]);
+        self.heading.push(psi);
+        self.speed.push(speed);
+        self.deviation.push(deviation);
+    }
+
     pub fn max_deviation(&self) -> f64 {
         self.deviation.iter().copied().fold(0.0, f64::max)
     }
@@ -300,12 +309,7 @@ pub fn follow(
         } else {
             d
         };
-        out.time.push(t);
-        out.x.push(p[0]);
-        out.y.push(p[1]);
-        out.heading.push(psi);
-        out.speed.push(speed.abs());
-        out.deviation.push(path_distance(p, w));
+        out.record(t, p, psi, speed.abs(), path_distance(p, w));
         if out.completed {
             break;
         }
@@ -330,39 +334,21 @@ pub fn follow(
         let f =
             |psi: f64| -> [f64; 3] { [speed * psi.cos(), speed * psi.sin(), model.rate(psi, chi)] };
         let mut t_step = t;
-        for _ in 0..sub {
+        for step in 0..sub {
             let k1 = f(psi);
             let k2 = f(psi + 0.5 * h * k1[2]);
             let k3 = f(psi + 0.5 * h * k2[2]);
             let k4 = f(psi + h * k3[2]);
-            for i in 0..2 {
-                p[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-            }
-            psi += h / 6.0 * (k1[2] + 2.0 * k2[2] + 2.0 * k3[2] + k4[2]);
+            let rk = |k: usize| h / 6.0 * (k1[k] + 2.0 * k2[k] + 2.0 * k3[k] + k4[k]);
+            p = [p[0] + rk(0), p[1] + rk(1)];
+            psi += rk(2);
             t_step += h;
-            if every_step {
-                out.time.push(t_step);
-                out.x.push(p[0]);
-                out.y.push(p[1]);
-                out.heading.push(psi);
-                out.speed.push(speed.abs());
-                out.deviation.push(path_distance(p, w));
+            // The last step's state is the next reading's.
+            if every_step && step + 1 < sub {
+                out.record(t_step, p, psi, speed.abs(), path_distance(p, w));
             }
         }
         t += dt_cam;
-        if every_step {
-            // The next reading records this state again.
-            for v in [
-                &mut out.time,
-                &mut out.x,
-                &mut out.y,
-                &mut out.heading,
-                &mut out.speed,
-                &mut out.deviation,
-            ] {
-                v.pop();
-            }
-        }
     }
     out
 }
