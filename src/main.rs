@@ -63,6 +63,10 @@ enum Command {
     Check(cli::check::Args),
     /// The JSON Schema of scene files (`--markdown`: the key reference), from the key tables.
     Schema(cli::schema::Args),
+    /// Closed-loop path following of a floating sheet along the scene's [path] (seed Fig. 9).
+    Track(cli::track::Args),
+    /// The two-swimmer mill: a beam's angular velocity against the field frequency (seed Fig. S5).
+    Mill(cli::mill::Args),
     /// Join the shard results of one sweep (`sweep --shard i/n`) into one result.
     Merge(cli::merge::Args),
 }
@@ -139,6 +143,8 @@ fn main() -> ExitCode {
         Some(Command::Init(a)) => cli::init::run(a),
         Some(Command::Check(a)) => cli::check::run(a),
         Some(Command::Schema(a)) => cli::schema::run(a),
+        Some(Command::Track(a)) => cli::track::run(a),
+        Some(Command::Mill(a)) => cli::mill::run(a),
     };
     let result = result.and_then(|()| {
         flush_stdout()

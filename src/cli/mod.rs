@@ -9,6 +9,7 @@ pub mod inspect;
 pub mod meniscus;
 pub mod merge;
 pub mod mesh;
+pub mod mill;
 pub mod modulus;
 pub mod plot;
 pub mod response;
@@ -17,6 +18,7 @@ pub mod schema;
 pub mod statics;
 pub mod sweep;
 pub mod table1;
+pub mod track;
 
 /// What a subcommand returns: any library error, reported by `main` without a backtrace.
 pub type CliResult = Result<(), Box<dyn std::error::Error>>;

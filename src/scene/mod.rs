@@ -26,8 +26,10 @@ pub mod environment;
 pub mod field;
 pub mod fluid;
 pub mod keys;
+pub mod mill;
 pub mod output;
 pub mod overrides;
+pub mod path;
 mod reader;
 mod resolved;
 pub mod sheet;
@@ -179,6 +181,10 @@ impl Scene {
 
 /// Refuses an unknown section or key (with the nearest known spelling) and a section that is not
 /// a table.
+/// Sections read only by one experiment command ([`path`]: `magsheet track`, [`mill`]:
+/// `magsheet mill`), which checks their keys; the other commands ignore them.
+const EXPERIMENT_SECTIONS: &[&str] = &["path", "mill"];
+
 fn check_known_keys(table: &Table, file: &str) -> Result<(), SceneError> {
     let unknown = |key: String| SceneError::UnknownKey {
         file: file.into(),
@@ -186,6 +192,9 @@ fn check_known_keys(table: &Table, file: &str) -> Result<(), SceneError> {
         key,
     };
     for (sec, v) in table {
+        if EXPERIMENT_SECTIONS.contains(&sec.as_str()) {
+            continue;
+        }
         let Some(section) = keys::section(sec) else {
             return Err(unknown(sec.clone()));
         };
