@@ -30,7 +30,8 @@
 //! inflection, so the interpolation error is third order, below 1e-6 of the period).
 use std::sync::Arc;
 
-use magsheet::dynamics::integrate::{integrate, IntegrationSettings};
+use magsheet::dynamics::driver::observers::FrameCallback;
+use magsheet::dynamics::driver::{IntegrationSettings, Integrator};
 use magsheet::dynamics::setup::{DynamicsSetup, SheetParams};
 use magsheet::dynamics::Boundary;
 use magsheet::physics::fluid::rft::RftDrag;
@@ -123,22 +124,18 @@ fn ring_down(elements: usize, periods: f64) -> (f64, u64) {
         progress: false,
     };
     let mut tip = Vec::new();
-    let report = integrate(
-        setup.build_model(),
-        0.0,
-        [0.0, 0.0],
-        &vec![0.0; elements],
-        &settings,
-        &|t| pulse(t),
-        &|| false,
-        &mut |f| {
-            if f.time > period * (1.0 + 1e-9) {
-                tip.push((f.time, *f.z.last().unwrap()));
-            }
-            Ok(())
-        },
-    )
-    .unwrap();
+    let theta0 = vec![0.0; elements];
+    let mut record = |f: &magsheet::analysis::record::FrameRecord| {
+        if f.time > period * (1.0 + 1e-9) {
+            tip.push((f.time, *f.z.last().unwrap()));
+        }
+        Ok(())
+    };
+    let report = Integrator::new(setup.build_model(), settings)
+        .with_start(0.0, [0.0, 0.0], &theta0)
+        .with_field(&|t| pulse(t))
+        .run(&mut [&mut FrameCallback(&mut record)])
+        .unwrap();
     // It rings about the straight state: every half period a zero crossing.
     let crossings: Vec<f64> = tip
         .windows(2)

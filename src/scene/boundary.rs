@@ -57,11 +57,18 @@ pub enum Orientation {
     /// The mean slope is held at zero, int w (s - L/2) ds = 0 (the seed's "perfect alignment");
     /// the holding couple is reported.
     Held,
+    /// The seed's Algorithm 1 taken literally: the shape is integrated from the s = 0 end with
+    /// zero deflection and slope there, w(0) = w'(0) = 0, and the rigid tilt this leaves is kept
+    /// (the field keeps its direction relative to that end's tangent); a uniform holding couple
+    /// takes the net torque as for `Held`; the field is aligned with the s = 0 tangent instead
+    /// of the mean line (small-deflection statics only).
+    StartTangent,
 }
 
 crate::named_enum!(Orientation {
     TorqueBalance => "torque-balance",
     Held => "held",
+    StartTangent => "start-tangent",
 });
 
 fn free(s: &Scene) -> bool {

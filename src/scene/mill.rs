@@ -15,10 +15,10 @@
 //! The swimmer itself (sheet, magnetization, clamped frame, fluid model) and the field amplitude
 //! and sense are the scene's other sections; `field.kind` must be "rotating" and
 //! `boundary.frame` "fixed" (the thrust on a held frame).
-use super::path::{check_keys, quantity_value, table_of};
-use super::units::Dimension;
 use super::keys::Key;
+use super::path::{check_keys, quantity_value, table_of};
 use super::reader::Reader;
+use super::units::Dimension;
 use super::{Scene, SceneError};
 
 /// The keys of `[mill]`.
@@ -176,8 +176,7 @@ impl MillSpec {
             beam_thickness: r.required(&BEAM_THICKNESS)?,
             swimmers,
             frequencies,
-            drag_coefficient: r.quantity(&DRAG_COEFFICIENT)?
-                .unwrap_or(1.0),
+            drag_coefficient: r.quantity(&DRAG_COEFFICIENT)?.unwrap_or(1.0),
         }))
     }
 }

@@ -21,9 +21,9 @@
 //! equal consecutive waypoints make no segment and are refused.
 use toml::{Table, Value};
 
-use super::units::{parse_quantity, Dimension};
 use super::keys::{Key, Kind};
 use super::reader::Reader;
+use super::units::{parse_quantity, Dimension};
 use super::{Scene, SceneError};
 
 /// The keys of `[path]`.
@@ -53,8 +53,7 @@ const SPEED_LEVELS: Key = Key::new(
     Kind::Count { min: 2, max: 16 },
     "amplitudes in the speed table",
 );
-const CAMERA_RATE: Key =
-    Key::quantity("path.camera_rate", D::Frequency, "camera rate").positive();
+const CAMERA_RATE: Key = Key::quantity("path.camera_rate", D::Frequency, "camera rate").positive();
 const LOOKAHEAD: Key = Key::quantity("path.lookahead", D::Length, "lookahead").positive();
 const SLOWDOWN_DISTANCE: Key =
     Key::quantity("path.slowdown_distance", D::Length, "slowdown distance").positive();
@@ -283,8 +282,7 @@ impl PathSpec {
             min_field,
             arrival_radius: r.required(&ARRIVAL_RADIUS)?,
             max_time: r.required(&MAX_TIME)?,
-            noise: r.quantity(&NOISE)?
-                .unwrap_or(0.0),
+            noise: r.quantity(&NOISE)?.unwrap_or(0.0),
             seed,
             speed_levels,
         }))

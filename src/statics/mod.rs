@@ -134,6 +134,16 @@ impl<'a> StaticsProblem<'a> {
                 "small-deflection statics of a frame needs frame_span = length".into(),
             ));
         }
+        if scene.boundary.kind == BoundaryKind::Free
+            && scene.solver.large_deflection
+            && scene.boundary.orientation == crate::scene::Orientation::StartTangent
+        {
+            return Err(StaticsError::Unsupported(
+                "boundary.orientation = \"start-tangent\" is the seed's small-deflection reading \
+                 (Algorithm 1): set [solver] large_deflection = false or choose another orientation"
+                    .into(),
+            ));
+        }
         if scene.boundary.kind == BoundaryKind::Cantilever && !scene.solver.large_deflection {
             return Err(StaticsError::Unsupported(
                 "small-deflection statics of a cantilever: set [solver] large_deflection = true"

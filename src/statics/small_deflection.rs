@@ -36,6 +36,17 @@
 //!   for the first) and the root is checked to be stable (d torque / d b0 < 0). With
 //!   [`crate::scene::Orientation::Held`] b0 = 0 ("perfect alignment", seed 3.2.1) and a uniform
 //!   holding couple mu per length takes the net torque (reported).
+//! - submerged, [`crate::scene::Orientation::StartTangent`]: the seed's Algorithm 1 taken
+//!   literally. Its lines 14-15 integrate the relaxed curvature from the s = 0 end with the
+//!   deflection and slope there zero, w(0) = w'(0) = 0, and no rotation follows for a sheet "in
+//!   perfect alignment" with the field: the rigid tilt the integration leaves is kept (b0 = 0,
+//!   the field keeps its direction relative to the s = 0 tangent). The net torque is taken by the
+//!   uniform holding couple mu as for `Held` (Q(L) = 0). The gauge is w(0) = w'(0) = 0 instead
+//!   of int w = int w (s - L/2) = 0, and as the couple follows the slope w' (b0 = 0) the field
+//!   is aligned with the s = 0 tangent instead of the mean line: the shape differs from the held
+//!   one by a rigid tilt a + b s plus the (small) change of the couple with that tilt. The tilt
+//!   projects onto the TWC fit (b s has a sin(2 pi s / L) component), which is why this reading
+//!   gives a larger R_nor than the held mean-line gauge.
 //! - pinned frame at span L: w(0) = w(L) = 0, Q(L) = 0 (unknown reaction R_0);
 //! - clamped frame at span L: w(0) = w(L) = 0, w'(0) = w'(L) = 0 (unknown R_0 and C).
 //!
@@ -116,6 +127,7 @@ impl SmallDeflection {
             (Support::Free(_), true) => vec![],
             (Support::Free(Orientation::TorqueBalance), false) => vec!["rotation_rad"],
             (Support::Free(Orientation::Held), false) => vec!["holding_couple_n"],
+            (Support::Free(Orientation::StartTangent), false) => vec!["holding_couple_n"],
             (Support::Pinned, _) => vec!["reaction_n"],
             (Support::Clamped, _) => vec!["reaction_n", "reaction_moment_nm"],
         }
@@ -132,6 +144,7 @@ impl SmallDeflection {
             (Support::Free(_), true) => (0.0, 0.0, 0.0, 0.0),
             (Support::Free(Orientation::TorqueBalance), false) => (e[0], 0.0, 0.0, 0.0),
             (Support::Free(Orientation::Held), false) => (0.0, e[0], 0.0, 0.0),
+            (Support::Free(Orientation::StartTangent), false) => (0.0, e[0], 0.0, 0.0),
             (Support::Pinned, _) => (0.0, 0.0, e[0], 0.0),
             (Support::Clamped, _) => (0.0, 0.0, e[0], e[1]),
         }
@@ -206,6 +219,11 @@ impl SmallDeflection {
                 let vl = ld.f0[1] + self.mesh.integral(&ld.f) + ld.fl[1];
                 r[0] = vl * l / self.ei;
                 r[n] = ld.q[n] / self.ei;
+            }
+            (Support::Free(Orientation::StartTangent), false) => {
+                r[0] = w[0] / (l * l);
+                r[n] = ld.theta[0] / l;
+                r[n + 1] = ld.q[n] / self.ei;
             }
             (Support::Free(_), false) => {
                 r[0] = self.mesh.integral(w) / l.powi(3);
@@ -339,6 +357,13 @@ impl SmallDeflection {
                 row[n] += ld.dfl[1] * l / self.ei;
                 jac[0] = row;
                 jac[n] = dq[n].iter().map(|x| x / self.ei).collect();
+            }
+            (Support::Free(Orientation::StartTangent), false) => {
+                jac[0][0] = 1.0 / (l * l);
+                for (j, d) in self.mesh.derivative_stencil(0) {
+                    jac[n][j] += d / l;
+                }
+                jac[n + 1] = dq[n].iter().map(|x| x / self.ei).collect();
             }
             (Support::Free(_), false) => {
                 let mut row = vec![0.0; size];
@@ -578,6 +603,22 @@ impl SmallDeflection {
                         *x += a + bb * s;
                     }
                 }
+                (Support::Free(Orientation::StartTangent), false) => {
+                    // Keep the s = 0 end at zero deflection and slope (no rotation: the tilt is
+                    // kept, module doc); the holding couple takes the net torque as for `Held`.
+                    let a = -we[0];
+                    let bb = -self
+                        .mesh
+                        .derivative_stencil(0)
+                        .iter()
+                        .map(|&(j, c)| c * we[j])
+                        .sum::<f64>();
+                    for (x, s) in we.iter_mut().zip(&s) {
+                        *x += a + bb * s;
+                    }
+                    let l2 = self.loads(&we, 0.0, mu, 0.0, 0.0);
+                    mu -= integ(&l2.m) / l;
+                }
                 (Support::Free(orientation), false) => {
                     // Gauge: int w = 0 and int w (s - L/2) = 0 (a, b solve a 2x2 system).
                     let ones = vec![1.0; n + 1];
@@ -600,6 +641,7 @@ impl SmallDeflection {
                     };
                     match orientation {
                         Orientation::Held => mu -= torque(0.0, mu) / l,
+                        Orientation::StartTangent => unreachable!("matched above"),
                         Orientation::TorqueBalance => {
                             for _ in 0..50 {
                                 let t0 = torque(b0, 0.0);
@@ -692,6 +734,7 @@ impl SmallDeflection {
                     (Support::Free(_), true) => vec![],
                     (Support::Free(Orientation::TorqueBalance), false) => vec![b0],
                     (Support::Free(Orientation::Held), false) => vec![mu],
+                    (Support::Free(Orientation::StartTangent), false) => vec![mu],
                     (Support::Pinned, _) => vec![r0],
                     (Support::Clamped, _) => vec![r0, c],
                 });
