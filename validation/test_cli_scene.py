@@ -38,9 +38,13 @@ def test_init_round_trips_through_check(magsheet_bin, tmp_path, name):
     out = tmp_path / f"{name}.toml"
     mag(magsheet_bin, "init", "--example", name, "-o", out)
     text = out.read_text()
-    # Every key of the schema is described in the file.
+    # Every key of the schema is described in the file (but the experiment sections [path] and
+    # [mill], which only `magsheet track` / `magsheet mill` read: see scenes/track_ut.toml and
+    # scenes/mill_figS5.toml).
     schema = json.loads((REPO / "docs" / "scene.schema.json").read_text())
     for sec, spec in schema["properties"].items():
+        if sec in ("path", "mill"):
+            continue
         assert f"[{sec}]" in text
         for key in spec["properties"]:
             assert f"\n# {key} (" in text, (sec, key)

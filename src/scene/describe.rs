@@ -308,6 +308,30 @@ pub fn json_schema() -> Json {
                    "required": required, "properties": props}),
         );
     }
+    // The experiment sections are read (and their values checked) by their own commands; the
+    // schema lists their keys.
+    for (name, keys, doc) in [
+        (
+            "path",
+            super::path::KEYS,
+            "closed-loop path following, read by `magsheet track`",
+        ),
+        (
+            "mill",
+            super::mill::KEYS,
+            "the two-swimmer mill, read by `magsheet mill`",
+        ),
+    ] {
+        let props: serde_json::Map<String, Json> = keys
+            .iter()
+            .map(|k| (k.to_string(), json!({"description": format!("see `magsheet {}`", if name == "path" { "track" } else { "mill" })})))
+            .collect();
+        properties.insert(
+            name.into(),
+            json!({"type": "object", "description": doc, "additionalProperties": false,
+                   "properties": props}),
+        );
+    }
     let required: Vec<&str> = SECTIONS
         .iter()
         .filter(|s| s.required)
