@@ -108,11 +108,15 @@ impl Observer for Progress {
         {
             self.last = Instant::now();
             self.printed = true;
+            let done = (frame.time - self.t0) / (self.t_end - self.t0);
+            // Remaining wall time if the rest goes as fast as the part so far.
+            let eta = self.start.elapsed().as_secs_f64() * (1.0 - done) / done;
             eprint!(
-                "\r  t = {:.4e} s of {:.4e} s ({:.0}%)  ",
+                "\r  t = {:.4e} s of {:.4e} s ({:.0}%), about {:.0} s left  ",
                 frame.time,
                 self.t_end,
-                100.0 * (frame.time - self.t0) / (self.t_end - self.t0)
+                100.0 * done,
+                eta
             );
         }
         Ok(())
