@@ -100,8 +100,11 @@ pub fn solve_row(row: &Row) -> Result<StaticSweep, Box<dyn std::error::Error>> {
     Ok(StaticsProblem::new(&scene)?.sweep()?)
 }
 
+/// One row of [`span_scan`]: (frame span m, R_e m, R_nor).
+pub type SpanRow = (f64, f64, f64);
+
 /// R_e (m) and R_nor of the clamped under-water row at each frame span of [`SPANS`].
-pub fn span_scan() -> Result<Vec<(f64, f64, f64)>, Box<dyn std::error::Error>> {
+pub fn span_scan() -> Result<Vec<SpanRow>, Box<dyn std::error::Error>> {
     let row = &ROWS[3];
     let mut out = Vec::new();
     for &span in SPANS {
