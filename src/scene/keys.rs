@@ -3,7 +3,7 @@
 //! its default, its meaning, which runs use it, its plausible range and when the chosen physics
 //! ignores it.
 //!
-//! The same tables drive the parser (the [`super::reader::Reader`] takes dimension, bound and
+//! The same tables drive the parser (the `Reader` (in `reader.rs`) takes dimension, bound and
 //! default from the key), the lists of accepted-but-unused keys ([`Scene::ignored_keys`],
 //! [`Scene::ignored_by_statics`]), the did-you-mean of unknown keys and enum values, the
 //! implausible-value warnings, `magsheet init`, `magsheet check`, the JSON Schema and
