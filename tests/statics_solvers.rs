@@ -30,7 +30,10 @@ fn pinned_beam_under_a_weak_sinusoidal_couple_matches_the_analytic_shape() {
     sc.boundary.frame_span = None;
     sc.solver.large_deflection = false;
     sc.solver.elements = 200;
-    let (l, ei) = (sc.sheet.length, sc.sheet.bending_stiffness());
+    let (l, ei) = (
+        sc.sheet.length,
+        magsheet::physics::elasticity::sheet_bending_stiffness(&sc.sheet),
+    );
     let am = sc.sheet.area() * sc.magnetization.magnitude;
     sc.field.magnitude = 1e-6 * ei / (am * l * l);
     let m0 = am * sc.field.magnitude;

@@ -165,7 +165,7 @@ impl Scene {
     }
 
     fn resolved_json(&self) -> String {
-        self.inner.resolved_json().to_string()
+        magsheet::physics::resolved::resolved_parameters(&self.inner).to_string()
     }
 
     #[getter]

@@ -45,6 +45,11 @@ pub enum PhaseSense {
     Cw,
 }
 
+crate::named_enum!(PhaseSense {
+    Ccw => "ccw",
+    Cw => "cw",
+});
+
 impl PhaseSense {
     fn sign(self) -> f64 {
         match self {

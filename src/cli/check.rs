@@ -3,6 +3,7 @@
 //! physics does not use and the warnings (on stderr).
 use std::path::PathBuf;
 
+use magsheet::physics::resolved::resolved_parameters;
 use magsheet::scene::describe;
 
 use super::CliResult;
@@ -24,7 +25,10 @@ pub fn run(args: Args) -> CliResult {
     if args.json {
         println!(
             "{}",
-            serde_json::to_string_pretty(&describe::check_json(&scene))?
+            serde_json::to_string_pretty(&describe::check_json(
+                &scene,
+                resolved_parameters(&scene)
+            ))?
         );
     } else {
         print!("{}", describe::check_text(&scene));

@@ -25,6 +25,7 @@ use super::CliResult;
 use magsheet::dynamics::scene_setup::setup_from_scene;
 use magsheet::dynamics::summary::summarize_run;
 use magsheet::error_chain;
+use magsheet::names::Named;
 use magsheet::physics::fluid::line_force::LineForce;
 use magsheet::physics::fluid::sbt::{SlenderBody, SlenderBodyRod};
 use magsheet::physics::fluid::stokeslet::Domain;
@@ -133,25 +134,58 @@ fn run_dynamics(scene: &Scene, model: FluidModel, periods: f64) -> Result<Dynami
     })
 }
 
+/// The flat sheet the coefficients are computed for: length, width (m), viscosity (Pa s).
+struct FlatSheet {
+    length: f64,
+    width: f64,
+    mu: f64,
+}
+
 /// Runs the command.
 pub fn run(args: Args) -> CliResult {
     let scene = match &args.scene {
         Some(p) => Some(Scene::from_file(p)?),
         None => None,
     };
-    let (length, width, mu) = match &scene {
-        Some(sc) => (
-            sc.sheet.length,
-            sc.sheet.width,
-            sc.environment.dynamic_viscosity(),
-        ),
-        None => (
-            super::mesh::parse_length("length", &args.length)?,
-            super::mesh::parse_length("width", &args.width)?,
-            args.viscosity,
-        ),
+    let flat = match &scene {
+        Some(sc) => FlatSheet {
+            length: sc.sheet.length,
+            width: sc.sheet.width,
+            mu: sc.environment.dynamic_viscosity(),
+        },
+        None => FlatSheet {
+            length: super::mesh::parse_length("length", &args.length)?,
+            width: super::mesh::parse_length("width", &args.width)?,
+            mu: args.viscosity,
+        },
     };
     let (nl, nw) = super::mesh::parse_grid(&args.grid)?;
+    check_args(&args, nl, nw, scene.as_ref())?;
+    let rows = coefficient_rows(&flat, (nl, nw), args.nodes, args.blob)?;
+    let dynamics: Vec<DynamicsRow> = match &scene {
+        Some(sc) => dynamics_rows(sc, args.periods),
+        None => Vec::new(),
+    };
+    if args.json {
+        print_json(
+            &flat,
+            (nl, nw),
+            &rows,
+            scene.as_ref(),
+            args.periods,
+            &dynamics,
+        );
+    } else {
+        print_coefficients(&flat, &rows);
+        if let Some(sc) = &scene {
+            print_dynamics(sc, args.periods, flat.length, &dynamics);
+        }
+    }
+    Ok(())
+}
+
+/// Refuses bad numbers and a Stokeslet grid or scene beyond the memory limits.
+fn check_args(args: &Args, nl: usize, nw: usize, scene: Option<&Scene>) -> CliResult {
     if args.nodes < 3 {
         return Err(format!(
             "--nodes {}: the centreline needs at least 3 nodes",
@@ -178,10 +212,21 @@ pub fn run(args: Args) -> CliResult {
         "the dense Stokeslet resistance matrix (3 unknowns a grid point, squared)",
         8.0 * unknowns * unknowns,
     )?;
-    if let Some(sc) = &scene {
+    if let Some(sc) = scene {
         magsheet::limits::check_scene(sc)?;
     }
-    let n = args.nodes;
+    Ok(())
+}
+
+/// The coefficient rows: slender-body theory (when it applies), Stokeslets unbounded and below
+/// a free surface.
+fn coefficient_rows(
+    flat: &FlatSheet,
+    (nl, nw): (usize, usize),
+    n: usize,
+    blob: f64,
+) -> Result<Vec<(String, Coefficients)>, Box<dyn std::error::Error>> {
+    let FlatSheet { length, width, mu } = *flat;
     let mut rows: Vec<(String, Coefficients)> = Vec::new();
     eprintln!("slender-body theory ...");
     let mut sbt = SlenderBodyRod::new(SlenderBody::ribbon(mu, width));
@@ -199,106 +244,119 @@ pub fn run(args: Args) -> CliResult {
         ),
     ] {
         eprintln!("{name} ({nl}x{nw}) ...");
-        let mut sheet = StokesletSheet::rectangle(
-            length,
-            width,
-            nl,
-            nw,
-            mu,
-            BlobRule { ratio: args.blob },
-            domain,
-        );
+        let mut sheet =
+            StokesletSheet::rectangle(length, width, nl, nw, mu, BlobRule { ratio: blob }, domain);
         let c = coefficients(length, n, |s, x, z, th, vx, vz, om| {
             Ok(sheet.line_force(s, x, z, th, vx, vz, om)?)
         })?;
         rows.push((name.into(), c));
     }
-    let mut dynamics: Vec<DynamicsRow> = Vec::new();
-    if let Some(sc) = &scene {
-        for (name, model) in [
-            ("rft", FluidModel::Rft),
-            ("sbt", FluidModel::Sbt),
-            ("sbt-regularized", FluidModel::SbtRegularized),
-            ("stokeslet", FluidModel::Stokeslet),
-        ] {
-            eprintln!("dynamics with {name} ({} periods) ...", args.periods);
-            dynamics.push(DynamicsRow {
-                model: name,
-                outcome: run_dynamics(sc, model, args.periods),
-            });
+    Ok(rows)
+}
+
+/// The scene's dynamics under each fluid model of the comparison.
+fn dynamics_rows(scene: &Scene, periods: f64) -> Vec<DynamicsRow> {
+    [
+        FluidModel::Rft,
+        FluidModel::Sbt,
+        FluidModel::SbtRegularized,
+        FluidModel::Stokeslet,
+    ]
+    .into_iter()
+    .map(|model| {
+        eprintln!("dynamics with {} ({periods} periods) ...", model.name());
+        DynamicsRow {
+            model: model.name(),
+            outcome: run_dynamics(scene, model, periods),
         }
+    })
+    .collect()
+}
+
+/// `--json`: the coefficients and the dynamics rows on stdout.
+fn print_json(
+    flat: &FlatSheet,
+    (nl, nw): (usize, usize),
+    rows: &[(String, Coefficients)],
+    scene: Option<&Scene>,
+    periods: f64,
+    dynamics: &[DynamicsRow],
+) {
+    let FlatSheet { length, width, mu } = *flat;
+    let dyn_json: Vec<_> = dynamics
+        .iter()
+        .map(|r| match &r.outcome {
+            Ok(d) => serde_json::json!({"model": r.model, "swim_speed_m_s": d.speed,
+                "swim_speed_body_lengths_s": d.speed / length, "thrust_N": d.thrust,
+                "shape_error": d.shape_error, "wall_s": d.wall_s, "resistance_rebuilds": d.rebuilds}),
+            Err(e) => serde_json::json!({"model": r.model, "error": e}),
+        })
+        .collect();
+    let v: Vec<_> = rows
+        .iter()
+        .map(|(m, c)| serde_json::json!({"model": m, "xi_t_Pa_s": c.xi_t, "xi_n_Pa_s": c.xi_n, "rotation_Pa_s": c.rot}))
+        .collect();
+    println!(
+        "{}",
+        serde_json::json!({"length_m": length, "width_m": width, "viscosity_Pa_s": mu, "grid": [nl, nw], "models": v,
+            "scene": scene.map(|s| s.origin.clone()), "periods": periods, "dynamics": dyn_json})
+    );
+}
+
+/// The coefficient table (coefficients over mu).
+fn print_coefficients(flat: &FlatSheet, rows: &[(String, Coefficients)]) {
+    let FlatSheet { length, width, mu } = *flat;
+    println!("flat sheet {length} m x {width} m, mu = {mu} Pa s (coefficients / mu)");
+    println!(
+        "{:<26} {:>10} {:>10} {:>12}",
+        "model", "xi_t/mu", "xi_n/mu", "T/(mu L^3)"
+    );
+    for (m, c) in rows {
+        println!(
+            "{m:<26} {:>10.4} {:>10.4} {:>12.5}",
+            c.xi_t / mu,
+            c.xi_n / mu,
+            c.rot / mu
+        );
     }
-    if args.json {
-        let dyn_json: Vec<_> = dynamics
-            .iter()
-            .map(|r| match &r.outcome {
-                Ok(d) => serde_json::json!({"model": r.model, "swim_speed_m_s": d.speed,
-                    "swim_speed_body_lengths_s": d.speed / length, "thrust_N": d.thrust,
-                    "shape_error": d.shape_error, "wall_s": d.wall_s, "resistance_rebuilds": d.rebuilds}),
-                Err(e) => serde_json::json!({"model": r.model, "error": e}),
-            })
-            .collect();
-        let v: Vec<_> = rows
-            .iter()
-            .map(|(m, c)| serde_json::json!({"model": m, "xi_t_Pa_s": c.xi_t, "xi_n_Pa_s": c.xi_n, "rotation_Pa_s": c.rot}))
-            .collect();
-        println!(
-            "{}",
-            serde_json::json!({"length_m": length, "width_m": width, "viscosity_Pa_s": mu, "grid": [nl, nw], "models": v,
-                "scene": scene.as_ref().map(|s| s.origin.clone()), "periods": args.periods, "dynamics": dyn_json})
-        );
-    } else {
-        println!("flat sheet {length} m x {width} m, mu = {mu} Pa s (coefficients / mu)");
-        println!(
-            "{:<26} {:>10} {:>10} {:>12}",
-            "model", "xi_t/mu", "xi_n/mu", "T/(mu L^3)"
-        );
-        for (m, c) in &rows {
-            println!(
-                "{m:<26} {:>10.4} {:>10.4} {:>12.5}",
-                c.xi_t / mu,
-                c.xi_n / mu,
-                c.rot / mu
-            );
-        }
-        if let Some(sc) = &scene {
-            println!(
-                "\ndynamics of {} ({} periods, last period):",
-                sc.origin, args.periods
-            );
-            println!(
-                "{:<15} {:>12} {:>10} {:>13} {:>13} {:>9} {:>8} {:>8}",
-                "model",
-                "speed mm/s",
-                "BL/s",
-                "thrust_x N",
-                "thrust_z N",
-                "shape err",
-                "wall s",
-                "rebuilds"
-            );
-            for r in &dynamics {
-                match &r.outcome {
-                    Ok(d) => {
-                        let (tx, tz) = d.thrust.map_or(("-".to_string(), "-".to_string()), |t| {
-                            (format!("{:.4e}", t[0]), format!("{:.4e}", t[1]))
-                        });
-                        println!(
-                            "{:<15} {:>12.4} {:>10.4} {:>13} {:>13} {:>9.1e} {:>8.2} {:>8}",
-                            r.model,
-                            d.speed * 1e3,
-                            d.speed / length,
-                            tx,
-                            tz,
-                            d.shape_error,
-                            d.wall_s,
-                            d.rebuilds.map_or("-".into(), |n| n.to_string())
-                        );
-                    }
-                    Err(e) => println!("{:<15} not available: {e}", r.model),
-                }
+}
+
+/// The dynamics table: swim speed, thrust, periodicity, wall time, resistance rebuilds.
+fn print_dynamics(scene: &Scene, periods: f64, length: f64, dynamics: &[DynamicsRow]) {
+    println!(
+        "\ndynamics of {} ({} periods, last period):",
+        scene.origin, periods
+    );
+    println!(
+        "{:<15} {:>12} {:>10} {:>13} {:>13} {:>9} {:>8} {:>8}",
+        "model",
+        "speed mm/s",
+        "BL/s",
+        "thrust_x N",
+        "thrust_z N",
+        "shape err",
+        "wall s",
+        "rebuilds"
+    );
+    for r in dynamics {
+        match &r.outcome {
+            Ok(d) => {
+                let (tx, tz) = d.thrust.map_or(("-".to_string(), "-".to_string()), |t| {
+                    (format!("{:.4e}", t[0]), format!("{:.4e}", t[1]))
+                });
+                println!(
+                    "{:<15} {:>12.4} {:>10.4} {:>13} {:>13} {:>9.1e} {:>8.2} {:>8}",
+                    r.model,
+                    d.speed * 1e3,
+                    d.speed / length,
+                    tx,
+                    tz,
+                    d.shape_error,
+                    d.wall_s,
+                    d.rebuilds.map_or("-".into(), |n| n.to_string())
+                );
             }
+            Err(e) => println!("{:<15} not available: {e}", r.model),
         }
     }
-    Ok(())
 }

@@ -6,6 +6,7 @@
 use std::io::Write;
 use std::path::PathBuf;
 
+use clap::ValueEnum;
 use serde_json::json;
 
 use super::CliResult;
@@ -79,6 +80,60 @@ pub fn run(args: Args) -> CliResult {
         args.csv.iter().chain(&args.png).map(PathBuf::as_path),
         args.force,
     )?;
+    let (height, margin) = check_args(&args)?;
+    let sheet = programmed_sheet(&scene);
+    let field = StrayField::new(sheet, args.cells, cell_model(&args));
+    let xs = linspace(-margin, sheet.length + margin, args.nx);
+    let ys = linspace(
+        -0.5 * sheet.width - margin,
+        0.5 * sheet.width + margin,
+        args.ny,
+    );
+    eprintln!(
+        "field: {} x {} points, {} slabs ({:?})",
+        args.nx, args.ny, args.cells, args.model
+    );
+    let map = BzMap {
+        bz: field.bz_map(height, &xs, &ys),
+        xs,
+        ys,
+    };
+    if let Some(path) = &args.csv {
+        write_csv(path, &map)?;
+    }
+    if let Some(path) = &args.png {
+        write_png(path, &sheet, height, &map.xs, &map.ys, &map.bz)?;
+    }
+    let net = field.net_moment();
+    if args.json {
+        print_json(&args, &scene, &sheet, height, net, &map)
+    } else {
+        print_summary(&args, &scene, &sheet, height, net, &map);
+        Ok(())
+    }
+}
+
+/// A map of Bz (T) on the plane: `bz[iy][ix]` at (`xs[ix]`, `ys[iy]`), m.
+struct BzMap {
+    xs: Vec<f64>,
+    ys: Vec<f64>,
+    bz: Vec<Vec<f64>>,
+}
+
+impl BzMap {
+    /// (min, max) of Bz over the map.
+    fn range(&self) -> (f64, f64) {
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for v in self.bz.iter().flatten() {
+            lo = lo.min(*v);
+            hi = hi.max(*v);
+        }
+        (lo, hi)
+    }
+}
+
+/// Refuses bad options and maps beyond the memory limits; returns (height, margin), m.
+fn check_args(args: &Args) -> Result<(f64, f64), Box<dyn std::error::Error>> {
     let height = length("height", &args.height)?;
     if height <= 0.0 {
         return Err("--height must be > 0: the plane must lie outside the sheet".into());
@@ -112,7 +167,12 @@ pub fn run(args: Args) -> CliResult {
             * 6.0
             * 8.0,
     )?;
-    let sheet = ProgrammedSheet {
+    Ok((height, margin))
+}
+
+/// The scene's flat programmed sheet.
+fn programmed_sheet(scene: &Scene) -> ProgrammedSheet {
+    ProgrammedSheet {
         length: scene.sheet.length,
         width: scene.sheet.width,
         thickness: scene.sheet.thickness,
@@ -121,65 +181,73 @@ pub fn run(args: Args) -> CliResult {
             MagnetizationProfile::Sinusoidal { wavelength } => Pattern::Sinusoidal { wavelength },
             MagnetizationProfile::Uniform => Pattern::Uniform,
         },
-    };
-    let model = match args.model {
+    }
+}
+
+/// The field model of one slab (`--model`, `--dipoles-across`, `--dipoles-through`).
+fn cell_model(args: &Args) -> CellModel {
+    match args.model {
         Model::Prism => CellModel::Prism,
         Model::Dipoles => CellModel::Dipoles {
             ny: args.dipoles_across.max(1),
             nz: args.dipoles_through.max(1),
         },
-    };
-    let field = StrayField::new(sheet, args.cells, model);
-    let xs = linspace(-margin, sheet.length + margin, args.nx);
-    let ys = linspace(
-        -0.5 * sheet.width - margin,
-        0.5 * sheet.width + margin,
-        args.ny,
-    );
-    eprintln!(
-        "field: {} x {} points, {} slabs ({:?})",
-        args.nx, args.ny, args.cells, args.model
-    );
-    let map = field.bz_map(height, &xs, &ys);
-    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for v in map.iter().flatten() {
-        lo = lo.min(*v);
-        hi = hi.max(*v);
     }
-    if let Some(path) = &args.csv {
-        let mut f = std::io::BufWriter::new(
-            std::fs::File::create(path)
-                .map_err(|e| format!("cannot create {}: {e}", path.display()))?,
-        );
-        writeln!(f, "x_m,y_m,bz_t")?;
-        for (iy, row) in map.iter().enumerate() {
-            for (ix, v) in row.iter().enumerate() {
-                writeln!(f, "{:.9e},{:.9e},{:.9e}", xs[ix], ys[iy], v)?;
-            }
+}
+
+/// `--csv`: one `x_m,y_m,bz_t` row per map point.
+fn write_csv(path: &std::path::Path, map: &BzMap) -> CliResult {
+    let mut f = std::io::BufWriter::new(
+        std::fs::File::create(path)
+            .map_err(|e| format!("cannot create {}: {e}", path.display()))?,
+    );
+    writeln!(f, "x_m,y_m,bz_t")?;
+    for (iy, row) in map.bz.iter().enumerate() {
+        for (ix, v) in row.iter().enumerate() {
+            writeln!(f, "{:.9e},{:.9e},{:.9e}", map.xs[ix], map.ys[iy], v)?;
         }
-        f.flush()?;
     }
-    if let Some(path) = &args.png {
-        write_png(path, &sheet, height, &xs, &ys, &map)?;
-    }
-    let net = field.net_moment();
-    if args.json {
-        let out = json!({
-            "scene": scene.origin,
-            "height_m": height,
-            "plane_z_m": 0.5 * sheet.thickness + height,
-            "model": format!("{:?}", args.model).to_lowercase(),
-            "cells": args.cells,
-            "net_moment_am2": net,
-            "x_m": xs,
-            "y_m": ys,
-            "bz_t": map,
-            "bz_min_t": lo,
-            "bz_max_t": hi,
-        });
-        println!("{}", serde_json::to_string_pretty(&out)?);
-        return Ok(());
-    }
+    f.flush()?;
+    Ok(())
+}
+
+/// `--json`: the map and its summary on stdout.
+fn print_json(
+    args: &Args,
+    scene: &Scene,
+    sheet: &ProgrammedSheet,
+    height: f64,
+    net: [f64; 3],
+    map: &BzMap,
+) -> CliResult {
+    let (lo, hi) = map.range();
+    let out = json!({
+        "scene": scene.origin,
+        "height_m": height,
+        "plane_z_m": 0.5 * sheet.thickness + height,
+        "model": args.model.to_possible_value().map(|v| v.get_name().to_string()),
+        "cells": args.cells,
+        "net_moment_am2": net,
+        "x_m": map.xs,
+        "y_m": map.ys,
+        "bz_t": map.bz,
+        "bz_min_t": lo,
+        "bz_max_t": hi,
+    });
+    println!("{}", serde_json::to_string_pretty(&out)?);
+    Ok(())
+}
+
+/// The human summary: range, net moment and Bz along the centre line.
+fn print_summary(
+    args: &Args,
+    scene: &Scene,
+    sheet: &ProgrammedSheet,
+    height: f64,
+    net: [f64; 3],
+    map: &BzMap,
+) {
+    let (lo, hi) = map.range();
     println!(
         "{}: Bz at {:.3} mm above the sheet ({:.2} x {:.2} x {:.3} mm, M = {:.1} kA/m)",
         scene.origin,
@@ -196,7 +264,8 @@ pub fn run(args: Args) -> CliResult {
     );
     println!("  along the centre line y = 0:");
     println!("  {:>10} {:>12}", "x mm", "Bz mT");
-    let iy = ys
+    let iy = map
+        .ys
         .iter()
         .enumerate()
         .min_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
@@ -204,9 +273,12 @@ pub fn run(args: Args) -> CliResult {
         .unwrap_or(0);
     let step = (args.nx / 12).max(1);
     for ix in (0..args.nx).step_by(step) {
-        println!("  {:>10.3} {:>12.5}", xs[ix] * 1e3, map[iy][ix] * 1e3);
+        println!(
+            "  {:>10.3} {:>12.5}",
+            map.xs[ix] * 1e3,
+            map.bz[iy][ix] * 1e3
+        );
     }
-    Ok(())
 }
 
 fn write_png(

@@ -5,7 +5,8 @@ use serde_json::json;
 
 use super::CliResult;
 use magsheet::physics::meniscus::{
-    fit_line, solve_young_laplace, SEED_FAR_DISTANCE, SEED_INTERCEPT, SEED_SLOPE,
+    capillary_length, fit_line, semi_infinite_depth, solve_young_laplace, SEED_FAR_DISTANCE,
+    SEED_INTERCEPT, SEED_SLOPE,
 };
 
 #[derive(clap::Args)]
@@ -52,7 +53,7 @@ pub fn run(args: Args) -> CliResult {
     }
     let rho_g = args.density * args.gravity;
     let gamma = args.surface_tension;
-    let lc = (gamma / rho_g).sqrt();
+    let lc = capillary_length(rho_g, gamma);
     let tm = args.max_angle_deg.to_radians();
     let thetas: Vec<f64> = (0..args.points)
         .map(|i| -tm + 2.0 * tm * i as f64 / (args.points - 1) as f64)
@@ -67,7 +68,10 @@ pub fn run(args: Args) -> CliResult {
         let th: Vec<f64> = (0..41)
             .map(|i| -tmax + 2.0 * tmax * i as f64 / 40.0)
             .collect();
-        let h: Vec<f64> = th.iter().map(|&t| -2.0 * lc * (t / 2.0).sin()).collect();
+        let h: Vec<f64> = th
+            .iter()
+            .map(|&t| semi_infinite_depth(t, rho_g, gamma))
+            .collect();
         fit_line(&h, &th).1
     };
     let (mut lo, mut hi) = (0.01, 1.55);

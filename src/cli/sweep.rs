@@ -17,7 +17,7 @@ use magsheet::scene::Scene;
 use magsheet::study::sweep_plot::plot_sweep;
 use magsheet::study::sweep_result::{SweepDefinition, SweepResult, SweepStream};
 use magsheet::study::sweep_run::run_points;
-use magsheet::study::sweep_spec::{Shard, SweepSpec};
+use magsheet::study::sweep_spec::{Shard, SweepPoint, SweepSpec};
 
 use super::CliResult;
 
@@ -60,104 +60,23 @@ pub struct Args {
 pub fn run(args: Args) -> CliResult {
     interrupt::install();
     let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
-    let mut spec = SweepSpec::from_file(&args.sweep)?;
-    if !args.set.is_empty() {
-        let values = args
-            .set
-            .iter()
-            .map(|s| magsheet::scene::overrides::parse_assignment(s))
-            .collect::<Result<Vec<_>, String>>()?;
-        spec.set_base_values(&values)?;
-    }
-    // Each point holds its scene (table and text) and its outcome while the sweep runs.
-    magsheet::limits::check(
-        &spec.origin,
-        "[grid]",
-        format!("{} points", spec.point_count()),
-        "the points' scenes and outcomes (about 16 kB a point)",
-        spec.point_count() as f64 * 16e3,
-    )?;
-    let points = spec.points(shard);
-    // Every point's scene is validated before anything runs: a bad key or value stops here.
-    let runs: Vec<(_, Scene)> = points
-        .into_iter()
-        .map(|p| spec.scene(&p).map(|s| (p, s)))
-        .collect::<Result<_, _>>()?;
-    for (_, scene) in &runs {
-        magsheet::limits::check_scene(scene)?;
-    }
+    let spec = load_spec(&args)?;
+    let runs = validated_runs(&spec, shard)?;
     let stem = args
         .sweep
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| "sweep".into());
-    let h5 = args
-        .output
-        .clone()
-        .or(spec.output_file.clone())
-        .unwrap_or_else(|| {
-            PathBuf::from(match shard {
-                Some(s) => format!("{stem}.shard-{}-of-{}.h5", s.index, s.count),
-                None => format!("{stem}.h5"),
-            })
-        });
-    let csv = match (&args.output, &spec.output_csv) {
-        (None, Some(c)) if shard.is_none() => c.clone(),
-        _ => h5.with_extension("csv"),
-    };
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    if args.jobs > MAX_JOBS_PER_CORE * cores {
-        return Err(format!(
-            "--jobs {} is more than {MAX_JOBS_PER_CORE} worker threads per core ({cores} cores): \
-             each point is one thread-bound run, so more threads than points or cores only cost \
-             memory; use at most --jobs {}",
-            args.jobs,
-            MAX_JOBS_PER_CORE * cores
-        )
-        .into());
-    }
-    let base = Scene::from_toml_str(&spec.scene_text, &spec.scene_path.display().to_string())?;
-    let definition = SweepDefinition::new(&spec, shard);
-    let command_line = std::env::args().collect::<Vec<_>>().join(" ");
-    let mut stream = if args.resume {
-        SweepStream::resume(&h5, &csv, definition)?
-    } else {
-        SweepStream::create(
-            &h5,
-            &csv,
-            args.force,
-            definition,
-            &spec.scene_text,
-            &base.resolved_json(),
-            command_line,
-        )?
-    };
+    let (h5, csv) = output_paths(&args, &spec, shard, &stem);
+    check_jobs(args.jobs)?;
+    let mut stream = open_stream(&args, &spec, shard, &h5, &csv)?;
     let done = stream.done();
     let planned = runs.len();
     let todo: Vec<_> = runs
         .into_iter()
         .filter(|(p, _)| !done.contains(&p.index))
         .collect();
-    eprintln!(
-        "sweep {} ({}): {} of {} points{}{}, {} worker threads",
-        spec.origin,
-        spec.hash(),
-        todo.len(),
-        spec.point_count(),
-        shard
-            .map(|s| format!(" (shard {}/{})", s.index, s.count))
-            .unwrap_or_default(),
-        if args.resume {
-            format!(" ({} done before, resumed)", done.len())
-        } else {
-            String::new()
-        },
-        if args.jobs == 0 {
-            rayon::current_num_threads()
-        } else {
-            args.jobs
-        }
-    );
+    announce(&args, &spec, shard, todo.len(), done.len());
     let progress = magsheet::io::progress::visible(args.quiet);
     let outcome = run_points(
         &todo,
@@ -181,21 +100,160 @@ pub fn run(args: Args) -> CliResult {
         return Err(e.into());
     }
     let (result, written, csv) = stream.finish()?;
-    let mut plots = Vec::new();
-    if shard.is_none() && !args.no_plots {
-        let dir = written.parent().unwrap_or(Path::new("."));
-        let dir = if dir.as_os_str().is_empty() {
-            Path::new(".")
-        } else {
-            dir
-        };
-        let h5_stem = written
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or(stem);
-        plots = plot_sweep(&result, dir, &h5_stem)?;
-    }
+    let plots = if shard.is_none() && !args.no_plots {
+        figures(&result, &written, stem)?
+    } else {
+        Vec::new()
+    };
     report(&result, args.json, &written, &csv, &plots)
+}
+
+/// The sweep file with the `--set` values applied to its base scene.
+fn load_spec(args: &Args) -> Result<SweepSpec, Box<dyn std::error::Error>> {
+    let mut spec = SweepSpec::from_file(&args.sweep)?;
+    if !args.set.is_empty() {
+        let values = args
+            .set
+            .iter()
+            .map(|s| magsheet::scene::overrides::parse_assignment(s))
+            .collect::<Result<Vec<_>, String>>()?;
+        spec.set_base_values(&values)?;
+    }
+    Ok(spec)
+}
+
+/// Every point of the shard with its scene, all validated (and within the memory limits)
+/// before anything runs: a bad key or value stops here.
+fn validated_runs(
+    spec: &SweepSpec,
+    shard: Option<Shard>,
+) -> Result<Vec<(SweepPoint, Scene)>, Box<dyn std::error::Error>> {
+    // Each point holds its scene (table and text) and its outcome while the sweep runs.
+    magsheet::limits::check(
+        &spec.origin,
+        "[grid]",
+        format!("{} points", spec.point_count()),
+        "the points' scenes and outcomes (about 16 kB a point)",
+        spec.point_count() as f64 * 16e3,
+    )?;
+    let runs: Vec<(SweepPoint, Scene)> = spec
+        .points(shard)
+        .into_iter()
+        .map(|p| spec.scene(&p).map(|s| (p, s)))
+        .collect::<Result<_, _>>()?;
+    for (_, scene) in &runs {
+        magsheet::limits::check_scene(scene)?;
+    }
+    Ok(runs)
+}
+
+/// The HDF5 file (`-o`, else `[output] file`, else `<stem>.h5` or its shard name) and the CSV
+/// file (`[output] csv` of a whole sweep, else beside the HDF5 file).
+fn output_paths(
+    args: &Args,
+    spec: &SweepSpec,
+    shard: Option<Shard>,
+    stem: &str,
+) -> (PathBuf, PathBuf) {
+    let h5 = args
+        .output
+        .clone()
+        .or(spec.output_file.clone())
+        .unwrap_or_else(|| {
+            PathBuf::from(match shard {
+                Some(s) => format!("{stem}.shard-{}-of-{}.h5", s.index, s.count),
+                None => format!("{stem}.h5"),
+            })
+        });
+    let csv = match (&args.output, &spec.output_csv) {
+        (None, Some(c)) if shard.is_none() => c.clone(),
+        _ => h5.with_extension("csv"),
+    };
+    (h5, csv)
+}
+
+/// Refuses more than [`MAX_JOBS_PER_CORE`] worker threads per core.
+fn check_jobs(jobs: usize) -> CliResult {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    if jobs > MAX_JOBS_PER_CORE * cores {
+        return Err(format!(
+            "--jobs {jobs} is more than {MAX_JOBS_PER_CORE} worker threads per core ({cores} cores): \
+             each point is one thread-bound run, so more threads than points or cores only cost \
+             memory; use at most --jobs {}",
+            MAX_JOBS_PER_CORE * cores
+        )
+        .into());
+    }
+    Ok(())
+}
+
+/// The partial result files: resumed (`--resume`) or new, with the sweep's provenance.
+fn open_stream(
+    args: &Args,
+    spec: &SweepSpec,
+    shard: Option<Shard>,
+    h5: &Path,
+    csv: &Path,
+) -> Result<SweepStream, Box<dyn std::error::Error>> {
+    let base = Scene::from_toml_str(&spec.scene_text, &spec.scene_path.display().to_string())?;
+    let definition = SweepDefinition::new(spec, shard);
+    let command_line = std::env::args().collect::<Vec<_>>().join(" ");
+    Ok(if args.resume {
+        SweepStream::resume(h5, csv, definition)?
+    } else {
+        SweepStream::create(
+            h5,
+            csv,
+            args.force,
+            definition,
+            &spec.scene_text,
+            &magsheet::physics::resolved::resolved_parameters(&base),
+            command_line,
+        )?
+    })
+}
+
+/// The line on stderr saying what runs: points to do, shard, resumed points, threads.
+fn announce(args: &Args, spec: &SweepSpec, shard: Option<Shard>, todo: usize, done: usize) {
+    eprintln!(
+        "sweep {} ({}): {} of {} points{}{}, {} worker threads",
+        spec.origin,
+        spec.hash(),
+        todo,
+        spec.point_count(),
+        shard
+            .map(|s| format!(" (shard {}/{})", s.index, s.count))
+            .unwrap_or_default(),
+        if args.resume {
+            format!(" ({done} done before, resumed)")
+        } else {
+            String::new()
+        },
+        if args.jobs == 0 {
+            rayon::current_num_threads()
+        } else {
+            args.jobs
+        }
+    );
+}
+
+/// The sweep's PNG figures beside the written HDF5 file, named after it.
+fn figures(
+    result: &SweepResult,
+    written: &Path,
+    stem: String,
+) -> Result<Vec<PathBuf>, Box<dyn std::error::Error>> {
+    let dir = written.parent().unwrap_or(Path::new("."));
+    let dir = if dir.as_os_str().is_empty() {
+        Path::new(".")
+    } else {
+        dir
+    };
+    let h5_stem = written
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or(stem);
+    Ok(plot_sweep(result, dir, &h5_stem)?)
 }
 
 /// Most worker threads `--jobs` accepts per core.

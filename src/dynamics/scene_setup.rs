@@ -98,285 +98,33 @@ pub enum SceneSetupError {
 
 /// Builds the dynamics setup of a scene; returns it with the warnings the user should see.
 pub fn setup_from_scene(scene: &Scene) -> Result<(DynamicsSetup, Vec<String>), SceneSetupError> {
-    let origin = scene.origin.clone();
-    let sh = &scene.sheet;
     let mut warnings = Vec::new();
-    let sheet = SheetParams {
-        length: sh.length,
-        width: sh.width,
-        thickness: sh.thickness,
-        youngs_modulus: sh.youngs_modulus,
-        magnetization: scene.magnetization.magnitude,
-        wavelength: match scene.magnetization.profile {
-            MagnetizationProfile::Sinusoidal { wavelength } => Some(wavelength),
-            MagnetizationProfile::Uniform => None,
-        },
-    };
-    let fl = &scene.fluid;
-    let unsteady = fl.model == FluidModel::Unsteady;
-    let mass_per_length = if scene.solver.inertia || unsteady {
-        let Some(rho) = sh.density else {
-            return Err(SceneSetupError::MissingKey {
-                origin,
-                key: "sheet.density",
-                why: if unsteady {
-                    "[fluid] model = \"unsteady\" moves the water with the sheet: it needs the sheet's density (rod inertia is switched on)"
-                } else {
-                    "[solver] inertia = true needs the sheet's density"
-                },
-            });
-        };
-        Some(rho * sh.width * sh.thickness)
-    } else {
-        None
-    };
-    if scene.solver.inertia && !unsteady {
-        warnings.push(format!(
-            "{origin}: [solver] inertia = true moves the sheet's mass but not the water's: the \
-             added mass of the water (about {:.1} times the sheet's here) and its Stokes-layer \
-             damping are missing; [fluid] model = \"unsteady\" includes them",
-            std::f64::consts::PI * sh.width * scene.environment.fluid_density
-                / (4.0 * sh.thickness * sh.density.unwrap_or(f64::NAN))
-                * if scene.environment.medium == SceneMedium::OnWater {
-                    0.5
-                } else {
-                    1.0
-                }
-        ));
-    }
-    match fl.model {
-        FluidModel::Rft
-        | FluidModel::Sbt
-        | FluidModel::SbtRegularized
-        | FluidModel::Stokeslet
-        | FluidModel::Unsteady => {}
-        other => {
-            return Err(SceneSetupError::FluidModel {
-                origin,
-                model: other.name().to_string(),
-            })
-        }
-    }
-    let env = &scene.environment;
-    let mu = env.dynamic_viscosity();
-    let radius = fl
-        .effective_radius
-        .unwrap_or_else(|| RftDrag::ribbon_radius(sh.width));
-    let drag_err = |source| SceneSetupError::Drag {
-        origin: origin.clone(),
-        source,
-    };
-    let drag = match (fl.drag_tangential, fl.drag_normal) {
-        (Some(t), Some(n)) => RftDrag::new(t, n).map_err(drag_err)?,
-        (t, n) => {
-            let g = RftDrag::from_geometry(mu, sh.length, radius).map_err(drag_err)?;
-            RftDrag::new(t.unwrap_or(g.xi_t), n.unwrap_or(g.xi_n)).map_err(drag_err)?
-        }
-    };
+    let sheet = sheet_params(scene);
+    let unsteady = scene.fluid.model == FluidModel::Unsteady;
+    let mass_per_length = mass_per_length(scene, unsteady)?;
+    warnings.extend(inertia_warning(scene, unsteady));
+    check_fluid_model(scene)?;
+    let mu = scene.environment.dynamic_viscosity();
+    let radius = effective_radius(scene);
+    let drag = rft_drag(scene, mu, radius)?;
     warnings.extend(drag.warnings());
-    // IDA weighs each local error by 1 / (rtol |y| + atol): a relative tolerance below round-off
-    // cannot be met and leaves the absolute one in charge (the run may still succeed).
-    let round_off = 100.0 * f64::EPSILON;
-    if scene.solver.rtol < round_off {
-        warnings.push(format!(
-            "[solver] rtol = {:e} is below round-off ({round_off:.1e}): only atol = {:e} controls the error",
-            scene.solver.rtol, scene.solver.atol
-        ));
-    }
+    warnings.extend(rtol_warning(scene));
     let interface = Interface::of_scene(scene);
-    let period = match scene.field.kind.frequency() {
-        Some(frequency) => 1.0 / frequency,
-        None => drag.xi_n * sh.length.powi(4) / (sheet.bending_stiffness() * 4.730f64.powi(4)),
-    };
-    let boundary = match scene.boundary.kind {
-        BoundaryKind::Free => Boundary::Free,
-        BoundaryKind::Cantilever => Boundary::Cantilever {
-            stabilization_rate: 20.0 / period,
-        },
-        kind @ (BoundaryKind::Pinned | BoundaryKind::Clamped) => {
-            let span = scene.boundary.frame_span.unwrap_or(sh.length);
-            if !(span > 0.0 && span <= sh.length) {
-                return Err(SceneSetupError::Span {
-                    origin,
-                    span,
-                    length: sh.length,
-                });
-            }
-            let ends = if kind == BoundaryKind::Pinned {
-                EndKind::Pinned
-            } else {
-                EndKind::Clamped
-            };
-            let stabilization_rate = 20.0 / period;
-            match scene.boundary.frame {
-                FrameMotion::Fixed => Boundary::FixedFrame {
-                    ends,
-                    span,
-                    stabilization_rate,
-                },
-                FrameMotion::Free => {
-                    // The frame's drag: a rigid slender body along x (RFT coefficients of a
-                    // rod of the frame's length and radius, times that length).
-                    let frame_length = scene.boundary.frame_length.unwrap_or(span);
-                    let frame_radius = scene
-                        .boundary
-                        .frame_radius
-                        .unwrap_or_else(|| RftDrag::ribbon_radius(sh.width));
-                    let fd = RftDrag::from_geometry(mu, frame_length, frame_radius).map_err(
-                        |source| SceneSetupError::FrameDrag {
-                            origin: origin.clone(),
-                            source,
-                        },
-                    )?;
-                    Boundary::FreeFrame {
-                        ends,
-                        span,
-                        stabilization_rate,
-                        resistance: [fd.xi_t * frame_length, fd.xi_n * frame_length],
-                    }
-                }
-            }
-        }
-    };
+    let period = time_unit(scene, &sheet, &drag);
+    let boundary = boundary(scene, period, mu)?;
     let floating = interface.is_some();
-    let tolerance = fl.geometry_tolerance.unwrap_or(DEFAULT_GEOMETRY_TOLERANCE);
-    let nonlocal = match fl.model {
-        FluidModel::Sbt => {
-            let sb = SlenderBody {
-                viscosity: mu,
-                radius,
-                panels_per_interval: 1,
-            };
-            if sbt_panels(sh.length, radius) < 2 {
-                return Err(SceneSetupError::Nonlocal {
-                    origin,
-                    key: "effective_radius",
-                    message: format!(
-                        "slender-body theory dissipates only with force panels at least {SBT_PANEL_RADII} \
-                         radii long, and a wave needs at least 2 of them: L/a = {:.3} < {}; use \
-                         model = \"stokeslet\" for this stubby sheet",
-                        sh.length / radius,
-                        2.0 * SBT_PANEL_RADII
-                    ),
-                });
-            }
-            Some(NonlocalFluid::slender_body(
-                sb,
-                sbt_panels(sh.length, radius),
-                floating,
-                tolerance,
-            ))
-        }
-        FluidModel::SbtRegularized => {
-            let line = RegularizedSlenderBody {
-                viscosity: mu,
-                radius,
-                chords: 4,
-            };
-            Some(NonlocalFluid::regularized_line(
-                line,
-                regularized_line_panels(sh.length, line.blob(), scene.solver.elements),
-                floating,
-                tolerance,
-            ))
-        }
-        FluidModel::Stokeslet => {
-            let mesh = match &fl.mesh {
-                Some(path) => {
-                    let full = resolve_mesh_path(&scene.origin, path);
-                    gmsh::read_msh22(&full).map_err(|e| SceneSetupError::Nonlocal {
-                        origin: origin.clone(),
-                        key: "mesh",
-                        message: e.to_string(),
-                    })?
-                }
-                None => {
-                    let (a, b) = fl.grid.unwrap_or(DEFAULT_STOKESLET_GRID);
-                    let spacing = fl.grid_spacing.unwrap_or_default();
-                    SurfaceMesh::rectangle_spaced(sh.length, sh.width, a, b, spacing)
-                }
-            };
-            let stations = station_count(&SurfaceGrid::from_mesh(&mesh), sh.length);
-            if scene.solver.elements + 1 > stations {
-                warnings.push(format!(
-                    "{origin}: {} rod nodes but the Stokeslet surface has {stations} stations along \
-                     the length: {} velocity modes get local RFT drag instead of Stokeslets (README \
-                     \"Nonlocal fluids\"); use at most {} elements, or a finer grid",
-                    scene.solver.elements + 1,
-                    scene.solver.elements + 1 - stations,
-                    stations - 1
-                ));
-            }
-            let blob = match fl.blob {
-                Some(eps) => BlobRule {
-                    ratio: eps / SurfaceGrid::from_mesh(&mesh).spacing(),
-                },
-                None => BlobRule::default(),
-            };
-            Some(
-                NonlocalFluid::stokeslet(mesh, sh.length, mu, blob, floating, tolerance).map_err(
-                    |e| SceneSetupError::Nonlocal {
-                        origin: origin.clone(),
-                        key: if fl.mesh.is_some() { "mesh" } else { "grid" },
-                        message: e.to_string(),
-                    },
-                )?,
-            )
-        }
-        _ => None,
-    };
     let sub_xi = if floating { drag.half_space() } else { drag };
-    let nonlocal = nonlocal.map(|f| f.with_subgrid_drag(sub_xi));
+    let nonlocal = nonlocal_fluid(scene, mu, radius, floating, &mut warnings)?
+        .map(|f| f.with_subgrid_drag(sub_xi));
     let unsteady = if unsteady {
-        let blade = BladeImpedance {
-            fluid_density: env.fluid_density,
-            viscosity: mu,
-            width: sh.width,
-            immersion: if floating { 0.5 } else { 1.0 },
-        };
-        let (low, high) = match fl.band {
-            Some((a, b)) => (a, b),
-            None => (0.5 / period, 40.0 / period),
-        };
-        let (lo, hi) = (
-            2.0 * std::f64::consts::PI * low,
-            2.0 * std::f64::consts::PI * high,
-        );
-        let kernel_err = |source| SceneSetupError::Kernel {
-            origin: origin.clone(),
-            source,
-        };
-        let normal = MemoryKernel::normal(&blade, sub_xi.xi_n, lo, hi).map_err(kernel_err)?;
-        let tangential =
-            MemoryKernel::tangential(&blade, sub_xi.xi_t, lo, hi).map_err(kernel_err)?;
-        let errors = [
-            normal.max_relative_error(&|w| blade.normal(w), 200),
-            tangential.max_relative_error(&|w| blade.tangential(w), 200),
-        ];
-        if errors[0].max(errors[1]) > 0.02 {
-            warnings.push(format!(
-                "{origin}: the unsteady fluid's memory kernel fits the blade impedance over \
-                 {low:.3e} to {high:.3e} Hz only to {:.1} % (normal) and {:.1} % (tangential)",
-                100.0 * errors[0],
-                100.0 * errors[1]
-            ));
-        }
-        let trailing = match (fl.trailing_edge, scene.field.kind) {
-            (TrailingEdgeSpec::Start, _) => TrailingEdge::Start,
-            (TrailingEdgeSpec::End, _) => TrailingEdge::End,
-            (
-                TrailingEdgeSpec::Auto,
-                FieldKind::Rotating {
-                    sense: Sense::Cw, ..
-                },
-            ) if scene.boundary.kind != BoundaryKind::Cantilever => TrailingEdge::Start,
-            (TrailingEdgeSpec::Auto, _) => TrailingEdge::End,
-        };
-        Some(UnsteadyFluid {
-            normal,
-            tangential,
-            trailing,
-        })
+        Some(unsteady_fluid(
+            scene,
+            mu,
+            sub_xi,
+            period,
+            floating,
+            &mut warnings,
+        )?)
     } else {
         None
     };
@@ -386,7 +134,7 @@ pub fn setup_from_scene(scene: &Scene) -> Result<(DynamicsSetup, Vec<String>), S
         interface,
         drag,
         nonlocal,
-        kinematic_viscosity: env.viscosity,
+        kinematic_viscosity: scene.environment.viscosity,
         boundary,
         field: Arc::new(move |t| program.b(t)),
         period,
@@ -401,6 +149,354 @@ pub fn setup_from_scene(scene: &Scene) -> Result<(DynamicsSetup, Vec<String>), S
         max_order: scene.solver.max_order,
     };
     Ok((setup, warnings))
+}
+
+/// The sheet as the dynamics sees it.
+fn sheet_params(scene: &Scene) -> SheetParams {
+    let sh = &scene.sheet;
+    SheetParams {
+        length: sh.length,
+        width: sh.width,
+        thickness: sh.thickness,
+        youngs_modulus: sh.youngs_modulus,
+        magnetization: scene.magnetization.magnitude,
+        wavelength: match scene.magnetization.profile {
+            MagnetizationProfile::Sinusoidal { wavelength } => Some(wavelength),
+            MagnetizationProfile::Uniform => None,
+        },
+    }
+}
+
+/// The sheet's mass per length rho W T when rod inertia is on (`[solver] inertia` or the
+/// unsteady fluid), None without inertia; refuses a missing density.
+fn mass_per_length(scene: &Scene, unsteady: bool) -> Result<Option<f64>, SceneSetupError> {
+    let sh = &scene.sheet;
+    if !(scene.solver.inertia || unsteady) {
+        return Ok(None);
+    }
+    let Some(rho) = sh.density else {
+        return Err(SceneSetupError::MissingKey {
+            origin: scene.origin.clone(),
+            key: "sheet.density",
+            why: if unsteady {
+                "[fluid] model = \"unsteady\" moves the water with the sheet: it needs the sheet's density (rod inertia is switched on)"
+            } else {
+                "[solver] inertia = true needs the sheet's density"
+            },
+        });
+    };
+    Ok(Some(rho * sh.width * sh.thickness))
+}
+
+/// Rod inertia without the water's: the warning naming the missing added mass (the blade's
+/// potential-flow added mass, [`BladeImpedance::potential_added_mass`], per the sheet's mass).
+fn inertia_warning(scene: &Scene, unsteady: bool) -> Option<String> {
+    if !scene.solver.inertia || unsteady {
+        return None;
+    }
+    let sh = &scene.sheet;
+    let blade = BladeImpedance {
+        fluid_density: scene.environment.fluid_density,
+        viscosity: scene.environment.dynamic_viscosity(),
+        width: sh.width,
+        immersion: if scene.environment.medium == SceneMedium::OnWater {
+            0.5
+        } else {
+            1.0
+        },
+    };
+    let sheet_mass = sh.density.unwrap_or(f64::NAN) * sh.width * sh.thickness;
+    Some(format!(
+        "{}: [solver] inertia = true moves the sheet's mass but not the water's: the \
+         added mass of the water (about {:.1} times the sheet's here) and its Stokes-layer \
+         damping are missing; [fluid] model = \"unsteady\" includes them",
+        scene.origin,
+        blade.potential_added_mass() / sheet_mass
+    ))
+}
+
+/// Refuses a fluid model the dynamics does not run.
+fn check_fluid_model(scene: &Scene) -> Result<(), SceneSetupError> {
+    match scene.fluid.model {
+        FluidModel::Rft
+        | FluidModel::Sbt
+        | FluidModel::SbtRegularized
+        | FluidModel::Stokeslet
+        | FluidModel::Unsteady => Ok(()),
+        other => Err(SceneSetupError::FluidModel {
+            origin: scene.origin.clone(),
+            model: other.name().to_string(),
+        }),
+    }
+}
+
+/// `[fluid] effective_radius`, default the ribbon's W/4.
+fn effective_radius(scene: &Scene) -> f64 {
+    scene
+        .fluid
+        .effective_radius
+        .unwrap_or_else(|| RftDrag::ribbon_radius(scene.sheet.width))
+}
+
+/// The full-space RFT coefficients: from the geometry, each overridden by
+/// `drag_tangential` / `drag_normal`.
+fn rft_drag(scene: &Scene, mu: f64, radius: f64) -> Result<RftDrag, SceneSetupError> {
+    let fl = &scene.fluid;
+    let drag_err = |source| SceneSetupError::Drag {
+        origin: scene.origin.clone(),
+        source,
+    };
+    match (fl.drag_tangential, fl.drag_normal) {
+        (Some(t), Some(n)) => RftDrag::new(t, n).map_err(drag_err),
+        (t, n) => {
+            let g = RftDrag::from_geometry(mu, scene.sheet.length, radius).map_err(drag_err)?;
+            RftDrag::new(t.unwrap_or(g.xi_t), n.unwrap_or(g.xi_n)).map_err(drag_err)
+        }
+    }
+}
+
+/// IDA weighs each local error by 1 / (rtol |y| + atol): a relative tolerance below round-off
+/// cannot be met and leaves the absolute one in charge (the run may still succeed).
+fn rtol_warning(scene: &Scene) -> Option<String> {
+    let round_off = 100.0 * f64::EPSILON;
+    (scene.solver.rtol < round_off).then(|| {
+        format!(
+            "[solver] rtol = {:e} is below round-off ({round_off:.1e}): only atol = {:e} controls the error",
+            scene.solver.rtol, scene.solver.atol
+        )
+    })
+}
+
+/// The time unit T of `[solver] periods`: 1/f, or for a constant field the relaxation time of
+/// the lowest free-free bending mode xi_n L^4 / (EI 4.730^4).
+fn time_unit(scene: &Scene, sheet: &SheetParams, drag: &RftDrag) -> f64 {
+    match scene.field.kind.frequency() {
+        Some(frequency) => 1.0 / frequency,
+        None => drag.xi_n * sheet.length.powi(4) / (sheet.bending_stiffness() * 4.730f64.powi(4)),
+    }
+}
+
+/// The rod's ends: free, cantilever, or a frame (held or free) of span `frame_span`.
+fn boundary(scene: &Scene, period: f64, mu: f64) -> Result<Boundary, SceneSetupError> {
+    let length = scene.sheet.length;
+    let stabilization_rate = 20.0 / period;
+    let ends = match scene.boundary.kind {
+        BoundaryKind::Free => return Ok(Boundary::Free),
+        BoundaryKind::Cantilever => return Ok(Boundary::Cantilever { stabilization_rate }),
+        BoundaryKind::Pinned => EndKind::Pinned,
+        BoundaryKind::Clamped => EndKind::Clamped,
+    };
+    let span = scene.boundary.frame_span.unwrap_or(length);
+    if !(span > 0.0 && span <= length) {
+        return Err(SceneSetupError::Span {
+            origin: scene.origin.clone(),
+            span,
+            length,
+        });
+    }
+    Ok(match scene.boundary.frame {
+        FrameMotion::Fixed => Boundary::FixedFrame {
+            ends,
+            span,
+            stabilization_rate,
+        },
+        FrameMotion::Free => Boundary::FreeFrame {
+            ends,
+            span,
+            stabilization_rate,
+            resistance: free_frame_resistance(scene, span, mu)?,
+        },
+    })
+}
+
+/// The free frame's drag: a rigid slender body along x (RFT coefficients of a rod of the
+/// frame's length and radius, times that length).
+fn free_frame_resistance(scene: &Scene, span: f64, mu: f64) -> Result<[f64; 2], SceneSetupError> {
+    let frame_length = scene.boundary.frame_length.unwrap_or(span);
+    let frame_radius = scene
+        .boundary
+        .frame_radius
+        .unwrap_or_else(|| RftDrag::ribbon_radius(scene.sheet.width));
+    let fd = RftDrag::from_geometry(mu, frame_length, frame_radius).map_err(|source| {
+        SceneSetupError::FrameDrag {
+            origin: scene.origin.clone(),
+            source,
+        }
+    })?;
+    Ok(fd.rigid_rod_resistance(frame_length))
+}
+
+/// The nonlocal fluid of `[fluid] model` (slender-body theory, its regularized line, or
+/// surface Stokeslets); None for the local models.
+fn nonlocal_fluid(
+    scene: &Scene,
+    mu: f64,
+    radius: f64,
+    floating: bool,
+    warnings: &mut Vec<String>,
+) -> Result<Option<NonlocalFluid>, SceneSetupError> {
+    let length = scene.sheet.length;
+    let tolerance = scene
+        .fluid
+        .geometry_tolerance
+        .unwrap_or(DEFAULT_GEOMETRY_TOLERANCE);
+    Ok(match scene.fluid.model {
+        FluidModel::Sbt => {
+            let sb = SlenderBody {
+                viscosity: mu,
+                radius,
+                panels_per_interval: 1,
+            };
+            if sbt_panels(length, radius) < 2 {
+                return Err(SceneSetupError::Nonlocal {
+                    origin: scene.origin.clone(),
+                    key: "effective_radius",
+                    message: format!(
+                        "slender-body theory dissipates only with force panels at least {SBT_PANEL_RADII} \
+                         radii long, and a wave needs at least 2 of them: L/a = {:.3} < {}; use \
+                         model = \"stokeslet\" for this stubby sheet",
+                        length / radius,
+                        2.0 * SBT_PANEL_RADII
+                    ),
+                });
+            }
+            Some(NonlocalFluid::slender_body(
+                sb,
+                sbt_panels(length, radius),
+                floating,
+                tolerance,
+            ))
+        }
+        FluidModel::SbtRegularized => {
+            let line = RegularizedSlenderBody {
+                viscosity: mu,
+                radius,
+                chords: 4,
+            };
+            Some(NonlocalFluid::regularized_line(
+                line,
+                regularized_line_panels(length, line.blob(), scene.solver.elements),
+                floating,
+                tolerance,
+            ))
+        }
+        FluidModel::Stokeslet => Some(stokeslet_fluid(scene, mu, floating, tolerance, warnings)?),
+        _ => None,
+    })
+}
+
+/// Regularized Stokeslets on the sheet's surface: the `mesh` file or the `grid` rectangle.
+fn stokeslet_fluid(
+    scene: &Scene,
+    mu: f64,
+    floating: bool,
+    tolerance: f64,
+    warnings: &mut Vec<String>,
+) -> Result<NonlocalFluid, SceneSetupError> {
+    let (fl, sh, origin) = (&scene.fluid, &scene.sheet, &scene.origin);
+    let nonlocal_err = |key: &'static str, message: String| SceneSetupError::Nonlocal {
+        origin: origin.clone(),
+        key,
+        message,
+    };
+    let mesh = match &fl.mesh {
+        Some(path) => {
+            let full = resolve_mesh_path(origin, path);
+            gmsh::read_msh22(&full).map_err(|e| nonlocal_err("mesh", e.to_string()))?
+        }
+        None => {
+            let (a, b) = fl.grid.unwrap_or(DEFAULT_STOKESLET_GRID);
+            let spacing = fl.grid_spacing.unwrap_or_default();
+            SurfaceMesh::rectangle_spaced(sh.length, sh.width, a, b, spacing)
+        }
+    };
+    let stations = station_count(&SurfaceGrid::from_mesh(&mesh), sh.length);
+    let nodes = scene.solver.elements + 1;
+    if nodes > stations {
+        warnings.push(format!(
+            "{origin}: {nodes} rod nodes but the Stokeslet surface has {stations} stations along \
+             the length: {} velocity modes get local RFT drag instead of Stokeslets (README \
+             \"Nonlocal fluids\"); use at most {} elements, or a finer grid",
+            nodes - stations,
+            stations - 1
+        ));
+    }
+    let blob = match fl.blob {
+        Some(eps) => BlobRule {
+            ratio: eps / SurfaceGrid::from_mesh(&mesh).spacing(),
+        },
+        None => BlobRule::default(),
+    };
+    let key = if fl.mesh.is_some() { "mesh" } else { "grid" };
+    NonlocalFluid::stokeslet(mesh, sh.length, mu, blob, floating, tolerance)
+        .map_err(|e| nonlocal_err(key, e.to_string()))
+}
+
+/// The water's inertia and memory (`[fluid] model = "unsteady"`): memory kernels fitted to the
+/// blade impedance over `[fluid] band` (default 0.5/T to 40/T), with a warning when the fit is
+/// worse than 2 %.
+fn unsteady_fluid(
+    scene: &Scene,
+    mu: f64,
+    sub_xi: RftDrag,
+    period: f64,
+    floating: bool,
+    warnings: &mut Vec<String>,
+) -> Result<UnsteadyFluid, SceneSetupError> {
+    let blade = BladeImpedance {
+        fluid_density: scene.environment.fluid_density,
+        viscosity: mu,
+        width: scene.sheet.width,
+        immersion: if floating { 0.5 } else { 1.0 },
+    };
+    let (low, high) = match scene.fluid.band {
+        Some((a, b)) => (a, b),
+        None => (0.5 / period, 40.0 / period),
+    };
+    let (lo, hi) = (
+        2.0 * std::f64::consts::PI * low,
+        2.0 * std::f64::consts::PI * high,
+    );
+    let kernel_err = |source| SceneSetupError::Kernel {
+        origin: scene.origin.clone(),
+        source,
+    };
+    let normal = MemoryKernel::normal(&blade, sub_xi.xi_n, lo, hi).map_err(kernel_err)?;
+    let tangential = MemoryKernel::tangential(&blade, sub_xi.xi_t, lo, hi).map_err(kernel_err)?;
+    let errors = [
+        normal.max_relative_error(&|w| blade.normal(w), 200),
+        tangential.max_relative_error(&|w| blade.tangential(w), 200),
+    ];
+    if errors[0].max(errors[1]) > 0.02 {
+        warnings.push(format!(
+            "{}: the unsteady fluid's memory kernel fits the blade impedance over \
+             {low:.3e} to {high:.3e} Hz only to {:.1} % (normal) and {:.1} % (tangential)",
+            scene.origin,
+            100.0 * errors[0],
+            100.0 * errors[1]
+        ));
+    }
+    Ok(UnsteadyFluid {
+        normal,
+        tangential,
+        trailing: trailing_edge(scene),
+    })
+}
+
+/// The trailing edge of the unsteady fluid's wake: as given, or for `"auto"` the s = 0 end when
+/// a clockwise field drives a non-cantilever sheet, the s = L end otherwise.
+fn trailing_edge(scene: &Scene) -> TrailingEdge {
+    match (scene.fluid.trailing_edge, scene.field.kind) {
+        (TrailingEdgeSpec::Start, _) => TrailingEdge::Start,
+        (TrailingEdgeSpec::End, _) => TrailingEdge::End,
+        (
+            TrailingEdgeSpec::Auto,
+            FieldKind::Rotating {
+                sense: Sense::Cw, ..
+            },
+        ) if scene.boundary.kind != BoundaryKind::Cantilever => TrailingEdge::Start,
+        (TrailingEdgeSpec::Auto, _) => TrailingEdge::End,
+    }
 }
 
 /// Default `[fluid] geometry_tolerance` (fraction of L): chosen from the tolerance study in

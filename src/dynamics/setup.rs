@@ -41,11 +41,17 @@ pub struct SheetParams {
 }
 
 impl SheetParams {
+    /// Cross-section A = W T, m^2.
     pub fn area(&self) -> f64 {
         self.width * self.thickness
     }
+    /// EI ([`crate::physics::elasticity::bending_stiffness`]).
     pub fn bending_stiffness(&self) -> f64 {
-        self.youngs_modulus * self.width * self.thickness.powi(3) / 12.0
+        crate::physics::elasticity::bending_stiffness(
+            self.youngs_modulus,
+            self.width,
+            self.thickness,
+        )
     }
     /// The programmed magnetization profile (seed Eq. 1: angle 2 pi s / lambda to the tangent).
     pub fn profile(&self) -> MagnetizationProfile {
@@ -57,7 +63,12 @@ impl SheetParams {
 
     /// The magnetic couple law of the sheet (seed Eq. 2).
     pub fn magnetic_couple(&self) -> MagneticCouple {
-        MagneticCouple::new(self.area() * self.magnetization, self.profile())
+        MagneticCouple::of_section(
+            self.width,
+            self.thickness,
+            self.magnetization,
+            self.profile(),
+        )
     }
 }
 

@@ -59,110 +59,157 @@ pub fn plot_result(result: &Path, out_dir: &Path) -> Result<Vec<PathBuf>, Figure
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
-    let incomplete = if f.complete() { "" } else { " (incomplete)" };
-    let mut written = Vec::new();
+    let cx = Figures {
+        f: &f,
+        out_dir,
+        stem: &stem,
+        name: &name,
+        incomplete: if f.complete() { "" } else { " (incomplete)" },
+    };
+    let mut written = frame_figures(&cx)?;
+    written.extend(twc_figure(&cx)?);
+    Ok(written)
+}
 
-    let frames = chosen_frames(&f)?;
-    if !frames.is_empty() {
-        let data: Vec<FrameData> = frames
-            .iter()
-            .map(|&k| f.frame(k))
-            .collect::<Result<_, _>>()?;
-        let period = last_period(&f)?;
-        // Dynamics: colour by phase in the last period, t/T from the first chosen frame.
-        let phases: Option<Vec<f64>> = (f.kind() == RunKind::Dynamics).then(|| {
-            let t0 = data[0].time;
-            let span = period
-                .map(|p| p.1)
-                .unwrap_or_else(|| (data[data.len() - 1].time - t0).max(f64::MIN_POSITIVE));
-            data.iter().map(|d| (d.time - t0) / span).collect()
-        });
-        let colours = phases
-            .as_ref()
-            .map(|p| p.iter().map(|&t| phase_colour(t)).collect::<Vec<_>>());
-        let label = |k: usize, d: &FrameData| match (&phases, f.kind()) {
+/// What the figures of one result file share: the file, the directory they go to, the file
+/// stem and name, and the title suffix of an incomplete file.
+struct Figures<'a> {
+    f: &'a ResultFile,
+    out_dir: &'a Path,
+    stem: &'a str,
+    name: &'a str,
+    incomplete: &'a str,
+}
+
+impl Figures<'_> {
+    /// `<out_dir>/<stem>_<suffix>`.
+    fn path(&self, suffix: &str) -> PathBuf {
+        self.out_dir.join(format!("{}_{suffix}", self.stem))
+    }
+    /// `"<name>: <what>"`, marked when the file is incomplete.
+    fn title(&self, what: &str) -> String {
+        format!("{}: {what}{}", self.name, self.incomplete)
+    }
+}
+
+/// The figures of the chosen frames ([`chosen_frames`]): the shapes, and for a dynamics file
+/// z(s) of the same frames and the [`dynamics_figures`].
+fn frame_figures(cx: &Figures) -> Result<Vec<PathBuf>, FigureError> {
+    let f = cx.f;
+    let frames = chosen_frames(f)?;
+    if frames.is_empty() {
+        return Ok(Vec::new());
+    }
+    let data: Vec<FrameData> = frames
+        .iter()
+        .map(|&k| f.frame(k))
+        .collect::<Result<_, _>>()?;
+    let period = last_period(f)?;
+    // Dynamics: colour by phase in the last period, t/T from the first chosen frame.
+    let phases: Option<Vec<f64>> = (f.kind() == RunKind::Dynamics).then(|| {
+        let t0 = data[0].time;
+        let span = period
+            .map(|p| p.1)
+            .unwrap_or_else(|| (data[data.len() - 1].time - t0).max(f64::MIN_POSITIVE));
+        data.iter().map(|d| (d.time - t0) / span).collect()
+    });
+    let colours = phases
+        .as_ref()
+        .map(|p| p.iter().map(|&t| phase_colour(t)).collect::<Vec<_>>());
+    let labels: Vec<String> = data
+        .iter()
+        .enumerate()
+        .map(|(k, d)| match (&phases, f.kind()) {
             (Some(p), _) => format!("t/T = {:.2}", p[k]),
             (None, RunKind::Statics) => format!("field at {:.0}°", d.field_angle.to_degrees()),
             _ => String::new(),
-        };
-        let notes = match &phases {
-            Some(_) => vec![format!(
-                "Colour: phase in the last field period, t/T from t = {} s.",
-                crate::io::axis::number_label(data[0].time)
-            )],
-            None => Vec::new(),
-        };
-        let shapes: Vec<Curve> = data
-            .iter()
-            .enumerate()
-            .map(|(k, d)| Curve {
-                label: label(k, d),
-                x: d.x.clone(),
-                y: d.z.clone(),
-            })
-            .collect();
-        let out = out_dir.join(format!("{stem}_shapes.png"));
-        plot_shapes_coloured(
-            &out,
-            &format!("{name}: centreline shapes{incomplete}"),
-            &shapes,
-            colours.clone(),
-            notes.clone(),
-        )?;
-        written.push(out);
-
-        if f.kind() == RunKind::Dynamics {
-            let s_mesh = f.mesh_s()?;
-            let s_of = |d: &FrameData| match &s_mesh {
-                Some(s) if s.len() == d.x.len() => s.clone(),
-                _ => arc_length(&d.x, &d.z),
-            };
-            let curves: Vec<Curve> = data
-                .iter()
-                .enumerate()
-                .map(|(k, d)| Curve {
-                    label: label(k, d),
-                    x: s_of(d),
-                    y: d.z.clone(),
-                })
-                .collect();
-            let (sy, unit) = si_scale(max_abs(curves.iter().flat_map(|c| &c.y)), "m");
-            let y_label = format!("z ({unit})");
-            let out = out_dir.join(format!("{stem}_z_of_s.png"));
-            LineChart {
-                colours,
-                notes,
-                scale: (1e3, sy),
-                ..LineChart::new(
-                    &format!("{name}: deflection along the sheet{incomplete}"),
-                    "arc length s (mm)",
-                    &y_label,
-                )
-            }
-            .draw(&out, &curves)?;
-            written.push(out);
-            written.extend(dynamics_figures(
-                &f, out_dir, &stem, &name, incomplete, period,
-            )?);
-        }
-    }
-
-    let h5 = f.hdf5();
-    if h5.link_exists("analysis/twc_r") && h5.link_exists("analysis/twc_phase") {
-        let r = f.read_vec("analysis/twc_r")?;
-        let phase = f.read_vec("analysis/twc_phase")?;
-        let points: Vec<(f64, f64)> = r.iter().copied().zip(phase.iter().copied()).collect();
-        let radius = equivalent_radius(&f)?;
-        let out = out_dir.join(format!("{stem}_twc_polar.png"));
-        plot_polar(
-            &out,
-            &format!("{name}: travelling-wave vectors{incomplete}"),
-            &points,
-            radius,
-        )?;
-        written.push(out);
+        })
+        .collect();
+    let notes = match &phases {
+        Some(_) => vec![format!(
+            "Colour: phase in the last field period, t/T from t = {} s.",
+            crate::io::axis::number_label(data[0].time)
+        )],
+        None => Vec::new(),
+    };
+    let shapes: Vec<Curve> = data
+        .iter()
+        .zip(&labels)
+        .map(|(d, label)| Curve {
+            label: label.clone(),
+            x: d.x.clone(),
+            y: d.z.clone(),
+        })
+        .collect();
+    let out = cx.path("shapes.png");
+    plot_shapes_coloured(
+        &out,
+        &cx.title("centreline shapes"),
+        &shapes,
+        colours.clone(),
+        notes.clone(),
+    )?;
+    let mut written = vec![out];
+    if f.kind() == RunKind::Dynamics {
+        written.push(z_of_s_figure(cx, &data, &labels, colours, notes)?);
+        written.extend(dynamics_figures(cx, period)?);
     }
     Ok(written)
+}
+
+/// The deflection z(s) of the chosen frames of a dynamics file.
+fn z_of_s_figure(
+    cx: &Figures,
+    data: &[FrameData],
+    labels: &[String],
+    colours: Option<Vec<plotters::style::RGBColor>>,
+    notes: Vec<String>,
+) -> Result<PathBuf, FigureError> {
+    let s_mesh = cx.f.mesh_s()?;
+    let s_of = |d: &FrameData| match &s_mesh {
+        Some(s) if s.len() == d.x.len() => s.clone(),
+        _ => arc_length(&d.x, &d.z),
+    };
+    let curves: Vec<Curve> = data
+        .iter()
+        .zip(labels)
+        .map(|(d, label)| Curve {
+            label: label.clone(),
+            x: s_of(d),
+            y: d.z.clone(),
+        })
+        .collect();
+    let (sy, unit) = si_scale(max_abs(curves.iter().flat_map(|c| &c.y)), "m");
+    let y_label = format!("z ({unit})");
+    let out = cx.path("z_of_s.png");
+    LineChart {
+        colours,
+        notes,
+        scale: (1e3, sy),
+        ..LineChart::new(
+            &cx.title("deflection along the sheet"),
+            "arc length s (mm)",
+            &y_label,
+        )
+    }
+    .draw(&out, &curves)?;
+    Ok(out)
+}
+
+/// The TWC polar plot when the file has `/analysis/twc_r` and `/analysis/twc_phase`.
+fn twc_figure(cx: &Figures) -> Result<Option<PathBuf>, FigureError> {
+    let f = cx.f;
+    let h5 = f.hdf5();
+    if !(h5.link_exists("analysis/twc_r") && h5.link_exists("analysis/twc_phase")) {
+        return Ok(None);
+    }
+    let r = f.read_vec("analysis/twc_r")?;
+    let phase = f.read_vec("analysis/twc_phase")?;
+    let points: Vec<(f64, f64)> = r.iter().copied().zip(phase.iter().copied()).collect();
+    let radius = equivalent_radius(f)?;
+    let out = cx.path("twc_polar.png");
+    plot_polar(&out, &cx.title("travelling-wave vectors"), &points, radius)?;
+    Ok(Some(out))
 }
 
 /// Statics: every frame (at most [`MAX_CURVES`], evenly spaced); dynamics: frames of the last
@@ -246,19 +293,34 @@ fn last_period(f: &ResultFile) -> Result<Option<(usize, f64)>, OutputError> {
 /// The dynamics figures beyond the shapes: kymograph, centroid trajectory, frame thrust and the
 /// animation (see the module doc). Returns the files written.
 fn dynamics_figures(
-    f: &ResultFile,
-    out_dir: &Path,
-    stem: &str,
-    name: &str,
-    incomplete: &str,
+    cx: &Figures,
     period: Option<(usize, f64)>,
 ) -> Result<Vec<PathBuf>, FigureError> {
-    let mut written = Vec::new();
-    let n = f.frame_count();
+    let f = cx.f;
     let times = f.times()?;
-    let t_end = times[n - 1];
+    let analysis_time = if f.hdf5().link_exists("analysis/time") {
+        f.read_vec("analysis/time")?
+    } else {
+        times.clone()
+    };
+    let mut written = Vec::new();
+    written.extend(kymograph_figure(cx, &times, period)?);
+    written.extend(trajectory_figure(cx, &analysis_time)?);
+    written.extend(thrust_figure(cx, &analysis_time)?);
+    written.extend(animation(cx, period)?);
+    Ok(written)
+}
 
-    // Kymograph z(s, t) over the last periods.
+/// The kymograph z(s, t) over the last [`KYMOGRAPH_PERIODS`] periods (all frames without a
+/// known period).
+fn kymograph_figure(
+    cx: &Figures,
+    times: &[f64],
+    period: Option<(usize, f64)>,
+) -> Result<Option<PathBuf>, FigureError> {
+    let f = cx.f;
+    let n = f.frame_count();
+    let t_end = times[n - 1];
     let first = match period {
         Some((_, p)) => times
             .iter()
@@ -266,150 +328,152 @@ fn dynamics_figures(
             .unwrap_or(0),
         None => 0,
     };
-    if n - first >= 2 {
-        let frames: Vec<FrameData> = (first..n).map(|k| f.frame(k)).collect::<Result<_, _>>()?;
-        let s = match f.mesh_s()? {
-            Some(s) if s.len() == frames[0].x.len() => s,
-            _ => arc_length(&frames[0].x, &frames[0].z),
-        };
-        let (sz, unit) = si_scale(max_abs(frames.iter().flat_map(|d| &d.z)), "m");
-        let rows: Vec<Vec<f64>> = frames
-            .iter()
-            .map(|d| d.z.iter().map(|z| z * sz).collect())
-            .collect();
-        let t: Vec<f64> = frames.iter().map(|d| d.time).collect();
-        let s_mm: Vec<f64> = s.iter().map(|v| v * 1e3).collect();
-        let out = out_dir.join(format!("{stem}_kymograph.png"));
-        MapChart {
-            title: &format!("{name}: deflection z(s, t){incomplete}"),
-            x_label: "arc length s (mm)",
-            y_label: "time (s)",
-            units: &format!("z ({unit})"),
-            equal_aspect: false,
-        }
-        .draw(&out, &s_mm, &t, &rows)?;
-        written.push(out);
+    if n - first < 2 {
+        return Ok(None);
     }
+    let frames: Vec<FrameData> = (first..n).map(|k| f.frame(k)).collect::<Result<_, _>>()?;
+    let s = match f.mesh_s()? {
+        Some(s) if s.len() == frames[0].x.len() => s,
+        _ => arc_length(&frames[0].x, &frames[0].z),
+    };
+    let (sz, unit) = si_scale(max_abs(frames.iter().flat_map(|d| &d.z)), "m");
+    let rows: Vec<Vec<f64>> = frames
+        .iter()
+        .map(|d| d.z.iter().map(|z| z * sz).collect())
+        .collect();
+    let t: Vec<f64> = frames.iter().map(|d| d.time).collect();
+    let s_mm: Vec<f64> = s.iter().map(|v| v * 1e3).collect();
+    let out = cx.path("kymograph.png");
+    MapChart {
+        title: &cx.title("deflection z(s, t)"),
+        x_label: "arc length s (mm)",
+        y_label: "time (s)",
+        units: &format!("z ({unit})"),
+        equal_aspect: false,
+    }
+    .draw(&out, &s_mm, &t, &rows)?;
+    Ok(Some(out))
+}
 
+/// The datasets `/analysis/<a>` and `/analysis/<b>` when the file has both.
+fn analysis_pair(
+    f: &ResultFile,
+    a: &str,
+    b: &str,
+) -> Result<Option<(Vec<f64>, Vec<f64>)>, OutputError> {
     let h5 = f.hdf5();
-    type Series = Option<(Vec<f64>, Vec<f64>)>;
-    let series = |a: &str, b: &str| -> Result<Series, OutputError> {
-        if h5.link_exists(&format!("analysis/{a}")) && h5.link_exists(&format!("analysis/{b}")) {
-            Ok(Some((
-                f.read_vec(&format!("analysis/{a}"))?,
-                f.read_vec(&format!("analysis/{b}"))?,
-            )))
-        } else {
-            Ok(None)
-        }
-    };
-    let analysis_time = if h5.link_exists("analysis/time") {
-        f.read_vec("analysis/time")?
+    if h5.link_exists(&format!("analysis/{a}")) && h5.link_exists(&format!("analysis/{b}")) {
+        Ok(Some((
+            f.read_vec(&format!("analysis/{a}"))?,
+            f.read_vec(&format!("analysis/{b}"))?,
+        )))
     } else {
-        times.clone()
+        Ok(None)
+    }
+}
+
+/// The centroid's path relative to its start (`/analysis/centroid_x`, `centroid_z`).
+fn trajectory_figure(cx: &Figures, analysis_time: &[f64]) -> Result<Option<PathBuf>, FigureError> {
+    let Some((cxs, czs)) = analysis_pair(cx.f, "centroid_x", "centroid_z")? else {
+        return Ok(None);
     };
-
-    // Centroid path, relative to its start.
-    if let Some((cx, cz)) = series("centroid_x", "centroid_z")? {
-        let dx: Vec<f64> = cx.iter().map(|v| v - cx[0]).collect();
-        let dz: Vec<f64> = cz.iter().map(|v| v - cz[0]).collect();
-        let (sc, unit) = si_scale(max_abs(dx.iter().chain(&dz)), "m");
-        let (xl, yl) = (
-            format!("centroid x - x(0) ({unit})"),
-            format!("centroid z - z(0) ({unit})"),
-        );
-        let out = out_dir.join(format!("{stem}_trajectory.png"));
-        let start_note = format!(
-            "From t = {} s to {} s; the centroid is the mean of the nodes.",
-            crate::io::axis::number_label(analysis_time[0]),
-            crate::io::axis::number_label(analysis_time[analysis_time.len() - 1])
-        );
-        LineChart {
-            scale: (sc, sc),
-            notes: vec![start_note],
-            ..LineChart::new(
-                &format!("{name}: centroid trajectory{incomplete}"),
-                &xl,
-                &yl,
-            )
-        }
-        .draw(
-            &out,
-            &[Curve {
-                label: "centroid".into(),
-                x: dx,
-                y: dz,
-            }],
-        )?;
-        written.push(out);
+    let dx: Vec<f64> = cxs.iter().map(|v| v - cxs[0]).collect();
+    let dz: Vec<f64> = czs.iter().map(|v| v - czs[0]).collect();
+    let (sc, unit) = si_scale(max_abs(dx.iter().chain(&dz)), "m");
+    let (xl, yl) = (
+        format!("centroid x - x(0) ({unit})"),
+        format!("centroid z - z(0) ({unit})"),
+    );
+    let out = cx.path("trajectory.png");
+    let start_note = format!(
+        "From t = {} s to {} s; the centroid is the mean of the nodes.",
+        crate::io::axis::number_label(analysis_time[0]),
+        crate::io::axis::number_label(analysis_time[analysis_time.len() - 1])
+    );
+    LineChart {
+        scale: (sc, sc),
+        notes: vec![start_note],
+        ..LineChart::new(&cx.title("centroid trajectory"), &xl, &yl)
     }
+    .draw(
+        &out,
+        &[Curve {
+            label: "centroid".into(),
+            x: dx,
+            y: dz,
+        }],
+    )?;
+    Ok(Some(out))
+}
 
-    // Force on the frame against time (framed sheets).
-    if let Some((fx, fz)) = series("frame_force_x", "frame_force_z")? {
-        let (sf, unit) = si_scale(max_abs(fx.iter().chain(&fz)), "N");
-        let yl = format!("force on the frame ({unit})");
-        let out = out_dir.join(format!("{stem}_thrust.png"));
-        let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
-        let quantity = |v: f64| {
-            let (s, u) = si_scale(v.abs(), "N");
-            format!(
-                "{} {u}",
-                crate::io::axis::number_label(significant(v * s, 3))
-            )
-        };
-        let note = format!(
-            "Mean over the frames: Fx = {}, Fz = {}.",
-            quantity(mean(&fx)),
-            quantity(mean(&fz))
-        );
-        LineChart {
-            scale: (1.0, sf),
-            notes: vec![note],
-            ..LineChart::new(
-                &format!("{name}: thrust on the frame{incomplete}"),
-                "time (s)",
-                &yl,
-            )
-        }
-        .draw(
-            &out,
-            &[
-                Curve {
-                    label: "Fx (thrust)".into(),
-                    x: analysis_time.clone(),
-                    y: fx,
-                },
-                Curve {
-                    label: "Fz".into(),
-                    x: analysis_time.clone(),
-                    y: fz,
-                },
-            ],
-        )?;
-        written.push(out);
+/// The force on the frame against time (framed sheets: `/analysis/frame_force_x`, `_z`).
+fn thrust_figure(cx: &Figures, analysis_time: &[f64]) -> Result<Option<PathBuf>, FigureError> {
+    let Some((fx, fz)) = analysis_pair(cx.f, "frame_force_x", "frame_force_z")? else {
+        return Ok(None);
+    };
+    let (sf, unit) = si_scale(max_abs(fx.iter().chain(&fz)), "N");
+    let yl = format!("force on the frame ({unit})");
+    let out = cx.path("thrust.png");
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
+    let quantity = |v: f64| {
+        let (s, u) = si_scale(v.abs(), "N");
+        format!(
+            "{} {u}",
+            crate::io::axis::number_label(significant(v * s, 3))
+        )
+    };
+    let note = format!(
+        "Mean over the frames: Fx = {}, Fz = {}.",
+        quantity(mean(&fx)),
+        quantity(mean(&fz))
+    );
+    LineChart {
+        scale: (1.0, sf),
+        notes: vec![note],
+        ..LineChart::new(&cx.title("thrust on the frame"), "time (s)", &yl)
     }
+    .draw(
+        &out,
+        &[
+            Curve {
+                label: "Fx (thrust)".into(),
+                x: analysis_time.to_vec(),
+                y: fx,
+            },
+            Curve {
+                label: "Fz".into(),
+                x: analysis_time.to_vec(),
+                y: fz,
+            },
+        ],
+    )?;
+    Ok(Some(out))
+}
 
-    // Animation of the last period.
+/// The animation of the last period (all frames without a known period), at most
+/// [`ANIMATION_FRAMES`] pictures.
+fn animation(cx: &Figures, period: Option<(usize, f64)>) -> Result<Option<PathBuf>, FigureError> {
+    let f = cx.f;
     let first = period.map(|p| p.0).unwrap_or(0);
-    let ks = thinned(first, n, ANIMATION_FRAMES);
-    if ks.len() >= 2 {
-        let frames: Vec<SheetFrame> = ks
-            .iter()
-            .map(|&k| {
-                f.frame(k).map(|d| SheetFrame {
-                    time: d.time,
-                    x: d.x,
-                    z: d.z,
-                    field_angle: d.field_angle,
-                })
-            })
-            .collect::<Result<_, _>>()?;
-        let delay = (ANIMATION_PERIOD_MS / ks.len() as u32).max(40);
-        let out = out_dir.join(format!("{stem}_animation.gif"));
-        animate_sheet(&out, name, &frames, delay)?;
-        written.push(out);
+    let ks = thinned(first, f.frame_count(), ANIMATION_FRAMES);
+    if ks.len() < 2 {
+        return Ok(None);
     }
-    Ok(written)
+    let frames: Vec<SheetFrame> = ks
+        .iter()
+        .map(|&k| {
+            f.frame(k).map(|d| SheetFrame {
+                time: d.time,
+                x: d.x,
+                z: d.z,
+                field_angle: d.field_angle,
+            })
+        })
+        .collect::<Result<_, _>>()?;
+    let delay = (ANIMATION_PERIOD_MS / ks.len() as u32).max(40);
+    let out = cx.path("animation.gif");
+    animate_sheet(&out, cx.name, &frames, delay)?;
+    Ok(Some(out))
 }
 
 /// The equivalent TWC radius R_e (m) when the file records it: a number under a key `R_e_m` in

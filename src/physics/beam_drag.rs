@@ -8,7 +8,8 @@
 //!
 //!     c1  = xi_n (2R)^3 / 12                       Stokes / resistive-force drag of a ribbon of
 //!                                                  width w (xi_n of [`RftDrag::from_geometry`]
-//!                                                  with a = w/4; dominant for Re << 1)
+//!                                                  with a = w/4; dominant for Re << 1;
+//!                                                  [`super::yaw::rft_yaw_drag`])
 //!     c32 = 2 * 1.328 rho sqrt(w nu) R^(7/2) / 3.5 laminar skin friction on the two faces
 //!                                                  (Blasius, C_f = 1.328 / sqrt(Re_r) per face,
 //!                                                  Re_r = Omega r w / nu)
@@ -55,7 +56,7 @@ impl BeamDrag {
         let r = 0.5 * length;
         let xi_n = RftDrag::from_geometry(rho * nu, length, RftDrag::ribbon_radius(width))?.xi_n;
         Ok(BeamDrag {
-            linear: xi_n * length.powi(3) / 12.0,
+            linear: super::yaw::rft_yaw_drag(xi_n, length),
             skin: 2.0 * 1.328 * rho * (width * nu).sqrt() * r.powf(3.5) / 3.5,
             form: rho * c_d * thickness * r.powi(4) / 4.0,
             half_length: r,

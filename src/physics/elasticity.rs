@@ -7,9 +7,26 @@
 //! a piece [0, s] (seed Eqs. 7-13 generalized): M_b(s) equals minus the moment of all loads on
 //! [0, s] about r(s). In the small-deflection limit theta' = w'' (seed's kappa = Q/EI).
 //!
+//! The stiffness of the sheet's W x T rectangular section is EI = E I with the second moment of
+//! area I = W T^3 / 12 about the mid-plane ([`bending_stiffness`]; both solvers and the recorded
+//! provenance take it from here).
+//!
 //! The statics reads the curvature carried by a moment ([`BendingLaw::curvature`]); the dynamics
 //! evaluates the moment at the node curvatures of the discrete rod ([`BendingLaw::moment`],
 //! `crate::dynamics::rod`).
+
+use crate::scene::Sheet;
+
+/// EI = E W T^3 / 12, N m^2: the bending stiffness of a rectangular section of width `width`
+/// and thickness `thickness` (m) of Young's modulus `youngs_modulus` (Pa).
+pub fn bending_stiffness(youngs_modulus: f64, width: f64, thickness: f64) -> f64 {
+    youngs_modulus * width * thickness.powi(3) / 12.0
+}
+
+/// [`bending_stiffness`] of a scene's sheet.
+pub fn sheet_bending_stiffness(sheet: &Sheet) -> f64 {
+    bending_stiffness(sheet.youngs_modulus, sheet.width, sheet.thickness)
+}
 
 /// Linear bending law.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -32,6 +49,16 @@ impl BendingLaw {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn stiffness_is_e_times_the_second_moment_of_area() {
+        // A 2 x 1 section (T = 1 the bending direction): I = 2 * 1 / 12; doubling T gives 8 I.
+        assert!((bending_stiffness(3.0, 2.0, 1.0) - 3.0 * 2.0 / 12.0).abs() < 1e-15);
+        assert!(
+            (bending_stiffness(3.0, 2.0, 2.0) / bending_stiffness(3.0, 2.0, 1.0) - 8.0).abs()
+                < 1e-14
+        );
+    }
 
     #[test]
     fn moment_and_curvature_are_inverse_and_signed() {

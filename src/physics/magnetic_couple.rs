@@ -25,6 +25,16 @@ impl MagneticCouple {
         }
     }
 
+    /// The couple of a W x T section (A = W T) of magnetization magnitude `magnetization` (A/m).
+    pub fn of_section(
+        width: f64,
+        thickness: f64,
+        magnetization: f64,
+        profile: MagnetizationProfile,
+    ) -> MagneticCouple {
+        MagneticCouple::new(width * thickness * magnetization, profile)
+    }
+
     /// Couple per length at arc length s, tangent angle theta, field b = [Bx, Bz]; N m / m.
     pub fn couple(&self, s: f64, theta: f64, b: [f64; 2]) -> f64 {
         let a = theta + self.profile.angle(s);

@@ -170,12 +170,23 @@ impl MeniscusTable {
     }
 }
 
+/// The capillary length l_c = sqrt(gamma / (rho g)), m.
+pub fn capillary_length(rho_g: f64, gamma: f64) -> f64 {
+    (gamma / rho_g).sqrt()
+}
+
+/// The edge depth of the semi-infinite meniscus at angle `theta_t` (the first integral of
+/// Eq. 15 with h, h' -> 0 at infinity): h(0) = -2 l_c sin(theta_t / 2), m.
+pub fn semi_infinite_depth(theta_t: f64, rho_g: f64, gamma: f64) -> f64 {
+    -2.0 * capillary_length(rho_g, gamma) * (theta_t / 2.0).sin()
+}
+
 /// Solves Eq. 15 with h'(0) = tan(theta_t), h(far) = 0; returns h(0), m.
 pub fn solve_young_laplace(theta_t: f64, rho_g: f64, gamma: f64, far: f64) -> f64 {
     if theta_t == 0.0 {
         return 0.0;
     }
-    let lc = (gamma / rho_g).sqrt();
+    let lc = capillary_length(rho_g, gamma);
     let slope0 = theta_t.tan();
     // The decaying solution has h(0) of the opposite sign to h'(0), |h(0)| < 2 l_c.
     let (mut lo, mut hi) = if slope0 > 0.0 {
@@ -242,10 +253,9 @@ mod tests {
         // Independent reference: integrating Eq. 15 once with h, h' -> 0 at infinity gives
         // rho g h^2 / (2 gamma) = 1 - cos(theta_t), i.e. h(0) = -2 l_c sin(theta_t / 2).
         // x_far = 0.02 m is 7.4 l_c: the truncation changes h(0) by ~ exp(-2*7.4) relatively.
-        let lc = (GAMMA / RHO_G).sqrt();
         for th in [0.05, 0.3, 0.8, -0.5] {
             let h0 = solve_young_laplace(th, RHO_G, GAMMA, SEED_FAR_DISTANCE);
-            let exact = -2.0 * lc * (th / 2.0f64).sin();
+            let exact = semi_infinite_depth(th, RHO_G, GAMMA);
             assert!(
                 (h0 - exact).abs() < 1e-6 * exact.abs(),
                 "{th}: {h0} vs {exact}"
@@ -258,7 +268,7 @@ mod tests {
         let m = Meniscus::young_laplace(RHO_G, GAMMA);
         assert!(m.theta_t(-1e-4) > 0.0 && m.theta_t(1e-4) < 0.0);
         // Small-angle slope is -1/l_c = -368.9 /m (linearized Eq. 15), to 0.1 %.
-        let lc = (GAMMA / RHO_G).sqrt();
+        let lc = capillary_length(RHO_G, GAMMA);
         assert!(
             (m.dtheta_dh(0.0) * lc + 1.0).abs() < 1e-3,
             "{}",

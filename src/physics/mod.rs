@@ -11,6 +11,7 @@
 //! - [`fluid`]: the liquid's force on the moving sheet (resistive-force theory, ...).
 //! - [`stray_field`]: the stray field of the programmed flat sheet (seed Fig. 3).
 //! - [`yaw`]: turning a floating sheet in the water plane: steering couple and yaw drag (seed 3.1.6).
+//! - [`resolved`]: the scene's parameters with the quantities these laws derive (provenance).
 //! - [`beam_drag`]: the drag torque on a beam turning about its centre in a liquid (seed Fig. S5).
 pub mod beam_drag;
 pub mod elasticity;
@@ -20,5 +21,6 @@ pub mod interface;
 pub mod magnetic_couple;
 pub mod magnetization;
 pub mod meniscus;
+pub mod resolved;
 pub mod stray_field;
 pub mod yaw;

@@ -70,6 +70,16 @@ fn unit_text(k: &Key) -> String {
         Kind::Path => "path".into(),
         Kind::Grid => "\"NxM\" or [N, M]".into(),
         Kind::Band => "[low, high] Hz".into(),
+        Kind::Points => "[[x, y], ...] m".into(),
+        Kind::List(d) => format!("[{}, ...]", d.si_symbol()),
+        Kind::Choices(names) => format!(
+            "[{}, ...]",
+            names()
+                .iter()
+                .map(|n| format!("\"{n}\""))
+                .collect::<Vec<_>>()
+                .join(" | ")
+        ),
     }
 }
 
@@ -163,8 +173,9 @@ fn si_value(k: &Key, v: &Value) -> Option<f64> {
 }
 
 /// `magsheet check --json`: every key with its value, SI value, unit and source, the resolved
-/// parameters, the ignored keys and the warnings.
-pub fn check_json(scene: &Scene) -> Json {
+/// parameters `resolved` (`crate::physics::resolved::resolved_parameters`), the ignored keys
+/// and the warnings.
+pub fn check_json(scene: &Scene, resolved: Json) -> Json {
     let table: Table = toml::from_str(&scene.text).unwrap_or_default();
     let keys: Vec<Json> = keys::all_keys()
         .map(|k| {
@@ -183,7 +194,7 @@ pub fn check_json(scene: &Scene) -> Json {
         "origin": scene.origin,
         "valid": true,
         "keys": keys,
-        "resolved": scene.resolved_json(),
+        "resolved": resolved,
         "ignored_keys": scene.ignored_keys,
         "ignored_by_statics": scene.ignored_by_statics(),
         "warnings": scene.warnings,
@@ -275,6 +286,13 @@ fn key_schema(k: &Key) -> Json {
         Kind::Band => json!({"type": "array", "minItems": 2, "maxItems": 2, "items": {"anyOf": [
             {"type": "number", "exclusiveMinimum": 0},
             {"type": "string", "pattern": quantity_pattern(Dimension::Frequency)}]}}),
+        Kind::Points => json!({"type": "array", "items": {"type": "array", "minItems": 2,
+            "maxItems": 2, "items": {"anyOf": [{"type": "number"},
+            {"type": "string", "pattern": quantity_pattern(Dimension::Length)}]}}}),
+        Kind::List(dim) => json!({"type": "array", "minItems": 1, "items": {"anyOf": [
+            {"type": "number"}, {"type": "string", "pattern": quantity_pattern(dim)}]}}),
+        Kind::Choices(names) => json!({"type": "array", "minItems": 1,
+            "items": {"type": "string", "enum": names()}}),
     };
     let unit = match k.si_unit() {
         "" => String::new(),
@@ -310,25 +328,21 @@ pub fn json_schema() -> Json {
     }
     // The experiment sections are read (and their values checked) by their own commands; the
     // schema lists their keys.
-    for (name, keys, doc) in [
-        (
-            "path",
-            super::path::KEYS,
-            "closed-loop path following, read by `magsheet track`",
-        ),
-        (
-            "mill",
-            super::mill::KEYS,
-            "the two-swimmer mill, read by `magsheet mill`",
-        ),
+    for (sec, command) in [
+        (&super::path::SECTION, "track"),
+        (&super::mill::SECTION, "mill"),
     ] {
-        let props: serde_json::Map<String, Json> = keys
+        let props: serde_json::Map<String, Json> = sec
+            .keys
             .iter()
-            .map(|k| (k.to_string(), json!({"description": format!("see `magsheet {}`", if name == "path" { "track" } else { "mill" })})))
+            .map(|k| {
+                let description = format!("see `magsheet {command}`");
+                (k.name().to_string(), json!({ "description": description }))
+            })
             .collect();
         properties.insert(
-            name.into(),
-            json!({"type": "object", "description": doc, "additionalProperties": false,
+            sec.name.into(),
+            json!({"type": "object", "description": sec.doc, "additionalProperties": false,
                    "properties": props}),
         );
     }

@@ -13,7 +13,7 @@
 //! the section builds its struct; adding a section is one file with a `SECTION` constant, one
 //! line in [`SECTIONS`] and one read call in [`Scene::from_table`].
 use super::units::{parse_quantity, Dimension};
-use super::Scene;
+use super::{Scene, SceneError};
 
 /// What a key's value is.
 #[derive(Clone, Copy)]
@@ -32,6 +32,12 @@ pub enum Kind {
     Grid,
     /// A frequency band `[low, high]` (numbers in Hz or frequency strings).
     Band,
+    /// A list of points `[[x, y], ...]`, each coordinate a length (number in m or string).
+    Points,
+    /// A non-empty list of quantities of this dimension.
+    List(Dimension),
+    /// A non-empty list of spellings of a `named_enum!` table.
+    Choices(fn() -> Vec<&'static str>),
 }
 
 /// The spellings of a [`crate::names::Named`] enum (for [`Kind::Choice`]).
@@ -194,6 +200,8 @@ impl Key {
         match self.kind {
             Kind::Quantity(d) => d.si_symbol(),
             Kind::Band => "Hz",
+            Kind::List(d) => d.si_symbol(),
+            Kind::Points => "m",
             _ => "",
         }
     }
@@ -249,6 +257,11 @@ pub const SECTIONS: &[&Section] = &[
     &super::output::SECTION,
 ];
 
+/// The experiment sections: read (and their keys checked) only by the command that runs the
+/// experiment (`[path]` by `magsheet track`, `[mill]` by `magsheet mill`); the other commands
+/// accept them unread.
+pub const EXPERIMENTS: &[&Section] = &[&super::path::SECTION, &super::mill::SECTION];
+
 /// Every key of every section.
 pub fn all_keys() -> impl Iterator<Item = &'static Key> {
     SECTIONS.iter().flat_map(|s| s.keys.iter())
@@ -259,9 +272,41 @@ pub fn find(dotted: &str) -> Option<&'static Key> {
     all_keys().find(|k| k.key == dotted)
 }
 
-/// The section named `name`, if any.
+/// The section named `name` (a model section or an experiment section), if any.
 pub fn section(name: &str) -> Option<&'static Section> {
-    SECTIONS.iter().copied().find(|s| s.name == name)
+    SECTIONS
+        .iter()
+        .chain(EXPERIMENTS)
+        .copied()
+        .find(|s| s.name == name)
+}
+
+/// Refuses a `[section]` value that is not a table or holds a key outside `section`'s table
+/// (with the did-you-mean of [`suggest_key`]).
+pub(crate) fn check_section_keys(
+    section: &Section,
+    value: &toml::Value,
+    file: &str,
+) -> Result<(), SceneError> {
+    let t = value.as_table().ok_or_else(|| SceneError::WrongType {
+        file: file.into(),
+        key: section.name.into(),
+        expected: "a [section]",
+    })?;
+    match t
+        .keys()
+        .find(|k| !section.keys.iter().any(|key| key.name() == *k))
+    {
+        None => Ok(()),
+        Some(k) => {
+            let key = format!("{}.{k}", section.name);
+            Err(SceneError::UnknownKey {
+                file: file.into(),
+                suggestion: suggest_key(&key),
+                key,
+            })
+        }
+    }
 }
 
 /// Levenshtein distance between two strings (in characters).
@@ -298,17 +343,22 @@ pub fn closest<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) ->
 /// nearest spelling in its own section (or the nearest section).
 pub fn suggest_key(dotted: &str) -> Option<String> {
     match dotted.split_once('.') {
-        None => closest(dotted, SECTIONS.iter().map(|s| s.name)).map(|s| format!("[{s}]")),
+        None => closest(dotted, section_names()).map(|s| format!("[{s}]")),
         Some((sec, name)) => {
             if let Some(k) = all_keys().find(|k| k.name() == name) {
                 return Some(k.key.to_string());
             }
-            let in_section = section(sec)
-                .or_else(|| closest(sec, SECTIONS.iter().map(|s| s.name)).and_then(section))?;
+            let in_section =
+                section(sec).or_else(|| closest(sec, section_names()).and_then(section))?;
             closest(name, in_section.keys.iter().map(|k| k.name()))
                 .map(|n| format!("{}.{n}", in_section.name))
         }
     }
+}
+
+/// The names of the model and experiment sections.
+fn section_names() -> impl Iterator<Item = &'static str> {
+    SECTIONS.iter().chain(EXPERIMENTS).map(|s| s.name)
 }
 
 /// `"; did you mean X?"` or nothing.
@@ -350,7 +400,7 @@ mod tests {
     #[test]
     fn every_key_is_in_its_section_once_and_defaults_parse() {
         let mut seen = std::collections::HashSet::new();
-        for s in SECTIONS {
+        for s in SECTIONS.iter().chain(EXPERIMENTS) {
             for k in s.keys {
                 assert_eq!(k.section(), s.name, "{}", k.key);
                 assert!(seen.insert(k.key), "{} twice", k.key);
@@ -359,10 +409,15 @@ mod tests {
                 }
                 assert!(!k.doc.is_empty(), "{}", k.key);
             }
+        }
+        // A model section is required when it holds a required key; an experiment section is
+        // optional (its command refuses a scene without it) even though it has required keys.
+        for s in SECTIONS {
             assert_eq!(
                 s.required,
                 s.keys.iter().any(|k| matches!(k.default, Def::Required))
             );
         }
+        assert!(EXPERIMENTS.iter().all(|s| !s.required));
     }
 }

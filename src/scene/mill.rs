@@ -15,22 +15,12 @@
 //! The swimmer itself (sheet, magnetization, clamped frame, fluid model) and the field amplitude
 //! and sense are the scene's other sections; `field.kind` must be "rotating" and
 //! `boundary.frame` "fixed" (the thrust on a held frame).
-use super::keys::Key;
-use super::path::{check_keys, quantity_value, table_of};
+use super::keys::{check_section_keys, names, Key, Kind, Section};
+use super::path::{quantity_value, table_of};
 use super::reader::Reader;
 use super::units::Dimension;
 use super::{Scene, SceneError};
-
-/// The keys of `[mill]`.
-pub const KEYS: &[&str] = &[
-    "beam_length",
-    "beam_width",
-    "beam_thickness",
-    "arms",
-    "mountings",
-    "frequencies",
-    "drag_coefficient",
-];
+use crate::names::Named;
 
 /// How a swimmer sits on the beam.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -41,6 +31,11 @@ pub enum Mounting {
     /// normal down); the field's sense in its own plane is unchanged.
     Flipped,
 }
+
+crate::named_enum!(Mounting {
+    Upright => "upright",
+    Flipped => "flipped",
+});
 
 impl Mounting {
     /// +1 (upright) or -1 (flipped): the sign of the swimmer's axis along the beam's tangent.
@@ -65,18 +60,57 @@ pub struct MillSpec {
     pub drag_coefficient: f64,
 }
 
-const BEAM_LENGTH: Key =
-    Key::quantity("mill.beam_length", Dimension::Length, "beam length").positive();
-const BEAM_WIDTH: Key =
-    Key::quantity("mill.beam_width", Dimension::Length, "beam width").positive();
+const BEAM_LENGTH: Key = Key::quantity("mill.beam_length", Dimension::Length, "beam length")
+    .positive()
+    .required();
+const BEAM_WIDTH: Key = Key::quantity("mill.beam_width", Dimension::Length, "beam width")
+    .positive()
+    .required();
 const BEAM_THICKNESS: Key =
-    Key::quantity("mill.beam_thickness", Dimension::Length, "beam thickness").positive();
+    Key::quantity("mill.beam_thickness", Dimension::Length, "beam thickness")
+        .positive()
+        .required();
+const ARMS: Key = Key::new(
+    "mill.arms",
+    Kind::List(Dimension::Length),
+    "signed position of each swimmer's centre along the beam",
+)
+.required();
+const MOUNTINGS: Key = Key::new(
+    "mill.mountings",
+    Kind::Choices(names::<Mounting>),
+    "per swimmer: how it sits on the beam",
+)
+.required();
+const FREQUENCIES: Key = Key::new(
+    "mill.frequencies",
+    Kind::List(Dimension::Frequency),
+    "field frequencies of the sweep",
+)
+.required();
 const DRAG_COEFFICIENT: Key = Key::quantity(
     "mill.drag_coefficient",
     Dimension::Dimensionless,
     "form-drag coefficient of the beam's edges",
 )
-.positive();
+.positive()
+.default("1.0");
+
+/// The `[mill]` section's key table.
+pub const SECTION: Section = Section {
+    name: "mill",
+    doc: "the two-swimmer mill, read by `magsheet mill`",
+    required: false,
+    keys: &[
+        BEAM_LENGTH,
+        BEAM_WIDTH,
+        BEAM_THICKNESS,
+        ARMS,
+        MOUNTINGS,
+        FREQUENCIES,
+        DRAG_COEFFICIENT,
+    ],
+};
 
 impl MillSpec {
     /// The scene's `[mill]` section (`None` without one).
@@ -86,7 +120,7 @@ impl MillSpec {
             return Ok(None);
         }
         let file = scene.origin.as_str();
-        check_keys(&table, "mill", KEYS, file)?;
+        check_section_keys(&SECTION, &table["mill"], file)?;
         let r = Reader::new(&table, file);
         use Dimension as D;
         let beam_length = r.required(&BEAM_LENGTH)?;
@@ -97,12 +131,12 @@ impl MillSpec {
                 .filter(|a| !a.is_empty())
                 .ok_or_else(|| r.wrong(key, "a non-empty list"))
         };
-        let arms: Vec<f64> = list("mill.arms")?
+        let arms: Vec<f64> = list(ARMS.key)?
             .iter()
             .enumerate()
             .map(|(i, v)| quantity_value(v, D::Length, file, &format!("mill.arms[{i}]")))
             .collect::<Result<_, _>>()?;
-        let mountings = list("mill.mountings")?;
+        let mountings = list(MOUNTINGS.key)?;
         if mountings.len() != arms.len() {
             return Err(r.bad(
                 "mill.mountings",
@@ -120,20 +154,20 @@ impl MillSpec {
                     format!("beyond the beam's end (mill.beam_length = {beam_length} m)"),
                 ));
             }
-            let mounting = match m.as_str() {
-                Some("upright") => Mounting::Upright,
-                Some("flipped") => Mounting::Flipped,
-                _ => {
-                    return Err(r.bad(
-                        &format!("mill.mountings[{i}]"),
-                        m,
-                        "must be \"upright\" or \"flipped\"",
-                    ))
-                }
+            let Some(mounting) = m.as_str().and_then(Mounting::from_name) else {
+                let spellings: Vec<String> = Mounting::NAMES
+                    .iter()
+                    .map(|(n, _)| format!("\"{n}\""))
+                    .collect();
+                return Err(r.bad(
+                    &format!("{}[{i}]", MOUNTINGS.key),
+                    m,
+                    format!("must be {}", spellings.join(" or ")),
+                ));
             };
             swimmers.push((*arm, mounting));
         }
-        let frequencies: Vec<f64> = list("mill.frequencies")?
+        let frequencies: Vec<f64> = list(FREQUENCIES.key)?
             .iter()
             .enumerate()
             .map(|(i, v)| {

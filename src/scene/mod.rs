@@ -180,34 +180,22 @@ impl Scene {
 }
 
 /// Refuses an unknown section or key (with the nearest known spelling) and a section that is not
-/// a table.
-/// Sections read only by one experiment command ([`path`]: `magsheet track`, [`mill`]:
-/// `magsheet mill`), which checks their keys; the other commands ignore them.
-const EXPERIMENT_SECTIONS: &[&str] = &["path", "mill"];
+/// a table. The experiment sections ([`keys::EXPERIMENTS`]: [`path`] for `magsheet track`,
+/// [`mill`] for `magsheet mill`) are left to their command, which checks their keys.
 
 fn check_known_keys(table: &Table, file: &str) -> Result<(), SceneError> {
-    let unknown = |key: String| SceneError::UnknownKey {
-        file: file.into(),
-        suggestion: keys::suggest_key(&key),
-        key,
-    };
     for (sec, v) in table {
-        if EXPERIMENT_SECTIONS.contains(&sec.as_str()) {
+        if keys::EXPERIMENTS.iter().any(|e| e.name == sec) {
             continue;
         }
         let Some(section) = keys::section(sec) else {
-            return Err(unknown(sec.clone()));
+            return Err(SceneError::UnknownKey {
+                file: file.into(),
+                suggestion: keys::suggest_key(sec),
+                key: sec.clone(),
+            });
         };
-        let t = v.as_table().ok_or_else(|| SceneError::WrongType {
-            file: file.into(),
-            key: sec.clone(),
-            expected: "a [section]",
-        })?;
-        for k in t.keys() {
-            if !section.keys.iter().any(|key| key.name() == k) {
-                return Err(unknown(format!("{sec}.{k}")));
-            }
-        }
+        keys::check_section_keys(section, v, file)?;
     }
     Ok(())
 }
@@ -271,9 +259,6 @@ mod tests {
         assert_eq!(s.environment.medium, Medium::OnWater);
         assert_eq!(s.fluid.model, FluidModel::Rft);
         assert_eq!(s.field.angles, 10);
-        // EI = E W T^3 / 12 by hand.
-        let ei = 0.165e6 * 1.31e-3 * (0.106e-3f64).powi(3) / 12.0;
-        assert!((s.sheet.bending_stiffness() - ei).abs() < 1e-12 * ei);
     }
 
     /// Every value of `T`, set as `section.key` in the default scene, parses to itself and is
@@ -299,7 +284,7 @@ mod tests {
             assert_eq!(read(&scene), value, "{section}.{key} = {name:?}");
             assert_eq!(value.name(), name);
             assert_eq!(T::from_name(name), Some(value));
-            let json = scene.resolved_json();
+            let json = scene.parameters_json();
             let recorded = json_path.iter().fold(&json, |v, k| &v[*k]);
             assert_eq!(recorded.as_str(), Some(name), "{section}.{key}: {json}");
         }

@@ -21,46 +21,85 @@
 //! equal consecutive waypoints make no segment and are refused.
 use toml::{Table, Value};
 
-use super::keys::{Key, Kind};
+use super::keys::{check_section_keys, Key, Kind, Section};
 use super::reader::Reader;
 use super::units::{parse_quantity, Dimension};
 use super::{Scene, SceneError};
 
-/// The keys of `[path]`.
-pub const KEYS: &[&str] = &[
-    "waypoints",
-    "workspace",
-    "camera_rate",
-    "lookahead",
-    "slowdown_distance",
-    "min_field",
-    "arrival_radius",
-    "max_time",
-    "noise",
-    "seed",
-    "speed_levels",
-];
-
 use Dimension as D;
+const WAYPOINTS: Key = Key::new(
+    "path.waypoints",
+    Kind::Points,
+    "corners of the path's straight segments, [x, y]",
+)
+.required();
+const WORKSPACE: Key = Key::new(
+    "path.workspace",
+    Kind::Points,
+    "the camera's field: [min corner, max corner]",
+)
+.required();
 const MIN_FIELD: Key = Key::quantity(
     "path.min_field",
     D::FluxDensity,
     "smallest actuation amplitude",
 )
-.positive();
+.positive()
+.required();
 const SPEED_LEVELS: Key = Key::new(
     "path.speed_levels",
     Kind::Count { min: 2, max: 16 },
     "amplitudes in the speed table",
-);
-const CAMERA_RATE: Key = Key::quantity("path.camera_rate", D::Frequency, "camera rate").positive();
-const LOOKAHEAD: Key = Key::quantity("path.lookahead", D::Length, "lookahead").positive();
+)
+.default("4");
+const CAMERA_RATE: Key = Key::quantity("path.camera_rate", D::Frequency, "camera rate")
+    .positive()
+    .required();
+const LOOKAHEAD: Key = Key::quantity("path.lookahead", D::Length, "lookahead")
+    .positive()
+    .required();
 const SLOWDOWN_DISTANCE: Key =
-    Key::quantity("path.slowdown_distance", D::Length, "slowdown distance").positive();
-const ARRIVAL_RADIUS: Key =
-    Key::quantity("path.arrival_radius", D::Length, "arrival radius").positive();
-const MAX_TIME: Key = Key::quantity("path.max_time", D::Time, "longest time").positive();
-const NOISE: Key = Key::quantity("path.noise", D::Length, "reading noise").non_negative();
+    Key::quantity("path.slowdown_distance", D::Length, "slowdown distance")
+        .positive()
+        .required();
+const ARRIVAL_RADIUS: Key = Key::quantity("path.arrival_radius", D::Length, "arrival radius")
+    .positive()
+    .required();
+const MAX_TIME: Key = Key::quantity("path.max_time", D::Time, "longest time")
+    .positive()
+    .required();
+const NOISE: Key = Key::quantity("path.noise", D::Length, "reading noise")
+    .non_negative()
+    .default("0");
+const SEED: Key = Key::new(
+    "path.seed",
+    Kind::Count {
+        min: 0,
+        max: i64::MAX,
+    },
+    "seed of the reading noise",
+)
+.default("1");
+
+/// The `[path]` section's key table.
+pub const SECTION: Section = Section {
+    name: "path",
+    doc: "closed-loop path following, read by `magsheet track`",
+    required: false,
+    keys: &[
+        WAYPOINTS,
+        WORKSPACE,
+        CAMERA_RATE,
+        LOOKAHEAD,
+        SLOWDOWN_DISTANCE,
+        MIN_FIELD,
+        ARRIVAL_RADIUS,
+        MAX_TIME,
+        NOISE,
+        SEED,
+        SPEED_LEVELS,
+    ],
+};
 
 /// A validated `[path]` section, SI units.
 #[derive(Debug, Clone, PartialEq)]
@@ -93,34 +132,6 @@ pub(crate) fn table_of(scene: &Scene) -> Result<Table, SceneError> {
         file: scene.origin.clone(),
         message: super::toml_error_message(&scene.text, &e),
     })
-}
-
-/// Refuses keys of section `sec` outside `keys`.
-pub(crate) fn check_keys(
-    table: &Table,
-    sec: &str,
-    keys: &[&str],
-    file: &str,
-) -> Result<(), SceneError> {
-    let Some(v) = table.get(sec) else {
-        return Ok(());
-    };
-    let t = v.as_table().ok_or_else(|| SceneError::WrongType {
-        file: file.into(),
-        key: sec.into(),
-        expected: "a [section]",
-    })?;
-    for k in t.keys() {
-        if !keys.contains(&k.as_str()) {
-            return Err(SceneError::UnknownKey {
-                file: file.into(),
-                key: format!("{sec}.{k}"),
-                suggestion: super::keys::closest(k, keys.iter().copied())
-                    .map(|c| format!("{sec}.{c}")),
-            });
-        }
-    }
-    Ok(())
 }
 
 /// One quantity (number in SI, or a string with a unit) at `key`.
@@ -193,13 +204,13 @@ impl PathSpec {
             return Ok(None);
         }
         let file = scene.origin.as_str();
-        check_keys(&table, "path", KEYS, file)?;
+        check_section_keys(&SECTION, &table["path"], file)?;
         let r = Reader::new(&table, file);
-        let get = |k: &str| r.get(&format!("path.{k}"));
         let waypoints = points(
-            get("waypoints").ok_or_else(|| r.missing("path.waypoints"))?,
+            r.get(WAYPOINTS.key)
+                .ok_or_else(|| r.missing(WAYPOINTS.key))?,
             file,
-            "path.waypoints",
+            WAYPOINTS.key,
         )?;
         if waypoints.len() < 2 {
             return Err(r.bad(
@@ -209,9 +220,10 @@ impl PathSpec {
             ));
         }
         let ws = points(
-            get("workspace").ok_or_else(|| r.missing("path.workspace"))?,
+            r.get(WORKSPACE.key)
+                .ok_or_else(|| r.missing(WORKSPACE.key))?,
             file,
-            "path.workspace",
+            WORKSPACE.key,
         )?;
         if ws.len() != 2 || ws[0][0] >= ws[1][0] || ws[0][1] >= ws[1][1] {
             return Err(r.bad(
@@ -264,7 +276,7 @@ impl PathSpec {
                 "at most 16 (each level is one dynamics run)",
             ));
         }
-        let seed = match get("seed") {
+        let seed = match r.get(SEED.key) {
             None => 1,
             Some(v) => {
                 let i = v

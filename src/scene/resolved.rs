@@ -1,5 +1,5 @@
 //! What a scene resolves to: every parameter in SI units (the provenance's resolved
-//! parameters), the field directions of a statics sweep, the keys a statics run ignores.
+//! parameters without the derived physics quantities), the field directions of a statics sweep, the keys a statics run ignores.
 use serde_json::json;
 use toml::Table;
 
@@ -24,8 +24,9 @@ impl Scene {
         ignored
     }
 
-    /// Every resolved parameter in SI units.
-    pub fn resolved_json(&self) -> serde_json::Value {
+    /// Every parameter of the scene in SI units (the provenance's resolved parameters without
+    /// the derived physics quantities, which `crate::physics::resolved` adds).
+    pub fn parameters_json(&self) -> serde_json::Value {
         let s = &self.sheet;
         let profile = self.magnetization.profile.kind().name();
         let wavelength = match self.magnetization.profile {
@@ -53,7 +54,7 @@ impl Scene {
             "origin": self.origin,
             "sheet": {"length_m": s.length, "width_m": s.width, "thickness_m": s.thickness,
                       "youngs_modulus_pa": s.youngs_modulus, "density_kg_m3": s.density,
-                      "area_m2": s.area(), "bending_stiffness_nm2": s.bending_stiffness()},
+                      "area_m2": s.area()},
             "magnetization": {"profile": profile, "magnitude_a_m": self.magnetization.magnitude,
                               "wavelength_m": wavelength},
             "field": {"program": field_kind, "magnitude_t": self.field.magnitude,

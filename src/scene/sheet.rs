@@ -24,10 +24,6 @@ impl Sheet {
     pub fn area(&self) -> f64 {
         self.width * self.thickness
     }
-    /// Bending stiffness EI = E W T^3 / 12, N m^2 (seed Eq. 14).
-    pub fn bending_stiffness(&self) -> f64 {
-        self.youngs_modulus * self.width * self.thickness.powi(3) / 12.0
-    }
 }
 
 /// Magnetization profile in the material frame (seed Eq. 1).

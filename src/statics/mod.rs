@@ -21,6 +21,7 @@ pub mod small_deflection;
 pub mod summary;
 
 use crate::analysis::twc::{twc_summary, twc_vector, PhaseSense, TwcSummary, TwcVector};
+use crate::physics::elasticity::sheet_bending_stiffness;
 use crate::physics::field::FieldProgram;
 use crate::physics::interface::Interface;
 use crate::physics::magnetic_couple::MagneticCouple;
@@ -153,8 +154,10 @@ impl<'a> StaticsProblem<'a> {
         Ok(StaticsProblem {
             scene,
             mesh: Mesh::new(sh.length, scene.solver.elements),
-            couple: MagneticCouple::new(
-                sh.area() * scene.magnetization.magnitude,
+            couple: MagneticCouple::of_section(
+                sh.width,
+                sh.thickness,
+                scene.magnetization.magnitude,
                 scene.magnetization.profile,
             ),
             interface: Interface::of_scene(scene),
@@ -173,7 +176,7 @@ impl<'a> StaticsProblem<'a> {
         };
         SmallDeflection {
             mesh: self.mesh.clone(),
-            ei: self.scene.sheet.bending_stiffness(),
+            ei: sheet_bending_stiffness(&self.scene.sheet),
             couple: self.couple,
             b: FieldProgram::frozen(&self.scene.field, angle).b(0.0),
             interface: self.interface.clone(),
@@ -215,7 +218,7 @@ impl<'a> StaticsProblem<'a> {
         };
         LargeDeflection {
             mesh: self.mesh.clone(),
-            ei: self.scene.sheet.bending_stiffness(),
+            ei: sheet_bending_stiffness(&self.scene.sheet),
             couple: Some((
                 self.couple,
                 FieldProgram::frozen(&self.scene.field, angle).b(0.0),

@@ -548,18 +548,21 @@ impl SmallDeflection {
         let n = self.n();
         let bound = self.step_size_bound();
         let big_n = step_size.unwrap_or((1.25 * bound).max(1.0));
-        let s = self.mesh.s.clone();
         let l = self.mesh.length;
         let mut w = vec![0.0; n + 1];
         let mut kappa = vec![0.0; n + 1];
-        // Current closure unknowns.
-        let (mut b0, mut mu, mut r0, mut c) = (0.0, 0.0, 0.0, 0.0);
+        let mut closure = Closure::default();
         let mut first_change = None;
         let scale_floor = 1e-14 * l;
-        let integ = |g: &[f64]| self.mesh.integral(g);
         for it in 1..=max_iterations {
             // Lines 8-13: loads and moment from the current shape.
-            let ld = self.loads(&w, b0, mu, r0, c);
+            let ld = self.loads(
+                &w,
+                closure.rotation,
+                closure.holding,
+                closure.reaction,
+                closure.moment,
+            );
             // Line 14-15: relaxed curvature, integrated twice.
             let bending = BendingLaw { stiffness: self.ei };
             let base: Vec<f64> = (0..=n)
@@ -568,143 +571,7 @@ impl SmallDeflection {
             let mut new_kappa = base.clone();
             let mut we = self.mesh.integrate_twice(&base);
             // Lines 16-19: closure.
-            match (self.support, self.interface.is_some()) {
-                (Support::Free(_), true) => {
-                    // Shift a and rotate b until net vertical force and torque vanish (2x2 Newton,
-                    // loads recomputed each time, magnetic couple included).
-                    let g = |a: f64, bb: f64| -> [f64; 2] {
-                        let wt: Vec<f64> = we.iter().zip(&s).map(|(x, s)| x + a + bb * s).collect();
-                        let l2 = self.loads(&wt, 0.0, 0.0, 0.0, 0.0);
-                        [
-                            (l2.f0[1] + integ(&l2.f) + l2.fl[1]) * l / self.ei,
-                            l2.q[n] / self.ei,
-                        ]
-                    };
-                    let (mut a, mut bb) = (w[0] - we[0], (w[n] - w[0]) / l - (we[n] - we[0]) / l);
-                    for _ in 0..30 {
-                        let g0 = g(a, bb);
-                        let da = 1e-9 * l;
-                        let ga = g(a + da, bb);
-                        let gb = g(a, bb + 1e-9);
-                        let j = [
-                            [(ga[0] - g0[0]) / da, (gb[0] - g0[0]) / 1e-9],
-                            [(ga[1] - g0[1]) / da, (gb[1] - g0[1]) / 1e-9],
-                        ];
-                        let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
-                        let sa = (g0[0] * j[1][1] - g0[1] * j[0][1]) / det;
-                        let sb = (j[0][0] * g0[1] - j[1][0] * g0[0]) / det;
-                        a -= sa;
-                        bb -= sb;
-                        if sa.abs() < 1e-15 * l && sb.abs() < 1e-15 {
-                            break;
-                        }
-                    }
-                    for (x, s) in we.iter_mut().zip(&s) {
-                        *x += a + bb * s;
-                    }
-                }
-                (Support::Free(Orientation::StartTangent), false) => {
-                    // Keep the s = 0 end at zero deflection and slope (no rotation: the tilt is
-                    // kept, module doc); the holding couple takes the net torque as for `Held`.
-                    let a = -we[0];
-                    let bb = -self
-                        .mesh
-                        .derivative_stencil(0)
-                        .iter()
-                        .map(|&(j, c)| c * we[j])
-                        .sum::<f64>();
-                    for (x, s) in we.iter_mut().zip(&s) {
-                        *x += a + bb * s;
-                    }
-                    let l2 = self.loads(&we, 0.0, mu, 0.0, 0.0);
-                    mu -= integ(&l2.m) / l;
-                }
-                (Support::Free(orientation), false) => {
-                    // Gauge: int w = 0 and int w (s - L/2) = 0 (a, b solve a 2x2 system).
-                    let ones = vec![1.0; n + 1];
-                    let sc: Vec<f64> = s.iter().map(|s| s - 0.5 * l).collect();
-                    let i1 = integ(&ones);
-                    let is = integ(&sc);
-                    let iss = integ(&sc.iter().map(|x| x * x).collect::<Vec<_>>());
-                    let iw = integ(&we);
-                    let iws = integ(&we.iter().zip(&sc).map(|(a, b)| a * b).collect::<Vec<_>>());
-                    // w + a + b (s - L/2): [i1 is; is iss] [a b] = -[iw iws].
-                    let det = i1 * iss - is * is;
-                    let a = (-iw * iss + iws * is) / det;
-                    let bb = (-i1 * iws + is * iw) / det;
-                    for (x, s) in we.iter_mut().zip(&sc) {
-                        *x += a + bb * s;
-                    }
-                    let torque = |rot: f64, hold: f64| {
-                        let l2 = self.loads(&we, rot, hold, 0.0, 0.0);
-                        integ(&l2.m)
-                    };
-                    match orientation {
-                        Orientation::Held => mu -= torque(0.0, mu) / l,
-                        Orientation::StartTangent => unreachable!("matched above"),
-                        Orientation::TorqueBalance => {
-                            for _ in 0..50 {
-                                let t0 = torque(b0, 0.0);
-                                let d = (torque(b0 + 1e-7, 0.0) - t0) / 1e-7;
-                                let step = t0 / d;
-                                b0 -= step.clamp(-0.5, 0.5);
-                                if step.abs() < 1e-14 {
-                                    break;
-                                }
-                            }
-                        }
-                    }
-                }
-                (Support::Pinned, _) => {
-                    let bb = -(we[n] - we[0]) / l;
-                    let a = -we[0];
-                    for (x, s) in we.iter_mut().zip(&s) {
-                        *x += a + bb * s;
-                    }
-                    // Reaction so that Q(L) = 0 for the new shape.
-                    let l2 = self.loads(&we, 0.0, 0.0, 0.0, 0.0);
-                    r0 = -l2.q[n] / l;
-                }
-                (Support::Clamped, _) => {
-                    // kappa_new = base + (R0 s + C) / (N EI); w = we + R0 u1 + C u2 + a + b s with
-                    // w(0) = w(L) = w'(0) = w'(L) = 0: a 4x4 linear system (unknowns R0, C, a, b).
-                    let k1: Vec<f64> = s.iter().map(|s| s / (big_n * self.ei)).collect();
-                    let k2 = vec![1.0 / (big_n * self.ei); n + 1];
-                    let u1 = self.mesh.integrate_twice(&k1);
-                    let u2 = self.mesh.integrate_twice(&k2);
-                    let d = |v: &[f64], i: usize| -> f64 {
-                        self.mesh
-                            .derivative_stencil(i)
-                            .iter()
-                            .map(|&(j, c)| c * v[j])
-                            .sum()
-                    };
-                    let mut a4 = vec![
-                        vec![u1[0], u2[0], 1.0, 0.0],
-                        vec![u1[n], u2[n], 1.0, l],
-                        vec![d(&u1, 0), d(&u2, 0), 0.0, 1.0],
-                        vec![d(&u1, n), d(&u2, n), 0.0, 1.0],
-                    ];
-                    let rhs = vec![-we[0], -we[n], -d(&we, 0), -d(&we, n)];
-                    // Column scaling for conditioning.
-                    let sc = [u1[n].abs().max(1e-300), u2[n].abs().max(1e-300), 1.0, 1.0];
-                    for row in a4.iter_mut() {
-                        for (x, f) in row.iter_mut().zip(&sc) {
-                            *x /= f;
-                        }
-                    }
-                    let x = dense::solve(&a4, &rhs)
-                        .ok_or(StaticsError::SingularJacobian { iteration: it })?;
-                    let (dr, dc) = (x[0] / sc[0], x[1] / sc[1]);
-                    for i in 0..=n {
-                        we[i] += dr * u1[i] + dc * u2[i] + x[2] + x[3] * s[i];
-                        new_kappa[i] += dr * k1[i] + dc * k2[i];
-                    }
-                    // Running totals of the reactions (they enter Q, hence kappa, next time).
-                    r0 += dr;
-                    c += dc;
-                }
-            }
+            self.close(&mut we, &mut new_kappa, &w, &mut closure, big_n, it)?;
             let change = we
                 .iter()
                 .zip(&w)
@@ -730,14 +597,7 @@ impl SmallDeflection {
             kappa = new_kappa;
             if change <= tolerance * wmax {
                 let mut u = w.clone();
-                u.extend(match (self.support, self.interface.is_some()) {
-                    (Support::Free(_), true) => vec![],
-                    (Support::Free(Orientation::TorqueBalance), false) => vec![b0],
-                    (Support::Free(Orientation::Held), false) => vec![mu],
-                    (Support::Free(Orientation::StartTangent), false) => vec![mu],
-                    (Support::Pinned, _) => vec![r0],
-                    (Support::Clamped, _) => vec![r0, c],
-                });
+                u.extend(self.closure_unknowns(&closure));
                 return Ok(self.package(&u, it, Some(big_n)));
             }
         }
@@ -746,6 +606,213 @@ impl SmallDeflection {
             iterations: max_iterations,
         })
     }
+
+    /// Algorithm 1 lines 16-19 for this support: brings the integrated shape `we` (and, for a
+    /// clamped sheet, its curvature `new_kappa`) to balance, updating the closure unknowns.
+    fn close(
+        &self,
+        we: &mut [f64],
+        new_kappa: &mut [f64],
+        w_prev: &[f64],
+        closure: &mut Closure,
+        big_n: f64,
+        iteration: usize,
+    ) -> Result<(), StaticsError> {
+        match (self.support, self.interface.is_some()) {
+            (Support::Free(_), true) => self.close_floating(we, w_prev),
+            (Support::Free(Orientation::StartTangent), false) => {
+                self.close_start_tangent(we, closure)
+            }
+            (Support::Free(orientation), false) => self.close_free_gauge(we, orientation, closure),
+            (Support::Pinned, _) => self.close_pinned(we, closure),
+            (Support::Clamped, _) => {
+                return self.close_clamped(we, new_kappa, closure, big_n, iteration)
+            }
+        }
+        Ok(())
+    }
+
+    /// The unknowns beyond the shape that [`SmallDeflection::package`] reads, for this support.
+    fn closure_unknowns(&self, closure: &Closure) -> Vec<f64> {
+        match (self.support, self.interface.is_some()) {
+            (Support::Free(_), true) => vec![],
+            (Support::Free(Orientation::TorqueBalance), false) => vec![closure.rotation],
+            (Support::Free(Orientation::Held), false) => vec![closure.holding],
+            (Support::Free(Orientation::StartTangent), false) => vec![closure.holding],
+            (Support::Pinned, _) => vec![closure.reaction],
+            (Support::Clamped, _) => vec![closure.reaction, closure.moment],
+        }
+    }
+
+    /// Floating free sheet: shift a and rotate b until net vertical force and torque vanish
+    /// (2x2 Newton, loads recomputed each time, magnetic couple included).
+    fn close_floating(&self, we: &mut [f64], w_prev: &[f64]) {
+        let (n, l, s) = (self.n(), self.mesh.length, &self.mesh.s);
+        let g = |a: f64, bb: f64| -> [f64; 2] {
+            let wt: Vec<f64> = we.iter().zip(s).map(|(x, s)| x + a + bb * s).collect();
+            let l2 = self.loads(&wt, 0.0, 0.0, 0.0, 0.0);
+            [
+                (l2.f0[1] + self.mesh.integral(&l2.f) + l2.fl[1]) * l / self.ei,
+                l2.q[n] / self.ei,
+            ]
+        };
+        let (mut a, mut bb) = (
+            w_prev[0] - we[0],
+            (w_prev[n] - w_prev[0]) / l - (we[n] - we[0]) / l,
+        );
+        for _ in 0..30 {
+            let g0 = g(a, bb);
+            let da = 1e-9 * l;
+            let ga = g(a + da, bb);
+            let gb = g(a, bb + 1e-9);
+            let j = [
+                [(ga[0] - g0[0]) / da, (gb[0] - g0[0]) / 1e-9],
+                [(ga[1] - g0[1]) / da, (gb[1] - g0[1]) / 1e-9],
+            ];
+            let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
+            let sa = (g0[0] * j[1][1] - g0[1] * j[0][1]) / det;
+            let sb = (j[0][0] * g0[1] - j[1][0] * g0[0]) / det;
+            a -= sa;
+            bb -= sb;
+            if sa.abs() < 1e-15 * l && sb.abs() < 1e-15 {
+                break;
+            }
+        }
+        for (x, s) in we.iter_mut().zip(s) {
+            *x += a + bb * s;
+        }
+    }
+
+    /// Free sheet held at its start tangent: keep the s = 0 end at zero deflection and slope
+    /// (no rotation: the tilt is kept, module doc); the holding couple takes the net torque as
+    /// for `Held`.
+    fn close_start_tangent(&self, we: &mut [f64], closure: &mut Closure) {
+        let l = self.mesh.length;
+        let a = -we[0];
+        let bb = -self
+            .mesh
+            .derivative_stencil(0)
+            .iter()
+            .map(|&(j, c)| c * we[j])
+            .sum::<f64>();
+        for (x, s) in we.iter_mut().zip(&self.mesh.s) {
+            *x += a + bb * s;
+        }
+        let l2 = self.loads(we, 0.0, closure.holding, 0.0, 0.0);
+        closure.holding -= self.mesh.integral(&l2.m) / l;
+    }
+
+    /// Free sheet off water: the gauge int w = 0 and int w (s - L/2) = 0 (a, b solve a 2x2
+    /// system), then the holding couple (`Held`) or the rotation (`TorqueBalance`) that
+    /// balances the torque.
+    fn close_free_gauge(&self, we: &mut [f64], orientation: Orientation, closure: &mut Closure) {
+        let (n, l) = (self.n(), self.mesh.length);
+        let integ = |g: &[f64]| self.mesh.integral(g);
+        let ones = vec![1.0; n + 1];
+        let sc: Vec<f64> = self.mesh.s.iter().map(|s| s - 0.5 * l).collect();
+        let i1 = integ(&ones);
+        let is = integ(&sc);
+        let iss = integ(&sc.iter().map(|x| x * x).collect::<Vec<_>>());
+        let iw = integ(we);
+        let iws = integ(&we.iter().zip(&sc).map(|(a, b)| a * b).collect::<Vec<_>>());
+        // w + a + b (s - L/2): [i1 is; is iss] [a b] = -[iw iws].
+        let det = i1 * iss - is * is;
+        let a = (-iw * iss + iws * is) / det;
+        let bb = (-i1 * iws + is * iw) / det;
+        for (x, s) in we.iter_mut().zip(&sc) {
+            *x += a + bb * s;
+        }
+        let torque = |rot: f64, hold: f64| {
+            let l2 = self.loads(we, rot, hold, 0.0, 0.0);
+            integ(&l2.m)
+        };
+        match orientation {
+            Orientation::Held => closure.holding -= torque(0.0, closure.holding) / l,
+            Orientation::StartTangent => unreachable!("closed by close_start_tangent"),
+            Orientation::TorqueBalance => {
+                for _ in 0..50 {
+                    let t0 = torque(closure.rotation, 0.0);
+                    let d = (torque(closure.rotation + 1e-7, 0.0) - t0) / 1e-7;
+                    let step = t0 / d;
+                    closure.rotation -= step.clamp(-0.5, 0.5);
+                    if step.abs() < 1e-14 {
+                        break;
+                    }
+                }
+            }
+        }
+    }
+
+    /// Pinned ends: w(0) = w(L) = 0, and the reaction that makes Q(L) = 0 for the new shape.
+    fn close_pinned(&self, we: &mut [f64], closure: &mut Closure) {
+        let (n, l) = (self.n(), self.mesh.length);
+        let bb = -(we[n] - we[0]) / l;
+        let a = -we[0];
+        for (x, s) in we.iter_mut().zip(&self.mesh.s) {
+            *x += a + bb * s;
+        }
+        let l2 = self.loads(we, 0.0, 0.0, 0.0, 0.0);
+        closure.reaction = -l2.q[n] / l;
+    }
+
+    /// Clamped ends: kappa_new = base + (R0 s + C) / (N EI); w = we + R0 u1 + C u2 + a + b s
+    /// with w(0) = w(L) = w'(0) = w'(L) = 0, a 4x4 linear system (unknowns R0, C, a, b).
+    fn close_clamped(
+        &self,
+        we: &mut [f64],
+        new_kappa: &mut [f64],
+        closure: &mut Closure,
+        big_n: f64,
+        iteration: usize,
+    ) -> Result<(), StaticsError> {
+        let (n, l, s) = (self.n(), self.mesh.length, &self.mesh.s);
+        let k1: Vec<f64> = s.iter().map(|s| s / (big_n * self.ei)).collect();
+        let k2 = vec![1.0 / (big_n * self.ei); n + 1];
+        let u1 = self.mesh.integrate_twice(&k1);
+        let u2 = self.mesh.integrate_twice(&k2);
+        let d = |v: &[f64], i: usize| -> f64 {
+            self.mesh
+                .derivative_stencil(i)
+                .iter()
+                .map(|&(j, c)| c * v[j])
+                .sum()
+        };
+        let mut a4 = vec![
+            vec![u1[0], u2[0], 1.0, 0.0],
+            vec![u1[n], u2[n], 1.0, l],
+            vec![d(&u1, 0), d(&u2, 0), 0.0, 1.0],
+            vec![d(&u1, n), d(&u2, n), 0.0, 1.0],
+        ];
+        let rhs = vec![-we[0], -we[n], -d(we, 0), -d(we, n)];
+        // Column scaling for conditioning.
+        let sc = [u1[n].abs().max(1e-300), u2[n].abs().max(1e-300), 1.0, 1.0];
+        for row in a4.iter_mut() {
+            for (x, f) in row.iter_mut().zip(&sc) {
+                *x /= f;
+            }
+        }
+        let x = dense::solve(&a4, &rhs).ok_or(StaticsError::SingularJacobian { iteration })?;
+        let (dr, dc) = (x[0] / sc[0], x[1] / sc[1]);
+        for i in 0..=n {
+            we[i] += dr * u1[i] + dc * u2[i] + x[2] + x[3] * s[i];
+            new_kappa[i] += dr * k1[i] + dc * k2[i];
+        }
+        // Running totals of the reactions (they enter Q, hence kappa, next time).
+        closure.reaction += dr;
+        closure.moment += dc;
+        Ok(())
+    }
+}
+
+/// The closure unknowns of the seed relaxation (Algorithm 1 lines 16-19), carried from one
+/// iteration to the next: the rigid rotation b0 (torque balance), the holding couple mu (held
+/// orientation), the frame's reaction force R0 and moment C (pinned, clamped).
+#[derive(Debug, Default, Clone, Copy)]
+struct Closure {
+    rotation: f64,
+    holding: f64,
+    reaction: f64,
+    moment: f64,
 }
 
 fn col_rotation_ok(names: &[&str], du: &[f64], alpha: f64, tol: f64) -> bool {

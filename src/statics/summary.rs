@@ -7,7 +7,8 @@ use std::path::{Path, PathBuf};
 use serde_json::json;
 
 use crate::io::hdf5::{Frame, OutputError, Provenance, ResultWriter, RunKind};
-use crate::scene::{Scene, StaticsMethod};
+use crate::names::Named;
+use crate::scene::Scene;
 use crate::statics::StaticSweep;
 
 impl StaticSweep {
@@ -45,11 +46,11 @@ impl StaticSweep {
                 "R_nor": t.r_nor, "epsilon": t.epsilon, "psi": t.psi, "R_e_m": t.r_e,
                 "swept_area_m2": t.swept_area, "overlap_area_m2": t.overlap_area,
                 "winding": t.winding, "phase_steps_rad": t.phase_steps,
-                "phase_sense": format!("{:?}", self.sense).to_lowercase(),
+                "phase_sense": self.sense.name(),
             },
             "solver": {
                 "formulation": self.formulation,
-                "method": match self.method { StaticsMethod::Newton => "newton", StaticsMethod::SeedRelaxation => "seed-relaxation" },
+                "method": self.method.name(),
                 "elements": scene.solver.elements,
                 "tolerance": scene.solver.tolerance,
                 "step_size": self.shapes.first().and_then(|s| s.step_size),
@@ -71,7 +72,7 @@ impl StaticSweep {
         command_line: String,
     ) -> Result<PathBuf, OutputError> {
         let mut w = ResultWriter::create(path, RunKind::Statics, force)?;
-        let resolved = scene.resolved_json();
+        let resolved = crate::physics::resolved::resolved_parameters(scene);
         w.write_provenance(&Provenance {
             scene_text: &scene.text,
             scene_origin: &scene.origin,

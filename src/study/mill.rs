@@ -109,7 +109,10 @@ pub fn compute(scene: &Scene, spec: &MillSpec) -> Result<Vec<MillPoint>, MillErr
         }
         let mut prepared = PreparedRun::new(&sc, None)?;
         prepared.setup.progress = false;
-        let axial = prepared.setup.effective_drag().xi_t * prepared.setup.sheet.length;
+        let axial = prepared
+            .setup
+            .effective_drag()
+            .rigid_rod_resistance(prepared.setup.sheet.length)[0];
         let run = prepared.execute(&OutputRequest::default(), &crate::io::interrupt::requested)?;
         let thrust = run.summary.swim.thrust.ok_or_else(|| {
             model("key `boundary.frame`: the run reports no thrust on a held frame".into())

@@ -11,6 +11,7 @@ use rayon::prelude::*;
 use crate::analysis::response::{fit_resonance, harmonic, Harmonic, Resonance};
 use crate::dynamics::driver::DynamicsError;
 use crate::dynamics::scene_setup::{setup_from_scene, SceneSetupError};
+use crate::names::Named;
 use crate::scene::{FieldKind, Scene};
 
 /// Relative change of the tip's complex amplitude between the last two periods above which a
@@ -70,20 +71,11 @@ pub fn frequency_response(
     jobs: usize,
     interrupted: &(dyn Fn() -> bool + Sync),
 ) -> Result<Response, ResponseError> {
-    let angle = match scene.field.kind {
-        FieldKind::Oscillating { angle, .. } => angle,
-        FieldKind::Constant { .. } => {
-            return Err(ResponseError::NotOscillating {
-                origin: scene.origin.clone(),
-                kind: "constant",
-            })
-        }
-        FieldKind::Rotating { .. } => {
-            return Err(ResponseError::NotOscillating {
-                origin: scene.origin.clone(),
-                kind: "rotating",
-            })
-        }
+    let FieldKind::Oscillating { angle, .. } = scene.field.kind else {
+        return Err(ResponseError::NotOscillating {
+            origin: scene.origin.clone(),
+            kind: scene.field.kind.name().name(),
+        });
     };
     if let Some(&f) = frequencies.iter().find(|f| !(**f > 0.0 && f.is_finite())) {
         return Err(ResponseError::BadFrequency(f));
@@ -91,43 +83,7 @@ pub fn frequency_response(
     if periods.is_nan() || periods < 2.0 {
         return Err(ResponseError::TooFewPeriods(periods));
     }
-    let run_one = |&frequency: &f64| -> Result<(ResponsePoint, Vec<String>), ResponseError> {
-        let mut sc = scene.clone();
-        sc.field.kind = FieldKind::Oscillating { angle, frequency };
-        sc.solver.periods = periods.ceil();
-        let (mut setup, warnings) =
-            setup_from_scene(&sc).map_err(|source| ResponseError::Setup { frequency, source })?;
-        setup.progress = false;
-        let run = setup
-            .run(&|| interrupted(), &mut |_| Ok(()))
-            .map_err(|source| ResponseError::Run { frequency, source })?;
-        let per = sc.solver.frames_per_period;
-        let frames = &run.frames;
-        let period = 1.0 / frequency;
-        let take = |from: usize| -> Option<Harmonic> {
-            let slice = frames.get(from..from + per)?;
-            let times: Vec<f64> = slice.iter().map(|f| f.time).collect();
-            let z: Vec<f64> = slice.iter().map(|f| *f.z.last().unwrap_or(&0.0)).collect();
-            harmonic(&times, &z, period)
-        };
-        let last_start = frames.len().saturating_sub(per + 1);
-        let (Some(tip), Some(prev)) = (take(last_start), take(last_start.saturating_sub(per)))
-        else {
-            return Err(ResponseError::TooFewPeriods(periods));
-        };
-        let c = |h: Harmonic| nalgebra::Complex::from_polar(h.amplitude, h.phase);
-        let periodic_change = (c(tip) - c(prev)).norm() / tip.amplitude.max(1e-300);
-        Ok((
-            ResponsePoint {
-                frequency,
-                tip,
-                periodic_change,
-                wall_s: run.report.wall_s,
-                steps: run.report.stats.steps as u64,
-            },
-            warnings,
-        ))
-    };
+    let run_one = |&frequency: &f64| response_point(scene, angle, frequency, periods, interrupted);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs.max(1))
         .build()
@@ -154,20 +110,68 @@ pub fn frequency_response(
     let f: Vec<f64> = points.iter().map(|p| p.frequency).collect();
     let a: Vec<f64> = points.iter().map(|p| p.tip.amplitude).collect();
     let resonance = fit_resonance(&f, &a);
-    if let Some(r) = resonance {
-        let (lo, hi) = f
-            .iter()
-            .fold((f64::MAX, 0.0f64), |(l, h), &x| (l.min(x), h.max(x)));
-        if r.frequency < lo || r.frequency > hi {
-            warnings.push(format!(
-                "the fitted resonance {:.4e} Hz lies outside the frequencies run ({lo} to {hi} Hz)",
-                r.frequency
-            ));
-        }
-    }
+    warnings.extend(resonance.and_then(|r| outside_warning(&r, &f)));
     Ok(Response {
         points,
         resonance,
         warnings,
+    })
+}
+
+/// One frequency: the run from rest, the tip's harmonic over the last period and its change
+/// from the period before; with the run's warnings.
+fn response_point(
+    scene: &Scene,
+    angle: f64,
+    frequency: f64,
+    periods: f64,
+    interrupted: &(dyn Fn() -> bool + Sync),
+) -> Result<(ResponsePoint, Vec<String>), ResponseError> {
+    let mut sc = scene.clone();
+    sc.field.kind = FieldKind::Oscillating { angle, frequency };
+    sc.solver.periods = periods.ceil();
+    let (mut setup, warnings) =
+        setup_from_scene(&sc).map_err(|source| ResponseError::Setup { frequency, source })?;
+    setup.progress = false;
+    let run = setup
+        .run(&|| interrupted(), &mut |_| Ok(()))
+        .map_err(|source| ResponseError::Run { frequency, source })?;
+    let per = sc.solver.frames_per_period;
+    let frames = &run.frames;
+    let period = 1.0 / frequency;
+    let take = |from: usize| -> Option<Harmonic> {
+        let slice = frames.get(from..from + per)?;
+        let times: Vec<f64> = slice.iter().map(|f| f.time).collect();
+        let z: Vec<f64> = slice.iter().map(|f| *f.z.last().unwrap_or(&0.0)).collect();
+        harmonic(&times, &z, period)
+    };
+    let last_start = frames.len().saturating_sub(per + 1);
+    let (Some(tip), Some(prev)) = (take(last_start), take(last_start.saturating_sub(per))) else {
+        return Err(ResponseError::TooFewPeriods(periods));
+    };
+    let c = |h: Harmonic| nalgebra::Complex::from_polar(h.amplitude, h.phase);
+    let periodic_change = (c(tip) - c(prev)).norm() / tip.amplitude.max(1e-300);
+    Ok((
+        ResponsePoint {
+            frequency,
+            tip,
+            periodic_change,
+            wall_s: run.report.wall_s,
+            steps: run.report.stats.steps as u64,
+        },
+        warnings,
+    ))
+}
+
+/// A warning when the fitted resonance lies outside the frequencies `f` that were run.
+fn outside_warning(r: &Resonance, f: &[f64]) -> Option<String> {
+    let (lo, hi) = f
+        .iter()
+        .fold((f64::MAX, 0.0f64), |(l, h), &x| (l.min(x), h.max(x)));
+    (r.frequency < lo || r.frequency > hi).then(|| {
+        format!(
+            "the fitted resonance {:.4e} Hz lies outside the frequencies run ({lo} to {hi} Hz)",
+            r.frequency
+        )
     })
 }

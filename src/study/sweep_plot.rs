@@ -157,16 +157,11 @@ fn relative_spread(curves: &[Curve]) -> Option<f64> {
 /// spans at least [`COLLAPSE_SPAN`] of the values, so a constant with solver noise in its fifth
 /// digit is drawn flat, and the legend states the spread.
 pub fn plot_sweep(result: &SweepResult, dir: &Path, stem: &str) -> Result<Vec<PathBuf>, PlotError> {
-    let mut written = Vec::new();
     let title = Path::new(&result.definition.sweep_file)
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
     let freq = |p: &PointOutcome| p.frequency_hz;
-    let mu_omega = |p: &PointOutcome| {
-        p.frequency_hz
-            .map(|f| p.dynamic_viscosity_pa_s * 2.0 * std::f64::consts::PI * f)
-    };
     // A sheet on a fixed frame does not swim: its figures are the thrust's.
     let has_thrust = result.points.iter().any(|p| p.thrust_n.is_some());
     let speed = |p: &PointOutcome| p.swim_speed_m_s;
@@ -178,91 +173,121 @@ pub fn plot_sweep(result: &SweepResult, dir: &Path, stem: &str) -> Result<Vec<Pa
     };
     let c = curves(result, &freq, y);
     if !c.iter().any(|c| !c.x.is_empty()) {
-        return Ok(written);
+        return Ok(Vec::new());
     }
-    let (sy, unit) = si_scale(
-        max_abs(c.iter().flat_map(|c| &c.y)),
-        if has_thrust { "N" } else { "m/s" },
-    );
-    let y_label = if has_thrust {
-        format!("mean thrust on the frame, x ({unit})")
-    } else {
-        format!("swim speed along the axis ({unit})")
+    let figure = SweepFigure {
+        result,
+        title: &title,
+        has_thrust,
     };
-    let others = result
-        .definition
-        .keys
-        .iter()
-        .filter(|k| k.as_str() != FREQUENCY_KEY)
-        .cloned()
-        .collect::<Vec<_>>()
-        .join(", ");
     let p1 = dir.join(format!("{stem}_{name}_vs_frequency.png"));
-    // Log y for quantities of one sign everywhere (thrust spans decades); negative speeds are
-    // drawn as their magnitude with the sign in the label.
-    let sign = if c.iter().all(|c| c.y.iter().all(|v| *v < 0.0)) {
-        -1.0
-    } else {
-        1.0
-    };
-    let positive = |c: &[Curve], sign: f64| c.iter().all(|c| c.y.iter().all(|v| sign * v > 0.0));
-    let y_label = if sign < 0.0 {
-        format!("swim speed towards s = 0 ({unit})")
-    } else {
-        y_label
-    };
-    LineChart {
-        log_x: true,
-        log_y: positive(&c, sign),
-        notes: overlap_notes(&c, &format!("{others} does not change the result here")),
-        scale: (1.0, sign * sy),
-        ..LineChart::new(&title, "field frequency (Hz)", &y_label)
-    }
-    .draw(&p1, &c)?;
-    written.push(p1);
-    // The collapse: thrust is a function of mu*omega alone, the swim speed is omega times one.
-    let per_period = |p: &PointOutcome| p.swim_speed_m_s.zip(p.frequency_hz).map(|(v, f)| v / f);
-    let y2: Column = if has_thrust { y } else { &per_period };
-    let c2 = curves(result, &mu_omega, y2);
-    let (sy2, unit2) = si_scale(
-        max_abs(c2.iter().flat_map(|c| &c.y)),
-        if has_thrust { "N" } else { "m" },
-    );
-    let y2_label = if has_thrust {
-        format!("mean thrust on the frame, x ({unit2})")
-    } else {
-        format!("distance swum per field period ({unit2})")
-    };
-    let mut notes = overlap_notes(
-        &c2,
-        "in Stokes flow the result depends on mu and omega only through mu*omega",
-    );
-    // Log y when the values are positive and span a decade or more; otherwise a linear axis wide
-    // enough that the noise of a nearly constant quantity looks like noise.
-    let ys = || c2.iter().flat_map(|c| c.y.iter().copied());
-    let (lo, hi) = ys().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
-        (l.min(v), h.max(v))
-    });
-    let log_y = lo > 0.0 && hi >= 10.0 * lo;
-    if let Some(s) = relative_spread(&c2).filter(|s| !log_y && *s < COLLAPSE_SPAN) {
-        notes.push(format!(
-            "All points lie within {} of their mean; the y axis spans {} of it.",
-            percent(s),
-            percent(COLLAPSE_SPAN)
-        ));
-    }
+    figure.against_frequency(&p1, &c)?;
     let p2 = dir.join(format!("{stem}_{name}_vs_mu_omega.png"));
-    LineChart {
-        log_x: true,
-        log_y,
-        min_y_span: COLLAPSE_SPAN,
-        notes,
-        scale: (1.0, sy2),
-        ..LineChart::new(&title, "mu * omega (Pa)", &y2_label)
+    figure.collapse(&p2, y)?;
+    Ok(vec![p1, p2])
+}
+
+/// What both sweep figures share: the result, the title, and whether they draw the thrust
+/// (a sheet on a fixed frame) or the swim speed.
+struct SweepFigure<'a> {
+    result: &'a SweepResult,
+    title: &'a str,
+    has_thrust: bool,
+}
+
+impl SweepFigure<'_> {
+    /// The quantity against the field frequency, one curve per value of the other keys.
+    fn against_frequency(&self, path: &Path, c: &[Curve]) -> Result<(), PlotError> {
+        let (sy, unit) = si_scale(
+            max_abs(c.iter().flat_map(|c| &c.y)),
+            if self.has_thrust { "N" } else { "m/s" },
+        );
+        let y_label = if self.has_thrust {
+            format!("mean thrust on the frame, x ({unit})")
+        } else {
+            format!("swim speed along the axis ({unit})")
+        };
+        let others = self
+            .result
+            .definition
+            .keys
+            .iter()
+            .filter(|k| k.as_str() != FREQUENCY_KEY)
+            .cloned()
+            .collect::<Vec<_>>()
+            .join(", ");
+        // Log y for quantities of one sign everywhere (thrust spans decades); negative speeds
+        // are drawn as their magnitude with the sign in the label.
+        let sign = if c.iter().all(|c| c.y.iter().all(|v| *v < 0.0)) {
+            -1.0
+        } else {
+            1.0
+        };
+        let positive =
+            |c: &[Curve], sign: f64| c.iter().all(|c| c.y.iter().all(|v| sign * v > 0.0));
+        let y_label = if sign < 0.0 {
+            format!("swim speed towards s = 0 ({unit})")
+        } else {
+            y_label
+        };
+        LineChart {
+            log_x: true,
+            log_y: positive(c, sign),
+            notes: overlap_notes(c, &format!("{others} does not change the result here")),
+            scale: (1.0, sign * sy),
+            ..LineChart::new(self.title, "field frequency (Hz)", &y_label)
+        }
+        .draw(path, c)
     }
-    .draw(&p2, &c2)?;
-    written.push(p2);
-    Ok(written)
+
+    /// The collapse: thrust is a function of mu*omega alone, the swim speed is omega times one
+    /// (drawn as the distance per period).
+    fn collapse(&self, path: &Path, y: Column) -> Result<(), PlotError> {
+        let mu_omega = |p: &PointOutcome| {
+            p.frequency_hz
+                .map(|f| p.dynamic_viscosity_pa_s * 2.0 * std::f64::consts::PI * f)
+        };
+        let per_period =
+            |p: &PointOutcome| p.swim_speed_m_s.zip(p.frequency_hz).map(|(v, f)| v / f);
+        let y2: Column = if self.has_thrust { y } else { &per_period };
+        let c2 = curves(self.result, &mu_omega, y2);
+        let (sy2, unit2) = si_scale(
+            max_abs(c2.iter().flat_map(|c| &c.y)),
+            if self.has_thrust { "N" } else { "m" },
+        );
+        let y2_label = if self.has_thrust {
+            format!("mean thrust on the frame, x ({unit2})")
+        } else {
+            format!("distance swum per field period ({unit2})")
+        };
+        let mut notes = overlap_notes(
+            &c2,
+            "in Stokes flow the result depends on mu and omega only through mu*omega",
+        );
+        // Log y when the values are positive and span a decade or more; otherwise a linear axis
+        // wide enough that the noise of a nearly constant quantity looks like noise.
+        let ys = || c2.iter().flat_map(|c| c.y.iter().copied());
+        let (lo, hi) = ys().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
+            (l.min(v), h.max(v))
+        });
+        let log_y = lo > 0.0 && hi >= 10.0 * lo;
+        if let Some(s) = relative_spread(&c2).filter(|s| !log_y && *s < COLLAPSE_SPAN) {
+            notes.push(format!(
+                "All points lie within {} of their mean; the y axis spans {} of it.",
+                percent(s),
+                percent(COLLAPSE_SPAN)
+            ));
+        }
+        LineChart {
+            log_x: true,
+            log_y,
+            min_y_span: COLLAPSE_SPAN,
+            notes,
+            scale: (1.0, sy2),
+            ..LineChart::new(self.title, "mu * omega (Pa)", &y2_label)
+        }
+        .draw(path, &c2)
+    }
 }
 
 /// Smallest span of the collapse plot's linear y axis, relative to the largest |value|.

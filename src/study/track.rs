@@ -242,12 +242,7 @@ pub fn follow(
 ) -> Track {
     let w = &spec.waypoints;
     let dt_cam = 1.0 / spec.camera_rate;
-    let tau_min = table
-        .points
-        .iter()
-        .map(|p| table.drag / p.stiffness.abs())
-        .fold(f64::INFINITY, f64::min);
-    let sub = ((dt_cam * 40.0 / tau_min).ceil() as usize).max(8);
+    let sub = substeps(dt_cam, table);
     let h = dt_cam / sub as f64;
     let mut noise = Noise {
         state: spec.seed ^ 0x5DEE_CE66_D1CE_4E5B,
@@ -265,8 +260,6 @@ pub fn follow(
         completed: false,
         stopped_because: String::new(),
     };
-    let inside =
-        |q: [f64; 2]| (0..2).all(|k| q[k] >= spec.workspace[0][k] && q[k] <= spec.workspace[1][k]);
     loop {
         // Camera reading.
         let read = if spec.noise > 0.0 {
@@ -277,62 +270,24 @@ pub fn follow(
         } else {
             p
         };
-        // Segment switching on the reading.
-        loop {
-            let (a, b) = (w[seg], w[seg + 1]);
-            let len = (b[0] - a[0]).hypot(b[1] - a[1]);
-            let u = [(b[0] - a[0]) / len, (b[1] - a[1]) / len];
-            let along = (read[0] - a[0]) * u[0] + (read[1] - a[1]) * u[1];
-            let near = (read[0] - b[0]).hypot(read[1] - b[1]) < spec.arrival_radius;
-            if near || along >= len {
-                if seg + 2 == w.len() {
-                    out.completed = true;
-                    break;
-                }
-                seg += 1;
-                out.segment_start.push(t);
-            } else {
-                break;
-            }
-        }
-        let (a, b) = (w[seg], w[seg + 1]);
-        let len = (b[0] - a[0]).hypot(b[1] - a[1]);
-        let u = [(b[0] - a[0]) / len, (b[1] - a[1]) / len];
-        let along = (read[0] - a[0]) * u[0] + (read[1] - a[1]) * u[1];
-        let e = -(read[0] - a[0]) * u[1] + (read[1] - a[1]) * u[0];
-        let ba = commanded_field(spec, b_max, len - along);
-        let (speed, _) = table.at(ba);
-        let model = table.heading(ba);
-        let d = u[1].atan2(u[0]) - (e / spec.lookahead).atan();
-        let chi = if speed < 0.0 {
-            d + std::f64::consts::PI
-        } else {
-            d
-        };
-        out.record(t, p, psi, speed.abs(), path_distance(p, w));
+        advance_segment(spec, read, &mut seg, &mut out, t);
+        let command = Command::at(spec, table, b_max, seg, read);
+        out.record(t, p, psi, command.speed.abs(), path_distance(p, w));
         if out.completed {
             break;
         }
-        if !inside(p) {
-            out.stopped_because = format!(
-                "the swimmer left the workspace at t = {t:.2} s (x = {:.3} mm, y = {:.3} mm)",
-                p[0] * 1e3,
-                p[1] * 1e3
-            );
-            break;
-        }
-        if t >= spec.max_time {
-            out.stopped_because = format!(
-                "path.max_time = {} s reached on segment {} of {}",
-                spec.max_time,
-                seg + 1,
-                w.len() - 1
-            );
+        if let Some(reason) = stop_reason(spec, p, t, seg) {
+            out.stopped_because = reason;
             break;
         }
         // Hold the commands until the next reading: RK4 on (X, Y, psi).
-        let f =
-            |psi: f64| -> [f64; 3] { [speed * psi.cos(), speed * psi.sin(), model.rate(psi, chi)] };
+        let f = |psi: f64| -> [f64; 3] {
+            [
+                command.speed * psi.cos(),
+                command.speed * psi.sin(),
+                command.model.rate(psi, command.chi),
+            ]
+        };
         let mut t_step = t;
         for step in 0..sub {
             let k1 = f(psi);
@@ -345,12 +300,103 @@ pub fn follow(
             t_step += h;
             // The last step's state is the next reading's.
             if every_step && step + 1 < sub {
-                out.record(t_step, p, psi, speed.abs(), path_distance(p, w));
+                out.record(t_step, p, psi, command.speed.abs(), path_distance(p, w));
             }
         }
         t += dt_cam;
     }
     out
+}
+
+/// RK4 steps per camera interval `dt_cam`: at least 8, and 40 per the fastest heading
+/// relaxation time D / |K| of the table.
+fn substeps(dt_cam: f64, table: &SpeedTable) -> usize {
+    let tau_min = table
+        .points
+        .iter()
+        .map(|p| table.drag / p.stiffness.abs())
+        .fold(f64::INFINITY, f64::min);
+    ((dt_cam * 40.0 / tau_min).ceil() as usize).max(8)
+}
+
+/// The unit direction and length of segment `seg` of the path.
+fn segment(w: &[[f64; 2]], seg: usize) -> ([f64; 2], [f64; 2], f64) {
+    let (a, b) = (w[seg], w[seg + 1]);
+    let len = (b[0] - a[0]).hypot(b[1] - a[1]);
+    (a, [(b[0] - a[0]) / len, (b[1] - a[1]) / len], len)
+}
+
+/// Segment switching on the reading `read`: past a segment's end (or within the arrival radius
+/// of it) the next segment starts at time `t`; past the last one the track is completed.
+fn advance_segment(spec: &PathSpec, read: [f64; 2], seg: &mut usize, out: &mut Track, t: f64) {
+    let w = &spec.waypoints;
+    loop {
+        let (a, u, len) = segment(w, *seg);
+        let b = w[*seg + 1];
+        let along = (read[0] - a[0]) * u[0] + (read[1] - a[1]) * u[1];
+        let near = (read[0] - b[0]).hypot(read[1] - b[1]) < spec.arrival_radius;
+        if !(near || along >= len) {
+            return;
+        }
+        if *seg + 2 == w.len() {
+            out.completed = true;
+            return;
+        }
+        *seg += 1;
+        out.segment_start.push(t);
+    }
+}
+
+/// The controller's commands held until the next reading.
+struct Command {
+    /// Swim speed at the commanded amplitude (signed), m/s.
+    speed: f64,
+    /// The heading law at that amplitude.
+    model: HeadingModel,
+    /// The direction the field is laid along, rad.
+    chi: f64,
+}
+
+impl Command {
+    /// The commands for the reading `read` on segment `seg`: the amplitude from the distance
+    /// left ([`commanded_field`]), the heading from the segment direction and the deviation
+    /// (chi = direction - atan(deviation / lookahead), turned by pi for a backward swimmer).
+    fn at(spec: &PathSpec, table: &SpeedTable, b_max: f64, seg: usize, read: [f64; 2]) -> Command {
+        let (a, u, len) = segment(&spec.waypoints, seg);
+        let along = (read[0] - a[0]) * u[0] + (read[1] - a[1]) * u[1];
+        let e = -(read[0] - a[0]) * u[1] + (read[1] - a[1]) * u[0];
+        let ba = commanded_field(spec, b_max, len - along);
+        let (speed, _) = table.at(ba);
+        let model = table.heading(ba);
+        let d = u[1].atan2(u[0]) - (e / spec.lookahead).atan();
+        let chi = if speed < 0.0 {
+            d + std::f64::consts::PI
+        } else {
+            d
+        };
+        Command { speed, model, chi }
+    }
+}
+
+/// Why the simulation stops at position `p` and time `t` on segment `seg` (out of the
+/// workspace, or out of time); None to go on.
+fn stop_reason(spec: &PathSpec, p: [f64; 2], t: f64, seg: usize) -> Option<String> {
+    let inside = (0..2).all(|k| p[k] >= spec.workspace[0][k] && p[k] <= spec.workspace[1][k]);
+    if !inside {
+        return Some(format!(
+            "the swimmer left the workspace at t = {t:.2} s (x = {:.3} mm, y = {:.3} mm)",
+            p[0] * 1e3,
+            p[1] * 1e3
+        ));
+    }
+    (t >= spec.max_time).then(|| {
+        format!(
+            "path.max_time = {} s reached on segment {} of {}",
+            spec.max_time,
+            seg + 1,
+            spec.waypoints.len() - 1
+        )
+    })
 }
 
 /// Checks that the model can follow the path: a stable heading (K > 0 at every amplitude) and

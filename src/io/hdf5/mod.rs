@@ -19,6 +19,8 @@ mod writer;
 
 use std::path::{Path, PathBuf};
 
+use crate::names::Named;
+
 pub use dynamics_result::{DynamicsResult, RestartOrigin};
 pub use reader::{read_last_frame, DatasetSummary, FrameData, ResultFile};
 pub use writer::{Frame, Provenance, ResultWriter, FLUSH_INTERVAL};
@@ -41,26 +43,22 @@ pub enum RunKind {
     Track,
 }
 
+crate::named_enum!(RunKind {
+    Statics => "statics",
+    Dynamics => "dynamics",
+    Sweep => "sweep",
+    Track => "track",
+});
+
 impl RunKind {
-    /// The value of the root attribute `run_kind`.
+    /// The value of the root attribute `run_kind` (its [`Named`] spelling).
     pub fn as_str(self) -> &'static str {
-        match self {
-            RunKind::Statics => "statics",
-            RunKind::Dynamics => "dynamics",
-            RunKind::Sweep => "sweep",
-            RunKind::Track => "track",
-        }
+        self.name()
     }
 
     /// Parses the root attribute `run_kind`.
     pub fn parse(text: &str) -> Option<RunKind> {
-        match text {
-            "statics" => Some(RunKind::Statics),
-            "dynamics" => Some(RunKind::Dynamics),
-            "sweep" => Some(RunKind::Sweep),
-            "track" => Some(RunKind::Track),
-            _ => None,
-        }
+        RunKind::from_name(text)
     }
 
     /// The value of the root attribute `frame_axis`: which frame dataset orders the frames.

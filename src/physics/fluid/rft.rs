@@ -111,6 +111,12 @@ impl RftDrag {
         self.xi_n / self.xi_t
     }
 
+    /// The total resistance [along, across] of a rigid straight rod of length `length`
+    /// translating along and across its axis: [xi_t L, xi_n L], N s/m.
+    pub fn rigid_rod_resistance(&self, length: f64) -> [f64; 2] {
+        [self.xi_t * length, self.xi_n * length]
+    }
+
     /// Force per length on a centreline element with tangent angle `theta` moving at `v`.
     pub fn force(&self, theta: f64, v: [f64; 2]) -> [f64; 2] {
         let (sn, cs) = theta.sin_cos();
