@@ -397,6 +397,34 @@ impl RodModel {
     ) {
         self.unpack(y, yp);
         let l = self.layout;
+        self.kinematics_jacobian(cj, add);
+        self.inertia_jacobian(cj, yp, add);
+        if let Some(fluid) = &self.unsteady {
+            fluid.jacobian(&l, &self.state, y, cj, &mut |r, c, v| add(r, c, v));
+        }
+        self.force_balance_jacobian(add);
+        {
+            let mut map = RowMap {
+                layout: l,
+                cj,
+                sink: add,
+            };
+            for term in &self.nodal {
+                term.add_jacobian(t, &self.state, &mut map);
+            }
+        }
+        self.tau.iter_mut().for_each(|f| *f = 0.0);
+        for term in &self.couples {
+            term.add_derivatives(t, &self.state.theta, &mut self.tau);
+        }
+        self.moment_jacobian(add);
+        self.frame_jacobian(add);
+    }
+
+    /// Derivatives of the kinematic rows: x_0' = vx_0, z_0' = vz_0 and the chain
+    /// r_k = r_{k-1} + h t_{k-1}, v_k = v_{k-1} + h theta_{k-1}' n_{k-1}.
+    fn kinematics_jacobian(&self, cj: f64, add: &mut impl FnMut(usize, usize, f64)) {
+        let l = self.layout;
         let n = l.segments;
         let h = self.h();
         let st = &self.state;
@@ -433,35 +461,49 @@ impl RodModel {
             add(l.vz(k), l.theta(j), h * td * sn);
             add(l.vz(k), rc, -rf * h * cs);
         }
-        if let Some(mass) = &self.node_mass {
-            add(l.vx(0), l.vx(0), cj);
-            add(l.vx(0), l.ax(0), -1.0);
-            add(l.vz(0), l.vz(0), cj);
-            add(l.vz(0), l.ax(0) + 1, -1.0);
-            for j in 0..n {
-                let (sn, cs) = st.theta[j].sin_cos();
-                let w = st.theta_dot[j];
-                let wp = yp[l.omega(j)];
-                add(l.theta(j), l.theta(j), cj);
-                add(l.theta(j), l.omega(j), -1.0);
-                let (ax, az) = (l.ax(j + 1), l.ax(j + 1) + 1);
-                add(ax, ax, 1.0);
-                add(ax, l.ax(j), -1.0);
-                add(ax, l.omega(j), h * (cj * sn + 2.0 * w * cs));
-                add(ax, l.theta(j), h * (wp * cs - w * w * sn));
-                add(az, az, 1.0);
-                add(az, l.ax(j) + 1, -1.0);
-                add(az, l.omega(j), -h * (cj * cs - 2.0 * w * sn));
-                add(az, l.theta(j), h * (wp * sn + w * w * cs));
-            }
-            for k in 0..=n {
-                add(l.force_row(k, 0), l.ax(k), -mass[k]);
-                add(l.force_row(k, 1), l.ax(k) + 1, -mass[k]);
-            }
+    }
+
+    /// With rod inertia: derivatives of the rate rows (theta' = omega, v_0' = a_0), the
+    /// acceleration chain and the node masses' -m a in the force rows.
+    fn inertia_jacobian(&self, cj: f64, yp: &[f64], add: &mut impl FnMut(usize, usize, f64)) {
+        let Some(mass) = &self.node_mass else {
+            return;
+        };
+        let l = self.layout;
+        let n = l.segments;
+        let h = self.h();
+        let st = &self.state;
+        add(l.vx(0), l.vx(0), cj);
+        add(l.vx(0), l.ax(0), -1.0);
+        add(l.vz(0), l.vz(0), cj);
+        add(l.vz(0), l.ax(0) + 1, -1.0);
+        for j in 0..n {
+            let (sn, cs) = st.theta[j].sin_cos();
+            let w = st.theta_dot[j];
+            let wp = yp[l.omega(j)];
+            add(l.theta(j), l.theta(j), cj);
+            add(l.theta(j), l.omega(j), -1.0);
+            let (ax, az) = (l.ax(j + 1), l.ax(j + 1) + 1);
+            add(ax, ax, 1.0);
+            add(ax, l.ax(j), -1.0);
+            add(ax, l.omega(j), h * (cj * sn + 2.0 * w * cs));
+            add(ax, l.theta(j), h * (wp * cs - w * w * sn));
+            add(az, az, 1.0);
+            add(az, l.ax(j) + 1, -1.0);
+            add(az, l.omega(j), -h * (cj * cs - 2.0 * w * sn));
+            add(az, l.theta(j), h * (wp * sn + w * w * cs));
         }
-        if let Some(fluid) = &self.unsteady {
-            fluid.jacobian(&l, &self.state, y, cj, &mut |r, c, v| add(r, c, v));
+        for k in 0..=n {
+            add(l.force_row(k, 0), l.ax(k), -mass[k]);
+            add(l.force_row(k, 1), l.ax(k) + 1, -mass[k]);
         }
+    }
+
+    /// Derivatives of the force rows in the internal forces n_k - n_{k-1} and the end
+    /// reactions.
+    fn force_balance_jacobian(&self, add: &mut impl FnMut(usize, usize, f64)) {
+        let l = self.layout;
+        let n = l.segments;
         for k in 0..=n {
             for c in 0..2 {
                 let row = l.force_row(k, c);
@@ -479,20 +521,14 @@ impl RodModel {
                 add(l.force_row(n, c), l.rn() + c, 1.0);
             }
         }
-        {
-            let mut map = RowMap {
-                layout: l,
-                cj,
-                sink: add,
-            };
-            for term in &self.nodal {
-                term.add_jacobian(t, &self.state, &mut map);
-            }
-        }
-        self.tau.iter_mut().for_each(|f| *f = 0.0);
-        for term in &self.couples {
-            term.add_derivatives(t, &self.state.theta, &mut self.tau);
-        }
+    }
+
+    /// Derivatives of the moment rows: the internal force's moment, the couples' derivatives
+    /// (in `self.tau`) and the bending moments at the segment's two nodes.
+    fn moment_jacobian(&self, add: &mut impl FnMut(usize, usize, f64)) {
+        let l = self.layout;
+        let n = l.segments;
+        let h = self.h();
         for j in 0..n {
             let row = l.moment_row(j);
             let st = &self.state;
@@ -511,7 +547,6 @@ impl RodModel {
                 add(row, l.theta(i), -c);
             }
         }
-        self.frame_jacobian(add);
     }
 
     /// Derivatives of [`Self::frame_residual`].

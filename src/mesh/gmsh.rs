@@ -95,145 +95,186 @@ pub fn read_msh22(path: &Path) -> Result<SurfaceMesh, MeshFileError> {
 
 /// Parses MSH 2.2 ASCII text; `path` only names the source in errors.
 pub fn parse_msh22(text: &str, path: &Path) -> Result<SurfaceMesh, MeshFileError> {
-    let err = |line: usize, message: String| MeshFileError::Format {
-        path: path.to_path_buf(),
-        line,
-        message,
+    let mut r = MshReader {
+        lines: text
+            .lines()
+            .enumerate()
+            .map(|(i, l)| (i + 1, l.trim()))
+            .filter(|(_, l)| !l.is_empty())
+            .collect(),
+        idx: 0,
+        path,
     };
-    let lines: Vec<(usize, &str)> = text
-        .lines()
-        .enumerate()
-        .map(|(i, l)| (i + 1, l.trim()))
-        .filter(|(_, l)| !l.is_empty())
-        .collect();
-    let mut idx = 0;
     let mut version_ok = false;
     let mut node_ids: std::collections::HashMap<usize, usize> = Default::default();
     let mut nodes = Vec::new();
     let mut cells = Vec::new();
-    let next = |idx: &mut usize, what: &str| -> Result<(usize, &str), MeshFileError> {
-        let r = lines.get(*idx).copied().ok_or_else(|| {
-            err(
-                lines.last().map_or(0, |l| l.0),
-                format!("file ends inside {what}"),
-            )
-        })?;
-        *idx += 1;
-        Ok(r)
-    };
-    let count = |(line, l): (usize, &str), what: &str| -> Result<usize, MeshFileError> {
-        l.parse::<usize>()
-            .map_err(|_| err(line, format!("expected the number of {what}, found {l:?}")))
-    };
-    while idx < lines.len() {
-        let (line, l) = lines[idx];
-        idx += 1;
+    while r.idx < r.lines.len() {
+        let (line, l) = r.lines[r.idx];
+        r.idx += 1;
         match l {
             "$MeshFormat" => {
-                let (ln, v) = next(&mut idx, "$MeshFormat")?;
-                let mut f = v.split_whitespace();
-                let version = f.next().unwrap_or("");
-                let file_type = f.next().unwrap_or("");
-                if !version.starts_with("2.2") {
-                    return Err(err(ln, format!("MSH version {version:?}, expected 2.2")));
-                }
-                if file_type != "0" {
-                    return Err(err(ln, "binary MSH is not supported (file-type 1)".into()));
-                }
+                r.format()?;
                 version_ok = true;
-                let (ln, e) = next(&mut idx, "$MeshFormat")?;
-                if e != "$EndMeshFormat" {
-                    return Err(err(ln, format!("expected $EndMeshFormat, found {e:?}")));
-                }
             }
-            "$Nodes" => {
-                let n = count(next(&mut idx, "$Nodes")?, "nodes")?;
-                for _ in 0..n {
-                    let (ln, v) = next(&mut idx, "$Nodes")?;
-                    let f: Vec<&str> = v.split_whitespace().collect();
-                    if f.len() < 4 {
-                        return Err(err(ln, format!("node line needs id x y z: {v:?}")));
-                    }
-                    let id: usize = f[0]
-                        .parse()
-                        .map_err(|_| err(ln, format!("bad node id {:?}", f[0])))?;
-                    let mut p = [0.0; 3];
-                    for d in 0..3 {
-                        p[d] = f[1 + d]
-                            .parse()
-                            .map_err(|_| err(ln, format!("bad coordinate {:?}", f[1 + d])))?;
-                    }
-                    node_ids.insert(id, nodes.len());
-                    nodes.push(p);
-                }
-                let (ln, e) = next(&mut idx, "$Nodes")?;
-                if e != "$EndNodes" {
-                    return Err(err(ln, format!("expected $EndNodes, found {e:?}")));
-                }
-            }
-            "$Elements" => {
-                let n = count(next(&mut idx, "$Elements")?, "elements")?;
-                for _ in 0..n {
-                    let (ln, v) = next(&mut idx, "$Elements")?;
-                    let f: Vec<usize> = v
-                        .split_whitespace()
-                        .map(|t| t.parse::<usize>())
-                        .collect::<Result<_, _>>()
-                        .map_err(|_| err(ln, format!("bad element line {v:?}")))?;
-                    if f.len() < 3 {
-                        return Err(err(ln, format!("element line too short: {v:?}")));
-                    }
-                    let (kind, ntags) = (f[1], f[2]);
-                    let conn = &f[(3 + ntags).min(f.len())..];
-                    let want = match kind {
-                        2 => 3,
-                        3 => 4,
-                        _ => continue,
-                    };
-                    if conn.len() != want {
-                        return Err(err(
-                            ln,
-                            format!("element type {kind} needs {want} nodes, has {}", conn.len()),
-                        ));
-                    }
-                    let mut ids = [0usize; 4];
-                    for (k, id) in conn.iter().enumerate() {
-                        ids[k] = *node_ids.get(id).ok_or_else(|| {
-                            err(ln, format!("element refers to unknown node {id}"))
-                        })?;
-                    }
-                    cells.push(if want == 3 {
-                        Cell::Triangle([ids[0], ids[1], ids[2]])
-                    } else {
-                        Cell::Quad(ids)
-                    });
-                }
-                let (ln, e) = next(&mut idx, "$Elements")?;
-                if e != "$EndElements" {
-                    return Err(err(ln, format!("expected $EndElements, found {e:?}")));
-                }
-            }
+            "$Nodes" => r.nodes(&mut node_ids, &mut nodes)?,
+            "$Elements" => r.elements(&node_ids, &mut cells)?,
             other if other.starts_with('$') && !version_ok && other != "$MeshFormat" => {
-                return Err(err(line, format!("section {other:?} before $MeshFormat")));
+                return Err(r.err(line, format!("section {other:?} before $MeshFormat")));
             }
-            other if other.starts_with('$') => {
-                // Skip an unknown section ($PhysicalNames, $NodeData, ...).
-                let end = format!("$End{}", &other[1..]);
-                while idx < lines.len() && lines[idx].1 != end {
-                    idx += 1;
-                }
-                idx += 1;
-            }
-            _ => return Err(err(line, format!("unexpected line {l:?}"))),
+            other if other.starts_with('$') => r.skip_section(other),
+            _ => return Err(r.err(line, format!("unexpected line {l:?}"))),
         }
     }
     if !version_ok {
-        return Err(err(0, "no $MeshFormat section".into()));
+        return Err(r.err(0, "no $MeshFormat section".into()));
     }
     if cells.is_empty() {
-        return Err(err(0, "no triangle or quad cells".into()));
+        return Err(r.err(0, "no triangle or quad cells".into()));
     }
     Ok(SurfaceMesh { nodes, cells })
+}
+
+/// The non-empty lines of a MSH file (with their 1-based numbers) and the reading position.
+struct MshReader<'a> {
+    lines: Vec<(usize, &'a str)>,
+    idx: usize,
+    path: &'a Path,
+}
+
+impl<'a> MshReader<'a> {
+    fn err(&self, line: usize, message: String) -> MeshFileError {
+        MeshFileError::Format {
+            path: self.path.to_path_buf(),
+            line,
+            message,
+        }
+    }
+
+    /// The next line inside section `what`.
+    fn next(&mut self, what: &str) -> Result<(usize, &'a str), MeshFileError> {
+        let r = self.lines.get(self.idx).copied().ok_or_else(|| {
+            self.err(
+                self.lines.last().map_or(0, |l| l.0),
+                format!("file ends inside {what}"),
+            )
+        })?;
+        self.idx += 1;
+        Ok(r)
+    }
+
+    /// The count line of section `section` (`what` it counts).
+    fn count(&mut self, section: &str, what: &str) -> Result<usize, MeshFileError> {
+        let (line, l) = self.next(section)?;
+        l.parse::<usize>()
+            .map_err(|_| self.err(line, format!("expected the number of {what}, found {l:?}")))
+    }
+
+    /// The closing line `end` of section `section`.
+    fn end(&mut self, section: &str, end: &str) -> Result<(), MeshFileError> {
+        let (ln, e) = self.next(section)?;
+        if e != end {
+            return Err(self.err(ln, format!("expected {end}, found {e:?}")));
+        }
+        Ok(())
+    }
+
+    /// `$MeshFormat`: version 2.2, ASCII.
+    fn format(&mut self) -> Result<(), MeshFileError> {
+        let (ln, v) = self.next("$MeshFormat")?;
+        let mut f = v.split_whitespace();
+        let version = f.next().unwrap_or("");
+        let file_type = f.next().unwrap_or("");
+        if !version.starts_with("2.2") {
+            return Err(self.err(ln, format!("MSH version {version:?}, expected 2.2")));
+        }
+        if file_type != "0" {
+            return Err(self.err(ln, "binary MSH is not supported (file-type 1)".into()));
+        }
+        self.end("$MeshFormat", "$EndMeshFormat")
+    }
+
+    /// `$Nodes`: `id x y z` lines; `node_ids` maps each id to its index in `nodes`.
+    fn nodes(
+        &mut self,
+        node_ids: &mut std::collections::HashMap<usize, usize>,
+        nodes: &mut Vec<[f64; 3]>,
+    ) -> Result<(), MeshFileError> {
+        let n = self.count("$Nodes", "nodes")?;
+        for _ in 0..n {
+            let (ln, v) = self.next("$Nodes")?;
+            let f: Vec<&str> = v.split_whitespace().collect();
+            if f.len() < 4 {
+                return Err(self.err(ln, format!("node line needs id x y z: {v:?}")));
+            }
+            let id: usize = f[0]
+                .parse()
+                .map_err(|_| self.err(ln, format!("bad node id {:?}", f[0])))?;
+            let mut p = [0.0; 3];
+            for d in 0..3 {
+                p[d] = f[1 + d]
+                    .parse()
+                    .map_err(|_| self.err(ln, format!("bad coordinate {:?}", f[1 + d])))?;
+            }
+            node_ids.insert(id, nodes.len());
+            nodes.push(p);
+        }
+        self.end("$Nodes", "$EndNodes")
+    }
+
+    /// `$Elements`: the triangles (type 2) and quads (type 3); other element types are skipped.
+    fn elements(
+        &mut self,
+        node_ids: &std::collections::HashMap<usize, usize>,
+        cells: &mut Vec<Cell>,
+    ) -> Result<(), MeshFileError> {
+        let n = self.count("$Elements", "elements")?;
+        for _ in 0..n {
+            let (ln, v) = self.next("$Elements")?;
+            let f: Vec<usize> = v
+                .split_whitespace()
+                .map(|t| t.parse::<usize>())
+                .collect::<Result<_, _>>()
+                .map_err(|_| self.err(ln, format!("bad element line {v:?}")))?;
+            if f.len() < 3 {
+                return Err(self.err(ln, format!("element line too short: {v:?}")));
+            }
+            let (kind, ntags) = (f[1], f[2]);
+            let conn = &f[(3 + ntags).min(f.len())..];
+            let want = match kind {
+                2 => 3,
+                3 => 4,
+                _ => continue,
+            };
+            if conn.len() != want {
+                return Err(self.err(
+                    ln,
+                    format!("element type {kind} needs {want} nodes, has {}", conn.len()),
+                ));
+            }
+            let mut ids = [0usize; 4];
+            for (k, id) in conn.iter().enumerate() {
+                ids[k] = *node_ids
+                    .get(id)
+                    .ok_or_else(|| self.err(ln, format!("element refers to unknown node {id}")))?;
+            }
+            cells.push(if want == 3 {
+                Cell::Triangle([ids[0], ids[1], ids[2]])
+            } else {
+                Cell::Quad(ids)
+            });
+        }
+        self.end("$Elements", "$EndElements")
+    }
+
+    /// Skips an unknown section (`$PhysicalNames`, `$NodeData`, ...) up to its `$End` line.
+    fn skip_section(&mut self, section: &str) {
+        let end = format!("$End{}", &section[1..]);
+        while self.idx < self.lines.len() && self.lines[self.idx].1 != end {
+            self.idx += 1;
+        }
+        self.idx += 1;
+    }
 }
 
 #[cfg(test)]

@@ -196,6 +196,39 @@ fn points(v: &Value, file: &str, key: &str) -> Result<Vec<[f64; 2]>, SceneError>
         .collect()
 }
 
+/// Refuses a waypoint outside the workspace or equal to the one before it.
+fn check_waypoints(
+    r: &Reader,
+    waypoints: &[[f64; 2]],
+    workspace: &[[f64; 2]; 2],
+) -> Result<(), SceneError> {
+    for (i, p) in waypoints.iter().enumerate() {
+        let inside = (0..2).all(|k| p[k] >= workspace[0][k] && p[k] <= workspace[1][k]);
+        if !inside {
+            return Err(r.bad(
+                &format!("path.waypoints[{i}]"),
+                format!("[{} m, {} m]", p[0], p[1]),
+                format!(
+                    "outside the workspace (path.workspace: x from {} to {} m, y from {} to {} m): \
+                     the path would leave the camera's field",
+                    workspace[0][0], workspace[1][0], workspace[0][1], workspace[1][1]
+                ),
+            ));
+        }
+        if i > 0 {
+            let q = waypoints[i - 1];
+            if (p[0] - q[0]).hypot(p[1] - q[1]) <= 0.0 {
+                return Err(r.bad(
+                    &format!("path.waypoints[{i}]"),
+                    format!("[{} m, {} m]", p[0], p[1]),
+                    "equals the previous waypoint: no segment to follow",
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
 impl PathSpec {
     /// The scene's `[path]` section (`None` without one).
     pub fn from_scene(scene: &Scene) -> Result<Option<PathSpec>, SceneError> {
@@ -233,30 +266,7 @@ impl PathSpec {
             ));
         }
         let workspace = [ws[0], ws[1]];
-        for (i, p) in waypoints.iter().enumerate() {
-            let inside = (0..2).all(|k| p[k] >= workspace[0][k] && p[k] <= workspace[1][k]);
-            if !inside {
-                return Err(r.bad(
-                    &format!("path.waypoints[{i}]"),
-                    format!("[{} m, {} m]", p[0], p[1]),
-                    format!(
-                        "outside the workspace (path.workspace: x from {} to {} m, y from {} to {} m): \
-                         the path would leave the camera's field",
-                        workspace[0][0], workspace[1][0], workspace[0][1], workspace[1][1]
-                    ),
-                ));
-            }
-            if i > 0 {
-                let q = waypoints[i - 1];
-                if (p[0] - q[0]).hypot(p[1] - q[1]) <= 0.0 {
-                    return Err(r.bad(
-                        &format!("path.waypoints[{i}]"),
-                        format!("[{} m, {} m]", p[0], p[1]),
-                        "equals the previous waypoint: no segment to follow",
-                    ));
-                }
-            }
-        }
+        check_waypoints(&r, &waypoints, &workspace)?;
         let min_field = r.required(&MIN_FIELD)?;
         if min_field > scene.field.magnitude {
             return Err(r.bad(

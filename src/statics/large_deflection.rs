@@ -191,21 +191,42 @@ impl LargeDeflection {
         let kappa: Vec<f64> = mb.iter().map(|&m| bending.curvature(m)).collect();
         let ck = self.mesh.cumulative(&kappa);
         let mut r: Vec<f64> = (1..=n).map(|i| theta[i] - theta[0] - ck[i]).collect();
-        let (fm, lm) = (self.ei / (l * l), self.ei / l);
         if self.start == StartSupport::Clamped {
             r.push(theta[0]);
         }
+        self.end_rows(&mut r, theta, (&x, &z), &mb, [vx, vz[n]]);
+        debug_assert_eq!(r.len(), self.size(), "equation count");
+        r
+    }
+
+    /// The rows of the end conditions: moment and force balance of a free end (with the
+    /// interface's edge force on water, the gauge of a held sheet), position and moment of a
+    /// pinned end, position and angle of a clamped end. `v` = [V_x, V_z(L)], the internal
+    /// force at the end.
+    fn end_rows(
+        &self,
+        r: &mut Vec<f64>,
+        theta: &[f64],
+        (x, z): (&[f64], &[f64]),
+        mb: &[f64],
+        v: [f64; 2],
+    ) {
+        let n = self.n();
+        let l = self.mesh.length;
+        let s = &self.mesh.s;
+        let (fm, lm) = (self.ei / (l * l), self.ei / l);
+        let [vx, vz_n] = v;
         match self.end {
             EndSupport::Free { force, moment } => {
                 if self.floating() {
                     let fl = self.interface.as_ref().unwrap().edge_force(Edge::End, z[n]);
                     r.push(mb[n] / lm);
-                    r.push((vz[n] + fl[1]) / fm);
+                    r.push((vz_n + fl[1]) / fm);
                 } else {
                     r.push((mb[n] - moment) / lm);
                     if self.start != StartSupport::Free {
                         r.push((vx + force[0]) / fm);
-                        r.push((vz[n] + force[1]) / fm);
+                        r.push((vz_n + force[1]) / fm);
                     }
                     if self.held() {
                         // Same gauge as the small-deflection model: int z (s - L/2) ds = 0.
@@ -230,8 +251,6 @@ impl LargeDeflection {
                 r.push(theta[n] - angle);
             }
         }
-        debug_assert_eq!(r.len(), self.size(), "equation count");
-        r
     }
 
     fn scales(&self) -> Vec<f64> {

@@ -253,23 +253,46 @@ impl SmallDeflection {
         let (b0, mu, r0, c) = self.unpack(u);
         let w = &u[..=n];
         let ld = self.loads(w, b0, mu, r0, c);
+        let dq = self.dq_du(w, &ld);
+        let h = self.mesh.h;
+        let mut jac = vec![vec![0.0; size]; size];
+        let h2 = h * h;
+        for i in 1..n {
+            let row = &mut jac[i];
+            for (j, x) in row.iter_mut().enumerate() {
+                *x = -(dq[i - 1][j] + 10.0 * dq[i][j] + dq[i + 1][j]) / (12.0 * self.ei);
+            }
+            row[i - 1] += 1.0 / h2;
+            row[i] -= 2.0 / h2;
+            row[i + 1] += 1.0 / h2;
+        }
+        self.closure_rows(&mut jac, &dq, &ld);
+        jac
+    }
+
+    /// The column of the extra unknown `name` ([`SmallDeflection::extras_names`]), if this
+    /// support has it.
+    fn extra_column(&self, name: &str) -> Option<usize> {
+        let n = self.n();
+        self.extras_names()
+            .iter()
+            .position(|e| *e == name)
+            .map(|k| n + 1 + k)
+    }
+
+    /// dQ/du (n+1 rows x size columns) at the shape `w` with loads `ld`, built row by row from
+    /// the recurrences of the cumulative integrals: Cm_{i+1} = Cm_i + h sum_k w_k m_k,
+    /// P = Cum(V), V = F0z + Cum(f).
+    fn dq_du(&self, w: &[f64], ld: &Loads) -> Vec<Vec<f64>> {
+        let n = self.n();
+        let size = self.size();
         let s = &self.mesh.s;
         let h = self.mesh.h;
-        let l = self.mesh.length;
-        // dQ/du (n+1 rows x size columns), built row by row from the recurrences of the
-        // cumulative integrals: Cm_{i+1} = Cm_i + h sum_k w_k m_k, P = Cum(V), V = F0z + Cum(f).
         let mut dcm = vec![vec![0.0; size]; n + 1]; // d Cum(m)
         let mut dv = vec![vec![0.0; size]; n + 1]; // d V
         let mut dp = vec![vec![0.0; size]; n + 1]; // d P
-        let extras = self.extras_names();
-        let col_b0 = extras
-            .iter()
-            .position(|e| *e == "rotation_rad")
-            .map(|k| n + 1 + k);
-        let col_mu = extras
-            .iter()
-            .position(|e| *e == "holding_couple_n")
-            .map(|k| n + 1 + k);
+        let col_b0 = self.extra_column("rotation_rad");
+        let col_mu = self.extra_column("holding_couple_n");
         // dm_k/du: dm_k * D_kj for j in stencil, + dm_k for b0, + 1 for mu.
         let dm_row = |k: usize, row: &mut [f64], weight: f64| {
             for (j, d) in self.mesh.derivative_stencil(k) {
@@ -308,15 +331,9 @@ impl SmallDeflection {
         }
         let th = -ld.f0[0];
         let dth = -ld.df0[0];
-        let col_r0 = extras
-            .iter()
-            .position(|e| *e == "reaction_n")
-            .map(|k| n + 1 + k);
-        let col_c = extras
-            .iter()
-            .position(|e| *e == "reaction_moment_nm")
-            .map(|k| n + 1 + k);
-        let dq: Vec<Vec<f64>> = (0..=n)
+        let col_r0 = self.extra_column("reaction_n");
+        let col_c = self.extra_column("reaction_moment_nm");
+        (0..=n)
             .map(|i| {
                 let mut row: Vec<f64> = dcm[i].iter().zip(&dp[i]).map(|(a, b)| -a + b).collect();
                 row[i] += th;
@@ -329,18 +346,16 @@ impl SmallDeflection {
                 }
                 row
             })
-            .collect();
-        let mut jac = vec![vec![0.0; size]; size];
-        let h2 = h * h;
-        for i in 1..n {
-            let row = &mut jac[i];
-            for (j, x) in row.iter_mut().enumerate() {
-                *x = -(dq[i - 1][j] + 10.0 * dq[i][j] + dq[i + 1][j]) / (12.0 * self.ei);
-            }
-            row[i - 1] += 1.0 / h2;
-            row[i] -= 2.0 / h2;
-            row[i + 1] += 1.0 / h2;
-        }
+            .collect()
+    }
+
+    /// The Jacobian rows of the closure equations of this support (rows 0, n and beyond).
+    fn closure_rows(&self, jac: &mut [Vec<f64>], dq: &[Vec<f64>], ld: &Loads) {
+        let n = self.n();
+        let size = self.size();
+        let s = &self.mesh.s;
+        let h = self.mesh.h;
+        let l = self.mesh.length;
         let weights_row = |row: &mut Vec<f64>, scale: f64, factor: &dyn Fn(usize) -> f64| {
             // d/dw_j of the integral of g(w_j) over [0, L]: the last cumulative row.
             for i in 0..n {
@@ -390,7 +405,6 @@ impl SmallDeflection {
                 }
             }
         }
-        jac
     }
 
     fn initial(&self, guess: Option<&SmallSolution>) -> Vec<f64> {
