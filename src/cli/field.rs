@@ -104,13 +104,31 @@ pub fn run(args: Args) -> CliResult {
     if let Some(path) = &args.png {
         write_png(path, &sheet, height, &map.xs, &map.ys, &map.bz)?;
     }
-    let net = field.net_moment();
+    let report = Report {
+        args: &args,
+        scene: &scene,
+        sheet: &sheet,
+        height,
+        net: field.net_moment(),
+        map: &map,
+    };
     if args.json {
-        print_json(&args, &scene, &sheet, height, net, &map)
+        report.print_json()
     } else {
-        print_summary(&args, &scene, &sheet, height, net, &map);
+        report.print_summary();
         Ok(())
     }
+}
+
+/// What the command prints: the options, the scene, its sheet, the plane's height above it
+/// (m), the sheet's net moment (A m^2) and the map.
+struct Report<'a> {
+    args: &'a Args,
+    scene: &'a Scene,
+    sheet: &'a ProgrammedSheet,
+    height: f64,
+    net: [f64; 3],
+    map: &'a BzMap,
 }
 
 /// A map of Bz (T) on the plane: `bz[iy][ix]` at (`xs[ix]`, `ys[iy]`), m.
@@ -211,73 +229,77 @@ fn write_csv(path: &std::path::Path, map: &BzMap) -> CliResult {
     Ok(())
 }
 
-/// `--json`: the map and its summary on stdout.
-fn print_json(
-    args: &Args,
-    scene: &Scene,
-    sheet: &ProgrammedSheet,
-    height: f64,
-    net: [f64; 3],
-    map: &BzMap,
-) -> CliResult {
-    let (lo, hi) = map.range();
-    let out = json!({
-        "scene": scene.origin,
-        "height_m": height,
-        "plane_z_m": 0.5 * sheet.thickness + height,
-        "model": args.model.to_possible_value().map(|v| v.get_name().to_string()),
-        "cells": args.cells,
-        "net_moment_am2": net,
-        "x_m": map.xs,
-        "y_m": map.ys,
-        "bz_t": map.bz,
-        "bz_min_t": lo,
-        "bz_max_t": hi,
-    });
-    println!("{}", serde_json::to_string_pretty(&out)?);
-    Ok(())
-}
+impl Report<'_> {
+    /// `--json`: the map and its summary on stdout.
+    fn print_json(&self) -> CliResult {
+        let Report {
+            args,
+            scene,
+            sheet,
+            height,
+            net,
+            map,
+        } = *self;
+        let (lo, hi) = map.range();
+        let out = json!({
+            "scene": scene.origin,
+            "height_m": height,
+            "plane_z_m": 0.5 * sheet.thickness + height,
+            "model": args.model.to_possible_value().map(|v| v.get_name().to_string()),
+            "cells": args.cells,
+            "net_moment_am2": net,
+            "x_m": map.xs,
+            "y_m": map.ys,
+            "bz_t": map.bz,
+            "bz_min_t": lo,
+            "bz_max_t": hi,
+        });
+        println!("{}", serde_json::to_string_pretty(&out)?);
+        Ok(())
+    }
 
-/// The human summary: range, net moment and Bz along the centre line.
-fn print_summary(
-    args: &Args,
-    scene: &Scene,
-    sheet: &ProgrammedSheet,
-    height: f64,
-    net: [f64; 3],
-    map: &BzMap,
-) {
-    let (lo, hi) = map.range();
-    println!(
-        "{}: Bz at {:.3} mm above the sheet ({:.2} x {:.2} x {:.3} mm, M = {:.1} kA/m)",
-        scene.origin,
-        height * 1e3,
-        sheet.length * 1e3,
-        sheet.width * 1e3,
-        sheet.thickness * 1e3,
-        sheet.magnetization * 1e-3
-    );
-    println!("  range {:.4} .. {:.4} mT", lo * 1e3, hi * 1e3);
-    println!(
-        "  net moment [{:.3e}, {:.3e}, {:.3e}] A m^2",
-        net[0], net[1], net[2]
-    );
-    println!("  along the centre line y = 0:");
-    println!("  {:>10} {:>12}", "x mm", "Bz mT");
-    let iy = map
-        .ys
-        .iter()
-        .enumerate()
-        .min_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
-        .map(|(i, _)| i)
-        .unwrap_or(0);
-    let step = (args.nx / 12).max(1);
-    for ix in (0..args.nx).step_by(step) {
+    /// The human summary: range, net moment and Bz along the centre line.
+    fn print_summary(&self) {
+        let Report {
+            args,
+            scene,
+            sheet,
+            height,
+            net,
+            map,
+        } = *self;
+        let (lo, hi) = map.range();
         println!(
-            "  {:>10.3} {:>12.5}",
-            map.xs[ix] * 1e3,
-            map.bz[iy][ix] * 1e3
+            "{}: Bz at {:.3} mm above the sheet ({:.2} x {:.2} x {:.3} mm, M = {:.1} kA/m)",
+            scene.origin,
+            height * 1e3,
+            sheet.length * 1e3,
+            sheet.width * 1e3,
+            sheet.thickness * 1e3,
+            sheet.magnetization * 1e-3
         );
+        println!("  range {:.4} .. {:.4} mT", lo * 1e3, hi * 1e3);
+        println!(
+            "  net moment [{:.3e}, {:.3e}, {:.3e}] A m^2",
+            net[0], net[1], net[2]
+        );
+        println!("  along the centre line y = 0:");
+        println!("  {:>10} {:>12}", "x mm", "Bz mT");
+        let iy = map
+            .ys
+            .iter()
+            .enumerate()
+            .min_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+            .map(|(i, _)| i)
+            .unwrap_or(0);
+        let step = (args.nx / 12).max(1);
+        for ix in (0..args.nx).step_by(step) {
+            println!(
+                "  {:>10.3} {:>12.5}",
+                map.xs[ix] * 1e3,
+                map.bz[iy][ix] * 1e3
+            );
+        }
     }
 }
 

@@ -355,12 +355,11 @@ fn kymograph_figure(
     Ok(Some(out))
 }
 
+/// Two datasets of `/analysis` read together.
+type Series = (Vec<f64>, Vec<f64>);
+
 /// The datasets `/analysis/<a>` and `/analysis/<b>` when the file has both.
-fn analysis_pair(
-    f: &ResultFile,
-    a: &str,
-    b: &str,
-) -> Result<Option<(Vec<f64>, Vec<f64>)>, OutputError> {
+fn analysis_pair(f: &ResultFile, a: &str, b: &str) -> Result<Option<Series>, OutputError> {
     let h5 = f.hdf5();
     if h5.link_exists(&format!("analysis/{a}")) && h5.link_exists(&format!("analysis/{b}")) {
         Ok(Some((

@@ -182,7 +182,6 @@ impl Scene {
 /// Refuses an unknown section or key (with the nearest known spelling) and a section that is not
 /// a table. The experiment sections ([`keys::EXPERIMENTS`]: [`path`] for `magsheet track`,
 /// [`mill`] for `magsheet mill`) are left to their command, which checks their keys.
-
 fn check_known_keys(table: &Table, file: &str) -> Result<(), SceneError> {
     for (sec, v) in table {
         if keys::EXPERIMENTS.iter().any(|e| e.name == sec) {

@@ -133,7 +133,6 @@ impl LargeDeflection {
     /// Residual (dimensionless rows).
     pub fn residual(&self, u: &[f64]) -> Vec<f64> {
         let n = self.n();
-        let l = self.mesh.length;
         let theta = &u[..=n];
         let names = self.extras_names();
         let get = |name: &str| {
