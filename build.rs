@@ -18,13 +18,21 @@ fn main() {
         return;
     };
     println!("cargo:rustc-env=MAGSHEET_GIT_COMMIT={commit}");
-    // Rebuild when HEAD moves: the HEAD file (branch switch) and the branch's ref (new commit).
+    // Rebuild when HEAD moves: the HEAD file (branch switch), this worktree's HEAD log (every
+    // commit, checkout or reset appends to it) and the branch's ref. Only files that exist are
+    // watched: cargo reruns a build script on every build while a watched path is missing (a
+    // repository without `packed-refs`), which recompiled the crate and relinked every target
+    // each time. No shared directory (`refs/heads`) is watched: another worktree's commit would
+    // rebuild this one.
     let watch = |path: &str| {
         if let Some(p) = git(&["rev-parse", "--git-path", path]) {
-            println!("cargo:rerun-if-changed={p}");
+            if std::path::Path::new(&p).exists() {
+                println!("cargo:rerun-if-changed={p}");
+            }
         }
     };
     watch("HEAD");
+    watch("logs/HEAD");
     if let Some(branch) = git(&["symbolic-ref", "-q", "HEAD"]) {
         watch(&branch);
     }
