@@ -128,7 +128,7 @@ def test_floating_table1(run_magsheet, report):
     check_readme("floating_table1.toml", {"R_nor": t["R_nor"], "epsilon": t["epsilon"],
                                           "psi": t["psi"]}, report)
     # Seed Table 1, "onwater swimmer, water surface, sim.": 0.047, 0.932; tolerances those of
-    # tests/statics_seed.rs (10 % on R_nor, 0.05 on epsilon). The seed's psi (0.093) is not
+    # tests/validation/statics_seed.rs (10 % on R_nor, 0.05 on epsilon). The seed's psi (0.093) is not
     # asserted: its shapes are not given, and ours (0.146) differs by the phase-step spread.
     report("floating_table1 R_nor vs seed Table 1 (rel)", rel(t["R_nor"], 0.047), 0.1)
     report("floating_table1 epsilon vs seed Table 1", abs(t["epsilon"] - 0.932), 0.05)
@@ -142,7 +142,7 @@ def test_fig7(run_magsheet, report):
     mean = float(np.mean(p2p))
     check_readme("fig7.toml", {"mean peak-to-peak": mean}, report)
     # Seed 3.1.4 (Fig. 7, 10 mT, 8 directions): the peak-to-peak deformation "is around 500 um";
-    # asked within 20 % as tests/statics_seed.rs does (the seed gives one significant digit).
+    # asked within 20 % as tests/validation/statics_seed.rs does (the seed gives one significant digit).
     report("fig7 mean peak-to-peak vs seed 500 um (rel)", rel(mean, 500e-6), 0.2)
     assert rel(mean, 500e-6) < 0.2
 
@@ -158,7 +158,7 @@ def test_submerged_fig10(run_magsheet, report):
     # The held shapes themselves are checked against scikit-fem's free submerged beam to 1e-6
     # (test_statics_vs_skfem.py). The seed's row ("onwater swimmer, under water, sim.": 0.087,
     # 0.744, 1.035) is its Algorithm 1 read literally, our start-tangent reading; tolerances
-    # those of tests/statics_table1_readings.rs (20 % R_nor, 0.1 epsilon, 0.1 psi: the seed gives
+    # those of tests/validation/statics_table1_readings.rs (20 % R_nor, 0.1 epsilon, 0.1 psi: the seed gives
     # neither its resolution nor its tolerance).
     report("submerged_fig10 start-tangent R_nor vs seed (rel)", rel(tangent["R_nor"], 0.087), 0.2)
     report("submerged_fig10 start-tangent epsilon vs seed", abs(tangent["epsilon"] - 0.744), 0.1)
@@ -185,7 +185,7 @@ def test_underwater_fig11_clamped(run_magsheet, report):
     check_readme("underwater_fig11_clamped.toml", {"R_e": t["R_e_m"], "R_nor": t["R_nor"],
                                                    "epsilon": t["epsilon"]}, report)
     # Seed Table 1, "underwater swimmer, under water, exp." and Fig. 11 (m): R_e 166 um, R_nor
-    # 0.075, epsilon 0.937; tolerances those of tests/statics_table1_readings.rs (the span was
+    # 0.075, epsilon 0.937; tolerances those of tests/validation/statics_table1_readings.rs (the span was
     # chosen for R_e, asked to 3 %; epsilon is a prediction, within 0.06). psi (0.781) is the
     # experiment's phase lag, which statics cannot give: not asserted.
     report("underwater_fig11_clamped R_e vs seed 166 um (rel)", rel(t["R_e_m"], 166e-6), 0.03)
@@ -294,7 +294,7 @@ def test_run_underwater_fig12(run_magsheet, report):
     u = d["swim_speed_m_s"]
     check_readme("run_underwater_fig12.toml", {"U (16 elements, 3 periods)": u}, report)
     # The free frame's speed is T_0 / (C + R) of the held frame's thrust within 5 % (measured
-    # 0.3 %) in tests/dynamics_frame.rs, which backs this README value. RFT (xi_n < xi_t at
+    # 0.3 %) in tests/validation/dynamics_frame.rs, which backs this README value. RFT (xi_n < xi_t at
     # L/a = 4.2) moves the frame with its wave, towards +x: asserted.
     assert u > 0
 
@@ -426,7 +426,7 @@ def test_mill_figs5(run_magsheet, report):
                                      "Omega(40 Hz)": omega[i40]}, report)
     # Stokes flow with the shape locked to the field: the swimmers' thrust is proportional to the
     # frequency (measured 4.0006 from 10 to 40 Hz); asked within 1e-3. Omega is not (the beam's
-    # Blasius and form drag are nonlinear); it is backed by tests/study_track_mill.rs (the
+    # Blasius and form drag are nonlinear); it is backed by tests/integration/study_track_mill.rs (the
     # torque balance, reversal with the field sense) and the README's 64-element, 8-period run
     # (0.6 %).
     report("mill thrust(40 Hz) / (4 thrust(10 Hz)) (rel)", rel(thrust[i40], 4 * thrust[i10]), 1e-3)

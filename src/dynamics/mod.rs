@@ -37,7 +37,7 @@
 //! boundary moments M_0 = M_N = 0 (free or pinned end) or M_0 = EI((theta_0 - theta_c)/(h/2)) for
 //! a clamped end (the half-cell difference to the clamp angle theta_c). Nodes are "particles",
 //! segments rigid massless links: the scheme is the standard staggered one whose observed order
-//! is checked in `tests/dynamics_convergence.rs`.
+//! is checked in `tests/convergence/dynamics_convergence.rs`.
 //!
 //! Unknowns: r_k, v_k (k = 0..N), theta_j, n_j (j = 0..N-1) and the frame reactions R_0, R_N of a
 //! framed sheet. The differential unknowns are r_0 and the theta_j; r_k (k >= 1), v_k, n_j and
@@ -61,7 +61,7 @@
 //!   of a rigid slender body, -C v_0 with C = diag(xi_t L_f, xi_n L_f) from RFT for the frame's
 //!   length L_f and radius a_f. Rows: -C v_0 - R_0 - R_N = 0 (the frame's force balance) and
 //!   (v_N - v_0) + k_b (r_N - r_0 - (span, 0)) = 0. Its force balance couples both ends, so
-//!   IDA uses the dense LU of faer. Check (`tests/dynamics_frame.rs`): as C grows, C V tends to
+//!   IDA uses the dense LU of faer. Check (`tests/validation/dynamics_frame.rs`): as C grows, C V tends to
 //!   the held frame's thrust.
 //!
 //! # Rod inertia (`[solver] inertia = true`, `[sheet] density`)
@@ -79,7 +79,7 @@
 //! Frame rows move to the acceleration level too (a_0 + 2 k_b v_0 + k_b^2 r_0 = 0 and
 //! a_N + 2 k_b v_N + k_b^2 (r_N - P_N) = 0 on a held frame; relative to node 0 on a free one).
 //! The segments' rotational inertia rho I omega' (I = W T^3 / 12) is neglected against the
-//! translational one: their ratio is T^2 / (12 h^2). Checks (`tests/dynamics_inertia.rs`): a
+//! translational one: their ratio is T^2 / (12 h^2). Checks (`tests/validation/dynamics_inertia.rs`): a
 //! stiff uniformly magnetized rod in a constant field rings as the damped rigid rotor
 //! I theta'' + c theta' = A M B L sin(alpha - theta); a very light sheet swims as the massless.
 //!

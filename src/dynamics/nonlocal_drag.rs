@@ -36,10 +36,10 @@
 //! nodal weights), `R_sub = -P^T K P`, K_k = w_k (xi_t t t^T + xi_n n n^T) the local RFT
 //! drag of the scene at the node tangents: local drag on exactly the part of the velocity the
 //! model cannot see, none on the part it sees (B P = 0, so R_fluid P = 0). R is then negative
-//! definite (`tests/fluid_dynamics.rs::coupled_fluid_is_dissipative`).
+//! definite (`tests/validation/fluid_dynamics.rs::coupled_fluid_is_dissipative`).
 //!
 //! The sign is the one of RFT's F = -xi v, checked with its size on a rigid rod turned by a
-//! magnetic couple (`tests/fluid_dynamics.rs`). For a floating sheet the forces are halved
+//! magnetic couple (`tests/validation/fluid_dynamics.rs`). For a floating sheet the forces are halved
 //! (the one-sided convention of [`StokesletSheet::one_sided`] and of RFT's `half_space()`:
 //! exact for motion in the plane of a flat free-slip surface the sheet lies in, a one-sided
 //! estimate for motion normal to it).
@@ -63,7 +63,7 @@
 //! (unbounded fluid, or the halved unbounded fluid of a floating sheet); rotation is not, so a
 //! rotating sheet rebuilds. Between rebuilds the residual uses R(G_ref) at the current rates: the
 //! fluid force is in error by O(drift) relative, a jump of that size at each rebuild, which the
-//! BDF error control absorbs. `tests/fluid_dynamics.rs` measures swim speed against tolerance
+//! BDF error control absorbs. `tests/validation/fluid_dynamics.rs` measures swim speed against tolerance
 //! with the every-residual rebuild (tolerance 0) as the reference.
 //!
 //! # Jacobian

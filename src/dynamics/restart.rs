@@ -27,7 +27,7 @@
 //! scene defaults to the one stored in the file's `/provenance/scene_text`; its element count
 //! and sheet length must match the file's. IDA starts afresh (order 1, new step history), so a
 //! restarted run equals an uninterrupted one to the integration tolerance, not bit for bit
-//! (`tests/io_restart.rs`).
+//! (`tests/integration/io_restart.rs`).
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 

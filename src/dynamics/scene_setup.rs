@@ -404,7 +404,7 @@ pub fn setup_from_scene(scene: &Scene) -> Result<(DynamicsSetup, Vec<String>), S
 }
 
 /// Default `[fluid] geometry_tolerance` (fraction of L): chosen from the tolerance study in
-/// `tests/fluid_dynamics.rs` (swim-speed error against the every-residual rebuild).
+/// `tests/validation/fluid_dynamics.rs` (swim-speed error against the every-residual rebuild).
 pub const DEFAULT_GEOMETRY_TOLERANCE: f64 = 0.01;
 
 /// Default Stokeslet grid (cells along the length, across the width).
@@ -438,14 +438,14 @@ fn station_count(grid: &SurfaceGrid, length: f64) -> usize {
 }
 
 /// Force panels of the regularized line: one per rod element, but none shorter than a quarter
-/// of the blob (shorter panels make the smooth kernel ill-conditioned, `tests/fluid_sbt_swimmer.rs`),
+/// of the blob (shorter panels make the smooth kernel ill-conditioned, `tests/validation/fluid_sbt_swimmer.rs`),
 /// and at least 2.
 pub fn regularized_line_panels(length: f64, blob: f64, elements: usize) -> usize {
     let fit = (4.0 * length / blob).floor() as usize;
     elements.min(fit).max(2)
 }
 
-/// Minimum SBT panel length in radii (dissipativity study in `tests/fluid_dynamics.rs`).
+/// Minimum SBT panel length in radii (dissipativity study in `tests/validation/fluid_dynamics.rs`).
 pub const SBT_PANEL_RADII: f64 = 3.0;
 
 #[cfg(test)]

@@ -47,7 +47,7 @@ fn triangle_area(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> f64 {
 ///   The cells next to an edge are `a pi^2 / (4 n^2)` wide (against `a / n`), and in the angle
 ///   `x = a (1 - cos t) / 2` a traction singular like `d^(-1/2)` at distance `d` from the edge
 ///   becomes smooth (`d^(-1/2) dd ~ dt`), which is what the clustering is for (see
-///   `tests/fluid_plate.rs` for what it does to the regularized-Stokeslet drag).
+///   `tests/validation/fluid_plate.rs` for what it does to the regularized-Stokeslet drag).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum GridSpacing {
     /// Equal cells.

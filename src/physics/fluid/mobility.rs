@@ -207,7 +207,7 @@ impl DenseMobility {
     /// kernel with `eps_jk = sqrt(eps_j eps_k)`, symmetric in the pair, so the matrix is
     /// symmetric (its positive definiteness is not guaranteed as for one blob;
     /// [`DenseMobility::factorize`] falls back to LU if Cholesky fails, and
-    /// `tests/fluid_plate.rs` checks that Cholesky succeeds on the cosine grids).
+    /// `tests/validation/fluid_plate.rs` checks that Cholesky succeeds on the cosine grids).
     pub fn regularized_stokeslets_local(
         points: &[[f64; 3]],
         blobs: &[f64],

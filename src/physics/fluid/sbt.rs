@@ -52,7 +52,7 @@
 //!
 //! (Lighthill's 2q = 0.18 lambda). For a long body its length drops out: thrust and drag both
 //! come from the wave, not from the uniform-translation drag `F_par` above. This is the independent
-//! reference of `tests/fluid_sbt_swimmer.rs`: the coupled SBT (through
+//! reference of `tests/validation/fluid_sbt_swimmer.rs`: the coupled SBT (through
 //! `dynamics::nonlocal_drag`) converges to it with the force-panel count on slender filaments
 //! (4 wavelengths, L/a = 640: 0.88, 0.979, 1.002, 1.007 of the formula at 16, 32, 64, 128
 //! panels; the converged excess, 3.2 %, 1.4 %, 0.7 %, 0.4 % at L/a = 160, 320, 640, 1280, falls
@@ -283,7 +283,7 @@ impl SlenderBody {
     /// `F_k = -int phi_k f ds`, so `R = -D^T M^-1 diag(1/ds) D` with `D_pk = int_p phi_k ds`.
     /// Why coarse panels: the Keller-Rubinow operator is not positive for force modes shorter
     /// than a few radii (its symbol ~ 2 ln(2 / (k a)) turns negative near k a ~ 1), so panels
-    /// must be several radii long for the fluid to dissipate (see `tests/fluid_dynamics.rs`).
+    /// must be several radii long for the fluid to dissipate (see `tests/validation/fluid_dynamics.rs`).
     /// Layout as [`SlenderBodyRod::nodal_resistance`] (`2n x 3n`, omega columns zero).
     pub fn galerkin_resistance(
         &self,
@@ -374,8 +374,8 @@ fn galerkin_resistance_of(
 /// conditioning: the symbol decays for `k eps >> 1`, so panels much shorter than `eps` give
 /// zigzag modes of enormous resistance (largest eigenvalue of R up 1e8 times from 4 to 64
 /// panels on the Table 1 sheet, where 64 panels are 0.13 eps long); keep panels above about
-/// `eps / 4`. Validation: `tests/fluid_sbt.rs` (rods against the uniform cylinder's
-/// asymptotics), `tests/fluid_sbt_swimmer.rs` (swimmers).
+/// `eps / 4`. Validation: `tests/validation/fluid_sbt.rs` (rods against the uniform cylinder's
+/// asymptotics), `tests/validation/fluid_sbt_swimmer.rs` (swimmers).
 ///
 /// **Discretization.** Force constant on panels (one per node interval), collocation at panel
 /// midpoints (Hermite interpolant), each panel integrated exactly over `chords` straight chords

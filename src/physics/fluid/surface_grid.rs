@@ -6,14 +6,14 @@
 //! Stokeslets puts a point force `F_k` at each `x_k` (so the traction there is `F_k / A_k`).
 //!
 //! **Blob rule** ([`BlobRule`]): `eps = c * h` with `h = sqrt(area / N)` the mean point spacing.
-//! The ratio `c` is chosen by the convergence study in `tests/fluid_drag.rs`
+//! The ratio `c` is chosen by the convergence study in `tests/validation/fluid_drag.rs`
 //! (see [`BlobRule::DEFAULT_RATIO`]). On a grid of unequal cells (the cosine grid)
 //! [`BlobRule::local_blobs`] ties each point's blob to its own cell, `eps_k = c sqrt(A_k)`, and a
 //! pair is coupled with `eps_jk = sqrt(eps_j eps_k)` (symmetric, so the mobility stays
-//! symmetric; Cholesky succeeded on every grid tried, `tests/fluid_plate.rs`).
+//! symmetric; Cholesky succeeded on every grid tried, `tests/validation/fluid_plate.rs`).
 //!
-//! **Convergence** (README "Stokeslet convergence"; `tests/fluid_plate.rs`,
-//! `tests/stokeslet_convergence.rs`). The error of a flat plate or sheet has two parts:
+//! **Convergence** (README "Stokeslet convergence"; `tests/validation/fluid_plate.rs`,
+//! `tests/convergence/stokeslet_convergence.rs`). The error of a flat plate or sheet has two parts:
 //!
 //! - the *grid* error at a fixed blob, small once `h <= eps` (the coupled swim speed moves 0.6 to
 //!   1.7 % from `c = 1` to `c = 2`, the clamped thrust 0.1 %);
@@ -56,7 +56,7 @@ pub struct BlobRule {
 }
 
 impl BlobRule {
-    /// Default `c = eps/h = 0.5`, from the convergence study (tests/fluid_drag.rs, run with
+    /// Default `c = eps/h = 0.5`, from the convergence study (tests/validation/fluid_drag.rs, run with
     /// `--nocapture`). The drag grows with the blob at fixed grid. On the sphere the error at
     /// N = 326 changes sign between c = 0.3 and 0.4 (+1.9 % at c = 0.5); on the thin disk
     /// (edge-singular traction, the case closest to the sheet) small blobs under-predict badly

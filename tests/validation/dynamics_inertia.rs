@@ -1,10 +1,9 @@
 //! Rod inertia (`[solver] inertia = true`): the lumped node masses against a rigid rotor whose
 //! motion is an ODE solved here independently, and the massless limit against the Stokes run.
-mod dynamics_support;
 
 use std::sync::Arc;
 
-use dynamics_support::{floating, no_interrupt, table1_sheet};
+use crate::dynamics_support::{floating, no_interrupt, table1_sheet};
 use magsheet::dynamics::setup::DynamicsSetup;
 use magsheet::dynamics::summary::summarize_run;
 use magsheet::dynamics::Boundary;

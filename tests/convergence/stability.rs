@@ -3,7 +3,7 @@
 //! steps, so a stalling run ends with IDA's `IDA_TOO_MUCH_WORK` error). Where a case has a
 //! physical expectation, it is asserted against an independent reference (the statics solver,
 //! the Stokes-flow mu*omega scaling, the same scene at a safe parameter). Every case prints one
-//! row of the table in docs/stability.md (`cargo test --release --test stability -- --nocapture`).
+//! row of the table in docs/stability.md (`cargo test --release --test convergence stability:: -- --nocapture`).
 use std::path::Path;
 
 use magsheet::dynamics::driver::observers::FrameCollector;
@@ -168,7 +168,7 @@ fn fine_mesh_512_elements_agrees_with_64() {
         &scene(FLOATING, &[("solver.periods", "3")]),
     );
     // Second order in h: the 64-element speed is off by O((L/64)^2/L^2) ~ 1e-3 relative;
-    // tests/dynamics_convergence.rs measures it. 1% leaves room for the rtol 1e-6 error.
+    // tests/convergence/dynamics_convergence.rs measures it. 1% leaves room for the rtol 1e-6 error.
     let (a, b) = (speed(&fine), speed(&coarse));
     assert!((a - b).abs() < 1e-2 * b.abs(), "{a} vs {b}");
 }
@@ -303,7 +303,7 @@ fn slow_field_0_1_hz_follows_the_statics() {
         worst = worst.max(diff / shape.peak_to_peak());
         prev = Some(shape);
     }
-    // As tests/dynamics_statics_limit.rs at 1 Hz: both second order at L/64 (~2.4e-3 of the
+    // As tests/validation/dynamics_statics_limit.rs at 1 Hz: both second order at L/64 (~2.4e-3 of the
     // shape); the lag at 0.1 Hz is 10 times smaller still.
     assert!(worst < 5e-3, "worst relative difference {worst}");
 }

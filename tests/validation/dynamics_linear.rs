@@ -10,7 +10,6 @@
 //!    in the fourth period.
 //! 2. The free floating sheet's swim speed against small-amplitude RFT evaluated on the same
 //!    run's frames.
-mod dynamics_support;
 
 use std::sync::Arc;
 
@@ -20,7 +19,7 @@ use magsheet::dynamics::Boundary;
 use magsheet::physics::fluid::rft::RftDrag;
 use nalgebra::{Complex, Matrix4, Vector4};
 
-use dynamics_support::*;
+use crate::dynamics_support::*;
 
 /// Periodic linear solution W(s) of the couple-driven free filament.
 fn linear_filament(

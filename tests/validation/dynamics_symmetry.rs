@@ -1,13 +1,12 @@
 //! Symmetries of the dynamics: reversing the field's sense reverses the swimming; a uniformly
 //! magnetized free rod does not translate.
-mod dynamics_support;
 
 use magsheet::analysis::swim::{centroid, summarize};
 use magsheet::dynamics::setup::{DynamicsSetup, SheetParams};
 use magsheet::dynamics::Boundary;
 use magsheet::physics::fluid::rft::RftDrag;
 
-use dynamics_support::*;
+use crate::dynamics_support::*;
 
 #[test]
 #[cfg_attr(debug_assertions, ignore = "heavy: run with --release")]

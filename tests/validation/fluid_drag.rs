@@ -4,7 +4,7 @@
 //! (Chwang & Wu 1975, Eqs. 4.16a-b), and the free-surface image (a disk lying in a flat
 //! free-slip surface, moving in it: half the unbounded edgewise drag, by mirror symmetry).
 //!
-//! Run the tables with `cargo test --release --test fluid_drag -- --nocapture`.
+//! Run the tables with `cargo test --release --test validation fluid_drag:: -- --nocapture`.
 use std::f64::consts::PI;
 
 use magsheet::physics::fluid::mobility::DenseMobility;

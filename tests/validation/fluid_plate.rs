@@ -12,7 +12,7 @@
 //! between 1/2 and 1, and an edge-clustered grid (cosine spacing, which makes the singular
 //! traction smooth in the angle variable) should raise it.
 //!
-//! Run the tables with `cargo test --release --test fluid_plate -- --nocapture`.
+//! Run the tables with `cargo test --release --test validation fluid_plate:: -- --nocapture`.
 use std::f64::consts::PI;
 
 use faer::Mat;

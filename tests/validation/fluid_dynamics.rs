@@ -1,6 +1,5 @@
 //! The nonlocal fluid models (slender-body theory, regularized Stokeslets) coupled into the rod
 //! DAE through `dynamics::nonlocal_drag::NonlocalDrag`.
-mod dynamics_support;
 
 use std::f64::consts::PI;
 
@@ -381,7 +380,7 @@ fn geometry_tolerance_converges_to_every_residual_rebuild() {
 /// last-period frames with SBT's own translation coefficients (xi_t, xi_n from its resistance
 /// to uniform tangential and broadside motion of the flat sheet). See the bound below: SBT at
 /// the resolution it allows swims about 3 times slower than this formula. Explained in
-/// `tests/fluid_sbt_swimmer.rs` (README "SBT on stubby sheets"): uniform-translation
+/// `tests/validation/fluid_sbt_swimmer.rs` (README "SBT on stubby sheets"): uniform-translation
 /// coefficients are not the ones a wave sees (against Lighthill's wave coefficients the ratio is
 /// 0.63), and the rest is L/a = 14 with 4 panels; on slender filaments the coupled SBT converges
 /// to Lighthill's formula.
@@ -436,7 +435,7 @@ fn sbt_free_swimmer_matches_small_amplitude_formula_with_its_own_coefficients() 
     // -1.4 mm/s on the same scene, `magsheet compare-fluids`). The formula is local and SBT's
     // force here lives on 4 panels of L/4 (the dissipativity limit of 3 radii,
     // `coupled_fluid_is_dissipative`): a wave of wavelength L is resolved by 4 force values,
-    // and the slender-body swimmer comes out ~3x slow (tests/fluid_sbt_swimmer.rs shows the
+    // and the slender-body swimmer comes out ~3x slow (tests/validation/fluid_sbt_swimmer.rs shows the
     // coupling converging to Lighthill's formula where SBT is valid). This test pins that limit:
     // same direction, and between 0.2 and 1 of the formula; anything outside is a regression.
     assert!(u * formula > 0.0, "direction: U = {u}, formula {formula}");

@@ -27,9 +27,8 @@
 //! for: the O(Re_w^-1) viscous terms left in the extrapolation, the 32-element discretization,
 //! the small-amplitude approximations (the tip moves by 1e-3 L) and the remnant of the start-up
 //! transient after 20 periods.
-mod dynamics_support;
 
-use dynamics_support::no_interrupt;
+use crate::dynamics_support::no_interrupt;
 use magsheet::dynamics::scene_setup::setup_from_scene;
 use magsheet::scene::Scene;
 

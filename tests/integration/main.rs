@@ -1,0 +1,13 @@
+//! The program end to end: output files (HDF5, plots), faults, interrupts and restarts, scene
+//! validation, sweeps, track and mill through the binary. One binary (each module was a test
+//! binary of its own).
+
+mod dynamics_failure;
+mod io_faults;
+mod io_hdf5;
+mod io_interrupt;
+mod io_plot;
+mod io_restart;
+mod scene_validation;
+mod study_sweep;
+mod study_track_mill;
