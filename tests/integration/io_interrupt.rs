@@ -49,7 +49,8 @@ fn interrupted_by(signal: &str) {
     let out = dir.path().join("run.h5");
     let mut child = Command::new(std::env::current_exe().unwrap())
         .args([
-            "child_writes_until_interrupted",
+            // The test's name in this binary: its module path below the crate.
+            "io_interrupt::child_writes_until_interrupted",
             "--exact",
             "--ignored",
             "--nocapture",
