@@ -26,6 +26,7 @@ fn write_run(dir: &std::path::Path, flush_every_frame: bool) {
             x: &x,
             z: &z,
             theta: &theta,
+            velocity: None,
         })
         .unwrap();
     }

@@ -69,6 +69,8 @@ enum Command {
     Mill(cli::mill::Args),
     /// Join the shard results of one sweep (`sweep --shard i/n`) into one result.
     Merge(cli::merge::Args),
+    /// The fluid velocity on a plane around a Stokeslet run, per frame and period-averaged.
+    Flow(cli::flow::Args),
 }
 
 /// Printing results to stdout panics in Rust's print macros when the write fails. Turn that into
@@ -145,6 +147,7 @@ fn main() -> ExitCode {
         Some(Command::Schema(a)) => cli::schema::run(a),
         Some(Command::Track(a)) => cli::track::run(a),
         Some(Command::Mill(a)) => cli::mill::run(a),
+        Some(Command::Flow(a)) => cli::flow::run(a),
     };
     let result = result.and_then(|()| {
         flush_stdout()

@@ -25,6 +25,7 @@ fn second_writer_is_refused_and_the_first_finishes_intact() {
             x: &x,
             z: &z,
             theta: &zeros,
+            velocity: None,
         })
         .unwrap();
     }
@@ -70,6 +71,7 @@ fn frame_count_covers_only_flushed_frames() {
             x: &x,
             z: &z,
             theta: &zeros,
+            velocity: None,
         })
         .unwrap();
     }

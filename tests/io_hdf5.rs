@@ -34,6 +34,7 @@ fn write_frames(w: &mut ResultWriter, count: usize) {
             x: &x,
             z: &z,
             theta: &theta,
+            velocity: None,
         })
         .unwrap();
     }
@@ -211,6 +212,7 @@ fn mismatched_frames_and_duplicate_entries_are_errors() {
             x: &full,
             z: &short,
             theta: &full,
+            velocity: None,
         })
         .unwrap_err();
     assert!(

@@ -36,6 +36,7 @@ fn child_writes_until_interrupted() {
             x: &x,
             z: &zeros,
             theta: &zeros,
+            velocity: None,
         })
         .unwrap();
         println!("frame {k}");

@@ -164,6 +164,7 @@ fn statics_file(dir: &Path) -> PathBuf {
             x: &x,
             z: &z,
             theta: &theta,
+            velocity: None,
         })
         .unwrap();
         r.push(2.5e-4);

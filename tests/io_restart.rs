@@ -290,6 +290,7 @@ fn statics_file_is_refused() {
         x: &x,
         z: &[0.0; 5],
         theta: &[0.0; 5],
+        velocity: None,
     })
     .unwrap();
     let path = w.finish().unwrap();

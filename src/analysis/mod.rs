@@ -1,7 +1,10 @@
 //! Observers of computed shapes: the frame records a run stores ([`record`]), the
 //! travelling-wave-component analysis ([`twc`]), swimming observers ([`swim`]), regime numbers
-//! ([`regime`]), a dynamics run's summary ([`summary`]), and the seed tool [`modulus`] (Young's modulus from a force-displacement
-//! record, Eq. S5). Nothing here depends on the solvers: they produce what these modules read.
+//! ([`regime`]), a dynamics run's summary ([`summary`]), the flow around a Stokeslet swimmer
+//! ([`flow_field`], from the stored frames and the fluid law of [`crate::physics::fluid`]), and
+//! the seed tool [`modulus`] (Young's modulus from a force-displacement record, Eq. S5). Nothing
+//! here depends on the solvers: they produce what these modules read.
+pub mod flow_field;
 pub mod modulus;
 pub mod record;
 pub mod regime;

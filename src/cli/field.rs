@@ -235,6 +235,7 @@ fn write_png(
         y_label: "y (mm)",
         units: "Bz (mT)",
         equal_aspect: true,
+        signed: false,
     }
     .draw(path, &x_mm, &y_mm, &mt)?;
     eprintln!("field: wrote {}", path.display());

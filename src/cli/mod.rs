@@ -3,6 +3,7 @@ pub mod check;
 pub mod compare_fluids;
 pub mod convergence;
 pub mod field;
+pub mod flow;
 pub mod info;
 pub mod init;
 pub mod inspect;

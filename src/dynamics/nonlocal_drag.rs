@@ -665,6 +665,34 @@ impl NonlocalFluid {
         }
     }
 
+    /// The Stokeslet sheet of this fluid as the drag term builds it (one-sided when floating);
+    /// `None` for slender-body theory. `magsheet flow` evaluates the run's flow with it.
+    pub fn stokeslet_sheet(&self) -> Option<StokesletSheet> {
+        match &self.kind {
+            NonlocalKind::SlenderBody { .. } => None,
+            NonlocalKind::Stokeslet {
+                mesh,
+                viscosity,
+                blob,
+            } => Some(self.sheet_of(mesh, *viscosity, *blob)),
+        }
+    }
+
+    fn sheet_of(&self, mesh: &SurfaceMesh, viscosity: f64, blob: BlobRule) -> StokesletSheet {
+        let sheet = StokesletSheet::from_mesh(mesh, viscosity, blob, Domain::Unbounded)
+            .expect("the mesh was checked by NonlocalFluid::stokeslet");
+        if self.floating {
+            sheet.one_sided()
+        } else {
+            sheet
+        }
+    }
+
+    /// `true` for a floating sheet (the fluid is the half-space below the surface z = 0).
+    pub fn is_floating(&self) -> bool {
+        self.floating
+    }
+
     /// A fresh term for a rod of length `length`.
     pub fn drag(&self, length: f64) -> NonlocalDrag {
         let model = match &self.kind {
@@ -677,15 +705,7 @@ impl NonlocalFluid {
                 mesh,
                 viscosity,
                 blob,
-            } => {
-                let sheet = StokesletSheet::from_mesh(mesh, *viscosity, *blob, Domain::Unbounded)
-                    .expect("the mesh was checked by NonlocalFluid::stokeslet");
-                NonlocalModel::Stokeslet(Box::new(if self.floating {
-                    sheet.one_sided()
-                } else {
-                    sheet
-                }))
-            }
+            } => NonlocalModel::Stokeslet(Box::new(self.sheet_of(mesh, *viscosity, *blob))),
         };
         NonlocalDrag::new(model, length, self.geometry_tolerance)
             .with_rebuild_counter(self.rebuilds.clone())

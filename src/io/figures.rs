@@ -286,6 +286,7 @@ fn dynamics_figures(
             y_label: "time (s)",
             units: &format!("z ({unit})"),
             equal_aspect: false,
+            signed: false,
         }
         .draw(&out, &s_mm, &t, &rows)?;
         written.push(out);

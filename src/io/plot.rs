@@ -665,6 +665,9 @@ pub struct MapChart<'a> {
     pub units: &'a str,
     /// One unit of x as long on the picture as one of y (for maps of a plane).
     pub equal_aspect: bool,
+    /// The values are a signed quantity (a velocity component): the diverging map about 0
+    /// even when the data have one sign, so that two pictures of opposite flows read alike.
+    pub signed: bool,
 }
 
 /// Colour map of `values[iy][ix]` over cell centres `x`, `y`, axes labelled "x" and "y".
@@ -682,6 +685,7 @@ pub fn plot_map(
         y_label: "y",
         units,
         equal_aspect: false,
+        signed: false,
     }
     .draw(path, x, y, values)
 }
@@ -697,6 +701,37 @@ impl MapChart<'_> {
         y: &[f64],
         values: &[Vec<f64>],
     ) -> Result<(), PlotError> {
+        let cells = self.cells(path, x, y, values)?;
+        png_and_svg!(path, SIZE, |root| self.draw_on(&root, &cells, &[], &[]))
+    }
+
+    /// The map of `values` (as [`MapChart::draw`]) with velocity arrows and polylines drawn over
+    /// it ([`Quiver`]).
+    pub fn draw_with_arrows(
+        &self,
+        path: &Path,
+        x: &[f64],
+        y: &[f64],
+        values: &[Vec<f64>],
+        quiver: &Quiver,
+    ) -> Result<(), PlotError> {
+        let cells = self.cells(path, x, y, values)?;
+        let arrows = quiver.arrows();
+        png_and_svg!(path, SIZE, |root| self.draw_on(
+            &root,
+            &cells,
+            &arrows,
+            &quiver.lines
+        ))
+    }
+
+    fn cells<'v>(
+        &self,
+        path: &Path,
+        x: &[f64],
+        y: &[f64],
+        values: &'v [Vec<f64>],
+    ) -> Result<Cells<'v>, PlotError> {
         if values.len() != y.len() {
             return Err(PlotError::Shape {
                 path: path.to_path_buf(),
@@ -720,24 +755,29 @@ impl MapChart<'_> {
             what: what.into(),
         };
         let mut vr = bounds(values.iter().flatten(), 0.0).ok_or_else(|| empty("the map"))?;
-        let signed = vr.start < 0.0 && vr.end > 0.0;
+        let signed = self.signed || (vr.start < 0.0 && vr.end > 0.0);
         if signed {
             let m = vr.start.abs().max(vr.end.abs());
             vr = -m..m;
         }
         let xe = edges(x).ok_or_else(|| empty("the map's x"))?;
         let ye = edges(y).ok_or_else(|| empty("the map's y"))?;
-        let cells = Cells {
+        Ok(Cells {
             xe,
             ye,
             values,
             vr,
             signed,
-        };
-        png_and_svg!(path, SIZE, |root| self.draw_on(&root, &cells))
+        })
     }
 
-    fn draw_on<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, c: &Cells) -> Drawn<DB> {
+    fn draw_on<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        c: &Cells,
+        arrows: &[[(f64, f64); 2]],
+        lines: &[Vec<(f64, f64)>],
+    ) -> Drawn<DB> {
         root.fill(&WHITE)?;
         let (main, bar) = root.split_horizontally(SIZE.0 - 150);
         let main = main.titled(self.title, ("sans-serif", 28))?;
@@ -784,6 +824,36 @@ impl MapChart<'_> {
                     )
                 })
         }))?;
+        for l in lines {
+            chart.draw_series(std::iter::once(PathElement::new(
+                l.clone(),
+                BLACK.stroke_width(3),
+            )))?;
+        }
+        for [tail, head] in arrows {
+            // The shaft and a head of two strokes at +-25 deg, a third of the arrow long (in
+            // pixels, so that the head looks the same on any aspect).
+            let (p0, p1) = (chart.backend_coord(tail), chart.backend_coord(head));
+            let (dx, dy) = ((p1.0 - p0.0) as f64, (p1.1 - p0.1) as f64);
+            let len = dx.hypot(dy);
+            let style = BLACK.stroke_width(1);
+            chart
+                .plotting_area()
+                .draw(&PathElement::new(vec![*tail, *head], style))?;
+            if len >= 3.0 {
+                let (ux, uy) = (dx / len, dy / len);
+                let h = (len / 3.0).min(8.0);
+                for a in [0.44f64, -0.44] {
+                    let (c, s) = (a.cos(), a.sin());
+                    let bx = p1.0 as f64 - h * (ux * c - uy * s);
+                    let by = p1.1 as f64 - h * (ux * s + uy * c);
+                    root.draw(&PathElement::new(
+                        vec![p1, (bx.round() as i32, by.round() as i32)],
+                        style,
+                    ))?;
+                }
+            }
+        }
         let bar_axis = Axis::new(c.vr.clone(), false, 7);
         let mut cb = ChartBuilder::on(&bar)
             .margin_top(60)
@@ -808,6 +878,41 @@ impl MapChart<'_> {
             )
         }))?;
         Ok(())
+    }
+}
+
+/// Velocity arrows and lines drawn over a map ([`MapChart::draw_with_arrows`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Quiver {
+    /// Arrow tails (plot coordinates).
+    pub at: Vec<(f64, f64)>,
+    /// Arrow vectors (any unit: they are scaled so that the longest is `max_length` long).
+    pub vector: Vec<(f64, f64)>,
+    /// Length of the longest arrow in plot coordinates.
+    pub max_length: f64,
+    /// Polylines (plot coordinates), e.g. the sheet.
+    pub lines: Vec<Vec<(f64, f64)>>,
+}
+
+impl Quiver {
+    /// (tail, head) of each finite arrow.
+    fn arrows(&self) -> Vec<[(f64, f64); 2]> {
+        let big = self
+            .vector
+            .iter()
+            .map(|v| v.0.hypot(v.1))
+            .filter(|v| v.is_finite())
+            .fold(0.0, f64::max);
+        if big.is_nan() || big <= 0.0 {
+            return Vec::new();
+        }
+        let k = self.max_length / big;
+        self.at
+            .iter()
+            .zip(&self.vector)
+            .filter(|(_, v)| v.0.is_finite() && v.1.is_finite())
+            .map(|(p, v)| [*p, (p.0 + k * v.0, p.1 + k * v.1)])
+            .collect()
     }
 }
 

@@ -88,6 +88,7 @@ impl StaticSweep {
                 x: &sh.x,
                 z: &sh.w,
                 theta: &sh.theta,
+                velocity: None,
             })?;
         }
         let r: Vec<f64> = self.vectors.iter().map(|v| v.r).collect();

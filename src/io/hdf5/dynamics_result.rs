@@ -43,7 +43,7 @@ impl DynamicsResult {
         Ok(DynamicsResult { writer })
     }
 
-    /// Appends one frame (time, field angle, node positions and node angles).
+    /// Appends one frame (time, field angle, node positions, node angles and node velocities).
     pub fn append(&mut self, f: &FrameRecord) -> Result<(), OutputError> {
         self.writer.append_frame(&Frame {
             time: f.time,
@@ -51,6 +51,7 @@ impl DynamicsResult {
             x: &f.x,
             z: &f.z,
             theta: &f.node_angles(),
+            velocity: Some([&f.vx, &f.vz]),
         })
     }
 

@@ -39,6 +39,9 @@ pub enum RunKind {
     Sweep,
     /// A simulated path following (`magsheet track`): no frames, the trajectory in /analysis.
     Track,
+    /// The fluid velocity on a plane around a Stokeslet run (`magsheet flow`): no frames, the
+    /// velocities in /flow, indexed by the run's frame times.
+    Flow,
 }
 
 impl RunKind {
@@ -49,6 +52,7 @@ impl RunKind {
             RunKind::Dynamics => "dynamics",
             RunKind::Sweep => "sweep",
             RunKind::Track => "track",
+            RunKind::Flow => "flow",
         }
     }
 
@@ -59,6 +63,7 @@ impl RunKind {
             "dynamics" => Some(RunKind::Dynamics),
             "sweep" => Some(RunKind::Sweep),
             "track" => Some(RunKind::Track),
+            "flow" => Some(RunKind::Flow),
             _ => None,
         }
     }
@@ -70,6 +75,7 @@ impl RunKind {
             RunKind::Dynamics => "time",
             RunKind::Sweep => "index",
             RunKind::Track => "time",
+            RunKind::Flow => "time",
         }
     }
 }

@@ -129,8 +129,11 @@ impl ResultFile {
     /// after the frames' data were flushed), capped by the extent of every frame dataset. A
     /// frame torn by a kill during a write (extent grown, data not yet on disk) is not counted.
     pub fn frame_count(&self) -> usize {
-        let extent = ["time", "field_angle", "x", "z", "theta"]
+        let extent = ["time", "field_angle", "x", "z", "theta", "vx", "vz"]
             .iter()
+            .filter(|name| {
+                !matches!(**name, "vx" | "vz") || self.file.link_exists(&format!("frames/{name}"))
+            })
             .map(|name| {
                 self.file
                     .dataset(&format!("frames/{name}"))
@@ -208,15 +211,7 @@ impl ResultFile {
                 .to_vec();
             Ok(v[0])
         };
-        let row = |name: &str| -> Result<Vec<f64>, OutputError> {
-            Ok(self
-                .dataset(&format!("frames/{name}"))?
-                .read_slice_1d((k, ..))
-                .ctx(&self.path, || {
-                    format!("reading frame {k} of /frames/{name}")
-                })?
-                .to_vec())
-        };
+        let row = |name: &str| self.frame_row(k, name);
         Ok(FrameData {
             time: one("time")?,
             field_angle: one("field_angle")?,
@@ -224,6 +219,28 @@ impl ResultFile {
             z: row("z")?,
             theta: row("theta")?,
         })
+    }
+
+    /// Row `k` of the (frames, nodes) dataset `/frames/<name>`.
+    fn frame_row(&self, k: usize, name: &str) -> Result<Vec<f64>, OutputError> {
+        Ok(self
+            .dataset(&format!("frames/{name}"))?
+            .read_slice_1d((k, ..))
+            .ctx(&self.path, || {
+                format!("reading frame {k} of /frames/{name}")
+            })?
+            .to_vec())
+    }
+
+    /// The node velocities `[vx, vz]` (m/s) of frame `k`: `None` when the file has none (statics,
+    /// or a dynamics file written before they were stored).
+    pub fn frame_velocity(&self, k: usize) -> Result<Option<[Vec<f64>; 2]>, OutputError> {
+        if !self.file.link_exists("frames/vx") || !self.file.link_exists("frames/vz") {
+            return Ok(None);
+        }
+        self.frame(k)?; // range check
+        let row = |name: &str| self.frame_row(k, name);
+        Ok(Some([row("vx")?, row("vz")?]))
     }
 
     /// A whole dataset as a flat vector (row-major).

@@ -48,6 +48,9 @@ pub struct Frame<'a> {
     pub z: &'a [f64],
     /// Tangent angle of each node from +x towards +z, rad.
     pub theta: &'a [f64],
+    /// Node velocities `[vx, vz]`, m/s (dynamics; `None` in statics). Every frame of a file has
+    /// them or none has.
+    pub velocity: Option<[&'a [f64]; 2]>,
 }
 
 /// The extendable datasets of `/frames`, created with the first frame.
@@ -57,6 +60,8 @@ struct FrameDatasets {
     x: Dataset,
     z: Dataset,
     theta: Dataset,
+    /// `/frames/vx`, `/frames/vz` when the first frame had velocities.
+    velocity: Option<[Dataset; 2]>,
     xdmf: Group,
 }
 
@@ -455,7 +460,11 @@ impl ResultWriter {
         }
     }
 
-    fn create_frame_datasets(&mut self, nodes: usize) -> Result<FrameDatasets, OutputError> {
+    fn create_frame_datasets(
+        &mut self,
+        nodes: usize,
+        velocity: bool,
+    ) -> Result<FrameDatasets, OutputError> {
         let path = self.partial.clone();
         let frames = self.group("frames")?;
         let series = |name: &str, units: &str, description: &str| -> Result<Dataset, OutputError> {
@@ -494,6 +503,18 @@ impl ResultWriter {
                 "rad",
                 "tangent angle of each node from +x towards +z [frame][node]",
             )?,
+            velocity: if velocity {
+                Some([
+                    field(
+                        "vx",
+                        "m/s",
+                        "horizontal velocity of each node [frame][node]",
+                    )?,
+                    field("vz", "m/s", "vertical velocity of each node [frame][node]")?,
+                ])
+            } else {
+                None
+            },
             xdmf: self.group("xdmf")?,
         };
         set_str_attr(
@@ -614,8 +635,23 @@ impl ResultWriter {
         ] {
             self.check_nodes(what, len)?;
         }
+        if let Some([vx, vz]) = frame.velocity {
+            self.check_nodes("frame vx", vx.len())?;
+            self.check_nodes("frame vz", vz.len())?;
+        }
+        if let Some(ds) = &self.frames {
+            let (had, has) = (ds.velocity.is_some(), frame.velocity.is_some());
+            if had != has {
+                return Err(OutputError::Shape {
+                    path: self.partial.clone(),
+                    what: "frame node velocities (every frame has them or none has)".into(),
+                    got: has as usize,
+                    expected: had as usize,
+                });
+            }
+        }
         if self.frames.is_none() {
-            let datasets = self.create_frame_datasets(n)?;
+            let datasets = self.create_frame_datasets(n, frame.velocity.is_some())?;
             self.frames = Some(datasets);
         }
         let k = self.axis_values.len();
@@ -638,6 +674,12 @@ impl ResultWriter {
             set.resize((k + 1, n)).ctx(&path, || at(name))?;
             set.write_slice(values, (k, ..)).ctx(&path, || at(name))?;
         }
+        if let (Some(sets), Some(values)) = (&ds.velocity, frame.velocity) {
+            for ((set, values), name) in sets.iter().zip(values).zip(["vx", "vz"]) {
+                set.resize((k + 1, n)).ctx(&path, || at(name))?;
+                set.write_slice(values, (k, ..)).ctx(&path, || at(name))?;
+            }
+        }
         if k == 0 {
             let width = self.ribbon_width.unwrap_or_else(|| {
                 let (x, z) = (frame.x, frame.z);
@@ -654,7 +696,7 @@ impl ResultWriter {
         let axis = match self.kind {
             RunKind::Statics => frame.field_angle,
             RunKind::Dynamics | RunKind::Track => frame.time,
-            RunKind::Sweep => k as f64,
+            RunKind::Sweep | RunKind::Flow => k as f64,
         };
         self.axis_values.push(axis);
         if k == 0 || self.last_flush.elapsed() >= self.flush_interval {
@@ -679,6 +721,39 @@ impl ResultWriter {
             .new_dataset_builder()
             .with_data(values)
             .create(name)
+            .ctx(&path, || format!("writing /{group}/{name}"))?;
+        set_str_attr(&ds, "units", units, &path)?;
+        self.flush()
+    }
+
+    /// Writes an N-dimensional dataset `/<group>/<name>` of `shape` (row-major `values`) with a
+    /// `units` attribute, e.g. a velocity field `(frames, rows, columns, 3)`.
+    pub fn write_array(
+        &mut self,
+        group: &str,
+        name: &str,
+        shape: &[usize],
+        values: &[f64],
+        units: &str,
+    ) -> Result<(), OutputError> {
+        let _writing = interrupt::critical_section();
+        let expected: usize = shape.iter().product();
+        if values.len() != expected {
+            return Err(OutputError::Shape {
+                path: self.partial.clone(),
+                what: format!("/{group}/{name}"),
+                got: values.len(),
+                expected,
+            });
+        }
+        let g = self.new_entry(group, name)?;
+        let path = self.partial.clone();
+        let ds = g
+            .new_dataset::<f64>()
+            .shape(shape)
+            .create(name)
+            .ctx(&path, || format!("creating /{group}/{name}"))?;
+        ds.write_raw(values)
             .ctx(&path, || format!("writing /{group}/{name}"))?;
         set_str_attr(&ds, "units", units, &path)?;
         self.flush()

@@ -31,6 +31,20 @@
 //! applied *on* the plane drives no flow at all in this model (the image cancels it), so points on
 //! or above the plane have to be kept a finite depth below it (see
 //! [`crate::physics::fluid::stokeslet_sheet`]).
+//!
+//! **Flow of a set of point forces.** The velocity anywhere in the fluid is the superposition
+//! the mobility is built from ([`flow_velocity`]):
+//!
+//! ```text
+//! u(x) = sum_k G_eps_k(x, x_k) F_k,       G = S (unbounded) or S(x - x_k) + S(x - R x_k) R,
+//! ```
+//!
+//! `F_k` the force point k exerts on the fluid, `eps_k` its blob. At the points themselves this is
+//! the velocity `M F` the forces were solved for (on equal cells; on unequal cells the mobility
+//! pairs blobs as sqrt(eps_j eps_k), the field evaluation uses each source's own blob). The
+//! regularized Stokeslet is an exact Stokes flow for the blob-spread force: with the pressure
+//! `p = F . d (2 r^2 + 5 eps^2) / (8 pi (r^2 + eps^2)^(5/2))` (CFM 2005, Eq. 11) it satisfies
+//! `mu lap u - grad p + F phi_eps = 0` and `div u = 0` (unit test by finite differences).
 use std::f64::consts::PI;
 
 /// The regularized Stokeslet of CFM 2005 for a fluid of dynamic viscosity `viscosity` (Pa s)
@@ -71,6 +85,38 @@ impl RegularizedStokeslet {
         let e2 = self.blob * self.blob;
         15.0 * e2 * e2 / (8.0 * PI * (r * r + e2).powf(3.5))
     }
+}
+
+/// A regularized point force on the fluid: where, how strong, how wide.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PointForce {
+    /// Position, m.
+    pub position: [f64; 3],
+    /// Force on the fluid, N.
+    pub force: [f64; 3],
+    /// Blob size eps, m.
+    pub blob: f64,
+}
+
+/// The fluid velocity at `x` (m/s) of the point forces `sources` in `domain` (module doc).
+pub fn flow_velocity(
+    viscosity: f64,
+    domain: &Domain,
+    sources: &[PointForce],
+    x: [f64; 3],
+) -> [f64; 3] {
+    let mut u = [0.0; 3];
+    for p in sources {
+        let kernel = RegularizedStokeslet {
+            viscosity,
+            blob: p.blob,
+        };
+        let b = domain.block(&kernel, x, p.position);
+        for (ui, row) in u.iter_mut().zip(&b) {
+            *ui += row[0] * p.force[0] + row[1] * p.force[1] + row[2] * p.force[2];
+        }
+    }
+    u
 }
 
 /// The fluid domain a mobility is built for.
@@ -148,6 +194,77 @@ mod tests {
         let s0 = k.tensor([0.0; 3]);
         assert!((s0[0][0] - 1.0 / (4.0 * PI * 2.0 * 1e-3)).abs() < 1e-9 * s0[0][0]);
         assert_eq!(s0[0][1], 0.0);
+    }
+
+    /// The regularized Stokeslet solves the Stokes equations with the blob force (CFM 2005):
+    /// mu lap u - grad p + F phi_eps = 0 and div u = 0, with u from [`flow_velocity`] and the
+    /// closed-form pressure of the module doc, checked by central differences (step eps/50:
+    /// truncation O(h^2) ~ 4e-4 of the blob-scale terms; tolerance 2e-3 of the largest term)
+    /// at points inside, at and outside the blob.
+    #[test]
+    fn regularized_stokeslet_solves_stokes_with_the_blob_force() {
+        let (mu, eps) = (1.3e-3, 2e-4);
+        let f = [2e-9, -1e-9, 3e-9];
+        let x0 = [1e-4, -2e-4, 5e-5];
+        let src = [PointForce {
+            position: x0,
+            force: f,
+            blob: eps,
+        }];
+        let k = RegularizedStokeslet {
+            viscosity: mu,
+            blob: eps,
+        };
+        let u = |x: [f64; 3]| flow_velocity(mu, &Domain::Unbounded, &src, x);
+        let p = |x: [f64; 3]| {
+            let d = [x[0] - x0[0], x[1] - x0[1], x[2] - x0[2]];
+            let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+            let fd = f[0] * d[0] + f[1] * d[1] + f[2] * d[2];
+            fd * (2.0 * r2 + 5.0 * eps * eps) / (8.0 * PI * (r2 + eps * eps).powf(2.5))
+        };
+        let h = eps / 50.0;
+        let shift = |x: [f64; 3], a: usize, s: f64| {
+            let mut y = x;
+            y[a] += s;
+            y
+        };
+        for off in [[0.3, 0.1, -0.2], [1.0, -0.5, 0.7], [3.0, 2.0, -1.0]] {
+            let x = [
+                x0[0] + off[0] * eps,
+                x0[1] + off[1] * eps,
+                x0[2] + off[2] * eps,
+            ];
+            let r = (off[0] * off[0] + off[1] * off[1] + off[2] * off[2]).sqrt() * eps;
+            let phi = k.blob_density(r);
+            let u0 = u(x);
+            let mut div = 0.0;
+            let mut scale = 0.0f64;
+            for a in 0..3 {
+                let (up, um) = (u(shift(x, a, h)), u(shift(x, a, -h)));
+                div += (up[a] - um[a]) / (2.0 * h);
+                scale = scale.max(((up[a] - um[a]) / (2.0 * h)).abs());
+            }
+            // Each central difference is off by (h^2/6) u''' ~ (h/eps)^2/6 = 7e-5 of the
+            // largest derivative (measured 7.3e-5 at the inner point): 1e-3 allowed.
+            assert!(div.abs() < 1e-3 * scale, "div u = {div} (scale {scale})");
+            for i in 0..3 {
+                let mut lap = 0.0;
+                for a in 0..3 {
+                    lap += (u(shift(x, a, h))[i] - 2.0 * u0[i] + u(shift(x, a, -h))[i]) / (h * h);
+                }
+                let dp = (p(shift(x, i, h)) - p(shift(x, i, -h))) / (2.0 * h);
+                let terms = [mu * lap, dp, f[i] * phi];
+                let big = terms.iter().fold(0.0f64, |m, t| m.max(t.abs()));
+                let res = terms[0] - terms[1] + terms[2];
+                assert!(
+                    res.abs() < 2e-3 * big,
+                    "component {i} at {off:?}: mu lap u {:.4e}, grad p {:.4e}, F phi {:.4e}",
+                    terms[0],
+                    terms[1],
+                    terms[2]
+                );
+            }
+        }
     }
 
     /// The image system makes the free surface free-slip: the vertical velocity vanishes on the

@@ -52,7 +52,7 @@ use super::line_force::{Centreline, CentrelineError, CentrelineRates, LineForce}
 use super::mobility::{
     mirrored_block, DenseMobility, FactorizedMobility, MobilityError, SymmetricLower,
 };
-use super::stokeslet::{Domain, RegularizedStokeslet};
+use super::stokeslet::{Domain, PointForce, RegularizedStokeslet};
 use super::surface_grid::{BlobRule, SurfaceGrid};
 use crate::mesh::SurfaceMesh;
 
@@ -112,6 +112,8 @@ struct Geometry {
     interp: Vec<[(usize, [[f64; 2]; 3]); 2]>,
     factor: FactorizedMobility,
     clamped: usize,
+    /// Positions of the solved points (after the free-surface clamp), m.
+    points: Vec<[f64; 3]>,
 }
 
 /// Regularized-Stokeslet model of the sheet surface.
@@ -377,6 +379,7 @@ impl StokesletSheet {
             interp.push(c.velocity_derivatives(s));
         }
         let (kernel, domain) = (self.kernel, self.domain);
+        let stored_points = points.clone();
         // Per-point blobs on unequal cells (cosine grid): pair (j, k) uses sqrt(eps_j eps_k).
         let blobs = self.local_blobs.as_deref();
         let pair = |j: usize, k: usize| match blobs {
@@ -434,6 +437,7 @@ impl StokesletSheet {
             interp,
             factor,
             clamped: clamped * self.multiplicity() as usize,
+            points: stored_points,
         });
         Ok(())
     }
@@ -527,6 +531,79 @@ impl StokesletSheet {
         )
     }
 
+    /// Solved point `k`'s place between the nodes `s_nodes` for the hat-function (linear)
+    /// interpolation: node interval `i` and weight `u` of node `i + 1`.
+    fn hat_weight(&self, s_nodes: &[f64], k: usize) -> (usize, f64) {
+        let n = s_nodes.len();
+        let p = self.reference.points[self.solved[k]];
+        let sk = (s_nodes[0] + p[0]).clamp(s_nodes[0], s_nodes[n - 1]);
+        let i = (s_nodes.partition_point(|&v| v <= sk).max(1) - 1).min(n - 2);
+        (i, (sk - s_nodes[i]) / (s_nodes[i + 1] - s_nodes[i]))
+    }
+
+    /// The fluid domain of the mobility.
+    pub fn domain(&self) -> Domain {
+        self.domain
+    }
+
+    /// The regularized point forces the sheet exerts on the fluid when its nodes move at
+    /// `vx, vz` (m/s), at the current geometry, in the Galerkin form of
+    /// [`StokesletSheet::galerkin_resistance`] (the dynamics' fluid law): the surface points move
+    /// with the hat-function interpolant of the node velocities and `F = M^-1 H v`. Every surface
+    /// point is returned, mirror partners included (`P F` at `P x`). The forces are the full
+    /// unbounded-fluid ones also for a [`StokesletSheet::one_sided`] sheet: halving is what the
+    /// half of the fluid on one side exerts on the sheet, the flow on that side is the flow of
+    /// the whole forces. [`super::stokeslet::flow_velocity`] gives the flow they drive.
+    pub fn galerkin_point_forces(
+        &self,
+        vx: &[f64],
+        vz: &[f64],
+    ) -> Result<Vec<PointForce>, StokesletSheetError> {
+        let g = self
+            .geometry
+            .as_ref()
+            .ok_or(StokesletSheetError::NoGeometry)?;
+        let sn = &g.s_nodes;
+        let n = sn.len();
+        for (name, v) in [("vx", vx), ("vz", vz)] {
+            if v.len() != n {
+                return Err(StokesletSheetError::Centreline(
+                    CentrelineError::LengthMismatch {
+                        name,
+                        expected: n,
+                        got: v.len(),
+                    },
+                ));
+            }
+        }
+        let np = self.solved.len();
+        let mut f = vec![0.0; 3 * np];
+        for k in 0..np {
+            let (i, u) = self.hat_weight(sn, k);
+            f[3 * k] = (1.0 - u) * vx[i] + u * vx[i + 1];
+            f[3 * k + 2] = (1.0 - u) * vz[i] + u * vz[i + 1];
+        }
+        g.factor.solve_in_place(&mut f)?;
+        let mut out = Vec::with_capacity(np * self.multiplicity() as usize);
+        for (k, x) in g.points.iter().enumerate() {
+            let blob = self.local_blobs.as_ref().map_or(self.kernel.blob, |b| b[k]);
+            let force = [f[3 * k], f[3 * k + 1], f[3 * k + 2]];
+            out.push(PointForce {
+                position: *x,
+                force,
+                blob,
+            });
+            if let Some(c) = self.mirror_y {
+                out.push(PointForce {
+                    position: [x[0], 2.0 * c - x[1], x[2]],
+                    force: [force[0], -force[1], force[2]],
+                    blob,
+                });
+            }
+        }
+        Ok(out)
+    }
+
     /// The symmetric (Galerkin) nodal resistance: surface velocities interpolated LINEARLY
     /// between the nodes (hat functions phi_k, no tangent-rate term) and the point forces
     /// lumped on the nodes by the same hat functions, so `R = -c H^T M^-1 H` (c = 1, or 1/2
@@ -544,15 +621,8 @@ impl StokesletSheet {
         let n = sn.len();
         let np = self.solved.len();
         let mut h = Mat::<f64>::zeros(3 * np, 2 * n);
-        for (k, p) in self
-            .solved
-            .iter()
-            .map(|&k| self.reference.points[k])
-            .enumerate()
-        {
-            let sk = (sn[0] + p[0]).clamp(sn[0], sn[n - 1]);
-            let i = (sn.partition_point(|&v| v <= sk).max(1) - 1).min(n - 2);
-            let u = (sk - sn[i]) / (sn[i + 1] - sn[i]);
+        for k in 0..np {
+            let (i, u) = self.hat_weight(sn, k);
             for q in 0..2 {
                 h[(3 * k + 2 * q, q * n + i)] += 1.0 - u;
                 h[(3 * k + 2 * q, q * n + i + 1)] += u;
