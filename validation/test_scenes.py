@@ -434,6 +434,28 @@ def test_mill_figs5(run_magsheet, report):
     assert all(o > 0 for o in omega) and out["sense"] == "ccw"
 
 
+def test_flow_underwater_fig13(run_magsheet, report, tmp_path):
+    import h5py
+
+    run_file, flow_file = tmp_path / "fig13.h5", tmp_path / "fig13_flow.h5"
+    d = run_magsheet("run", scene("flow_underwater_fig13.toml"), "--json", "-o", run_file)
+    flow = run_magsheet("flow", run_file, "--plane", "y=0", "--x", "-2mm:4.2mm:63",
+                        "--z", "-2mm:2mm:41", "-o", flow_file, "--json")
+    thrust = d["thrust_N"][0]
+    check_readme("flow_underwater_fig13.toml", {"thrust": thrust,
+                                                "mean u_x": flow["mean_ux_m_s"]}, report)
+    # Momentum: over a period the sheet's mean force on the fluid is minus the mean force on its
+    # frame (periodic momentum, no net magnetic force in a uniform field). The flow's point forces
+    # are solved anew at each stored shape and averaged over 20 frames, the run's thrust is an
+    # exact impulse with a reused mobility: measured 0.3 % apart; asked within 1 %. The flow
+    # itself is checked in validation/test_flow.py (reversal, direction, far field).
+    with h5py.File(flow_file) as f:
+        on_fluid = f["flow/source_force"][:].sum(axis=1).mean(axis=0)[0]
+    report("flow_underwater_fig13 mean force on the fluid vs -thrust (rel)",
+           rel(on_fluid, -thrust), 1e-2)
+    assert rel(on_fluid, -thrust) < 1e-2
+
+
 def test_every_shipped_scene_has_a_headline():
     shipped = {p.name for p in SCENES.glob("*.toml")}
     tested = {n.removeprefix("test_") for n in globals() if n.startswith("test_")}

@@ -2,7 +2,7 @@
 //! the library's entry points, with the Python API in `python/magsheet/__init__.py`.
 //!
 //! - scenes: [`CoreScene::from_toml_str`], [`CoreScene::from_file`],
-//!   [`CoreScene::from_values`], [`CoreScene::with_values`], [`CoreScene::resolved_json`];
+//!   [`CoreScene::from_values`], [`CoreScene::with_values`], [`magsheet::physics::resolved::resolved_parameters`];
 //! - a dynamics run: [`PreparedRun`] (as `magsheet run`), its `--json` summary and its frames;
 //! - statics: [`StaticsProblem::sweep`] and [`magsheet::statics::StaticSweep::to_json`] (as
 //!   `magsheet statics --json --shapes`);

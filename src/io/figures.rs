@@ -350,6 +350,7 @@ fn kymograph_figure(
         y_label: "time (s)",
         units: &format!("z ({unit})"),
         equal_aspect: false,
+        signed: true,
     }
     .draw(&out, &s_mm, &t, &rows)?;
     Ok(Some(out))

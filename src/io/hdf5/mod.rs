@@ -41,6 +41,9 @@ pub enum RunKind {
     Sweep,
     /// A simulated path following (`magsheet track`): no frames, the trajectory in /analysis.
     Track,
+    /// The fluid velocity on a plane around a Stokeslet run (`magsheet flow`): no frames, the
+    /// velocities in /flow, indexed by the run's frame times.
+    Flow,
 }
 
 crate::named_enum!(RunKind {
@@ -48,6 +51,7 @@ crate::named_enum!(RunKind {
     Dynamics => "dynamics",
     Sweep => "sweep",
     Track => "track",
+    Flow => "flow",
 });
 
 impl RunKind {
@@ -68,6 +72,7 @@ impl RunKind {
             RunKind::Dynamics => "time",
             RunKind::Sweep => "index",
             RunKind::Track => "time",
+            RunKind::Flow => "time",
         }
     }
 }
