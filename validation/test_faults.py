@@ -169,7 +169,9 @@ def test_restart_skips_a_torn_tail(magsheet_bin, work):
         for name in ("time", "field_angle"):
             f["frames"][name].resize((n + 1,))
         f["frames/time"][n] = t[-1] + 0.0025
-        for name in ("x", "z", "theta"):
+        # Every per-node dataset is grown, as a kill during a frame write leaves them (dynamics
+        # files also store the node velocities vx, vz).
+        for name in [n for n in ("x", "z", "theta", "vx", "vz") if n in f["frames"]]:
             ds = f["frames"][name]
             ds.resize((n + 1, ds.shape[1]))
             ds[n, :] = 0.0
