@@ -3,7 +3,8 @@ the scene as shipped), with the body's inertia only (`[solver] inertia = true`, 
 density`) and with the body's and the water's inertia (`[fluid] model = "unsteady"`), at 1 and
 3 cSt; swim speed (or the thrust on a held frame), TWC of the last period, wall time.
 
-    python bench/inertia_table.py run [--elements 32] [--only SUBSTRING]   # appends bench/out/inertia_table.jsonl
+    python bench/inertia_table.py run [--elements 32] [--only SUBSTRING] [--models M,..] [--timeout S]
+                                                                          # appends bench/out/inertia_table.jsonl
     python bench/inertia_table.py table                                   # Markdown table from it
 
 Needs MAGSHEET_BIN or target/release/magsheet and Python >= 3.11 (tomllib). Each run is one
@@ -64,15 +65,23 @@ def run(args):
                 key = f"{label} | {viscosity} | {model}"
                 if args.only and args.only not in key:
                     continue
+                if args.models and model not in args.models.split(","):
+                    continue
                 scene = scene_for(path, density, model, viscosity, args.elements)
                 tmp = os.path.join(OUT, "inertia_scene.toml")
                 with open(tmp, "w") as f:
                     f.write(scene_toml.dumps(scene))
-                proc = subprocess.run([BIN, "run", tmp, "--json", "-q"], capture_output=True,
-                                      text=True)
                 rec = {"case": label, "viscosity": viscosity, "model": model,
                        "elements": args.elements, "periods": PERIODS[model]}
-                if proc.returncode != 0:
+                try:
+                    proc = subprocess.run([BIN, "run", tmp, "--json", "-q"], capture_output=True,
+                                          text=True, timeout=args.timeout)
+                except subprocess.TimeoutExpired:
+                    proc = None
+                    rec["failed"] = f"not finished in {args.timeout:.0f} s (stopped by --timeout)"
+                if proc is None:
+                    pass
+                elif proc.returncode != 0:
                     rec["failed"] = proc.stderr.strip()[-400:]
                 else:
                     d = json.loads(proc.stdout)
@@ -104,7 +113,7 @@ def table(_args):
             print(f"| {case} | {nu} | {model} | failed: {r['failed'][-80:]} | | | | | |")
             continue
         if r["thrust_N"] is not None:
-            what = f"thrust ({r['thrust_N'][0] * 1e6:+.3f}, {r['thrust_N'][1] * 1e6:+.3f}) uN"
+            what = f"thrust ({r['thrust_N'][0] * 1e9:+.2f}, {r['thrust_N'][1] * 1e9:+.2f}) nN"
         else:
             what = f"{r['body_lengths_s']:+.3f} ({r['speed_m_s'] * 1e3:+.3f} mm/s)"
         print(f"| {case} | {nu} | {model} ({n} el.) | {what} | {r['R_nor']:.4f} | "
@@ -117,6 +126,9 @@ def main():
     r = sub.add_parser("run")
     r.add_argument("--elements", type=int, default=32)
     r.add_argument("--only", default="")
+    r.add_argument("--models", default="", help="comma-separated subset of " + ",".join(MODELS))
+    r.add_argument("--timeout", type=float, default=None,
+                   help="wall seconds per run; a run stopped by it is recorded as not finished")
     sub.add_parser("table")
     args = p.parse_args()
     {"run": run, "table": table}[args.cmd](args)

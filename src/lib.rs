@@ -1,6 +1,6 @@
 //! magsheet: millimetre-scale soft magnetic swimming sheets.
 //!
-//! Data flows one way (DESIGN.md section 4): scene file -> [`scene::Scene`] -> model (chosen
+//! Data flows one way: scene file -> [`scene::Scene`] -> model (chosen
 //! physics terms) -> solver ([`statics`], [`dynamics`]) -> observers ([`analysis`]) -> outputs
 //! ([`io`]).
 #![forbid(unsafe_code)]

@@ -12,7 +12,7 @@ elements, (c) the remnant of the start-up transient after the periods run, (d) t
 nonlinearity and the dropped slope-following couple, O(theta^2) and O((A M B L^2/EI)^2)
 relative, below 1e-4 here (tip amplitudes below 0.5 % of L).
 
-Tolerances (the brief's, not loosened): amplitude 3 % at every frequency, phase 0.05 rad,
+Tolerances (fixed before the comparison was run, never loosened): amplitude 3 % at every frequency, phase 0.05 rad,
 resonance frequency 2 %, quality factor 5 %. Near resonance an error d f/f in the frequency
 scale moves the amplitude by up to ~2 Q d f/f, so the amplitude test is the strictest check of
 the added mass, the phase test that of the damping.

@@ -64,10 +64,15 @@
 //! design, and `tests/custom_linear_solver.rs` for faer's `PartialPivLu` reproducing SUNDIALS'
 //! dense LU.
 //!
+//! # File descriptors of C libraries
+//! [`set_close_on_exec`] marks a descriptor that a C library opened without `O_CLOEXEC` (HDF5
+//! does) so that child processes do not inherit it; module [`descriptor`].
+//!
 //! # Threads
 //! [`Ida`] is neither `Send` nor `Sync` (it holds raw C handles); create one per thread.
 
 mod callback;
+pub mod descriptor;
 mod error;
 mod handle;
 mod ida;
@@ -77,6 +82,7 @@ mod problem;
 pub mod test_models;
 mod vector_ops;
 
+pub use descriptor::set_close_on_exec;
 pub use error::{return_code_info, CallbackError, IdaError};
 pub use ida::{
     IcMode, Ida, IdaOptions, IdaStats, LinearSolverKind, OutcomeKind, SolveOutcome, Tolerance,

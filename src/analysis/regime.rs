@@ -1,4 +1,4 @@
-//! Dimensionless numbers that say whether a run is inside the model's range (DESIGN.md section 2):
+//! Dimensionless numbers that say whether a run is inside the model's range:
 //!
 //! - Reynolds number Re = |U| L / nu (U the swim speed; the wave speed L f when that is larger),
 //! - frequency Reynolds number Re_omega = omega L^2 / nu,

@@ -3,7 +3,6 @@
 //! at `height` above the sheet's top surface, on a grid over the sheet and a margin around it.
 //! Without a scene, the built-in default sheet. Field model and conventions:
 //! [`magsheet::physics::stray_field`].
-use std::io::Write;
 use std::path::PathBuf;
 
 use clap::ValueEnum;
@@ -99,7 +98,7 @@ pub fn run(args: Args) -> CliResult {
         ys,
     };
     if let Some(path) = &args.csv {
-        write_csv(path, &map)?;
+        write_csv(path, &map, args.force)?;
     }
     if let Some(path) = &args.png {
         write_png(path, &sheet, height, &map.xs, &map.ys, &map.bz)?;
@@ -213,19 +212,17 @@ fn cell_model(args: &Args) -> CellModel {
     }
 }
 
-/// `--csv`: one `x_m,y_m,bz_t` row per map point.
-fn write_csv(path: &std::path::Path, map: &BzMap) -> CliResult {
-    let mut f = std::io::BufWriter::new(
-        std::fs::File::create(path)
-            .map_err(|e| format!("cannot create {}: {e}", path.display()))?,
-    );
-    writeln!(f, "x_m,y_m,bz_t")?;
+/// `--csv`: one `x_m,y_m,bz_t` row per map point, written under the `--force` rule of every
+/// output (as `"<path>.partial"`, renamed when whole).
+fn write_csv(path: &std::path::Path, map: &BzMap, force: bool) -> CliResult {
+    use std::fmt::Write as _;
+    let mut text = String::from("x_m,y_m,bz_t\n");
     for (iy, row) in map.bz.iter().enumerate() {
         for (ix, v) in row.iter().enumerate() {
-            writeln!(f, "{:.9e},{:.9e},{:.9e}", map.xs[ix], map.ys[iy], v)?;
+            writeln!(text, "{:.9e},{:.9e},{:.9e}", map.xs[ix], map.ys[iy], v)?;
         }
     }
-    f.flush()?;
+    magsheet::io::output_file::write_text_file(path, &text, force)?;
     Ok(())
 }
 

@@ -61,16 +61,7 @@ pub fn parse_plane(text: &str) -> Result<(Axis, f64), String> {
 }
 
 fn length(text: &str) -> Result<f64, String> {
-    let t = text.trim();
-    let v = match t.parse::<f64>() {
-        Ok(v) => v,
-        Err(_) => parse_quantity(t, Dimension::Length).map_err(|e| e.to_string())?,
-    };
-    if v.is_finite() {
-        Ok(v)
-    } else {
-        Err(format!("{t} is not a finite length"))
-    }
+    parse_quantity(text, Dimension::Length).map_err(|e| e.to_string())
 }
 
 /// `LOW:HIGH:COUNT` (COUNT >= 2, LOW < HIGH) as evenly spaced values, m.

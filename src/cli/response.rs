@@ -46,11 +46,8 @@ pub fn parse_frequencies(text: &str) -> Result<Vec<f64>, String> {
     let bad = |why: String| format!("--frequencies {text:?}: {why}");
     let value = |s: &str| -> Result<f64, String> {
         let s = s.trim();
-        let v = match s.parse::<f64>() {
-            Ok(v) => v,
-            Err(_) => parse_quantity(s, Dimension::Frequency).map_err(|e| bad(e.to_string()))?,
-        };
-        if v > 0.0 && v.is_finite() {
+        let v = parse_quantity(s, Dimension::Frequency).map_err(|e| bad(e.to_string()))?;
+        if v > 0.0 {
             Ok(v)
         } else {
             Err(bad(format!("{s} is not a positive frequency")))

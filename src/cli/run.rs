@@ -1,5 +1,4 @@
-//! `magsheet run [SCENE] [--json] [-o FILE.h5] [--restart FILE.h5]`: a transient dynamics run
-//! (issue 4).
+//! `magsheet run [SCENE] [--json] [-o FILE.h5] [--restart FILE.h5]`: a transient dynamics run.
 //!
 //! Without a scene, runs [`Scene::builtin_default`] (the floating Table 1 sheet at 9 mT, 40 Hz,
 //! 1 cSt). Frames go to HDF5 (`-o`, or `[output] file`); a failed or interrupted run leaves only

@@ -1,5 +1,5 @@
 //! `magsheet sweep SWEEP.toml [--json] [-o FILE.h5] [--shard i/n] [--force] [--jobs N]`: a grid
-//! over dotted scene keys run in parallel (issue 7; file format in
+//! over dotted scene keys run in parallel (file format in
 //! `magsheet::study::sweep_spec`). Writes the HDF5 points table, a CSV summary beside it and
 //! (for a whole sweep, not a shard) the PNG figures beside it; `--json` prints one object per
 //! point on stdout. Progress and ETA on stderr.

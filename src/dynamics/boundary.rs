@@ -1,4 +1,4 @@
-//! How the rod is held: free swimmer, or mounted on a rigid frame (DESIGN.md section 2).
+//! How the rod is held: free swimmer, or mounted on a rigid frame.
 //!
 //! See the module doc of [`crate::dynamics`] for the equations each boundary contributes.
 

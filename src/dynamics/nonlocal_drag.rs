@@ -657,11 +657,21 @@ impl NonlocalFluid {
         })
     }
 
-    /// Model name for tables ("sbt" or "stokeslet").
+    /// Model name for tables, the scene's spelling of `[fluid] model` ("sbt",
+    /// "sbt-regularized" or "stokeslet").
     pub fn label(&self) -> &'static str {
-        match self.kind {
-            NonlocalKind::SlenderBody { .. } => "sbt",
-            NonlocalKind::Stokeslet { .. } => "stokeslet",
+        use crate::names::Named;
+        use crate::scene::FluidModel;
+        match &self.kind {
+            NonlocalKind::SlenderBody {
+                model: SlenderKernel::KellerRubinow(_),
+                ..
+            } => FluidModel::Sbt.name(),
+            NonlocalKind::SlenderBody {
+                model: SlenderKernel::RegularizedLine(_),
+                ..
+            } => FluidModel::SbtRegularized.name(),
+            NonlocalKind::Stokeslet { .. } => FluidModel::Stokeslet.name(),
         }
     }
 

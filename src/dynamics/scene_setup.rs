@@ -23,6 +23,10 @@
 //!   convention of the half-space RFT; see [`crate::dynamics::nonlocal_drag`]). The RFT
 //!   coefficients are still computed: they set the time unit of constant-field runs and the
 //!   regime numbers.
+//! - `[fluid] model = "none"`: a vacuum, no fluid load (zero drag, no interface terms); only
+//!   with `[solver] inertia = true` (a massless rod without a fluid has no dynamics) and
+//!   submerged. A constant field's time unit is then the period of the lowest free-free mode,
+//!   2 pi L^2 sqrt(rho A / EI) / 4.730^2.
 //! - `[boundary] kind = "free"`: free swimmer; `"pinned"`/`"clamped"` with `frame_span` (default
 //!   L) and `frame = "fixed"`: sheet on a frame held still; `frame = "free"`: the frame swims
 //!   with the sheet, its drag from `frame_length` (default the span) and `frame_radius`
@@ -54,8 +58,12 @@ use crate::scene::{
 /// Why a scene cannot be run by the dynamics.
 #[derive(thiserror::Error, Debug)]
 pub enum SceneSetupError {
-    #[error("{origin}: [fluid] model = \"{model}\" is not available for dynamics (use \"rft\", \"sbt\", \"sbt-regularized\" or \"stokeslet\")")]
-    FluidModel { origin: String, model: String },
+    #[error("{origin}: [fluid] model = \"{model}\" {why}")]
+    FluidModel {
+        origin: String,
+        model: String,
+        why: &'static str,
+    },
     #[error("{origin}: [fluid]: {source}")]
     Drag {
         origin: String,
@@ -110,7 +118,7 @@ pub fn setup_from_scene(scene: &Scene) -> Result<(DynamicsSetup, Vec<String>), S
     warnings.extend(drag.warnings());
     warnings.extend(rtol_warning(scene));
     let interface = Interface::of_scene(scene);
-    let period = time_unit(scene, &sheet, &drag);
+    let period = time_unit(scene, &sheet, &drag, mass_per_length);
     let boundary = boundary(scene, period, mu)?;
     let floating = interface.is_some();
     let sub_xi = if floating { drag.half_space() } else { drag };
@@ -191,7 +199,7 @@ fn mass_per_length(scene: &Scene, unsteady: bool) -> Result<Option<f64>, SceneSe
 /// Rod inertia without the water's: the warning naming the missing added mass (the blade's
 /// potential-flow added mass, [`BladeImpedance::potential_added_mass`], per the sheet's mass).
 fn inertia_warning(scene: &Scene, unsteady: bool) -> Option<String> {
-    if !scene.solver.inertia || unsteady {
+    if !scene.solver.inertia || unsteady || scene.fluid.model == FluidModel::None {
         return None;
     }
     let sh = &scene.sheet;
@@ -215,18 +223,28 @@ fn inertia_warning(scene: &Scene, unsteady: bool) -> Option<String> {
     ))
 }
 
-/// Refuses a fluid model the dynamics does not run.
+/// Refuses a fluid model the dynamics cannot run. `"none"` is the vacuum: it needs the rod's
+/// inertia (a massless rod without a fluid has no dynamics: nothing sets its velocity) and a
+/// submerged sheet (the interface terms of a floating one are the water's).
 fn check_fluid_model(scene: &Scene) -> Result<(), SceneSetupError> {
-    match scene.fluid.model {
-        FluidModel::Rft
-        | FluidModel::Sbt
-        | FluidModel::SbtRegularized
-        | FluidModel::Stokeslet
-        | FluidModel::Unsteady => Ok(()),
-        other => Err(SceneSetupError::FluidModel {
+    let refuse = |why| {
+        Err(SceneSetupError::FluidModel {
             origin: scene.origin.clone(),
-            model: other.name().to_string(),
-        }),
+            model: scene.fluid.model.name().to_string(),
+            why,
+        })
+    };
+    match scene.fluid.model {
+        FluidModel::None if !scene.solver.inertia => refuse(
+            "(no fluid, a vacuum) needs [solver] inertia = true: a massless rod without a \
+             fluid has no dynamics; choose \"rft\", \"sbt\", \"sbt-regularized\", \"stokeslet\" \
+             or \"unsteady\" for a liquid",
+        ),
+        FluidModel::None if scene.environment.medium == SceneMedium::OnWater => refuse(
+            "(no fluid, a vacuum) cannot float: [environment] medium = \"on-water\" needs a \
+             fluid model",
+        ),
+        _ => Ok(()),
     }
 }
 
@@ -242,6 +260,13 @@ fn effective_radius(scene: &Scene) -> f64 {
 /// `drag_tangential` / `drag_normal`.
 fn rft_drag(scene: &Scene, mu: f64, radius: f64) -> Result<RftDrag, SceneSetupError> {
     let fl = &scene.fluid;
+    if fl.model == FluidModel::None {
+        // The vacuum: no load at all.
+        return Ok(RftDrag {
+            xi_t: 0.0,
+            xi_n: 0.0,
+        });
+    }
     let drag_err = |source| SceneSetupError::Drag {
         origin: scene.origin.clone(),
         source,
@@ -268,11 +293,22 @@ fn rtol_warning(scene: &Scene) -> Option<String> {
 }
 
 /// The time unit T of `[solver] periods`: 1/f, or for a constant field the relaxation time of
-/// the lowest free-free bending mode xi_n L^4 / (EI 4.730^4).
-fn time_unit(scene: &Scene, sheet: &SheetParams, drag: &RftDrag) -> f64 {
-    match scene.field.kind.frequency() {
-        Some(frequency) => 1.0 / frequency,
-        None => drag.xi_n * sheet.length.powi(4) / (sheet.bending_stiffness() * 4.730f64.powi(4)),
+/// the lowest free-free bending mode xi_n L^4 / (EI 4.730^4); in a vacuum (no drag) that mode's
+/// period 2 pi L^2 sqrt(rho A / EI) / 4.730^2 instead.
+fn time_unit(
+    scene: &Scene,
+    sheet: &SheetParams,
+    drag: &RftDrag,
+    mass_per_length: Option<f64>,
+) -> f64 {
+    const FREE_FREE: f64 = 4.730;
+    let ei = sheet.bending_stiffness();
+    match (scene.field.kind.frequency(), mass_per_length) {
+        (Some(frequency), _) => 1.0 / frequency,
+        (None, Some(rho_a)) if drag.xi_n == 0.0 => {
+            std::f64::consts::TAU * sheet.length.powi(2) * (rho_a / ei).sqrt() / FREE_FREE.powi(2)
+        }
+        (None, _) => drag.xi_n * sheet.length.powi(4) / (ei * FREE_FREE.powi(4)),
     }
 }
 

@@ -1,4 +1,4 @@
-//! Outputs (DESIGN.md section 6): HDF5 result files with an XDMF sidecar, their inspection, PNG
+//! Outputs: HDF5 result files with an XDMF sidecar, their inspection, PNG
 //! plots, and graceful interrupts of long runs.
 //!
 //! - [`hdf5`]: the result file layout (`docs/hdf5.md`), its safe writer and its reader.
@@ -11,13 +11,16 @@
 //! - [`progress`]: progress bars with ETA on a terminal.
 //! - [`output_file`]: the `--force` rule for the other files a command writes.
 //! - [`axis`]: tick positions and labels shared by every plot.
+//! - [`output_error`]: the error of every output; [`run_kind`]: what produced a result file.
 pub mod axis;
 pub mod figures;
 pub mod hdf5;
 pub mod inspect;
 pub mod interrupt;
+pub mod output_error;
 pub mod output_file;
 pub mod output_lock;
 pub mod plot;
 pub mod progress;
+pub mod run_kind;
 pub mod xdmf;

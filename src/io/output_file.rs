@@ -4,7 +4,7 @@
 //! (meshes, CSV tables, figures) are checked here.
 use std::path::Path;
 
-use super::hdf5::OutputError;
+use super::output_error::OutputError;
 
 /// Refuses, before any work, to overwrite an existing file among `paths` unless `force`; also
 /// refuses a path whose directory does not exist.

@@ -13,7 +13,7 @@ use std::fs::{File, OpenOptions, TryLockError};
 use std::os::unix::fs::MetadataExt;
 use std::path::{Path, PathBuf};
 
-use super::hdf5::OutputError;
+use super::output_error::OutputError;
 
 /// An exclusive lock on `"<final>.lock"`; dropping it removes the lock file and releases it.
 #[derive(Debug)]

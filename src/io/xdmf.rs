@@ -17,7 +17,8 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use super::hdf5::{OutputError, RunKind};
+use super::output_error::OutputError;
+use super::run_kind::RunKind;
 
 /// Name of frame `k`'s ribbon point dataset in `/xdmf`.
 pub fn ribbon_name(k: usize) -> String {

@@ -1,4 +1,4 @@
-//! Physics terms, one idea per module (DESIGN.md section 2). Angles are measured from +x
+//! Physics terms, one idea per module. Angles are measured from +x
 //! towards +z (counter-clockwise); couples are positive counter-clockwise, forces positive along
 //! +x and +z (up). SI units throughout.
 //!

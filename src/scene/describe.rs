@@ -4,9 +4,9 @@
 use serde_json::{json, Value as Json};
 use toml::{Table, Value};
 
-use super::keys::{self, Def, Key, Kind, Section, SECTIONS};
-use super::units::{parse_quantity, Dimension};
-use super::{Scene, SceneError, BUILTIN_DEFAULT};
+use super::keys::{self, Def, Key, Kind, Section};
+use super::units::{value_quantity, Dimension};
+use super::{Scene, SceneError, BUILTIN_DEFAULT, SECTIONS};
 
 /// The scenes `magsheet init --example NAME` starts from: name, what it is, its TOML text.
 pub const EXAMPLES: &[(&str, &str, &str)] = &[
@@ -164,12 +164,7 @@ fn si_value(k: &Key, v: &Value) -> Option<f64> {
     let Kind::Quantity(dim) = k.kind else {
         return None;
     };
-    match v {
-        Value::Integer(i) => Some(*i as f64),
-        Value::Float(f) => Some(*f),
-        Value::String(s) => parse_quantity(s, dim).ok(),
-        _ => None,
-    }
+    value_quantity(v, dim)?.ok()
 }
 
 /// `magsheet check --json`: every key with its value, SI value, unit and source, the resolved

@@ -91,7 +91,7 @@ const DRAG_RANGE: (f64, f64) = (1e-6, 10.0);
 pub const MODEL: Key = Key::new(
     "fluid.model",
     Kind::Choice(names::<FluidModel>),
-    "fluid load: none, resistive-force theory, slender-body theory (plain or as regularized \
+    "fluid load: none (a vacuum; the dynamics needs [solver] inertia = true), resistive-force theory, slender-body theory (plain or as regularized \
      Stokeslets), Stokeslets on the sheet surface, or the unsteady load of the water's inertia \
      (needs [sheet] density, switches rod inertia on)",
 )

@@ -13,7 +13,7 @@
 //! the section builds its struct; adding a section is one file with a `SECTION` constant, one
 //! line in [`SECTIONS`] and one read call in [`Scene::from_table`].
 use super::units::{parse_quantity, Dimension};
-use super::{Scene, SceneError};
+use super::{Scene, SceneError, EXPERIMENTS, SECTIONS};
 
 /// What a key's value is.
 #[derive(Clone, Copy)]
@@ -244,23 +244,6 @@ pub struct Section {
     pub required: bool,
     pub keys: &'static [Key],
 }
-
-/// Every section, in the order files, `init` and the docs list them.
-pub const SECTIONS: &[&Section] = &[
-    &super::sheet::SHEET,
-    &super::sheet::MAGNETIZATION,
-    &super::field::SECTION,
-    &super::environment::SECTION,
-    &super::boundary::SECTION,
-    &super::fluid::SECTION,
-    &super::solver::SECTION,
-    &super::output::SECTION,
-];
-
-/// The experiment sections: read (and their keys checked) only by the command that runs the
-/// experiment (`[path]` by `magsheet track`, `[mill]` by `magsheet mill`); the other commands
-/// accept them unread.
-pub const EXPERIMENTS: &[&Section] = &[&super::path::SECTION, &super::mill::SECTION];
 
 /// Every key of every section.
 pub fn all_keys() -> impl Iterator<Item = &'static Key> {

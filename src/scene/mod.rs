@@ -1,4 +1,4 @@
-//! Scene files (TOML) -> a typed, validated [`Scene`] in SI units (DESIGN.md section 5).
+//! Scene files (TOML) -> a typed, validated [`Scene`] in SI units.
 //!
 //! Every quantity may carry a unit as a string ("4.59 mm", "9 mT", "1 cSt") or be a plain SI
 //! number ([`units::parse_quantity`]). Parsing is strict: an unknown section or key, a missing
@@ -49,7 +49,25 @@ pub use sheet::{Magnetization, MagnetizationProfile, ProfileName, Sheet};
 pub use solver::{SolverSpec, StaticsMethod, MAX_TOLERANCE};
 pub use units::{parse_quantity, Dimension, UnitError};
 
+use keys::Section;
 use reader::Reader;
+
+/// Every section, in the order files, `init` and the docs list them.
+pub const SECTIONS: &[&Section] = &[
+    &sheet::SHEET,
+    &sheet::MAGNETIZATION,
+    &field::SECTION,
+    &environment::SECTION,
+    &boundary::SECTION,
+    &fluid::SECTION,
+    &solver::SECTION,
+    &output::SECTION,
+];
+
+/// The experiment sections: read (and their keys checked) only by the command that runs the
+/// experiment (`[path]` by `magsheet track`, `[mill]` by `magsheet mill`); the other commands
+/// accept them unread.
+pub const EXPERIMENTS: &[&Section] = &[&path::SECTION, &mill::SECTION];
 
 /// A scene: the sheet, its magnetization, the field program, the environment, the boundary, the
 /// fluid model, solver and output settings, all in SI units.
@@ -180,11 +198,11 @@ impl Scene {
 }
 
 /// Refuses an unknown section or key (with the nearest known spelling) and a section that is not
-/// a table. The experiment sections ([`keys::EXPERIMENTS`]: [`path`] for `magsheet track`,
+/// a table. The experiment sections ([`EXPERIMENTS`]: [`path`] for `magsheet track`,
 /// [`mill`] for `magsheet mill`) are left to their command, which checks their keys.
 fn check_known_keys(table: &Table, file: &str) -> Result<(), SceneError> {
     for (sec, v) in table {
-        if keys::EXPERIMENTS.iter().any(|e| e.name == sec) {
+        if EXPERIMENTS.iter().any(|e| e.name == sec) {
             continue;
         }
         let Some(section) = keys::section(sec) else {

@@ -23,7 +23,7 @@ use toml::{Table, Value};
 
 use super::keys::{check_section_keys, Key, Kind, Section};
 use super::reader::Reader;
-use super::units::{parse_quantity, Dimension};
+use super::units::{value_quantity, Dimension};
 use super::{Scene, SceneError};
 
 use Dimension as D;
@@ -141,22 +141,17 @@ pub(crate) fn quantity_value(
     file: &str,
     key: &str,
 ) -> Result<f64, SceneError> {
-    let x = match v {
-        Value::Integer(i) => *i as f64,
-        Value::Float(f) => *f,
-        Value::String(s) => parse_quantity(s, dim).map_err(|source| SceneError::BadUnit {
+    let x = value_quantity(v, dim)
+        .ok_or_else(|| SceneError::WrongType {
+            file: file.into(),
+            key: key.into(),
+            expected: "a number or a quantity string such as \"4.59 mm\"",
+        })?
+        .map_err(|source| SceneError::BadUnit {
             file: file.into(),
             key: key.into(),
             source,
-        })?,
-        _ => {
-            return Err(SceneError::WrongType {
-                file: file.into(),
-                key: key.into(),
-                expected: "a number or a quantity string such as \"4.59 mm\"",
-            })
-        }
-    };
+        })?;
     if !x.is_finite() {
         return Err(SceneError::BadValue {
             file: file.into(),

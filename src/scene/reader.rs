@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use toml::{Table, Value};
 
 use super::keys::{self, Bound, Key, Kind};
-use super::units::{parse_quantity, Dimension};
+use super::units::{value_quantity, Dimension};
 use super::SceneError;
 use crate::names::Named;
 
@@ -87,11 +87,9 @@ impl<'a> Reader<'a> {
         let Some(v) = self.value(key) else {
             return Ok(None);
         };
-        let x = match &v {
-            Value::Integer(i) => *i as f64,
-            Value::Float(f) => *f,
-            Value::String(s) => parse_quantity(s, dim).map_err(|e| self.unit_error(key.key, e))?,
-            _ => {
+        let x = match value_quantity(&v, dim) {
+            Some(x) => x.map_err(|e| self.unit_error(key.key, e))?,
+            None => {
                 return Err(self.wrong(key.key, "a number or a quantity string such as \"4.59 mm\""))
             }
         };
@@ -215,13 +213,9 @@ impl<'a> Reader<'a> {
             .ok_or_else(|| self.wrong(key.key, expected))?;
         let mut f = [0.0; 2];
         for (i, item) in pair.iter().enumerate() {
-            f[i] = match item {
-                Value::String(text) => parse_quantity(text, Dimension::Frequency)
-                    .map_err(|e| self.unit_error(key.key, e))?,
-                Value::Float(x) => *x,
-                Value::Integer(k) => *k as f64,
-                _ => return Err(self.wrong(key.key, expected)),
-            };
+            f[i] = value_quantity(item, Dimension::Frequency)
+                .ok_or_else(|| self.wrong(key.key, expected))?
+                .map_err(|e| self.unit_error(key.key, e))?;
         }
         if !(f[0] > 0.0 && f[1] > f[0] && f[1].is_finite()) {
             return Err(self.bad(key.key, v, "needs 0 < low < high"));

@@ -183,6 +183,20 @@ pub fn parse_quantity(text: &str, dimension: Dimension) -> Result<f64, UnitError
     Ok(si)
 }
 
+/// A scene value read as a quantity of `dimension`: a TOML number is SI, a TOML string goes
+/// through [`parse_quantity`]. `None` when the value is neither (the caller names what it
+/// expected); a number is returned as written, finite or not, for the caller's bound checks.
+/// Every reader of a quantity in a scene (keys, bands, lists, points, the experiment tables)
+/// calls this.
+pub fn value_quantity(value: &toml::Value, dimension: Dimension) -> Option<Result<f64, UnitError>> {
+    match value {
+        toml::Value::Integer(i) => Some(Ok(*i as f64)),
+        toml::Value::Float(f) => Some(Ok(*f)),
+        toml::Value::String(s) => Some(parse_quantity(s, dimension)),
+        _ => None,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -44,7 +44,7 @@ pub struct PointOutcome {
 }
 
 impl PointOutcome {
-    /// The `--json` object of issue 7: values, swim speed, thrust, error.
+    /// The `--json` object of a sweep point: values, swim speed, thrust, error.
     pub fn to_json(&self) -> serde_json::Value {
         serde_json::json!({
             "values": self.values,

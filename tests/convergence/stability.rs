@@ -1,4 +1,4 @@
-//! Stability suite (issue 7, item 3): stiff and extreme cases each end with a finite result or a
+//! Stability suite: stiff and extreme cases each end with a finite result or a
 //! clear typed error — never NaN, a panic or a hang (every run is capped at `MAX_STEPS` IDA
 //! steps, so a stalling run ends with IDA's `IDA_TOO_MUCH_WORK` error). Where a case has a
 //! physical expectation, it is asserted against an independent reference (the statics solver,

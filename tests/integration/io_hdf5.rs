@@ -141,6 +141,31 @@ fn dropped_writer_leaves_incomplete_partial_only() {
     assert_eq!(x.len(), NODES);
 }
 
+/// A child process started while a result file is being written must not inherit HDF5's
+/// descriptor: it would keep HDF5's lock on the file for its whole life, and reading the
+/// file back in this process would fail with "unable to lock file" (errno 11). The child is
+/// a `sleep` that outlives the writer; without close-on-exec the open below fails every time.
+#[test]
+fn a_child_process_does_not_keep_the_file_locked() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run.h5");
+    let mut child;
+    {
+        let mut w = ResultWriter::create(&out, RunKind::Dynamics, false).unwrap();
+        provenance(&mut w);
+        write_frames(&mut w, 2);
+        child = std::process::Command::new("sleep")
+            .arg("30")
+            .spawn()
+            .expect("sleep(1) runs");
+        w.finish().unwrap();
+    }
+    let read = ResultFile::open(&out).map(|f| f.frame_count());
+    let _ = child.kill();
+    let _ = child.wait();
+    assert_eq!(read.unwrap(), 2);
+}
+
 #[test]
 fn abandoned_run_records_why() {
     let dir = tempfile::tempdir().unwrap();

@@ -1,4 +1,4 @@
-//! Bad scenes are refused with a message naming the key and the file (issue 3 item 1, DESIGN 5).
+//! Bad scenes are refused with a message naming the key and the file.
 use magsheet::scene::{Scene, SceneError, BUILTIN_DEFAULT};
 
 fn refuse(text: &str) -> (SceneError, String) {

@@ -1,4 +1,4 @@
-//! The cantilever in vacuum (rod inertia on, no fluid): plucked by a short, smooth field pulse it
+//! The cantilever in vacuum (rod inertia on, `[fluid] model = "none"`): plucked by a short, smooth field pulse it
 //! rings at its first bending resonance forever (nothing damps it but the integrator). The
 //! ring-down frequency, read from the zero crossings of the tip deflection after the pulse,
 //! against the Euler-Bernoulli value
@@ -32,9 +32,10 @@ use std::sync::Arc;
 
 use magsheet::dynamics::driver::observers::FrameCallback;
 use magsheet::dynamics::driver::{IntegrationSettings, Integrator};
+use magsheet::dynamics::scene_setup::setup_from_scene;
 use magsheet::dynamics::setup::{DynamicsSetup, SheetParams};
 use magsheet::dynamics::Boundary;
-use magsheet::physics::fluid::rft::RftDrag;
+use magsheet::scene::{FluidModel, Scene};
 
 /// The root of cos x cosh x + 1 = 0 near 1.9, by Newton's method.
 fn beta1_l() -> f64 {
@@ -68,6 +69,49 @@ fn euler_bernoulli_omega1(sh: &SheetParams) -> f64 {
     beta1_l().powi(2) * (sh.bending_stiffness() / (rho_a * sh.length.powi(4))).sqrt()
 }
 
+/// The vacuum model as a scene makes it: scenes/cantilever_fig10.toml with `[fluid] model =
+/// "none"` and `[solver] inertia = true`. Checks that the scene path gives no fluid load at all
+/// and the sheet of [`sheet`]; the pulse, the time unit and the tolerances are then set here.
+fn vacuum_setup(elements: usize, sh: &SheetParams, rho_a: f64) -> DynamicsSetup {
+    let mut scene = Scene::from_file(std::path::Path::new("scenes/cantilever_fig10.toml")).unwrap();
+    scene.fluid.model = FluidModel::None;
+    scene.solver.inertia = true;
+    scene.solver.elements = elements;
+    let (setup, warnings) = setup_from_scene(&scene).unwrap();
+    assert!(
+        warnings.iter().all(|w| !w.contains("water")),
+        "no water-inertia warning in a vacuum: {warnings:?}"
+    );
+    assert_eq!((setup.drag.xi_t, setup.drag.xi_n), (0.0, 0.0));
+    assert!(setup.nonlocal.is_none() && setup.unsteady.is_none() && setup.interface.is_none());
+    let m = setup.mass_per_length.expect("inertia on");
+    assert!(
+        (m / rho_a - 1.0).abs() < 1e-14,
+        "mass per length {m:e} vs {rho_a:e}"
+    );
+    let s = &setup.sheet;
+    assert_eq!(
+        (
+            s.length,
+            s.width,
+            s.thickness,
+            s.youngs_modulus,
+            s.magnetization,
+            s.wavelength
+        ),
+        (
+            sh.length,
+            sh.width,
+            sh.thickness,
+            sh.youngs_modulus,
+            sh.magnetization,
+            sh.wavelength
+        )
+    );
+    assert!(matches!(setup.boundary, Boundary::Cantilever { .. }));
+    setup
+}
+
 /// Plucks the vacuum cantilever at `elements` and lets it ring for `periods` first-mode periods
 /// in all; returns the measured ring-down frequency omega, rad/s, and the IDA step count.
 fn ring_down(elements: usize, periods: f64) -> (f64, u64) {
@@ -86,30 +130,19 @@ fn ring_down(elements: usize, periods: f64) -> (f64, u64) {
         }
     });
     let rho_a = DENSITY * sh.area();
+    let setup = vacuum_setup(elements, &sh, rho_a);
     let setup = DynamicsSetup {
-        sheet: sh,
-        interface: None,
-        // Vacuum: no fluid load at all.
-        drag: RftDrag {
-            xi_t: 0.0,
-            xi_n: 0.0,
-        },
-        nonlocal: None,
-        kinematic_viscosity: 1e-6,
         boundary: Boundary::Cantilever {
             stabilization_rate: 20.0 / period,
         },
         field: pulse.clone(),
         period,
-        elements,
         rtol: 1e-7,
         atol: 1e-13,
         periods,
         frames_per_period,
         progress: false,
-        mass_per_length: Some(rho_a),
-        unsteady: None,
-        max_order: None,
+        ..setup
     };
     let settings = IntegrationSettings {
         rtol: setup.rtol,
@@ -197,7 +230,7 @@ fn vacuum_cantilever_rings_at_the_euler_bernoulli_frequency() {
         .map(|e| (e[0] / e[1]).abs().log2())
         .collect();
     println!("observed orders {orders:?}");
-    // The criterion: within 1 % at 64 elements.
+    // The criterion: within 1 % at 64 elements.
     assert!(errors[2].abs() < 0.01, "64 elements: {:+.3e}", errors[2]);
     // Second order in space: the error falls by 4 per halving (observed order 1.8..2.2 allows
     // for the small time and reading errors above, three orders below the spatial one).

@@ -39,7 +39,7 @@ fn order(h: &[f64], err: &[f64]) -> f64 {
 }
 
 /// Sphere: error against 6 pi mu a U falls with the grid, under 2 % on the finest grid
-/// (the requirement of issue 5).
+/// (the accuracy the fluid models are held to).
 #[test]
 #[cfg_attr(debug_assertions, ignore = "heavy: run with --release")]
 fn sphere_drag_converges_to_stokes() {

@@ -465,10 +465,26 @@ fn scenes_choose_the_nonlocal_fluid() {
     }
     let mut sc = uw.clone();
     sc.fluid.model = FluidModel::None;
-    assert!(matches!(
-        setup_from_scene(&sc),
-        Err(SceneSetupError::FluidModel { .. })
-    ));
+    sc.solver.inertia = false;
+    match setup_from_scene(&sc) {
+        Err(e @ SceneSetupError::FluidModel { .. }) => {
+            assert!(e.to_string().contains("inertia = true"), "{e}")
+        }
+        Err(e) => panic!("wrong error {e}"),
+        Ok(_) => panic!("a massless rod in a vacuum accepted"),
+    }
+    // A vacuum is a submerged sheet: a floating one is refused.
+    let mut sc = Scene::from_file(std::path::Path::new("scenes/run_floating_table1.toml")).unwrap();
+    sc.fluid.model = FluidModel::None;
+    sc.solver.inertia = true;
+    sc.sheet.density = Some(2000.0);
+    match setup_from_scene(&sc) {
+        Err(e @ SceneSetupError::FluidModel { .. }) => {
+            assert!(e.to_string().contains("on-water"), "{e}")
+        }
+        Err(e) => panic!("wrong error {e}"),
+        Ok(_) => panic!("a floating sheet in a vacuum accepted"),
+    }
     let mut sc = uw.clone();
     sc.fluid.model = FluidModel::Stokeslet;
     sc.fluid.mesh = Some("meshes/underwater_32x8.msh".into());

@@ -1,5 +1,5 @@
-//! Slender-body theory as a swimmer, against Lighthill's small-amplitude formula (issue 5: why
-//! the coupled SBT swims slowly on the seed's stubby sheets).
+//! Slender-body theory as a swimmer, against Lighthill's small-amplitude formula (why the coupled
+//! SBT swims slowly on the seed's stubby sheets).
 //!
 //! **The swimmer without the DAE.** A prescribed travelling wave of the tangent angle,
 //! theta(s, t) = eps cos(k s - omega t), in the body frame (positions integrated from the

@@ -1,4 +1,4 @@
-//! Geometrically exact statics (issue 3 item 8): Bisshopp-Drucker cantilever, end moment ->
+//! Geometrically exact statics: Bisshopp-Drucker cantilever, end moment ->
 //! circular arc, uniformly magnetized rod == rod with dead end loads A M B, and the
 //! small-deflection model as its small-field limit.
 use magsheet::physics::magnetic_couple::MagneticCouple;

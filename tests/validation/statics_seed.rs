@@ -1,4 +1,4 @@
-//! The seed's numbers (issue 3 "done when"): Table 1 floating row, Fig. 7 peak-to-peak.
+//! The seed's numbers: Table 1 floating row, Fig. 7 peak-to-peak.
 use magsheet::scene::Scene;
 use magsheet::statics::solve_sweep;
 

@@ -1,5 +1,5 @@
 //! The small-deflection statics: analytic framed-beam solution, mesh convergence, and the seed's
-//! Algorithm 1 against Newton on the same discrete equations (issue 3 item 2).
+//! Algorithm 1 against Newton on the same discrete equations.
 use std::f64::consts::PI;
 
 use magsheet::scene::{Scene, StaticsMethod};

@@ -1,7 +1,7 @@
 //! Physics terms of the rod DAE: forces lumped on nodes and couples on segments, each with its
 //! analytic derivatives, behind the traits of [`crate::dynamics::contract`]. A model is a list of
-//! terms chosen from the scene (DESIGN.md section 2: no interface terms under water, no fluid in
-//! statics, no frame on a free swimmer).
+//! terms chosen from the scene, leaving out what the scene does not need: no interface terms
+//! under water, no fluid in statics, no frame on a free swimmer.
 //!
 //! Each term holds the pointwise law of [`crate::physics`] that the statics uses too, and only
 //! adds the discretization: evaluation at the nodes or segment midpoints, lumping on the dual

@@ -48,6 +48,7 @@ impl ResultFile {
             });
         }
         let file = File::open(path).ctx(path, || "opening the file".into())?;
+        super::child_processes::keep_out_of_child_processes(path);
         let not = |reason: String| OutputError::NotAResult {
             path: path.to_path_buf(),
             reason,

@@ -115,6 +115,7 @@ impl ResultWriter {
         Self::check_target(final_path, force)?;
         let _writing = interrupt::critical_section();
         let file = File::create(&partial).ctx(&partial, || "creating the file".into())?;
+        super::child_processes::keep_out_of_child_processes(&partial);
         let open_id = interrupt::register_open(&file);
         let now = Instant::now();
         let mut writer = ResultWriter {
@@ -177,6 +178,7 @@ impl ResultWriter {
         drop(found);
         let _writing = interrupt::critical_section();
         let file = File::open_rw(&partial).ctx(&partial, || "reopening the file".into())?;
+        super::child_processes::keep_out_of_child_processes(&partial);
         let open_id = interrupt::register_open(&file);
         let now = Instant::now();
         let mut writer = ResultWriter {

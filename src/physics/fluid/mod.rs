@@ -1,6 +1,6 @@
 //! Fluid models: the force the surrounding liquid exerts on the moving sheet (Stokes flow).
 //!
-//! One model per scene (DESIGN.md section 2):
+//! One model per scene:
 //! - [`rft`]: resistive-force theory, local drag f = -(xi_t t t^T + xi_n n n^T) v;
 //! - [`sbt`]: slender-body theory for the centreline (nonlocal);
 //! - [`stokeslet`]: the regularized Stokeslet kernel and its free-surface image;

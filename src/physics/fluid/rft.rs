@@ -14,7 +14,7 @@
 //!     xi_t = 2 pi mu / (ln(L/a) - 1/2),     xi_n = 4 pi mu / (ln(L/a) + 1/2).
 //! ```
 //!
-//! A ribbon of width W behaves like a rod of radius a = W/4 (DESIGN.md section 2). The log forms
+//! A ribbon of width W behaves like a rod of radius a = W/4. The log forms
 //! assume L/a >> 1: they give xi_n < xi_t once ln(L/a) < 3/2 (L/a < e^1.5 ~ 4.48), which would make
 //! a travelling wave push the body the wrong way, and xi_t <= 0 once ln(L/a) <= 1/2. The first is
 //! reported by [`RftDrag::warnings`]; the second is an error ([`RftError::NotSlender`]).

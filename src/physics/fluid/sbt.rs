@@ -18,7 +18,7 @@
 //! `F_par = 4 pi mu U L / (2 ln(L/a) - 1)`, `F_perp = 8 pi mu U L / (2 ln(L/a) + 1)`, and the
 //! torque about the midpoint `T = 2 pi mu Omega L^3 / (3 (2 ln(L/a) - 1))`. A ribbon of width `W`
 //! is taken as a filament of radius `a = W / 4` (Batchelor 1970: a flat ribbon's equivalent
-//! radius; the default of DESIGN.md).
+//! radius; magsheet's default).
 //!
 //! **Discretization.** Panels: every node interval of the rod split into `panels_per_interval`
 //! equal parts; `f` constant on each panel; collocation at panel midpoints (positions, tangents
