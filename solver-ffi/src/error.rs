@@ -59,6 +59,22 @@ fn fmt_detail(detail: &str) -> String {
     }
 }
 
+impl IdaError {
+    /// The error of IDA call `call` that returned the negative code `rc` at time `t`, with the
+    /// name and meaning of the code ([`return_code_info`]) and what IDA reported (`detail`).
+    pub fn from_return_code(call: &'static str, rc: i32, t: f64, detail: String) -> IdaError {
+        let (name, meaning) = return_code_info(rc);
+        IdaError::Ida {
+            call,
+            code: rc,
+            name,
+            meaning,
+            t,
+            detail,
+        }
+    }
+}
+
 /// Name and meaning of an IDA return code (IDA 6.4 `ida.h`; meanings after the IDA user guide).
 pub fn return_code_info(code: i32) -> (&'static str, &'static str) {
     use sundials_sys as s;

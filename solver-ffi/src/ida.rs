@@ -5,7 +5,7 @@ use crate::callback::{
     error_handler, jacobian_trampoline, panic_message, residual_trampoline, roots_trampoline,
     CallbackData,
 };
-use crate::error::{return_code_info, IdaError};
+use crate::error::IdaError;
 use crate::handle::{Context, IdaMemory, LinearSolver, Matrix, MatrixLayout, Vector};
 use crate::jacobian::DiscardingJacobian;
 use crate::linear_solver::{
@@ -211,132 +211,25 @@ impl<P: DaeProblem> Ida<P> {
             }
         };
         let mut data = UserData::new(CallbackData::new(problem, n, nroots, layout));
-        let (matrix, linear_solver, custom) = match opts.linear_solver {
-            LinearSolverKind::Dense => {
-                let matrix = Matrix::dense(n, &ctx)?;
-                let ls = LinearSolver::direct(&y, &matrix, &ctx)?;
-                (matrix, ls, None)
-            }
-            LinearSolverKind::Band { upper, lower } => {
-                let matrix = Matrix::band(n, upper, lower, &ctx)?;
-                let ls = LinearSolver::direct(&y, &matrix, &ctx)?;
-                (matrix, ls, None)
-            }
-            LinearSolverKind::Custom(solver) => {
-                let solver = CustomSolver::Dense(solver);
-                let matrix = custom_matrix(&solver, n, &ctx)?;
-                let (ls, content) = custom_linear_solver(solver, n, &ctx)?;
-                (matrix, ls, NonNull::new(content))
-            }
-            LinearSolverKind::CustomBand {
-                upper,
-                lower,
-                solver,
-            } => {
-                let solver = CustomSolver::Band {
-                    solver,
-                    upper,
-                    lower,
-                };
-                let matrix = custom_matrix(&solver, n, &ctx)?;
-                let (ls, content) = custom_linear_solver(solver, n, &ctx)?;
-                (matrix, ls, NonNull::new(content))
-            }
-        };
+        let mut opts = opts;
+        // The solver moves into the linear system; what is left in `opts` is never read again.
+        let kind = std::mem::replace(&mut opts.linear_solver, LinearSolverKind::Dense);
+        let (matrix, linear_solver, custom) = linear_system(kind, n, &y, &ctx)?;
         let provides_jacobian = probe_jacobian(data.get_mut(), t0, y.as_slice(), yp.as_slice())?;
         let mem = IdaMemory::new(&ctx)?;
-        let m = mem.as_raw();
-        let ud = data.as_ptr();
-
-        let check = |data: &mut UserData<P>, call: &'static str, rc: c_int| {
-            if rc < 0 {
-                let (name, meaning) = return_code_info(rc);
-                Err(IdaError::Ida {
-                    call,
-                    code: rc,
-                    name,
-                    meaning,
-                    t: t0,
-                    detail: data.get().detail(),
-                })
-            } else {
-                Ok(())
-            }
+        let setup = Setup {
+            m: mem.as_raw(),
+            ctx: &ctx,
+            t0,
         };
-        // SAFETY (all calls below): `m` is live IDA memory created in `ctx`; the vectors,
-        // matrix and linear solver are live and were made in the same context; `ud` points at
-        // the CallbackData<P> the trampolines are instantiated for, and it outlives `mem`.
-        let rc = unsafe { sys::IDASetErrHandlerFn(m, Some(error_handler::<P>), ud) };
-        check(&mut data, "IDASetErrHandlerFn", rc)?;
-        let rc = unsafe {
-            sys::IDAInit(
-                m,
-                Some(residual_trampoline::<P>),
-                t0,
-                y.as_raw(),
-                yp.as_raw(),
-            )
-        };
-        check(&mut data, "IDAInit", rc)?;
-        let rc = unsafe { sys::IDASetUserData(m, ud) };
-        check(&mut data, "IDASetUserData", rc)?;
-        match &opts.atol {
-            Tolerance::Scalar(a) => {
-                let rc = unsafe { sys::IDASStolerances(m, opts.rtol, *a) };
-                check(&mut data, "IDASStolerances", rc)?;
-            }
-            Tolerance::Vector(a) => {
-                let atol = Vector::from_slice(a, &ctx)?;
-                // IDA copies the tolerance vector.
-                let rc = unsafe { sys::IDASVtolerances(m, opts.rtol, atol.as_raw()) };
-                check(&mut data, "IDASVtolerances", rc)?;
-            }
-        }
-        let rc = unsafe { sys::IDASetLinearSolver(m, linear_solver.as_raw(), matrix.as_raw()) };
-        check(&mut data, "IDASetLinearSolver", rc)?;
-        if provides_jacobian {
-            let rc = unsafe { sys::IDASetJacFn(m, Some(jacobian_trampoline::<P>)) };
-            check(&mut data, "IDASetJacFn", rc)?;
-        }
-        if nroots > 0 {
-            let nr = c_int::try_from(nroots)
-                .map_err(|_| IdaError::BadInput(format!("{nroots} event functions")))?;
-            let rc = unsafe { sys::IDARootInit(m, nr, Some(roots_trampoline::<P>)) };
-            check(&mut data, "IDARootInit", rc)?;
-        }
-        if let Some(q) = opts.max_order {
-            let rc = unsafe { sys::IDASetMaxOrd(m, q) };
-            check(&mut data, "IDASetMaxOrd", rc)?;
-        }
-        if let Some(s) = opts.max_steps {
-            let s = c_long::try_from(s).unwrap_or(c_long::MAX);
-            let rc = unsafe { sys::IDASetMaxNumSteps(m, s) };
-            check(&mut data, "IDASetMaxNumSteps", rc)?;
-        }
-        if let Some(h) = opts.init_step {
-            let rc = unsafe { sys::IDASetInitStep(m, h) };
-            check(&mut data, "IDASetInitStep", rc)?;
-        }
-        if let Some(h) = opts.max_step {
-            let rc = unsafe { sys::IDASetMaxStep(m, h) };
-            check(&mut data, "IDASetMaxStep", rc)?;
-        }
-        if let Some(ts) = opts.stop_time {
-            let rc = unsafe { sys::IDASetStopTime(m, ts) };
-            check(&mut data, "IDASetStopTime", rc)?;
-        }
-        let has_id = opts.differential.is_some();
-        if let Some(d) = &opts.differential {
-            let values: Vec<f64> = d.iter().map(|&b| if b { 1.0 } else { 0.0 }).collect();
-            let id = Vector::from_slice(&values, &ctx)?;
-            // IDA copies the id vector.
-            let rc = unsafe { sys::IDASetId(m, id.as_raw()) };
-            check(&mut data, "IDASetId", rc)?;
-        }
-        if opts.suppress_algebraic_in_error_test {
-            let rc = unsafe { sys::IDASetSuppressAlg(m, 1) };
-            check(&mut data, "IDASetSuppressAlg", rc)?;
-        }
+        setup.init(&mut data, &y, &yp, &opts)?;
+        // SAFETY: `m` is live IDA memory created in `ctx`; the linear solver and matrix are
+        // live, were made in the same context and outlive `mem` (field order of `Ida`).
+        let rc =
+            unsafe { sys::IDASetLinearSolver(setup.m, linear_solver.as_raw(), matrix.as_raw()) };
+        setup.check(&data, "IDASetLinearSolver", rc)?;
+        setup.callbacks(&mut data, provides_jacobian, nroots)?;
+        setup.options(&mut data, &opts)?;
         Ok(Ida {
             mem,
             _linear_solver: linear_solver,
@@ -346,7 +239,7 @@ impl<P: DaeProblem> Ida<P> {
             data,
             _ctx: ctx,
             t: t0,
-            has_id,
+            has_id: opts.differential.is_some(),
             custom,
         })
     }
@@ -371,15 +264,7 @@ impl<P: DaeProblem> Ida<P> {
                 detail.push_str(&format!("last recoverable linear solver error: {m}"));
             }
         }
-        let (name, meaning) = return_code_info(rc);
-        Err(IdaError::Ida {
-            call,
-            code: rc,
-            name,
-            meaning,
-            t,
-            detail,
-        })
+        Err(IdaError::from_return_code(call, rc, t, detail))
     }
 
     /// Clear the outcome of the previous IDA call (callback and custom-solver failures).
@@ -558,6 +443,179 @@ impl<P: DaeProblem> Ida<P> {
 }
 
 /// Ask the problem once whether it supplies an analytic Jacobian.
+/// The matrix and linear solver IDA's Newton iteration uses, made in `ctx` for `n` unknowns;
+/// for a custom (Rust) solver also the content that solver keeps, owned by the linear solver.
+type LinearSystem = (Matrix, LinearSolver, Option<NonNull<CustomContent>>);
+
+fn linear_system(
+    kind: LinearSolverKind,
+    n: usize,
+    y: &Vector,
+    ctx: &Context,
+) -> Result<LinearSystem, IdaError> {
+    Ok(match kind {
+        LinearSolverKind::Dense => {
+            let matrix = Matrix::dense(n, ctx)?;
+            let ls = LinearSolver::direct(y, &matrix, ctx)?;
+            (matrix, ls, None)
+        }
+        LinearSolverKind::Band { upper, lower } => {
+            let matrix = Matrix::band(n, upper, lower, ctx)?;
+            let ls = LinearSolver::direct(y, &matrix, ctx)?;
+            (matrix, ls, None)
+        }
+        LinearSolverKind::Custom(solver) => {
+            let solver = CustomSolver::Dense(solver);
+            let matrix = custom_matrix(&solver, n, ctx)?;
+            let (ls, content) = custom_linear_solver(solver, n, ctx)?;
+            (matrix, ls, NonNull::new(content))
+        }
+        LinearSolverKind::CustomBand {
+            upper,
+            lower,
+            solver,
+        } => {
+            let solver = CustomSolver::Band {
+                solver,
+                upper,
+                lower,
+            };
+            let matrix = custom_matrix(&solver, n, ctx)?;
+            let (ls, content) = custom_linear_solver(solver, n, ctx)?;
+            (matrix, ls, NonNull::new(content))
+        }
+    })
+}
+
+/// The configuration calls of [`Ida::new`] on fresh IDA memory `m` made in `ctx`, in the order
+/// IDA needs them: error handler, `IDAInit`, user data and tolerances ([`Setup::init`]); the
+/// Jacobian and root functions ([`Setup::callbacks`]); the optional settings
+/// ([`Setup::options`]). Each failing call is an [`IdaError::Ida`] naming it, at `t0`.
+struct Setup<'a> {
+    m: *mut c_void,
+    ctx: &'a Context,
+    t0: f64,
+}
+
+impl Setup<'_> {
+    fn check<P: DaeProblem>(
+        &self,
+        data: &UserData<P>,
+        call: &'static str,
+        rc: c_int,
+    ) -> Result<(), IdaError> {
+        if rc >= 0 {
+            return Ok(());
+        }
+        Err(IdaError::from_return_code(
+            call,
+            rc,
+            self.t0,
+            data.get().detail(),
+        ))
+    }
+
+    // SAFETY (every call in the three methods below): `self.m` is live IDA memory created in
+    // `self.ctx` (the caller holds it until `Ida` owns it); the vectors passed are live and made
+    // in the same context; `ud` points at the CallbackData<P> the trampolines are instantiated
+    // for, and it outlives the IDA memory (field order of `Ida`).
+    fn init<P: DaeProblem>(
+        &self,
+        data: &mut UserData<P>,
+        y: &Vector,
+        yp: &Vector,
+        opts: &IdaOptions,
+    ) -> Result<(), IdaError> {
+        let (m, ud) = (self.m, data.as_ptr());
+        let rc = unsafe { sys::IDASetErrHandlerFn(m, Some(error_handler::<P>), ud) };
+        self.check(data, "IDASetErrHandlerFn", rc)?;
+        let rc = unsafe {
+            sys::IDAInit(
+                m,
+                Some(residual_trampoline::<P>),
+                self.t0,
+                y.as_raw(),
+                yp.as_raw(),
+            )
+        };
+        self.check(data, "IDAInit", rc)?;
+        let rc = unsafe { sys::IDASetUserData(m, ud) };
+        self.check(data, "IDASetUserData", rc)?;
+        match &opts.atol {
+            Tolerance::Scalar(a) => {
+                let rc = unsafe { sys::IDASStolerances(m, opts.rtol, *a) };
+                self.check(data, "IDASStolerances", rc)
+            }
+            Tolerance::Vector(a) => {
+                let atol = Vector::from_slice(a, self.ctx)?;
+                // IDA copies the tolerance vector.
+                let rc = unsafe { sys::IDASVtolerances(m, opts.rtol, atol.as_raw()) };
+                self.check(data, "IDASVtolerances", rc)
+            }
+        }
+    }
+
+    fn callbacks<P: DaeProblem>(
+        &self,
+        data: &mut UserData<P>,
+        provides_jacobian: bool,
+        nroots: usize,
+    ) -> Result<(), IdaError> {
+        if provides_jacobian {
+            let rc = unsafe { sys::IDASetJacFn(self.m, Some(jacobian_trampoline::<P>)) };
+            self.check(data, "IDASetJacFn", rc)?;
+        }
+        if nroots > 0 {
+            let nr = c_int::try_from(nroots)
+                .map_err(|_| IdaError::BadInput(format!("{nroots} event functions")))?;
+            let rc = unsafe { sys::IDARootInit(self.m, nr, Some(roots_trampoline::<P>)) };
+            self.check(data, "IDARootInit", rc)?;
+        }
+        Ok(())
+    }
+
+    fn options<P: DaeProblem>(
+        &self,
+        data: &mut UserData<P>,
+        opts: &IdaOptions,
+    ) -> Result<(), IdaError> {
+        let m = self.m;
+        if let Some(q) = opts.max_order {
+            let rc = unsafe { sys::IDASetMaxOrd(m, q) };
+            self.check(data, "IDASetMaxOrd", rc)?;
+        }
+        if let Some(s) = opts.max_steps {
+            let s = c_long::try_from(s).unwrap_or(c_long::MAX);
+            let rc = unsafe { sys::IDASetMaxNumSteps(m, s) };
+            self.check(data, "IDASetMaxNumSteps", rc)?;
+        }
+        if let Some(h) = opts.init_step {
+            let rc = unsafe { sys::IDASetInitStep(m, h) };
+            self.check(data, "IDASetInitStep", rc)?;
+        }
+        if let Some(h) = opts.max_step {
+            let rc = unsafe { sys::IDASetMaxStep(m, h) };
+            self.check(data, "IDASetMaxStep", rc)?;
+        }
+        if let Some(ts) = opts.stop_time {
+            let rc = unsafe { sys::IDASetStopTime(m, ts) };
+            self.check(data, "IDASetStopTime", rc)?;
+        }
+        if let Some(d) = &opts.differential {
+            let values: Vec<f64> = d.iter().map(|&b| if b { 1.0 } else { 0.0 }).collect();
+            let id = Vector::from_slice(&values, self.ctx)?;
+            // IDA copies the id vector.
+            let rc = unsafe { sys::IDASetId(m, id.as_raw()) };
+            self.check(data, "IDASetId", rc)?;
+        }
+        if opts.suppress_algebraic_in_error_test {
+            let rc = unsafe { sys::IDASetSuppressAlg(m, 1) };
+            self.check(data, "IDASetSuppressAlg", rc)?;
+        }
+        Ok(())
+    }
+}
+
 fn probe_jacobian<P: DaeProblem>(
     data: &mut CallbackData<P>,
     t0: f64,

@@ -23,7 +23,9 @@ const SIZE: (u32, u32) = (1000, 700);
 /// More curves than this share a legend entry every few curves.
 const MAX_LEGEND: usize = 12;
 
-/// One labelled curve (SI values).
+/// One labelled curve (SI values). A curve with an empty label is a guide (e.g. a vertical
+/// line marking an event): [`LineChart`] draws it under the labelled curves, without point
+/// markers, and leaves it out of the legend.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Curve {
     pub label: String,
@@ -405,7 +407,13 @@ impl<'a> LineChart<'a> {
             true,
         )?;
         let (sx, sy) = self.scale;
-        for (i, c) in curves.iter().enumerate() {
+        // Unlabelled curves are guides (e.g. event marks): drawn first, under the data, and
+        // without point markers, so that they never hide a data point.
+        let (guides, data): (Vec<_>, Vec<_>) = curves
+            .iter()
+            .enumerate()
+            .partition(|(_, c)| c.label.is_empty());
+        for (i, c) in guides.into_iter().chain(data) {
             let col = colour_of(i);
             let pts: Vec<(f64, f64)> = c
                 .x
@@ -417,16 +425,50 @@ impl<'a> LineChart<'a> {
                 })
                 .map(|(a, b)| (x.at(a), y.at(b)))
                 .collect();
-            if pts.len() <= 30 {
+            if pts.len() <= 30 && !c.label.is_empty() {
                 chart.draw_series(pts.iter().map(|&p| Circle::new(p, 3, col.filled())))?;
             }
-            chart.draw_series(LineSeries::new(pts.iter().copied(), col.stroke_width(2)))?;
+            let pixels: Vec<_> = pts.iter().map(|p| chart.backend_coord(p)).collect();
+            for piece in unfolded_pieces(&pixels) {
+                chart.draw_series(LineSeries::new(
+                    pts[piece].iter().copied(),
+                    col.stroke_width(2),
+                ))?;
+            }
         }
         if let Some(area) = legend_area {
             draw_legend(&area, &legend, &self.notes)?;
         }
         Ok(())
     }
+}
+
+/// Index ranges of a polyline (in pixels) split wherever it turns back by more than 90 degrees,
+/// consecutive pieces sharing the turning point. The bitmap backend fills a thick line as one
+/// polygon, which leaves holes and miter spikes (beyond the data) where a dense, noisy curve
+/// folds back on itself; drawn piece by piece, it is solid.
+fn unfolded_pieces(pixels: &[(i32, i32)]) -> Vec<Range<usize>> {
+    let mut pieces = Vec::new();
+    let (mut start, mut last, mut dir) = (0, 0, None::<(i64, i64)>);
+    for (i, p) in pixels.iter().enumerate().skip(1) {
+        let d = (
+            i64::from(p.0 - pixels[last].0),
+            i64::from(p.1 - pixels[last].1),
+        );
+        if d == (0, 0) {
+            continue;
+        }
+        if dir.is_some_and(|o| o.0 * d.0 + o.1 * d.1 < 0) {
+            pieces.push(start..last + 1);
+            start = last;
+        }
+        dir = Some(d);
+        last = i;
+    }
+    if !pixels.is_empty() {
+        pieces.push(start..pixels.len());
+    }
+    pieces
 }
 
 /// Width of the legend strip right of a chart, pixels.
@@ -855,9 +897,11 @@ impl MapChart<'_> {
             }
         }
         let bar_axis = Axis::new(c.vr.clone(), false, 7);
+        // The bar spans the map's height (an equal-aspect map is shorter than the picture).
+        let (_, rows) = chart.plotting_area().get_pixel_range();
         let mut cb = ChartBuilder::on(&bar)
-            .margin_top(60)
-            .margin_bottom(75)
+            .margin_top(rows.start.max(0))
+            .margin_bottom((SIZE.1 as i32 - rows.end).max(0))
             .margin_right(10)
             .y_label_area_size(80)
             .build_cartesian_2d(0.0..1.0, bar_axis)?;
@@ -1147,6 +1191,49 @@ mod tests {
     #[test]
     fn wraps_at_spaces() {
         assert_eq!(wrap("a bb ccc dddd", 6), ["a bb", "ccc", "dddd"]);
+    }
+
+    #[test]
+    fn guides_are_drawn_under_the_data_without_markers() {
+        let dir = tempfile::tempdir().unwrap();
+        let png = dir.path().join("marks.png");
+        let (blue, grey) = (RGBColor(31, 119, 180), RGBColor(150, 150, 150));
+        let data = Curve {
+            label: "data".into(),
+            x: vec![0.0, 1.0, 2.0],
+            y: vec![0.0, 1.0, 0.0],
+        };
+        let mark = Curve {
+            label: String::new(),
+            x: vec![1.0, 1.0],
+            y: vec![0.0, 1.0],
+        };
+        LineChart {
+            colours: Some(vec![blue, grey]),
+            ..LineChart::new("marks", "x", "y")
+        }
+        .draw(&png, &[data, mark])
+        .unwrap();
+        let svg = std::fs::read_to_string(svg_path(&png)).unwrap();
+        let first = |what: &str| {
+            svg.find(what)
+                .unwrap_or_else(|| panic!("{what} in the SVG"))
+        };
+        assert!(first("stroke=\"#969696\"") < first("stroke=\"#1F77B4\""));
+        assert_eq!(
+            svg.matches("<circle").count(),
+            3,
+            "markers on the data only"
+        );
+    }
+
+    #[test]
+    fn polylines_split_where_they_fold_back() {
+        // Right, right, back left (fold), left, a repeated pixel, then up (a right angle: kept).
+        let px = [(0, 0), (5, 0), (9, 1), (4, 1), (2, 1), (2, 1), (2, -6)];
+        assert_eq!(unfolded_pieces(&px), vec![0..3, 2..7]);
+        assert_eq!(unfolded_pieces(&[(1, 1)]), vec![0..1]);
+        assert!(unfolded_pieces(&[]).is_empty());
     }
 
     #[test]
