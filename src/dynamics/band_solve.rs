@@ -142,13 +142,15 @@ impl BandLu {
                 ab[dj + i] *= inv;
             }
             if km > 0 {
+                // The multipliers (column j) and the columns c > j they update, borrowed apart.
+                let (done, rest) = ab.split_at_mut((j + 1) * ldab);
+                let l = &done[dj + 1..dj + 1 + km];
                 for c in j + 1..=ju {
-                    let base = c * ldab + kv - c;
-                    let u = ab[base + j];
+                    // A(r, c) of column c at rest[(c - j - 1) ldab + kv + r - c].
+                    let base = (c - j - 1) * ldab + kv + j - c;
+                    let u = rest[base];
                     if u != 0.0 {
-                        for i in 1..=km {
-                            ab[base + j + i] -= ab[dj + i] * u;
-                        }
+                        sub_scaled(&mut rest[base + 1..base + 1 + km], l, u);
                     }
                 }
             }
@@ -177,9 +179,7 @@ impl BandLu {
             let bj = b[j];
             if bj != 0.0 {
                 let l = &ab[j * ldab + kv + 1..j * ldab + kv + 1 + km];
-                for (bi, li) in b[j + 1..j + 1 + km].iter_mut().zip(l) {
-                    *bi -= li * bj;
-                }
+                sub_scaled(&mut b[j + 1..j + 1 + km], l, bj);
             }
         }
         for j in (0..n).rev() {
@@ -188,12 +188,39 @@ impl BandLu {
             let first = self.u_first[j];
             if bj != 0.0 {
                 let u = &ab[j * ldab + kv - (j - first)..j * ldab + kv];
-                for (bi, ui) in b[first..j].iter_mut().zip(u) {
-                    *bi -= ui * bj;
-                }
+                sub_scaled(&mut b[first..j], u, bj);
             }
         }
     }
+}
+
+/// y -= a x, element by element in order (x and y of the same length). The loops of the
+/// factorization and the solves run over at most kl + ku (about 10 to 25) entries: a loop of
+/// unknown length that short spends most of its instructions on its bounds and remainder, so
+/// each length up to 32 has its own fully unrolled (vectorized) copy. Same operations, same
+/// results as the plain loop.
+#[inline]
+fn sub_scaled(y: &mut [f64], x: &[f64], a: f64) {
+    #[inline(always)]
+    fn fixed<const K: usize>(y: &mut [f64], x: &[f64], a: f64) {
+        let (y, x): (&mut [f64; K], &[f64; K]) = (y.try_into().unwrap(), x.try_into().unwrap());
+        for (yi, xi) in y.iter_mut().zip(x) {
+            *yi -= xi * a;
+        }
+    }
+    macro_rules! unrolled {
+        ($($k:literal)*) => {
+            match y.len() {
+                $($k => fixed::<$k>(y, x, a),)*
+                _ => {
+                    for (yi, xi) in y.iter_mut().zip(x) {
+                        *yi -= xi * a;
+                    }
+                }
+            }
+        };
+    }
+    unrolled!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32)
 }
 
 impl RustBandLinearSolver for BandLu {

@@ -665,34 +665,39 @@ impl RodModel {
         let mut r = vec![0.0; size];
         // Linear in u: the second step only removes round-off.
         let (ku, kl) = self.bandwidths();
+        // Band storage: entry (row, col) of column col at col w + row + ku - col.
+        let w = kl + ku + 1;
+        let at = |row: usize, col: usize| col * w + row + ku - col;
+        let mut lu = crate::dynamics::band_solve::BandLu::default();
         for _ in 0..2 {
             self.residual(t, &y, &yp, &mut r)?;
-            let mut a = vec![0.0; size * size];
+            let mut a = vec![0.0; size * w];
             // Columns of differential unknowns: dF/dy' (the cj = 1 part minus the cj = 0 part).
             self.jacobian(t, 0.0, &y, &yp, &mut |row, col, v| {
                 if !diff[col] {
-                    a[row * size + col] += v
+                    a[at(row, col)] += v
                 }
             });
-            let mut with_cj = vec![0.0; size * size];
+            let mut with_cj = vec![0.0; size * w];
             self.jacobian(t, 1.0, &y, &yp, &mut |row, col, v| {
                 if diff[col] {
-                    with_cj[row * size + col] += v
+                    with_cj[at(row, col)] += v
                 }
             });
-            let mut without_cj = vec![0.0; size * size];
+            let mut without_cj = vec![0.0; size * w];
             self.jacobian(t, 0.0, &y, &yp, &mut |row, col, v| {
                 if diff[col] {
-                    without_cj[row * size + col] += v
+                    without_cj[at(row, col)] += v
                 }
             });
-            for i in 0..size * size {
+            for i in 0..size * w {
                 a[i] += with_cj[i] - without_cj[i];
             }
             let mut du = r.clone();
-            if !crate::dynamics::band_solve::solve_banded(&a, &mut du, size, kl, ku) {
+            if lu.factor(size, kl, ku, |i, j| a[at(i, j)]).is_err() {
                 return Ok(None);
             }
+            lu.solve(&mut du);
             for (c, &d) in diff.iter().enumerate() {
                 if d {
                     yp[c] -= du[c];
