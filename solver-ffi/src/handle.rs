@@ -123,6 +123,9 @@ impl Matrix {
         // SAFETY: valid context; SUNDenseMatrix allocates an n x n matrix it owns.
         let raw = unsafe { sys::SUNDenseMatrix(ni, ni, ctx.as_raw()) };
         let raw = NonNull::new(raw).ok_or(IdaError::Allocation("SUNDenseMatrix"))?;
+        // SAFETY: a fresh dense matrix with its own ops table (SUNMatNewEmpty allocates one per
+        // matrix); `zero_dense` clears exactly its `ldata` reals.
+        unsafe { (*(*raw.as_ptr()).ops).zero = Some(zero_dense) };
         Ok(Matrix {
             raw,
             layout: MatrixLayout::Dense,
@@ -139,6 +142,9 @@ impl Matrix {
         let raw =
             unsafe { sys::SUNBandMatrix(index(n)?, index(upper)?, index(lower)?, ctx.as_raw()) };
         let raw = NonNull::new(raw).ok_or(IdaError::Allocation("SUNBandMatrix"))?;
+        // SAFETY: a fresh band matrix with its own ops table (SUNMatNewEmpty allocates one per
+        // matrix); `zero_band` clears exactly its `ldata` reals.
+        unsafe { (*(*raw.as_ptr()).ops).zero = Some(zero_band) };
         Ok(Matrix {
             raw,
             layout: MatrixLayout::Band { upper, lower },
@@ -149,6 +155,42 @@ impl Matrix {
     }
     pub fn layout(&self) -> MatrixLayout {
         self.layout
+    }
+}
+
+// IDA zeroes the iteration matrix before every Jacobian evaluation (`SUNMatZero`). Debian's
+// libsundials 6.4 is compiled without optimization and its element-by-element loop cost 3 % of
+// a massless run (`SUNMatZero_Band`, callgrind); these replace the `zero` op of our matrices
+// with a fill compiled here (the same zeros).
+
+/// # Safety
+/// `a` must be a live dense SUNMatrix (IDA calls it on the matrix we attached).
+unsafe extern "C" fn zero_dense(a: sys::SUNMatrix) -> std::os::raw::c_int {
+    // SAFETY: a dense matrix owns `ldata` = M N contiguous reals at `data`.
+    unsafe {
+        let c = (*a).content as sys::SUNMatrixContent_Dense;
+        fill_zero((*c).data, (*c).ldata);
+    }
+    0
+}
+
+/// # Safety
+/// `a` must be a live band SUNMatrix (IDA calls it on the matrix we attached).
+unsafe extern "C" fn zero_band(a: sys::SUNMatrix) -> std::os::raw::c_int {
+    // SAFETY: a band matrix owns `ldata` = ldim N contiguous reals at `data`.
+    unsafe {
+        let c = (*a).content as sys::SUNMatrixContent_Band;
+        fill_zero((*c).data, (*c).ldata);
+    }
+    0
+}
+
+/// # Safety
+/// `data` must point at `len` writable reals (or `len` be 0).
+unsafe fn fill_zero(data: *mut f64, len: sys::sunindextype) {
+    if len > 0 && !data.is_null() {
+        // SAFETY: by the contract above.
+        unsafe { std::slice::from_raw_parts_mut(data, len as usize) }.fill(0.0);
     }
 }
 

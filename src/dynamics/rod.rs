@@ -32,6 +32,9 @@ pub struct RodModel {
     fx: Vec<f64>,
     fz: Vec<f64>,
     tau: Vec<f64>,
+    /// (sin, cos) of the segment angles of the last unpacked state (residual and Jacobian use
+    /// each several times).
+    trig: Vec<(f64, f64)>,
 }
 
 struct RowMap<'a, F: FnMut(usize, usize, f64)> {
@@ -89,6 +92,7 @@ impl RodModel {
             fx: vec![0.0; segments + 1],
             fz: vec![0.0; segments + 1],
             tau: vec![0.0; segments],
+            trig: vec![(0.0, 1.0); segments],
         }
     }
 
@@ -191,6 +195,9 @@ impl RodModel {
             st.nz[j] = y[l.nz(j)];
         }
         st.update_node_angles();
+        for (sc, th) in self.trig.iter_mut().zip(&st.theta) {
+            *sc = th.sin_cos();
+        }
         &self.state
     }
 
@@ -256,7 +263,7 @@ impl RodModel {
         r[l.z(0)] = yp[l.z(0)] - st.vz[0];
         for k in 1..=n {
             let j = k - 1;
-            let (sn, cs) = st.theta[j].sin_cos();
+            let (sn, cs) = self.trig[j];
             r[l.x(k)] = st.x[k] - st.x[j] - h * cs;
             r[l.z(k)] = st.z[k] - st.z[j] - h * sn;
             r[l.vx(k)] = st.vx[k] - st.vx[j] + h * st.theta_dot[j] * sn;
@@ -270,7 +277,7 @@ impl RodModel {
             for j in 0..n {
                 let w = st.theta_dot[j];
                 let wp = yp[l.omega(j)];
-                let (sn, cs) = st.theta[j].sin_cos();
+                let (sn, cs) = self.trig[j];
                 r[l.theta(j)] = yp[l.theta(j)] - w;
                 r[l.ax(j + 1)] = y[l.ax(j + 1)] - y[l.ax(j)] + h * (wp * sn + w * w * cs);
                 r[l.ax(j + 1) + 1] =
@@ -308,7 +315,7 @@ impl RodModel {
         }
         // Segment moment balance.
         for j in 0..n {
-            let (sn, cs) = st.theta[j].sin_cos();
+            let (sn, cs) = self.trig[j];
             let m1 = self.moment(j + 1).0;
             let m0 = self.moment(j).0;
             let st = &self.state;
@@ -443,7 +450,7 @@ impl RodModel {
         };
         for k in 1..=n {
             let j = k - 1;
-            let (sn, cs) = st.theta[j].sin_cos();
+            let (sn, cs) = self.trig[j];
             let td = st.theta_dot[j];
             let (rc, rf) = rate(j);
             add(l.x(k), l.x(k), 1.0);
@@ -478,7 +485,7 @@ impl RodModel {
         add(l.vz(0), l.vz(0), cj);
         add(l.vz(0), l.ax(0) + 1, -1.0);
         for j in 0..n {
-            let (sn, cs) = st.theta[j].sin_cos();
+            let (sn, cs) = self.trig[j];
             let w = st.theta_dot[j];
             let wp = yp[l.omega(j)];
             add(l.theta(j), l.theta(j), cj);
@@ -532,7 +539,7 @@ impl RodModel {
         for j in 0..n {
             let row = l.moment_row(j);
             let st = &self.state;
-            let (sn, cs) = st.theta[j].sin_cos();
+            let (sn, cs) = self.trig[j];
             add(
                 row,
                 l.theta(j),
