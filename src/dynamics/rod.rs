@@ -32,6 +32,9 @@ pub struct RodModel {
     fx: Vec<f64>,
     fz: Vec<f64>,
     tau: Vec<f64>,
+    /// (sin, cos) of the segment angles of the last unpacked state (residual and Jacobian use
+    /// each several times).
+    trig: Vec<(f64, f64)>,
 }
 
 struct RowMap<'a, F: FnMut(usize, usize, f64)> {
@@ -89,6 +92,7 @@ impl RodModel {
             fx: vec![0.0; segments + 1],
             fz: vec![0.0; segments + 1],
             tau: vec![0.0; segments],
+            trig: vec![(0.0, 1.0); segments],
         }
     }
 
@@ -191,6 +195,9 @@ impl RodModel {
             st.nz[j] = y[l.nz(j)];
         }
         st.update_node_angles();
+        for (sc, th) in self.trig.iter_mut().zip(&st.theta) {
+            *sc = th.sin_cos();
+        }
         &self.state
     }
 
@@ -256,7 +263,7 @@ impl RodModel {
         r[l.z(0)] = yp[l.z(0)] - st.vz[0];
         for k in 1..=n {
             let j = k - 1;
-            let (sn, cs) = st.theta[j].sin_cos();
+            let (sn, cs) = self.trig[j];
             r[l.x(k)] = st.x[k] - st.x[j] - h * cs;
             r[l.z(k)] = st.z[k] - st.z[j] - h * sn;
             r[l.vx(k)] = st.vx[k] - st.vx[j] + h * st.theta_dot[j] * sn;
@@ -270,7 +277,7 @@ impl RodModel {
             for j in 0..n {
                 let w = st.theta_dot[j];
                 let wp = yp[l.omega(j)];
-                let (sn, cs) = st.theta[j].sin_cos();
+                let (sn, cs) = self.trig[j];
                 r[l.theta(j)] = yp[l.theta(j)] - w;
                 r[l.ax(j + 1)] = y[l.ax(j + 1)] - y[l.ax(j)] + h * (wp * sn + w * w * cs);
                 r[l.ax(j + 1) + 1] =
@@ -308,7 +315,7 @@ impl RodModel {
         }
         // Segment moment balance.
         for j in 0..n {
-            let (sn, cs) = st.theta[j].sin_cos();
+            let (sn, cs) = self.trig[j];
             let m1 = self.moment(j + 1).0;
             let m0 = self.moment(j).0;
             let st = &self.state;
@@ -443,7 +450,7 @@ impl RodModel {
         };
         for k in 1..=n {
             let j = k - 1;
-            let (sn, cs) = st.theta[j].sin_cos();
+            let (sn, cs) = self.trig[j];
             let td = st.theta_dot[j];
             let (rc, rf) = rate(j);
             add(l.x(k), l.x(k), 1.0);
@@ -478,7 +485,7 @@ impl RodModel {
         add(l.vz(0), l.vz(0), cj);
         add(l.vz(0), l.ax(0) + 1, -1.0);
         for j in 0..n {
-            let (sn, cs) = st.theta[j].sin_cos();
+            let (sn, cs) = self.trig[j];
             let w = st.theta_dot[j];
             let wp = yp[l.omega(j)];
             add(l.theta(j), l.theta(j), cj);
@@ -532,7 +539,7 @@ impl RodModel {
         for j in 0..n {
             let row = l.moment_row(j);
             let st = &self.state;
-            let (sn, cs) = st.theta[j].sin_cos();
+            let (sn, cs) = self.trig[j];
             add(
                 row,
                 l.theta(j),
@@ -665,34 +672,39 @@ impl RodModel {
         let mut r = vec![0.0; size];
         // Linear in u: the second step only removes round-off.
         let (ku, kl) = self.bandwidths();
+        // Band storage: entry (row, col) of column col at col w + row + ku - col.
+        let w = kl + ku + 1;
+        let at = |row: usize, col: usize| col * w + row + ku - col;
+        let mut lu = crate::dynamics::band_solve::BandLu::default();
         for _ in 0..2 {
             self.residual(t, &y, &yp, &mut r)?;
-            let mut a = vec![0.0; size * size];
+            let mut a = vec![0.0; size * w];
             // Columns of differential unknowns: dF/dy' (the cj = 1 part minus the cj = 0 part).
             self.jacobian(t, 0.0, &y, &yp, &mut |row, col, v| {
                 if !diff[col] {
-                    a[row * size + col] += v
+                    a[at(row, col)] += v
                 }
             });
-            let mut with_cj = vec![0.0; size * size];
+            let mut with_cj = vec![0.0; size * w];
             self.jacobian(t, 1.0, &y, &yp, &mut |row, col, v| {
                 if diff[col] {
-                    with_cj[row * size + col] += v
+                    with_cj[at(row, col)] += v
                 }
             });
-            let mut without_cj = vec![0.0; size * size];
+            let mut without_cj = vec![0.0; size * w];
             self.jacobian(t, 0.0, &y, &yp, &mut |row, col, v| {
                 if diff[col] {
-                    without_cj[row * size + col] += v
+                    without_cj[at(row, col)] += v
                 }
             });
-            for i in 0..size * size {
+            for i in 0..size * w {
                 a[i] += with_cj[i] - without_cj[i];
             }
             let mut du = r.clone();
-            if !crate::dynamics::band_solve::solve_banded(&a, &mut du, size, kl, ku) {
+            if lu.factor(size, kl, ku, |i, j| a[at(i, j)]).is_err() {
                 return Ok(None);
             }
+            lu.solve(&mut du);
             for (c, &d) in diff.iter().enumerate() {
                 if d {
                     yp[c] -= du[c];
