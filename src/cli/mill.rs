@@ -75,10 +75,11 @@ pub fn run(args: Args) -> CliResult {
                 ),
                 "positive: counter-clockwise seen from above".into(),
             ],
+            scale: (1.0, 1e3),
             ..LineChart::new(
                 "Two-swimmer mill: beam angular velocity",
                 "field frequency (Hz)",
-                "angular velocity (rad/s)",
+                "angular velocity (mrad/s)",
             )
         }
         .draw(p, &[curve])?;

@@ -252,6 +252,7 @@ fn plot(
     };
     LineChart {
         scale: (1e3, 1e3),
+        equal_aspect: true,
         colours: Some(vec![grey, red]),
         notes: vec![format!(
             "centroid at {:.0} Hz camera readings; {} segments",

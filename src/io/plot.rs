@@ -319,6 +319,9 @@ pub struct LineChart<'a> {
     pub colours: Option<Vec<RGBColor>>,
     /// Factors applied to x and y before drawing (unit scaling).
     pub scale: (f64, f64),
+    /// One unit of x as long as one unit of y on screen (a path in the plane): the axis of the
+    /// smaller extent is widened about its centre. Linear axes only.
+    pub equal_aspect: bool,
 }
 
 impl<'a> LineChart<'a> {
@@ -334,6 +337,7 @@ impl<'a> LineChart<'a> {
             notes: Vec::new(),
             colours: None,
             scale: (1.0, 1.0),
+            equal_aspect: false,
         }
     }
 
@@ -397,15 +401,16 @@ impl<'a> LineChart<'a> {
             let (a, b) = root.split_horizontally(SIZE.0 - LEGEND_WIDTH);
             (a, Some(b))
         };
-        let mut chart = chart_on(
-            &plot_area,
-            Some(self.title),
-            x,
-            y,
-            self.x_label,
-            self.y_label,
-            true,
-        )?;
+        let titled;
+        let (area, title, x, y) = if self.equal_aspect && !x.log && !y.log {
+            titled = plot_area.titled(self.title, ("sans-serif", 28))?;
+            let (x, y) = equal_aspect_axes(&titled, x, y)?;
+            (&titled, None, x, y)
+        } else {
+            (&plot_area, Some(self.title), x.clone(), y.clone())
+        };
+        let (x, y) = (&x, &y);
+        let mut chart = chart_on(area, title, x, y, self.x_label, self.y_label, true)?;
         let (sx, sy) = self.scale;
         // Unlabelled curves are guides (e.g. event marks): drawn first, under the data, and
         // without point markers, so that they never hide a data point.
@@ -441,6 +446,33 @@ impl<'a> LineChart<'a> {
         }
         Ok(())
     }
+}
+
+/// The axes widened so that a unit of x and of y have the same length in pixels on the plotting
+/// area `chart_on` builds on `area` (without a caption): the axis of the smaller extent per
+/// pixel grows about its centre.
+fn equal_aspect_axes<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    x: &Axis,
+    y: &Axis,
+) -> Result<(Axis, Axis), DrawingAreaErrorKind<DB::ErrorType>> {
+    let probe = ChartBuilder::on(area)
+        .margin(20)
+        .x_label_area_size(55)
+        .y_label_area_size(85)
+        .build_cartesian_2d(x.clone(), y.clone())?;
+    let (w, h) = probe.plotting_area().dim_in_pixel();
+    let (w, h) = (f64::from(w.max(1)), f64::from(h.max(1)));
+    let widen = |r: &Range<f64>, span: f64| {
+        let c = 0.5 * (r.start + r.end);
+        (c - 0.5 * span)..(c + 0.5 * span)
+    };
+    let (dx, dy) = (x.range.end - x.range.start, y.range.end - y.range.start);
+    Ok(if dx / w > dy / h {
+        (x.clone(), Axis::new(widen(&y.range, dx * h / w), false, 7))
+    } else {
+        (Axis::new(widen(&x.range, dy * w / h), false, 8), y.clone())
+    })
 }
 
 /// Index ranges of a polyline (in pixels) split wherever it turns back by more than 90 degrees,
@@ -1191,6 +1223,64 @@ mod tests {
     #[test]
     fn wraps_at_spaces() {
         assert_eq!(wrap("a bb ccc dddd", 6), ["a bb", "ccc", "dddd"]);
+    }
+
+    #[test]
+    fn equal_aspect_draws_a_unit_of_x_as_long_as_a_unit_of_y() {
+        let dir = tempfile::tempdir().unwrap();
+        let png = dir.path().join("aspect.png");
+        // A 3 x 1 rectangle: drawn with equal aspect, 3 times as wide as tall in pixels.
+        let rect = Curve {
+            label: "rectangle".into(),
+            x: vec![0.0, 3.0, 3.0, 0.0, 0.0],
+            y: vec![0.0, 0.0, 1.0, 1.0, 0.0],
+        };
+        let blue = RGBColor(31, 119, 180);
+        let extent = |equal_aspect: bool| {
+            LineChart {
+                colours: Some(vec![blue]),
+                equal_aspect,
+                ..LineChart::new("aspect", "x (m)", "y (m)")
+            }
+            .draw(&png, std::slice::from_ref(&rect))
+            .unwrap();
+            let svg = std::fs::read_to_string(svg_path(&png)).unwrap();
+            let (mut xs, mut ys) = (Vec::new(), Vec::new());
+            for line in svg.split("<polyline").skip(1) {
+                if !line.contains("stroke=\"#1F77B4\"") {
+                    continue;
+                }
+                let points = line.split("points=\"").nth(1).unwrap();
+                let points: Vec<&str> = points
+                    .split('"')
+                    .next()
+                    .unwrap()
+                    .split_whitespace()
+                    .collect();
+                // The legend's sample line has two points; the rectangle five.
+                if points.len() < 5 {
+                    continue;
+                }
+                for pair in points {
+                    let (x, y) = pair.split_once(',').unwrap();
+                    xs.push(x.parse::<f64>().unwrap());
+                    ys.push(y.parse::<f64>().unwrap());
+                }
+            }
+            let span = |v: &[f64]| {
+                v.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
+                    - v.iter().cloned().fold(f64::INFINITY, f64::min)
+            };
+            span(&xs) / span(&ys)
+        };
+        let ratio = extent(true);
+        // One pixel of rounding on a side of about 150 pixels.
+        assert!(
+            (ratio / 3.0 - 1.0).abs() < 0.02,
+            "pixel aspect {ratio}, want 3"
+        );
+        // Without it the rectangle fills the plot and is far from 3:1 (the test can fail).
+        assert!((extent(false) / 3.0 - 1.0).abs() > 0.2);
     }
 
     #[test]

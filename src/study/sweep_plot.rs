@@ -218,11 +218,7 @@ impl SweepFigure<'_> {
             .join(", ");
         // Log y for quantities of one sign everywhere (thrust spans decades); negative speeds
         // are drawn as their magnitude with the sign in the label.
-        let sign = if c.iter().all(|c| c.y.iter().all(|v| *v < 0.0)) {
-            -1.0
-        } else {
-            1.0
-        };
+        let sign = drawn_sign(c, self.has_thrust);
         let positive =
             |c: &[Curve], sign: f64| c.iter().all(|c| c.y.iter().all(|v| sign * v > 0.0));
         let y_label = if sign < 0.0 {
@@ -255,8 +251,13 @@ impl SweepFigure<'_> {
             max_abs(c2.iter().flat_map(|c| &c.y)),
             if self.has_thrust { "N" } else { "m" },
         );
+        // As in the frequency figure: a distance of one sign towards s = 0 is drawn as its
+        // magnitude, so that the two figures read the same way.
+        let sign = drawn_sign(&c2, self.has_thrust);
         let y2_label = if self.has_thrust {
             format!("mean thrust on the frame, x ({unit2})")
+        } else if sign < 0.0 {
+            format!("distance swum per field period towards s = 0 ({unit2})")
         } else {
             format!("distance swum per field period ({unit2})")
         };
@@ -266,7 +267,7 @@ impl SweepFigure<'_> {
         );
         // Log y when the values are positive and span a decade or more; otherwise a linear axis
         // wide enough that the noise of a nearly constant quantity looks like noise.
-        let ys = || c2.iter().flat_map(|c| c.y.iter().copied());
+        let ys = || c2.iter().flat_map(|c| c.y.iter().map(|v| sign * v));
         let (lo, hi) = ys().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
             (l.min(v), h.max(v))
         });
@@ -283,10 +284,20 @@ impl SweepFigure<'_> {
             log_y,
             min_y_span: COLLAPSE_SPAN,
             notes,
-            scale: (1.0, sy2),
+            scale: (1.0, sign * sy2),
             ..LineChart::new(self.title, "mu * omega (Pa)", &y2_label)
         }
         .draw(path, &c2)
+    }
+}
+
+/// -1 when every swim value is negative (drawn as its magnitude, "towards s = 0" in the
+/// label), else 1; thrust keeps its sign.
+fn drawn_sign(c: &[Curve], has_thrust: bool) -> f64 {
+    if !has_thrust && c.iter().all(|c| c.y.iter().all(|v| *v < 0.0)) {
+        -1.0
+    } else {
+        1.0
     }
 }
 
