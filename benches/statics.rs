@@ -1,4 +1,4 @@
-//! Statics speed (issue 3 item 9): one floating shape at 200 nodes (goal < 1 ms) and the whole
+//! Statics speed: one floating shape at 200 nodes (goal < 1 ms) and the whole
 //! Table 1 sweep (the three scenes of `magsheet table1`, goal < 20 ms), release build.
 use criterion::{criterion_group, criterion_main, Criterion};
 use magsheet::scene::Scene;

@@ -1,4 +1,4 @@
-//! Issue 7, item 4: a sweep of the floating (Table 1) swimmer over 3 viscosities (1, 2, 3 cSt) x
+//! Sweep speed: a sweep of the floating (Table 1) swimmer over 3 viscosities (1, 2, 3 cSt) x
 //! 30 frequencies (1 to 200 Hz, log-spaced), 20 field periods each, on 2 worker threads, through
 //! the same code as `magsheet sweep` (`SweepSpec` -> `run_points`). Goal: under 10 s.
 //!
