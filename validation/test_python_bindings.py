@@ -225,8 +225,8 @@ def test_ctrl_c_raises_keyboard_interrupt_and_keeps_the_partial_file(tmp_path):
     assert not partial.complete and partial.summary is None and len(partial.time) > 1
 
 
-def test_the_gil_is_released_while_ida_runs():
-    scene = _small("run_floating_table1.toml", **{"solver.periods": 20, "solver.elements": 64})
+def _count_while_running(scene):
+    """Runs `scene` in a thread and counts pure-Python loop turns meanwhile: (count, elapsed, run)."""
     done = threading.Event()
     result = {}
 
@@ -241,10 +241,22 @@ def test_the_gil_is_released_while_ida_runs():
         count += 1  # pure Python: advances only while the solve does not hold the GIL
     elapsed = time.perf_counter() - start
     thread.join()
-    assert elapsed > 0.2, "the run is too short to tell"
+    return count, elapsed, result["run"]
+
+
+def test_the_gil_is_released_while_ida_runs():
+    # The run must last long enough to tell (over 0.2 s): the periods grow until it does, so
+    # that a faster solver or machine does not make the check vacuous.
+    for periods in (20, 80, 320, 1280):
+        scene = _small("run_floating_table1.toml",
+                       **{"solver.periods": periods, "solver.elements": 64})
+        count, elapsed, run = _count_while_running(scene)
+        if elapsed > 0.2:
+            break
+    assert elapsed > 0.2, f"the run is too short to tell even at {periods} periods"
     # A held GIL would leave the loop at most a switch interval's worth (5 ms) of iterations.
     assert count > 100_000, (count, elapsed)
-    assert result["run"].solver_stats["steps"] > 0
+    assert run.solver_stats["steps"] > 0
 
 
 def test_load_needs_no_compiled_extension(tmp_path):
