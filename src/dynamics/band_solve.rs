@@ -1,7 +1,7 @@
 //! LU factorization with partial pivoting of a band matrix in compact storage (LAPACK's
 //! `dgbtf2` / `dgbtrs` layout), the linear solver of the rod DAE: IDA's Newton iteration
 //! ([`BandLu`] as a [`solver_ffi::RustBandLinearSolver`]) and the consistent initial conditions
-//! ([`solve_banded`]).
+//! ([`BandLu::factor`] on the band-stored correction matrix).
 //!
 //! # Why not SUNDIALS' band LU
 //! The rod's iteration matrix has some 450 (massless) to 700 (inertial) unknowns at 64 elements
@@ -234,18 +234,6 @@ impl RustBandLinearSolver for BandLu {
     }
 }
 
-/// Solves A x = b in place (`a` row-major n x n, read only inside the band; `b` becomes x) for
-/// a matrix with lower bandwidth `kl` and upper bandwidth `ku`. Returns false when a pivot is
-/// zero.
-pub fn solve_banded(a: &[f64], b: &mut [f64], n: usize, kl: usize, ku: usize) -> bool {
-    let mut lu = BandLu::default();
-    if lu.factor(n, kl, ku, |i, j| a[i * n + j]).is_err() {
-        return false;
-    }
-    lu.solve(b);
-    true
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -279,7 +267,10 @@ mod tests {
             let mut b: Vec<f64> = (0..n)
                 .map(|r| (0..n).map(|c| a[r * n + c] * x_true[c]).sum())
                 .collect();
-            assert!(solve_banded(&a, &mut b, n, kl, ku));
+            let mut lu = BandLu::default();
+            lu.factor(n, kl, ku, |i, j| a[i * n + j])
+                .expect("the matrix is regular");
+            lu.solve(&mut b);
             for i in 0..n {
                 // Condition numbers of these matrices are below 1e5: 1e-9 is ample.
                 assert!(
