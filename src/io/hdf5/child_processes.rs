@@ -8,9 +8,22 @@
 //! descriptors that point at a file just opened (`/proc/self/fd`) and sets close-on-exec on
 //! them ([`solver_ffi::set_close_on_exec`]), so a child's `execve` closes its copy.
 //!
-//! Best effort by design: where `/proc` is missing the file is left as HDF5 opened it, and a
-//! child started in the instant between HDF5's `open` and this call still inherits it.
+//! That is best effort: where `/proc` is missing the file is left as HDF5 opened it, and a
+//! child started in the instant between HDF5's `open` and this call still inherits it (seen in
+//! CI, where tests start children from several threads). So [`file_builder`] also switches
+//! HDF5's own `flock` off for every result file: an inherited descriptor then holds no lock.
+//! Writers are kept apart by magsheet's own lock (`crate::io::output_lock`, opened by the
+//! standard library with close-on-exec), and readers of a file being written see a
+//! `complete = false` file flushed between frames, as a restart reads it.
 use std::path::Path;
+
+/// The builder every result file is created or opened with: HDF5's file locking off (see the
+/// module doc).
+pub(super) fn file_builder() -> ::hdf5::FileBuilder {
+    let mut builder = ::hdf5::File::with_options();
+    builder.fapl().file_locking(false);
+    builder
+}
 
 /// Sets close-on-exec on every descriptor of this process open on `path`.
 pub(super) fn keep_out_of_child_processes(path: &Path) {

@@ -47,7 +47,9 @@ impl ResultFile {
                 source,
             });
         }
-        let file = File::open(path).ctx(path, || "opening the file".into())?;
+        let file = super::child_processes::file_builder()
+            .open(path)
+            .ctx(path, || "opening the file".into())?;
         super::child_processes::keep_out_of_child_processes(path);
         let not = |reason: String| OutputError::NotAResult {
             path: path.to_path_buf(),

@@ -114,7 +114,9 @@ impl ResultWriter {
         // Checked again under the lock: the previous holder may have just finished.
         Self::check_target(final_path, force)?;
         let _writing = interrupt::critical_section();
-        let file = File::create(&partial).ctx(&partial, || "creating the file".into())?;
+        let file = super::child_processes::file_builder()
+            .create(&partial)
+            .ctx(&partial, || "creating the file".into())?;
         super::child_processes::keep_out_of_child_processes(&partial);
         let open_id = interrupt::register_open(&file);
         let now = Instant::now();
@@ -177,7 +179,9 @@ impl ResultWriter {
         let provenance_written = found.hdf5().link_exists("provenance/scene_text");
         drop(found);
         let _writing = interrupt::critical_section();
-        let file = File::open_rw(&partial).ctx(&partial, || "reopening the file".into())?;
+        let file = super::child_processes::file_builder()
+            .open_rw(&partial)
+            .ctx(&partial, || "reopening the file".into())?;
         super::child_processes::keep_out_of_child_processes(&partial);
         let open_id = interrupt::register_open(&file);
         let now = Instant::now();
