@@ -31,6 +31,30 @@ pub fn node_angle(theta: &[f64], k: usize) -> f64 {
         .sum()
 }
 
+/// The unit tangent (cos theta_bar_k, sin theta_bar_k) at node k, from the segment angles
+/// `theta` and their unit tangents `tangent` (cos theta_j, sin theta_j): an end segment's own at
+/// the ends; inside, the normalized sum t_{k-1} + t_k, whose angle is the mean
+/// (theta_{k-1} + theta_k) / 2 exactly while the two differ by less than pi (a square root
+/// instead of a sine and a cosine). When they differ by 2 pi / 3 or more (never on a resolved
+/// sheet; past pi the sum points the other way) it takes the trigonometric functions of the mean.
+pub fn node_tangent(theta: &[f64], tangent: &[[f64; 2]], k: usize) -> [f64; 2] {
+    match node_angle_weights(theta.len(), k) {
+        [Some((j, _)), None] => tangent[j],
+        [Some((a, _)), Some((b, _))] => {
+            if (theta[a] - theta[b]).abs() < 2.0 * std::f64::consts::FRAC_PI_3 {
+                // |t_a + t_b|^2 = 2 + 2 cos(theta_a - theta_b) >= 1 here.
+                let s = [tangent[a][0] + tangent[b][0], tangent[a][1] + tangent[b][1]];
+                let inv = 1.0 / (s[0] * s[0] + s[1] * s[1]).sqrt();
+                [s[0] * inv, s[1] * inv]
+            } else {
+                let (sn, cs) = node_angle(theta, k).sin_cos();
+                [cs, sn]
+            }
+        }
+        _ => unreachable!("a node has one or two adjacent segments"),
+    }
+}
+
 /// The tangent angles at all N + 1 nodes from the N segment angles.
 pub fn node_angles(theta: &[f64]) -> Vec<f64> {
     (0..=theta.len()).map(|k| node_angle(theta, k)).collect()
@@ -62,6 +86,21 @@ mod tests {
                 .map(|&(_, c)| c)
                 .sum();
             assert_eq!(total, 1.0, "the weights of node {k} must sum to one");
+        }
+    }
+
+    #[test]
+    fn node_tangents_are_the_unit_vectors_of_the_node_angles() {
+        // Small and large bends, including one past 2 pi / 3 (the trigonometric fallback).
+        let theta = [0.2, 0.4, -0.6, 2.1, 2.0, -3.0];
+        let tangent: Vec<[f64; 2]> = theta.iter().map(|t: &f64| [t.cos(), t.sin()]).collect();
+        for k in 0..=theta.len() {
+            let a = node_angle(&theta, k);
+            let t = node_tangent(&theta, &tangent, k);
+            assert!(
+                (t[0] - a.cos()).abs() < 1e-15 && (t[1] - a.sin()).abs() < 1e-15,
+                "node {k}: {t:?} against angle {a}"
+            );
         }
     }
 

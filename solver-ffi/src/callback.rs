@@ -121,8 +121,23 @@ pub(crate) fn panic_message(payload: &(dyn Any + Send)) -> String {
     }
 }
 
-/// First non-finite entry of `values`, if any.
+/// First non-finite entry of `values`, if any. Checked after every residual, so the common case
+/// (all finite) is one vectorized pass: v * 0 is 0 for a finite v and NaN for an infinite or
+/// NaN one, and a sum of such terms is NaN exactly when one of them is.
 fn first_non_finite(values: &[f64]) -> Option<(usize, f64)> {
+    let mut lanes = [0.0f64; 8];
+    let chunks = values.chunks_exact(8);
+    let rest = chunks.remainder();
+    for c in chunks {
+        for (l, &v) in lanes.iter_mut().zip(c) {
+            // v * 0 is 0 for a finite v and NaN for an infinite or NaN one.
+            *l += v * 0.0;
+        }
+    }
+    let all_finite = lanes.iter().chain(rest).all(|v| v.is_finite());
+    if all_finite {
+        return None;
+    }
     values
         .iter()
         .copied()
@@ -258,4 +273,32 @@ pub(crate) unsafe extern "C" fn error_handler<P>(
             data.ida_message = Some(message);
         }
     }));
+}
+
+#[cfg(test)]
+mod tests {
+    use super::first_non_finite;
+
+    #[test]
+    fn finds_the_first_non_finite_entry_in_the_chunks_and_the_remainder() {
+        let finite: Vec<f64> = (0..21).map(|i| (i as f64 - 10.0) * 1e300).collect();
+        assert_eq!(first_non_finite(&finite), None);
+        assert_eq!(first_non_finite(&[]), None);
+        for (at, bad) in [
+            (0, f64::NAN),
+            (7, f64::INFINITY),
+            (13, f64::NEG_INFINITY),
+            (20, f64::NAN),
+        ] {
+            let mut v = finite.clone();
+            v[at] = bad;
+            if at + 1 < v.len() {
+                // A later one must not be reported first.
+                v[at + 1] = f64::INFINITY;
+            }
+            let (i, x) = first_non_finite(&v).expect("a non-finite entry");
+            assert_eq!(i, at, "entry {at}");
+            assert!(!x.is_finite());
+        }
+    }
 }

@@ -131,16 +131,41 @@ impl Matrix {
             layout: MatrixLayout::Dense,
         })
     }
+    /// A band matrix with the extra `lower` upper diagonals SUNDIALS' own band LU factors into.
     pub fn band(n: usize, upper: usize, lower: usize, ctx: &Context) -> Result<Self, IdaError> {
+        Self::band_with_storage(n, upper, lower, upper + lower, ctx)
+    }
+
+    /// A band matrix that stores `storage_upper` >= `upper` diagonals above the main one: `upper`
+    /// for a solver that factors its own copy (nothing to zero and fill beyond the band).
+    pub fn band_with_storage(
+        n: usize,
+        upper: usize,
+        lower: usize,
+        storage_upper: usize,
+        ctx: &Context,
+    ) -> Result<Self, IdaError> {
         if n > 0 && (upper >= n || lower >= n) {
             return Err(IdaError::BadInput(format!(
                 "band widths upper {upper}, lower {lower} must be below the system size {n}"
             )));
         }
-        // SAFETY: valid context; SUNBandMatrix allocates the band storage (with the extra upper
-        // diagonals the LU factorization needs) and owns it.
-        let raw =
-            unsafe { sys::SUNBandMatrix(index(n)?, index(upper)?, index(lower)?, ctx.as_raw()) };
+        if storage_upper < upper {
+            return Err(IdaError::BadInput(format!(
+                "band storage of {storage_upper} upper diagonals is narrower than the band ({upper})"
+            )));
+        }
+        // SAFETY: valid context; SUNBandMatrixStorage allocates the band storage (storage_upper
+        // diagonals above the main one, `lower` below) and owns it.
+        let raw = unsafe {
+            sys::SUNBandMatrixStorage(
+                index(n)?,
+                index(upper)?,
+                index(lower)?,
+                index(storage_upper)?,
+                ctx.as_raw(),
+            )
+        };
         let raw = NonNull::new(raw).ok_or(IdaError::Allocation("SUNBandMatrix"))?;
         // SAFETY: a fresh band matrix with its own ops table (SUNMatNewEmpty allocates one per
         // matrix); `zero_band` clears exactly its `ldata` reals.

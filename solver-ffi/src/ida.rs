@@ -83,6 +83,25 @@ pub struct IdaOptions {
     /// IDASetSuppressAlg: leave algebraic components out of the local error test (needs
     /// `differential`).
     pub suppress_algebraic_in_error_test: bool,
+    /// IDA's step-size controller and Newton iteration; `None` fields keep IDA's defaults.
+    pub adaptivity: StepAdaptivity,
+}
+
+/// IDA's step-size and Newton-iteration parameters (SUNDIALS >= 6.2), each `None` for IDA's
+/// default.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct StepAdaptivity {
+    /// IDASetEtaMax: the largest step growth after a successful step (IDA: 2).
+    pub eta_max: Option<f64>,
+    /// IDASetEtaFixedStepBounds: ratios in [min, max] keep the step unchanged (IDA: [1, 2]).
+    pub eta_fixed_step_bounds: Option<(f64, f64)>,
+    /// IDASetNonlinConvCoef: the Newton convergence test constant (IDA: 0.33).
+    pub nonlinear_convergence_coefficient: Option<f64>,
+    /// IDASetMaxNonlinIters: Newton iterations per step before a convergence failure (IDA: 4).
+    pub max_nonlinear_iterations: Option<i32>,
+    /// IDASetDeltaCjLSetup: relative change of cj that triggers a new linear-solver setup
+    /// (IDA: 0.25).
+    pub delta_cj_setup: Option<f64>,
 }
 
 impl Default for IdaOptions {
@@ -98,6 +117,7 @@ impl Default for IdaOptions {
             stop_time: None,
             differential: None,
             suppress_algebraic_in_error_test: false,
+            adaptivity: StepAdaptivity::default(),
         }
     }
 }
@@ -515,7 +535,7 @@ impl Setup<'_> {
         ))
     }
 
-    // SAFETY (every call in the three methods below): `self.m` is live IDA memory created in
+    // SAFETY (every call in the four methods below): `self.m` is live IDA memory created in
     // `self.ctx` (the caller holds it until `Ida` owns it); the vectors passed are live and made
     // in the same context; `ud` points at the CallbackData<P> the trampolines are instantiated
     // for, and it outlives the IDA memory (field order of `Ida`).
@@ -611,6 +631,35 @@ impl Setup<'_> {
         if opts.suppress_algebraic_in_error_test {
             let rc = unsafe { sys::IDASetSuppressAlg(m, 1) };
             self.check(data, "IDASetSuppressAlg", rc)?;
+        }
+        self.adaptivity(data, &opts.adaptivity)
+    }
+
+    fn adaptivity<P: DaeProblem>(
+        &self,
+        data: &mut UserData<P>,
+        a: &StepAdaptivity,
+    ) -> Result<(), IdaError> {
+        let m = self.m;
+        if let Some(eta) = a.eta_max {
+            let rc = unsafe { sys::IDASetEtaMax(m, eta) };
+            self.check(data, "IDASetEtaMax", rc)?;
+        }
+        if let Some((lo, hi)) = a.eta_fixed_step_bounds {
+            let rc = unsafe { sys::IDASetEtaFixedStepBounds(m, lo, hi) };
+            self.check(data, "IDASetEtaFixedStepBounds", rc)?;
+        }
+        if let Some(c) = a.nonlinear_convergence_coefficient {
+            let rc = unsafe { sys::IDASetNonlinConvCoef(m, c) };
+            self.check(data, "IDASetNonlinConvCoef", rc)?;
+        }
+        if let Some(k) = a.max_nonlinear_iterations {
+            let rc = unsafe { sys::IDASetMaxNonlinIters(m, k) };
+            self.check(data, "IDASetMaxNonlinIters", rc)?;
+        }
+        if let Some(d) = a.delta_cj_setup {
+            let rc = unsafe { sys::IDASetDeltaCjLSetup(m, d) };
+            self.check(data, "IDASetDeltaCjLSetup", rc)?;
         }
         Ok(())
     }

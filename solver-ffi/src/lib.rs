@@ -85,7 +85,8 @@ mod vector_ops;
 pub use descriptor::set_close_on_exec;
 pub use error::{return_code_info, CallbackError, IdaError};
 pub use ida::{
-    IcMode, Ida, IdaOptions, IdaStats, LinearSolverKind, OutcomeKind, SolveOutcome, Tolerance,
+    IcMode, Ida, IdaOptions, IdaStats, LinearSolverKind, OutcomeKind, SolveOutcome, StepAdaptivity,
+    Tolerance,
 };
 pub use jacobian::{DenseJacobian, JacobianMut};
 pub use linear_solver::{BandMatrixRef, RustBandLinearSolver, RustLinearSolver};

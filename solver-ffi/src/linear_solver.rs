@@ -346,6 +346,9 @@ pub(crate) fn custom_matrix(
 ) -> Result<Matrix, IdaError> {
     match *solver {
         CustomSolver::Dense(_) => Matrix::dense(n, ctx),
-        CustomSolver::Band { upper, lower, .. } => Matrix::band(n, upper, lower, ctx),
+        // The Rust band solver factors its own copy: the band alone, no fill diagonals.
+        CustomSolver::Band { upper, lower, .. } => {
+            Matrix::band_with_storage(n, upper, lower, upper, ctx)
+        }
     }
 }

@@ -316,3 +316,46 @@ fn reinit_restarts_from_new_state() {
     assert_eq!(out.kind, OutcomeKind::Reached);
     assert!((ida.y()[0] - 1.5f64.sin()).abs() < 1e-7);
 }
+
+/// The step-size controller's options reach IDA: a smaller largest growth (and a narrower band
+/// of ratios that keep the step) takes more steps over the same decay, at the same accuracy.
+#[test]
+fn step_adaptivity_options_change_the_step_sequence() {
+    let run = |adaptivity: solver_ffi::StepAdaptivity| {
+        let opts = IdaOptions {
+            rtol: 1e-6,
+            atol: Tolerance::Scalar(1e-9),
+            differential: Some(vec![true, true, false]),
+            max_steps: Some(100_000),
+            adaptivity,
+            ..IdaOptions::default()
+        };
+        let mut ida =
+            Ida::new(LinearDecay, 0.0, &[1.0, 0.0, 1.0], &[-1.0, 1.0, 0.0], opts).unwrap();
+        ida.solve_to(10.0).unwrap();
+        let exact = linear_decay_exact(10.0);
+        let err = ida
+            .y()
+            .iter()
+            .zip(exact)
+            .map(|(y, e)| (y - e).abs())
+            .fold(0.0, f64::max);
+        (ida.stats().steps, err)
+    };
+    let (default_steps, default_err) = run(solver_ffi::StepAdaptivity::default());
+    let (slow_steps, slow_err) = run(solver_ffi::StepAdaptivity {
+        eta_max: Some(1.2),
+        eta_fixed_step_bounds: Some((1.0, 1.1)),
+        ..Default::default()
+    });
+    println!("steps {default_steps} (IDA's defaults) and {slow_steps} (growth at most 1.2)");
+    assert!(
+        slow_steps > default_steps + 10,
+        "{slow_steps} vs {default_steps}"
+    );
+    // Both within the tolerance's reach of the exact solution (|y| <= 1, rtol 1e-6).
+    assert!(
+        default_err < 1e-4 && slow_err < 1e-4,
+        "{default_err:e} {slow_err:e}"
+    );
+}

@@ -20,6 +20,17 @@
 //! columns the band reaches, scale the multipliers, rank-1 update of the trailing band. The
 //! solve applies the interchanges and L column by column (forward), then U (backward), as
 //! `dgbtrs` does. Work O(n kl (kl + ku)) to factor, O(n (2 kl + ku)) per solve.
+//!
+//! # Fixed lengths
+//! The multiply-add loops are short (7 to 21 entries at the rod's bandwidths), so their length
+//! is fixed at compile time wherever it is known: each length up to 32 has its own unrolled
+//! copy of y -= a x (`sub_scaled`); the forward substitution of the rows whose kl multipliers
+//! lie inside the matrix runs with kl fixed (`forward_rows`); the back-substitution of the
+//! rows j >= w runs over a window of the fixed width w, the widest non-zero part of U's columns
+//! above the diagonal (found once per factorization: with few row interchanges most columns of
+//! U stay narrower than kv), so that no row jumps on its own length (`backward_rows`). Zeros
+//! inside a window change nothing (b - 0 x = b for a finite x): the results are those of the
+//! plain loops, bit for bit.
 use solver_ffi::{BandMatrixRef, CallbackError, RustBandLinearSolver};
 
 /// A band LU factorization with partial pivoting, its buffers kept between factorizations.
@@ -37,6 +48,8 @@ pub struct BandLu {
     /// First row of a non-zero entry of U's column j (rows j - kv.. are stored; without row
     /// interchanges most of them stay zero and the back-substitution skips them).
     u_first: Vec<usize>,
+    /// The largest j - u_first[j]: the width of U's non-zero part above the diagonal.
+    u_width: usize,
     ready: bool,
 }
 
@@ -57,12 +70,18 @@ impl BandLu {
 
     /// Sizes the storage for an n x n matrix of bandwidths (kl, ku), all zero.
     fn reset(&mut self, n: usize, kl: usize, ku: usize) {
+        self.resize(n, kl, ku);
+        self.ab.fill(0.0);
+    }
+
+    /// Sizes the storage for an n x n matrix of bandwidths (kl, ku), its entries left as they
+    /// were (the caller writes every one).
+    fn resize(&mut self, n: usize, kl: usize, ku: usize) {
         self.n = n;
         self.kl = kl;
         self.ku = ku;
         self.ready = false;
         let ldab = self.ldab();
-        self.ab.clear();
         self.ab.resize(n * ldab, 0.0);
         self.pivots.resize(n, 0);
         self.inv_diag.resize(n, 0.0);
@@ -98,11 +117,13 @@ impl BandLu {
         ku: usize,
         column: impl Fn(usize) -> &'c [f64],
     ) -> Result<(), SingularBand> {
-        self.reset(n, kl, ku);
+        self.resize(n, kl, ku);
         let ldab = self.ldab();
-        for j in 0..n {
-            // Rows j - ku.. start kl below the top of the compact column (kv - ku = kl).
-            self.ab[j * ldab + kl..(j + 1) * ldab].copy_from_slice(column(j));
+        for (j, col) in self.ab.chunks_exact_mut(ldab).enumerate() {
+            // Rows j - ku.. start kl below the top of the compact column (kv - ku = kl); the kl
+            // rows above them are where the row interchanges put U's fill.
+            col[..kl].fill(0.0);
+            col[kl..].copy_from_slice(column(j));
         }
         self.eliminate()
     }
@@ -115,13 +136,13 @@ impl BandLu {
         for j in 0..n {
             let km = kl.min(n - 1 - j);
             let dj = j * ldab + kv;
+            // Half-open ranges and slices throughout: an inclusive range costs a check per turn.
             let mut p = 0;
             let mut best = ab[dj].abs();
-            for i in 1..=km {
-                let v = ab[dj + i].abs();
-                if v > best {
-                    best = v;
-                    p = i;
+            for (i, v) in ab[dj + 1..dj + 1 + km].iter().enumerate() {
+                if v.abs() > best {
+                    best = v.abs();
+                    p = i + 1;
                 }
             }
             self.pivots[j] = j + p;
@@ -131,26 +152,26 @@ impl BandLu {
             ju = ju.max((j + ku + p).min(n - 1));
             if p != 0 {
                 // Swap rows j and j + p over columns j..=ju; A(r, c) sits at c ldab + kv + r - c.
-                for c in j..=ju {
+                for c in j..ju + 1 {
                     let base = c * ldab + kv - c;
                     ab.swap(base + j, base + j + p);
                 }
             }
             let inv = 1.0 / ab[dj];
             self.inv_diag[j] = inv;
-            for i in 1..=km {
-                ab[dj + i] *= inv;
+            for v in &mut ab[dj + 1..dj + 1 + km] {
+                *v *= inv;
             }
             if km > 0 {
                 // The multipliers (column j) and the columns c > j they update, borrowed apart.
                 let (done, rest) = ab.split_at_mut((j + 1) * ldab);
                 let l = &done[dj + 1..dj + 1 + km];
-                for c in j + 1..=ju {
-                    // A(r, c) of column c at rest[(c - j - 1) ldab + kv + r - c].
-                    let base = (c - j - 1) * ldab + kv + j - c;
-                    let u = rest[base];
+                // Column c = j + 1 + d holds A(j, c) at kv + j - c = kv - 1 - d.
+                for (d, col) in rest.chunks_exact_mut(ldab).take(ju - j).enumerate() {
+                    let at = kv - 1 - d;
+                    let u = col[at];
                     if u != 0.0 {
-                        sub_scaled(&mut rest[base + 1..base + 1 + km], l, u);
+                        sub_scaled(&mut col[at + 1..at + 1 + km], l, u);
                     }
                 }
             }
@@ -160,6 +181,7 @@ impl BandLu {
             let col = &self.ab[j * ldab + kv - (j - first)..j * ldab + kv];
             self.u_first[j] = first + col.iter().position(|&u| u != 0.0).unwrap_or(j - first);
         }
+        self.u_width = (0..n).map(|j| j - self.u_first[j]).max().unwrap_or(0);
         self.ready = true;
         Ok(())
     }
@@ -170,7 +192,20 @@ impl BandLu {
         assert_eq!(b.len(), self.n, "right-hand side length");
         let (n, kl, ldab, kv) = (self.n, self.kl, self.ldab(), self.kv());
         let ab = &self.ab;
-        for j in 0..n {
+        // The rows whose multipliers all lie inside the matrix, with kl fixed at compile time
+        // for the common bandwidths (no per-row dispatch on the length); then the last kl.
+        let interior = n.saturating_sub(kl);
+        let pivots = &self.pivots[..interior];
+        macro_rules! forward {
+            ($($k:literal)*) => {
+                match kl {
+                    $($k => forward_rows(ab, (ldab, kv, $k), pivots, b, sub_scaled_fixed::<$k>),)*
+                    _ => forward_rows(ab, (ldab, kv, kl), pivots, b, sub_scaled),
+                }
+            };
+        }
+        forward!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16);
+        for j in interior..n {
             let p = self.pivots[j];
             if p != j {
                 b.swap(j, p);
@@ -182,7 +217,22 @@ impl BandLu {
                 sub_scaled(&mut b[j + 1..j + 1 + km], l, bj);
             }
         }
-        for j in (0..n).rev() {
+        // The back-substitution of the rows j >= w over a window of the fixed width w (the widest
+        // non-zero part of U's columns, known once per factorization): the zeros above a
+        // column's first non-zero change nothing (b - 0 x = b), and a fixed width spares a
+        // mispredicted jump on each row's length. Then the first w rows.
+        let w = self.u_width.min(n);
+        let inv_diag = &self.inv_diag;
+        macro_rules! backward {
+            ($($k:literal)*) => {
+                match w {
+                    $($k => backward_rows(ab, (ldab, kv, $k), inv_diag, b, sub_scaled_fixed::<$k>),)*
+                    _ => backward_rows(ab, (ldab, kv, w), inv_diag, b, sub_scaled),
+                }
+            };
+        }
+        backward!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24);
+        for j in (0..w).rev() {
             let bj = b[j] * self.inv_diag[j];
             b[j] = bj;
             let first = self.u_first[j];
@@ -194,6 +244,56 @@ impl BandLu {
     }
 }
 
+/// The forward substitution (interchange, then b[j + 1..=j + kl] -= l_j b_j) over the rows j of
+/// `pivots`, all of whose kl multipliers lie inside the matrix; `update` is y -= a x on kl
+/// entries ([`sub_scaled_fixed`] for a length fixed at compile time).
+#[inline(always)]
+fn forward_rows(
+    ab: &[f64],
+    (ldab, kv, kl): (usize, usize, usize),
+    pivots: &[usize],
+    b: &mut [f64],
+    update: impl Fn(&mut [f64], &[f64], f64),
+) {
+    for (j, (col, &p)) in ab.chunks_exact(ldab).zip(pivots).enumerate() {
+        if p != j {
+            b.swap(j, p);
+        }
+        let bj = b[j];
+        if bj != 0.0 {
+            update(&mut b[j + 1..j + 1 + kl], &col[kv + 1..kv + 1 + kl], bj);
+        }
+    }
+}
+
+/// The back-substitution (b_j /= U(j, j), then b[j - w..j] -= U(j - w..j, j) b_j) of the rows
+/// j = n - 1 down to w; `update` as in [`forward_rows`], on w entries.
+#[inline(always)]
+fn backward_rows(
+    ab: &[f64],
+    (ldab, kv, w): (usize, usize, usize),
+    inv_diag: &[f64],
+    b: &mut [f64],
+    update: impl Fn(&mut [f64], &[f64], f64),
+) {
+    for j in (w..b.len()).rev() {
+        let bj = b[j] * inv_diag[j];
+        b[j] = bj;
+        if bj != 0.0 {
+            update(&mut b[j - w..j], &ab[j * ldab + kv - w..j * ldab + kv], bj);
+        }
+    }
+}
+
+/// y -= a x on exactly K entries (y and x of length K).
+#[inline(always)]
+fn sub_scaled_fixed<const K: usize>(y: &mut [f64], x: &[f64], a: f64) {
+    let (y, x): (&mut [f64; K], &[f64; K]) = (y.try_into().unwrap(), x.try_into().unwrap());
+    for (yi, xi) in y.iter_mut().zip(x) {
+        *yi -= xi * a;
+    }
+}
+
 /// y -= a x, element by element in order (x and y of the same length). The loops of the
 /// factorization and the solves run over at most kl + ku (about 10 to 25) entries: a loop of
 /// unknown length that short spends most of its instructions on its bounds and remainder, so
@@ -201,17 +301,10 @@ impl BandLu {
 /// results as the plain loop.
 #[inline]
 fn sub_scaled(y: &mut [f64], x: &[f64], a: f64) {
-    #[inline(always)]
-    fn fixed<const K: usize>(y: &mut [f64], x: &[f64], a: f64) {
-        let (y, x): (&mut [f64; K], &[f64; K]) = (y.try_into().unwrap(), x.try_into().unwrap());
-        for (yi, xi) in y.iter_mut().zip(x) {
-            *yi -= xi * a;
-        }
-    }
     macro_rules! unrolled {
         ($($k:literal)*) => {
             match y.len() {
-                $($k => fixed::<$k>(y, x, a),)*
+                $($k => sub_scaled_fixed::<$k>(y, x, a),)*
                 _ => {
                     for (yi, xi) in y.iter_mut().zip(x) {
                         *yi -= xi * a;

@@ -24,8 +24,12 @@ pub struct RodState {
     pub theta_dot: Vec<f64>,
     pub nx: Vec<f64>,
     pub nz: Vec<f64>,
+    /// Unit tangent (cos theta_j, sin theta_j) of each segment.
+    pub tangent: Vec<[f64; 2]>,
     /// Tangent angle at the nodes ([`staggered::node_angle`]).
     pub theta_node: Vec<f64>,
+    /// Unit tangent at the nodes ([`staggered::node_tangent`]).
+    pub node_tangent: Vec<[f64; 2]>,
     /// Dual-cell length of each node: h inside, h/2 at the ends ([`staggered::dual_cell_lengths`]).
     pub weight: Vec<f64>,
 }
@@ -43,7 +47,9 @@ impl RodState {
             theta_dot: vec![0.0; n],
             nx: vec![0.0; n],
             nz: vec![0.0; n],
+            tangent: vec![[1.0, 0.0]; n],
             theta_node: vec![0.0; n + 1],
+            node_tangent: vec![[1.0, 0.0]; n + 1],
             weight: staggered::dual_cell_lengths(n, h),
         }
     }
@@ -52,10 +58,16 @@ impl RodState {
         self.theta.len()
     }
 
-    /// Recomputes `theta_node` from `theta`.
-    pub fn update_node_angles(&mut self) {
+    /// Recomputes what follows from `theta`: the segment tangents, the node angles and the node
+    /// tangents (one sine and cosine per segment for all of them).
+    pub fn update_geometry(&mut self) {
+        for (t, th) in self.tangent.iter_mut().zip(&self.theta) {
+            let (sn, cs) = th.sin_cos();
+            *t = [cs, sn];
+        }
         for k in 0..=self.segments() {
             self.theta_node[k] = staggered::node_angle(&self.theta, k);
+            self.node_tangent[k] = staggered::node_tangent(&self.theta, &self.tangent, k);
         }
     }
 
@@ -114,13 +126,14 @@ pub trait NodalForce: Send {
     fn add_jacobian(&self, t: f64, rod: &RodState, jac: &mut dyn ForceJacobian);
 }
 
-/// A couple per unit length on segment j that depends on t and theta_j only.
+/// A couple per unit length on segment j that depends on t and theta_j only (read from
+/// `rod.theta` or its tangent `rod.tangent`).
 pub trait SegmentCouple: Send {
     fn name(&self) -> &'static str;
     /// Adds tau_j (N m / m) to `tau`.
-    fn add_couples(&self, t: f64, theta: &[f64], tau: &mut [f64]);
+    fn add_couples(&self, t: f64, rod: &RodState, tau: &mut [f64]);
     /// Adds d tau_j / d theta_j to `dtau`.
-    fn add_derivatives(&self, t: f64, theta: &[f64], dtau: &mut [f64]);
+    fn add_derivatives(&self, t: f64, rod: &RodState, dtau: &mut [f64]);
 }
 
 /// Uniform magnetic field B(t) = [Bx, Bz] (T) as seen by the rod.

@@ -32,9 +32,6 @@ pub struct RodModel {
     fx: Vec<f64>,
     fz: Vec<f64>,
     tau: Vec<f64>,
-    /// (sin, cos) of the segment angles of the last unpacked state (residual and Jacobian use
-    /// each several times).
-    trig: Vec<(f64, f64)>,
 }
 
 struct RowMap<'a, F: FnMut(usize, usize, f64)> {
@@ -92,7 +89,6 @@ impl RodModel {
             fx: vec![0.0; segments + 1],
             fz: vec![0.0; segments + 1],
             tau: vec![0.0; segments],
-            trig: vec![(0.0, 1.0); segments],
         }
     }
 
@@ -194,10 +190,7 @@ impl RodModel {
             st.nx[j] = y[l.nx(j)];
             st.nz[j] = y[l.nz(j)];
         }
-        st.update_node_angles();
-        for (sc, th) in self.trig.iter_mut().zip(&st.theta) {
-            *sc = th.sin_cos();
-        }
+        st.update_geometry();
         &self.state
     }
 
@@ -255,7 +248,7 @@ impl RodModel {
             term.add_forces(t, &self.state, &mut self.fx, &mut self.fz);
         }
         for term in &self.couples {
-            term.add_couples(t, &self.state.theta, &mut self.tau);
+            term.add_couples(t, &self.state, &mut self.tau);
         }
         let st = &self.state;
         // Reference node and kinematics.
@@ -263,7 +256,7 @@ impl RodModel {
         r[l.z(0)] = yp[l.z(0)] - st.vz[0];
         for k in 1..=n {
             let j = k - 1;
-            let (sn, cs) = self.trig[j];
+            let [cs, sn] = self.state.tangent[j];
             r[l.x(k)] = st.x[k] - st.x[j] - h * cs;
             r[l.z(k)] = st.z[k] - st.z[j] - h * sn;
             r[l.vx(k)] = st.vx[k] - st.vx[j] + h * st.theta_dot[j] * sn;
@@ -277,7 +270,7 @@ impl RodModel {
             for j in 0..n {
                 let w = st.theta_dot[j];
                 let wp = yp[l.omega(j)];
-                let (sn, cs) = self.trig[j];
+                let [cs, sn] = self.state.tangent[j];
                 r[l.theta(j)] = yp[l.theta(j)] - w;
                 r[l.ax(j + 1)] = y[l.ax(j + 1)] - y[l.ax(j)] + h * (wp * sn + w * w * cs);
                 r[l.ax(j + 1) + 1] =
@@ -313,13 +306,14 @@ impl RodModel {
             r[l.force_row(n, 0)] += y[l.rn()];
             r[l.force_row(n, 1)] += y[l.rn() + 1];
         }
-        // Segment moment balance.
+        // Segment moment balance (each node's moment is used by the two segments beside it).
+        let mut m0 = self.moment(0).0;
         for j in 0..n {
-            let (sn, cs) = self.trig[j];
+            let [cs, sn] = self.state.tangent[j];
             let m1 = self.moment(j + 1).0;
-            let m0 = self.moment(j).0;
             let st = &self.state;
             r[l.moment_row(j)] = m1 - m0 + h * (cs * st.nz[j] - sn * st.nx[j]) + h * self.tau[j];
+            m0 = m1;
         }
         self.frame_residual(y, r);
         Ok(())
@@ -422,7 +416,7 @@ impl RodModel {
         }
         self.tau.iter_mut().for_each(|f| *f = 0.0);
         for term in &self.couples {
-            term.add_derivatives(t, &self.state.theta, &mut self.tau);
+            term.add_derivatives(t, &self.state, &mut self.tau);
         }
         self.moment_jacobian(add);
         self.frame_jacobian(add);
@@ -450,7 +444,7 @@ impl RodModel {
         };
         for k in 1..=n {
             let j = k - 1;
-            let (sn, cs) = self.trig[j];
+            let [cs, sn] = self.state.tangent[j];
             let td = st.theta_dot[j];
             let (rc, rf) = rate(j);
             add(l.x(k), l.x(k), 1.0);
@@ -485,7 +479,7 @@ impl RodModel {
         add(l.vz(0), l.vz(0), cj);
         add(l.vz(0), l.ax(0) + 1, -1.0);
         for j in 0..n {
-            let (sn, cs) = self.trig[j];
+            let [cs, sn] = self.state.tangent[j];
             let w = st.theta_dot[j];
             let wp = yp[l.omega(j)];
             add(l.theta(j), l.theta(j), cj);
@@ -539,7 +533,7 @@ impl RodModel {
         for j in 0..n {
             let row = l.moment_row(j);
             let st = &self.state;
-            let (sn, cs) = self.trig[j];
+            let [cs, sn] = self.state.tangent[j];
             add(
                 row,
                 l.theta(j),

@@ -97,8 +97,8 @@ impl UnsteadyFluid {
     }
 
     fn kinematics(&self, l: &Layout, st: &RodState, y: &[f64], k: usize) -> NodeKinematics {
-        let (s, c) = st.theta_node[k].sin_cos();
-        let t = [c, s];
+        let t = st.node_tangent[k];
+        let [c, s] = t;
         let n = [-s, c];
         let v = [st.vx[k], st.vz[k]];
         let a = [y[l.ax(k)], y[l.ax(k) + 1]];
@@ -346,7 +346,7 @@ mod tests {
             [y[l.ax(k)], y[l.ax(k) + 1]] = a(s);
         }
         st.theta_dot.iter_mut().for_each(|w| *w = omega);
-        st.update_node_angles();
+        st.update_geometry();
         let (mut fx, mut fz) = (vec![0.0; n + 1], vec![0.0; n + 1]);
         let mut r = vec![0.0; l.size()];
         fluid.residual(&l, &st, &y, &y.clone(), &mut fx, &mut fz, &mut r);

@@ -37,8 +37,28 @@ impl MagneticCouple {
 
     /// Couple per length at arc length s, tangent angle theta, field b = [Bx, Bz]; N m / m.
     pub fn couple(&self, s: f64, theta: f64, b: [f64; 2]) -> f64 {
-        let a = theta + self.profile.angle(s);
-        self.area_times_m * (a.cos() * b[1] - a.sin() * b[0])
+        let (sn, cs) = (theta + self.profile.angle(s)).sin_cos();
+        self.couple_of([cs, sn], b)
+    }
+
+    /// The couple per length of a moment along the unit vector `direction` =
+    /// (cos(theta + phi), sin(theta + phi)): A M (d_x B_z - d_z B_x).
+    pub fn couple_of(&self, direction: [f64; 2], b: [f64; 2]) -> f64 {
+        self.area_times_m * (direction[0] * b[1] - direction[1] * b[0])
+    }
+
+    /// The unit direction of the moment, (cos(theta + phi), sin(theta + phi)), from the tangent
+    /// (cos theta, sin theta) and the programmed direction (cos phi, sin phi) (a rotation: no
+    /// trigonometric function per call).
+    pub fn direction(tangent: [f64; 2], programmed: [f64; 2]) -> [f64; 2] {
+        let ([ct, st], [cp, sp]) = (tangent, programmed);
+        [ct * cp - st * sp, st * cp + ct * sp]
+    }
+
+    /// The programmed direction (cos phi(s), sin phi(s)) at arc length s.
+    pub fn programmed_direction(&self, s: f64) -> [f64; 2] {
+        let (sn, cs) = self.profile.angle(s).sin_cos();
+        [cs, sn]
     }
 
     /// Magnetic moment per length [m_x, m_z] = A M (cos(theta + phi), sin(theta + phi)), A m:
@@ -52,8 +72,13 @@ impl MagneticCouple {
 
     /// d couple / d theta = -A M |B| cos(beta).
     pub fn dcouple_dtheta(&self, s: f64, theta: f64, b: [f64; 2]) -> f64 {
-        let a = theta + self.profile.angle(s);
-        -self.area_times_m * (a.cos() * b[0] + a.sin() * b[1])
+        let (sn, cs) = (theta + self.profile.angle(s)).sin_cos();
+        self.dcouple_of([cs, sn], b)
+    }
+
+    /// [`Self::dcouple_dtheta`] for the moment direction of [`Self::couple_of`].
+    pub fn dcouple_of(&self, direction: [f64; 2], b: [f64; 2]) -> f64 {
+        -self.area_times_m * (direction[0] * b[0] + direction[1] * b[1])
     }
 }
 

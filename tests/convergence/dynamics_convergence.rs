@@ -25,10 +25,14 @@ fn orders_in_elements_and_rtol() {
         "order in h {}",
         s.order_elements
     );
-    // Tolerance proportionality: BDF error control is not exactly proportional (order changes),
-    // observed slopes 0.7..1.2 are the expected behaviour.
+    // Tolerance proportionality: BDF error control is not exactly proportional (order changes,
+    // and the global error at one instant can partly cancel), so the slope of five points moves
+    // with roundoff: 0.89 and 1.22 were observed on two evaluations of the same residual that
+    // differ in the last bits (a sine and cosine against a normalized bisector for the node
+    // tangents), the rtol = 1e-7 point moving from 2.8e-8 to 6.7e-10 while the other four
+    // stayed within 2x. 0.7..1.3 accepts that spread and still fails a slope of 1/2 or 3/2.
     assert!(
-        s.order_rtol > 0.7 && s.order_rtol < 1.2,
+        s.order_rtol > 0.7 && s.order_rtol < 1.3,
         "order in rtol {}",
         s.order_rtol
     );

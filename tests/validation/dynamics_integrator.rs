@@ -60,7 +60,7 @@ fn bdf2_and_variable_order_bdf_agree_with_the_converged_displacement() {
     assert_eq!((steps2, steps5), PINNED_STEPS);
 }
 
-/// BDF2 at rtol 1e-9 against BDF1..5 at rtol 1e-9: measured 1.06e-4 (BDF2's own time error at
+/// BDF2 at rtol 1e-9 against BDF1..5 at rtol 1e-9: measured 1.03e-4 (BDF2's own time error at
 /// that tolerance, second order); 3e-4 leaves a factor 3.
 const TIGHT: f64 = 3e-4;
 /// Both orders at rtol 1e-6 against the reference: measured 2.8e-3 (BDF2) and 3.8e-4 (BDF1..5)
@@ -68,8 +68,10 @@ const TIGHT: f64 = 3e-4;
 const LOOSE: f64 = 1e-2;
 /// IDA steps at rtol 1e-6, (BDF2, BDF1..5), at 8 elements over one period. On so coarse a mesh
 /// the highest bending mode is slow (about 4e3 rad/s) and the variable order still wins; the
-/// order cap pays from 32 elements on (README, "Rod inertia: the integrator").
-const PINNED_STEPS: (i64, i64) = (6390, 1463);
+/// order cap pays from 32 elements on (README, "Rod inertia: the integrator"). A change of the
+/// arithmetic moves them a little (6390 BDF2 steps before the node tangents and the moment
+/// directions were computed without their own sines and cosines).
+const PINNED_STEPS: (i64, i64) = (6381, 1463);
 
 #[test]
 fn max_order_outside_one_to_five_is_refused_naming_the_key() {

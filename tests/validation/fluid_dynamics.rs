@@ -257,7 +257,7 @@ fn rigid_rod_turned_by_a_couple_rotates_at_couple_over_resistance() {
         for k in 0..=n {
             st.x[k] = k as f64 * l / n as f64;
         }
-        st.update_node_angles();
+        st.update_geometry();
         let mut term = fluid.drag(l);
         term.refresh(0.0, &st).unwrap();
         for k in 0..=n {
@@ -409,7 +409,7 @@ fn sbt_free_swimmer_matches_small_amplitude_formula_with_its_own_coefficients() 
     for k in 0..=n {
         st.x[k] = k as f64 * l / n as f64;
     }
-    st.update_node_angles();
+    st.update_geometry();
     let fluid = setup.nonlocal.as_ref().unwrap();
     let mut term = fluid.drag(l);
     term.refresh(0.0, &st).unwrap();

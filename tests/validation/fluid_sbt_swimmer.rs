@@ -49,7 +49,7 @@ fn wave_state(n: usize, k: f64, phase: f64) -> RodState {
         st.vx[j + 1] = st.vx[j] - h * sn * st.theta_dot[j];
         st.vz[j + 1] = st.vz[j] + h * cs * st.theta_dot[j];
     }
-    st.update_node_angles();
+    st.update_geometry();
     st
 }
 
@@ -442,7 +442,7 @@ fn regularized_line_dissipates_and_converges_at_any_panel_count() {
         for k in 0..=n {
             st.x[k] = k as f64 * st.h;
         }
-        st.update_node_angles();
+        st.update_geometry();
         st
     };
     for panels in [4, 8, 16, 32, 64] {

@@ -41,20 +41,15 @@ impl DaeProblem for RodProblem {
         yp: &[f64],
         r: &mut [f64],
     ) -> Result<(), CallbackError> {
-        if let Err(e) = self.model.residual(t, y, yp, r) {
-            return Err(if e.recoverable {
+        // A non-finite entry of r is caught by solver-ffi's residual callback (a recoverable
+        // failure naming the component), for every problem: no second pass over r here.
+        self.model.residual(t, y, yp, r).map_err(|e| {
+            if e.recoverable {
                 CallbackError::Recoverable(e.to_string())
             } else {
                 CallbackError::Fatal(e.to_string())
-            });
-        }
-        if r.iter().all(|v| v.is_finite()) {
-            Ok(())
-        } else {
-            Err(CallbackError::Recoverable(format!(
-                "non-finite residual at t = {t:e} s"
-            )))
-        }
+            }
+        })
     }
 
     fn jacobian(

@@ -1,7 +1,9 @@
 //! The magnetic couple per length (seed Eq. 2) on each segment, the law of
 //! [`crate::physics::magnetic_couple`] at the segment midpoints s_j = (j + 1/2) h:
-//! tau_j = A M |B| sin(angle(B) - theta_j - phi(s_j)).
-use crate::dynamics::contract::{FieldSource, SegmentCouple};
+//! tau_j = A M |B| sin(angle(B) - theta_j - phi(s_j)). The direction of the moment,
+//! (cos(theta_j + phi_j), sin(theta_j + phi_j)), is the segment's tangent rotated by the
+//! programmed angle, whose cosine and sine are kept per segment.
+use crate::dynamics::contract::{FieldSource, RodState, SegmentCouple};
 use crate::physics::magnetic_couple::MagneticCouple;
 
 /// The magnetic couple on every segment of the rod.
@@ -9,6 +11,8 @@ pub struct MagneticTorque {
     pub couple: MagneticCouple,
     /// Arc length of the segment midpoints, m (where the programmed angle phi is read).
     pub segment_s: Vec<f64>,
+    /// (cos phi, sin phi) of the programmed angle at each segment midpoint.
+    programmed: Vec<[f64; 2]>,
     pub field: Box<dyn FieldSource>,
 }
 
@@ -21,9 +25,14 @@ impl MagneticTorque {
         field: Box<dyn FieldSource>,
     ) -> MagneticTorque {
         let h = length / segments as f64;
+        let segment_s: Vec<f64> = (0..segments).map(|j| (j as f64 + 0.5) * h).collect();
         MagneticTorque {
             couple,
-            segment_s: (0..segments).map(|j| (j as f64 + 0.5) * h).collect(),
+            programmed: segment_s
+                .iter()
+                .map(|&s| couple.programmed_direction(s))
+                .collect(),
+            segment_s,
             field,
         }
     }
@@ -33,16 +42,22 @@ impl SegmentCouple for MagneticTorque {
     fn name(&self) -> &'static str {
         "magnetic_couple"
     }
-    fn add_couples(&self, t: f64, theta: &[f64], tau: &mut [f64]) {
+    fn add_couples(&self, t: f64, rod: &RodState, tau: &mut [f64]) {
         let b = self.field.b(t);
-        for (j, &s) in self.segment_s.iter().enumerate() {
-            tau[j] += self.couple.couple(s, theta[j], b);
+        for ((tau, &tangent), &programmed) in tau.iter_mut().zip(&rod.tangent).zip(&self.programmed)
+        {
+            *tau += self
+                .couple
+                .couple_of(MagneticCouple::direction(tangent, programmed), b);
         }
     }
-    fn add_derivatives(&self, t: f64, theta: &[f64], dtau: &mut [f64]) {
+    fn add_derivatives(&self, t: f64, rod: &RodState, dtau: &mut [f64]) {
         let b = self.field.b(t);
-        for (j, &s) in self.segment_s.iter().enumerate() {
-            dtau[j] += self.couple.dcouple_dtheta(s, theta[j], b);
+        for ((d, &tangent), &programmed) in dtau.iter_mut().zip(&rod.tangent).zip(&self.programmed)
+        {
+            *d += self
+                .couple
+                .dcouple_of(MagneticCouple::direction(tangent, programmed), b);
         }
     }
 }
@@ -51,6 +66,14 @@ impl SegmentCouple for MagneticTorque {
 mod tests {
     use super::*;
     use crate::physics::magnetization::MagnetizationProfile;
+
+    /// A one-segment rod state at angle theta.
+    fn segment_at(theta: f64) -> RodState {
+        let mut st = RodState::new(1, 1.0);
+        st.theta[0] = theta;
+        st.update_geometry();
+        st
+    }
 
     #[test]
     fn magnetic_couple_turns_magnetization_towards_field() {
@@ -63,13 +86,35 @@ mod tests {
             Box::new(|_t: f64| [0.0, 0.5]),
         );
         let mut tau = [0.0];
-        m.add_couples(0.0, &[0.0], &mut tau);
+        m.add_couples(0.0, &segment_at(0.0), &mut tau);
         assert!((tau[0] - 1.0).abs() < 1e-15);
         // Aligned with the field: no couple, and a stable equilibrium (d tau / d theta < 0).
         let mut tau = [0.0];
         let mut d = [0.0];
-        m.add_couples(0.0, &[std::f64::consts::FRAC_PI_2], &mut tau);
-        m.add_derivatives(0.0, &[std::f64::consts::FRAC_PI_2], &mut d);
+        let aligned = segment_at(std::f64::consts::FRAC_PI_2);
+        m.add_couples(0.0, &aligned, &mut tau);
+        m.add_derivatives(0.0, &aligned, &mut d);
         assert!(tau[0].abs() < 1e-15 && (d[0] + 1.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn rotated_tangent_gives_the_law_at_the_angle() {
+        // The cached-direction path against MagneticCouple::couple at theta + phi(s) on a
+        // sinusoidal profile: the same law, evaluated two ways.
+        let couple = MagneticCouple::new(1.7, MagnetizationProfile::Sinusoidal { wavelength: 0.8 });
+        let m = MagneticTorque::new(couple, 5, 1.0, Box::new(|_t: f64| [0.3, -0.7]));
+        let mut st = RodState::new(5, 0.2);
+        for (j, th) in st.theta.iter_mut().enumerate() {
+            *th = 0.4 * j as f64 - 0.9;
+        }
+        st.update_geometry();
+        let (mut tau, mut d) = ([0.0; 5], [0.0; 5]);
+        m.add_couples(0.0, &st, &mut tau);
+        m.add_derivatives(0.0, &st, &mut d);
+        for j in 0..5 {
+            let s = m.segment_s[j];
+            assert!((tau[j] - couple.couple(s, st.theta[j], [0.3, -0.7])).abs() < 1e-14);
+            assert!((d[j] - couple.dcouple_dtheta(s, st.theta[j], [0.3, -0.7])).abs() < 1e-14);
+        }
     }
 }

@@ -42,7 +42,7 @@ pub(crate) mod test_rods {
             st.x[k] = k as f64 / n as f64;
             st.z[k] = z;
         }
-        st.update_node_angles();
+        st.update_geometry();
         st
     }
 }

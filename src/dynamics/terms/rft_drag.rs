@@ -16,22 +16,26 @@ impl NodalForce for NodalRftDrag {
     }
     fn add_forces(&self, _t: f64, rod: &RodState, fx: &mut [f64], fz: &mut [f64]) {
         for k in 0..rod.x.len() {
-            let f = self.drag.force(rod.theta_node[k], [rod.vx[k], rod.vz[k]]);
+            let f = self
+                .drag
+                .force_along(rod.node_tangent[k], [rod.vx[k], rod.vz[k]]);
             fx[k] += rod.weight[k] * f[0];
             fz[k] += rod.weight[k] * f[1];
         }
     }
     fn add_jacobian(&self, _t: f64, rod: &RodState, jac: &mut dyn ForceJacobian) {
         for k in 0..rod.x.len() {
-            let (w, theta) = (rod.weight[k], rod.theta_node[k]);
+            let (w, tangent) = (rod.weight[k], rod.node_tangent[k]);
             // dF/dv = -h_k K(theta_bar_k).
-            let r = self.drag.resistance(w, theta);
+            let r = self.drag.resistance_along(w, tangent);
             for (c, row) in r.iter().enumerate() {
                 jac.add(k, c, Var::Vx(k), -row[0]);
                 jac.add(k, c, Var::Vz(k), -row[1]);
             }
             // dF/dtheta_j = (dF/dtheta_bar) (dtheta_bar_k/dtheta_j).
-            let df = self.drag.dforce_dtheta(w, theta, [rod.vx[k], rod.vz[k]]);
+            let df = self
+                .drag
+                .dforce_dtheta_along(w, tangent, [rod.vx[k], rod.vz[k]]);
             for &(j, c) in rod.node_angle_weights(k).iter().flatten() {
                 jac.add(k, 0, Var::Theta(j), c * df[0]);
                 jac.add(k, 1, Var::Theta(j), c * df[1]);

@@ -120,6 +120,12 @@ impl RftDrag {
     /// Force per length on a centreline element with tangent angle `theta` moving at `v`.
     pub fn force(&self, theta: f64, v: [f64; 2]) -> [f64; 2] {
         let (sn, cs) = theta.sin_cos();
+        self.force_along([cs, sn], v)
+    }
+
+    /// [`Self::force`] for the unit tangent `tangent` = (cos theta, sin theta).
+    pub fn force_along(&self, tangent: [f64; 2], v: [f64; 2]) -> [f64; 2] {
+        let [cs, sn] = tangent;
         let tv = cs * v[0] + sn * v[1];
         let d = self.xi_t - self.xi_n;
         [
@@ -133,7 +139,11 @@ impl RftDrag {
     /// the piece is -length K v, so its derivative in v is -length K (`length` = 1: per length).
     pub fn resistance(&self, length: f64, theta: f64) -> [[f64; 2]; 2] {
         let (sn, cs) = theta.sin_cos();
-        let t = [cs, sn];
+        self.resistance_along(length, [cs, sn])
+    }
+
+    /// [`Self::resistance`] for the unit tangent `t` = (cos theta, sin theta).
+    pub fn resistance_along(&self, length: f64, t: [f64; 2]) -> [[f64; 2]; 2] {
         let d = self.xi_t - self.xi_n;
         let entry = |c: usize, e: usize| {
             if c == e {
@@ -149,6 +159,12 @@ impl RftDrag {
     /// -length (xi_t - xi_n) [(n . v) t + (t . v) n], n = (-sin theta, cos theta).
     pub fn dforce_dtheta(&self, length: f64, theta: f64, v: [f64; 2]) -> [f64; 2] {
         let (sn, cs) = theta.sin_cos();
+        self.dforce_dtheta_along(length, [cs, sn], v)
+    }
+
+    /// [`Self::dforce_dtheta`] for the unit tangent (cos theta, sin theta).
+    pub fn dforce_dtheta_along(&self, length: f64, tangent: [f64; 2], v: [f64; 2]) -> [f64; 2] {
+        let [cs, sn] = tangent;
         let d = self.xi_t - self.xi_n;
         let tv = cs * v[0] + sn * v[1];
         let nv = -sn * v[0] + cs * v[1];
