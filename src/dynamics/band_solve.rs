@@ -45,10 +45,9 @@ pub struct BandLu {
     pivots: Vec<usize>,
     /// 1 / U(j, j).
     inv_diag: Vec<f64>,
-    /// First row of a non-zero entry of U's column j (rows j - kv.. are stored; without row
-    /// interchanges most of them stay zero and the back-substitution skips them).
-    u_first: Vec<usize>,
-    /// The largest j - u_first[j]: the width of U's non-zero part above the diagonal.
+    /// The width of U's non-zero part above the diagonal: the most rows, counted up from the
+    /// diagonal to a column's first non-zero, of any column (rows j - kv.. are stored; with few
+    /// row interchanges most of them stay zero).
     u_width: usize,
     ready: bool,
 }
@@ -85,7 +84,6 @@ impl BandLu {
         self.ab.resize(n * ldab, 0.0);
         self.pivots.resize(n, 0);
         self.inv_diag.resize(n, 0.0);
-        self.u_first.resize(n, 0);
     }
 
     /// Factorizes the n x n matrix with lower bandwidth `kl` and upper bandwidth `ku` whose
@@ -176,12 +174,16 @@ impl BandLu {
                 }
             }
         }
-        for j in 0..n {
-            let first = j.saturating_sub(kv);
-            let col = &self.ab[j * ldab + kv - (j - first)..j * ldab + kv];
-            self.u_first[j] = first + col.iter().position(|&u| u != 0.0).unwrap_or(j - first);
-        }
-        self.u_width = (0..n).map(|j| j - self.u_first[j]).max().unwrap_or(0);
+        self.u_width = (0..n)
+            .map(|j| {
+                let above = &self.ab[j * ldab + kv - j.min(kv)..j * ldab + kv];
+                above
+                    .iter()
+                    .position(|&u| u != 0.0)
+                    .map_or(0, |first| above.len() - first)
+            })
+            .max()
+            .unwrap_or(0);
         self.ready = true;
         Ok(())
     }
@@ -220,7 +222,8 @@ impl BandLu {
         // The back-substitution of the rows j >= w over a window of the fixed width w (the widest
         // non-zero part of U's columns, known once per factorization): the zeros above a
         // column's first non-zero change nothing (b - 0 x = b), and a fixed width spares a
-        // mispredicted jump on each row's length. Then the first w rows.
+        // mispredicted jump on each row's length. Then the first w rows, each over all the rows
+        // above it (fewer than w <= kv, all stored).
         let w = self.u_width.min(n);
         let inv_diag = &self.inv_diag;
         macro_rules! backward {
@@ -235,10 +238,8 @@ impl BandLu {
         for j in (0..w).rev() {
             let bj = b[j] * self.inv_diag[j];
             b[j] = bj;
-            let first = self.u_first[j];
             if bj != 0.0 {
-                let u = &ab[j * ldab + kv - (j - first)..j * ldab + kv];
-                sub_scaled(&mut b[first..j], u, bj);
+                sub_scaled(&mut b[..j], &ab[j * ldab + kv - j..j * ldab + kv], bj);
             }
         }
     }

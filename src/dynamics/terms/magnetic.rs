@@ -9,9 +9,7 @@ use crate::physics::magnetic_couple::MagneticCouple;
 /// The magnetic couple on every segment of the rod.
 pub struct MagneticTorque {
     pub couple: MagneticCouple,
-    /// Arc length of the segment midpoints, m (where the programmed angle phi is read).
-    pub segment_s: Vec<f64>,
-    /// (cos phi, sin phi) of the programmed angle at each segment midpoint.
+    /// (cos phi, sin phi) of the programmed angle at each segment midpoint s_j.
     programmed: Vec<[f64; 2]>,
     pub field: Box<dyn FieldSource>,
 }
@@ -25,14 +23,11 @@ impl MagneticTorque {
         field: Box<dyn FieldSource>,
     ) -> MagneticTorque {
         let h = length / segments as f64;
-        let segment_s: Vec<f64> = (0..segments).map(|j| (j as f64 + 0.5) * h).collect();
         MagneticTorque {
             couple,
-            programmed: segment_s
-                .iter()
-                .map(|&s| couple.programmed_direction(s))
+            programmed: (0..segments)
+                .map(|j| couple.programmed_direction((j as f64 + 0.5) * h))
                 .collect(),
-            segment_s,
             field,
         }
     }
@@ -112,7 +107,7 @@ mod tests {
         m.add_couples(0.0, &st, &mut tau);
         m.add_derivatives(0.0, &st, &mut d);
         for j in 0..5 {
-            let s = m.segment_s[j];
+            let s = (j as f64 + 0.5) * 0.2;
             assert!((tau[j] - couple.couple(s, st.theta[j], [0.3, -0.7])).abs() < 1e-14);
             assert!((d[j] - couple.dcouple_dtheta(s, st.theta[j], [0.3, -0.7])).abs() < 1e-14);
         }
