@@ -23,6 +23,12 @@
 //! step, run in 8 independent partial sums (`sum_of_squares`): a single running sum waits on
 //! each addition's latency, 8 of them vectorize. They round differently from one running sum,
 //! by a few units in the last place of the norm.
+//!
+//! # Vector width
+//! The loops are compiled twice: for the baseline x86-64 (SSE2, two reals per instruction) and
+//! for AVX2 (four), which the `*_wide` functions pick at run time when the CPU has it. The same operations
+//! on each element, in the same order, and the partial sums keep their lanes: the results are
+//! the same bit for bit; only the instruction count changes.
 use std::os::raw::c_int;
 use sundials_sys as sys;
 
@@ -56,6 +62,46 @@ unsafe fn write<'a>(v: sys::N_Vector) -> &'a mut [f64] {
         return &mut [];
     }
     std::slice::from_raw_parts_mut(p, n)
+}
+
+/// Whether the CPU runs AVX2 (std caches the CPUID answer).
+#[inline(always)]
+fn has_avx2() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// Defines `$wide`, which runs `$base` (an `#[inline(always)]` loop) compiled for AVX2 when
+/// the CPU has it (`$avx2`, the same body with the feature enabled), else as compiled for the
+/// baseline target.
+macro_rules! widened {
+    ($wide:ident, $avx2:ident, $base:ident, [$($gen:tt)*] ($($arg:ident: $ty:ty),*) -> $ret:ty) => {
+        /// # Safety
+        /// The CPU must support AVX2; the arguments as for the baseline function.
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx2")]
+        unsafe fn $avx2<$($gen)*>($($arg: $ty),*) -> $ret {
+            $base($($arg),*)
+        }
+
+        /// # Safety
+        /// As for the baseline function.
+        #[inline(always)]
+        unsafe fn $wide<$($gen)*>($($arg: $ty),*) -> $ret {
+            #[cfg(target_arch = "x86_64")]
+            if has_avx2() {
+                // SAFETY: the CPU supports AVX2, checked just above.
+                return $avx2($($arg),*);
+            }
+            $base($($arg),*)
+        }
+    };
 }
 
 fn same(a: sys::N_Vector, b: sys::N_Vector) -> bool {
@@ -109,6 +155,11 @@ unsafe fn map2(x: sys::N_Vector, y: sys::N_Vector, z: sys::N_Vector, f: impl Fn(
     }
 }
 
+widened!(map1_wide, map1_avx2, map1, [F: Fn(f64) -> f64] (x: sys::N_Vector, z: sys::N_Vector, f: F) -> ());
+widened!(map2_wide, map2_avx2, map2, [F: Fn(f64, f64) -> f64] (x: sys::N_Vector, y: sys::N_Vector, z: sys::N_Vector, f: F) -> ());
+widened!(sum_of_squares_wide, sum_of_squares_avx2, sum_of_squares, [] (x: &[f64], w: &[f64], mask: Option<&[f64]>) -> f64);
+widened!(combine_wide, combine_avx2, combine, [] (c: &[f64], x0: Option<&[f64]>, others: &[&[f64]], z: &mut [f64]) -> ());
+
 // SAFETY (every operation below): SUNDIALS calls them only through the ops table of our vectors
 // and their clones, with live serial vectors of one length, and no Rust reference to their data
 // is alive during an IDA call (the owners' borrows end before it starts); the arrays of scalars
@@ -120,7 +171,7 @@ unsafe extern "C" fn linear_sum(
     y: sys::N_Vector,
     z: sys::N_Vector,
 ) {
-    map2(x, y, z, |xi, yi| a * xi + b * yi);
+    map2_wide(x, y, z, |xi, yi| a * xi + b * yi);
 }
 
 unsafe extern "C" fn constant(c: f64, z: sys::N_Vector) {
@@ -128,27 +179,27 @@ unsafe extern "C" fn constant(c: f64, z: sys::N_Vector) {
 }
 
 unsafe extern "C" fn prod(x: sys::N_Vector, y: sys::N_Vector, z: sys::N_Vector) {
-    map2(x, y, z, |xi, yi| xi * yi);
+    map2_wide(x, y, z, |xi, yi| xi * yi);
 }
 
 unsafe extern "C" fn div(x: sys::N_Vector, y: sys::N_Vector, z: sys::N_Vector) {
-    map2(x, y, z, |xi, yi| xi / yi);
+    map2_wide(x, y, z, |xi, yi| xi / yi);
 }
 
 unsafe extern "C" fn scale(c: f64, x: sys::N_Vector, z: sys::N_Vector) {
-    map1(x, z, |xi| c * xi);
+    map1_wide(x, z, |xi| c * xi);
 }
 
 unsafe extern "C" fn abs(x: sys::N_Vector, z: sys::N_Vector) {
-    map1(x, z, f64::abs);
+    map1_wide(x, z, f64::abs);
 }
 
 unsafe extern "C" fn inv(x: sys::N_Vector, z: sys::N_Vector) {
-    map1(x, z, |xi| 1.0 / xi);
+    map1_wide(x, z, |xi| 1.0 / xi);
 }
 
 unsafe extern "C" fn add_const(x: sys::N_Vector, b: f64, z: sys::N_Vector) {
-    map1(x, z, |xi| xi + b);
+    map1_wide(x, z, |xi| xi + b);
 }
 
 unsafe extern "C" fn dot_prod(x: sys::N_Vector, y: sys::N_Vector) -> f64 {
@@ -200,12 +251,14 @@ fn sum_of_squares(x: &[f64], w: &[f64], mask: Option<&[f64]>) -> f64 {
 
 unsafe extern "C" fn wrms_norm(x: sys::N_Vector, w: sys::N_Vector) -> f64 {
     let x = read(x);
-    (sum_of_squares(x, read(w), None) / x.len() as f64).sqrt()
+    let w = read(w);
+    (sum_of_squares_wide(x, w, None) / x.len() as f64).sqrt()
 }
 
 unsafe extern "C" fn wrms_norm_mask(x: sys::N_Vector, w: sys::N_Vector, id: sys::N_Vector) -> f64 {
     let (x, id) = (read(x), read(id));
-    (sum_of_squares(x, read(w), Some(id)) / x.len() as f64).sqrt()
+    let w = read(w);
+    (sum_of_squares_wide(x, w, Some(id)) / x.len() as f64).sqrt()
 }
 
 unsafe extern "C" fn min(x: sys::N_Vector) -> f64 {
@@ -236,7 +289,8 @@ unsafe extern "C" fn linear_combination(
             *o = read(xk);
         }
         let x0 = if first_is_z { None } else { Some(read(x[0])) };
-        combine(c, x0, &others[1..nv], write(z));
+        let z = write(z);
+        combine_wide(c, x0, &others[1..nv], z);
         return 0;
     }
     map1(x[0], z, |x0| c[0] * x0);
@@ -299,7 +353,7 @@ unsafe extern "C" fn scale_add_multi(
     let z = std::slice::from_raw_parts(z, nv);
     for j in 0..nv {
         let aj = a[j];
-        map2(x, y[j], z[j], |xi, yi| aj * xi + yi);
+        map2_wide(x, y[j], z[j], |xi, yi| aj * xi + yi);
     }
     0
 }
@@ -405,6 +459,47 @@ mod tests {
                 (masked / plain(&|i| mask[i] > 0.0) - 1.0).abs() < 1e-14,
                 "{masked}"
             );
+        }
+    }
+
+    /// The AVX2 build of the loops against the baseline one, bit for bit (where the CPU has
+    /// AVX2; elsewhere only the baseline runs and there is nothing to compare).
+    #[test]
+    #[cfg(target_arch = "x86_64")]
+    fn avx2_loops_give_the_baseline_bits() {
+        if !super::has_avx2() {
+            return;
+        }
+        let ctx = Context::new().unwrap();
+        let n = 453;
+        let (xs, ys, ws) = (values(n, 1.5), values(n, -0.7), values(n, 3.1));
+        let mask: Vec<f64> = (0..n).map(|i| f64::from(u8::from(i % 3 != 0))).collect();
+        let new = |v: &[f64]| Vector::from_slice(v, &ctx).unwrap();
+        // SAFETY: live serial vectors of one length made in `ctx`, on a CPU with AVX2.
+        unsafe {
+            let (x, y) = (new(&xs), new(&ys));
+            let (z_base, z_wide) = (new(&[0.0; 453]), new(&[0.0; 453]));
+            super::map2(x.as_raw(), y.as_raw(), z_base.as_raw(), |a, b| {
+                0.3 * a - 1.7 * b
+            });
+            super::map2_avx2(x.as_raw(), y.as_raw(), z_wide.as_raw(), |a, b| {
+                0.3 * a - 1.7 * b
+            });
+            assert_eq!(z_base.as_slice(), z_wide.as_slice());
+            super::map1(x.as_raw(), z_base.as_raw(), |a| 1.0 / a);
+            super::map1_avx2(x.as_raw(), z_wide.as_raw(), |a| 1.0 / a);
+            assert_eq!(z_base.as_slice(), z_wide.as_slice());
+            for m in [None, Some(&mask[..])] {
+                let base = super::sum_of_squares(&xs, &ws, m);
+                let wide = super::sum_of_squares_avx2(&xs, &ws, m);
+                assert_eq!(base.to_bits(), wide.to_bits(), "mask: {}", m.is_some());
+            }
+            let c = [0.5, -2.0, 3.0, 0.25, -1.5, 0.75];
+            let others = [&ys[..], &ws[..], &mask[..], &xs[..], &ys[..]];
+            let (mut base, mut wide) = (vec![0.0; n], vec![0.0; n]);
+            super::combine(&c, Some(&xs), &others, &mut base);
+            super::combine_avx2(&c, Some(&xs), &others, &mut wide);
+            assert_eq!(base, wide);
         }
     }
 }

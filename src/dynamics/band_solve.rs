@@ -24,13 +24,24 @@
 //! # Fixed lengths
 //! The multiply-add loops are short (7 to 21 entries at the rod's bandwidths), so their length
 //! is fixed at compile time wherever it is known: each length up to 32 has its own unrolled
-//! copy of y -= a x (`sub_scaled`); the forward substitution of the rows whose kl multipliers
-//! lie inside the matrix runs with kl fixed (`forward_rows`); the back-substitution of the
-//! rows j >= w runs over a window of the fixed width w, the widest non-zero part of U's columns
-//! above the diagonal (found once per factorization: with few row interchanges most columns of
-//! U stay narrower than kv), so that no row jumps on its own length (`backward_rows`). Zeros
-//! inside a window change nothing (b - 0 x = b for a finite x): the results are those of the
-//! plain loops, bit for bit.
+//! copy of y -= a x (`sub_scaled`) for the elimination. The forward substitution of the rows
+//! whose kl multipliers lie inside the matrix runs with kl fixed (`forward_window`, kl <= 16);
+//! the back-substitution of the rows j >= w over a window of the fixed width w, the widest
+//! non-zero part of U's columns above the diagonal (found once per factorization: with few row
+//! interchanges most columns of U stay narrower than kv), so that no row jumps on its own
+//! length (`backward_window`, w <= 24). Zeros inside a window change nothing (b - 0 x = b for
+//! a finite x): the results are those of the plain loops (`forward_rows`, `backward_rows`, the
+//! fallbacks for wider bands), bit for bit.
+//!
+//! # Substitutions in registers
+//! A substitution is a chain: column j's update of b[j + 1] gives the next column its
+//! multiplier. Through memory each link is a store, a reload and the multiply-add, and the
+//! reload of entries stored a row earlier by a vector store waits for the store to complete
+//! (store-to-load forwarding does not serve a load that straddles two stores); that was most of
+//! a solve's time (5.8 us for the rod's 452 unknowns at kl = ku = 7, 13 ns a row). The windows
+//! of the substitutions (the kl, or w, entries the next rows update) are therefore named locals
+//! that the compiler keeps in registers, moved down a row per column: each entry of b is read
+//! once and written once, final (3.1 us a solve).
 use solver_ffi::{BandMatrixRef, CallbackError, RustBandLinearSolver};
 
 /// A band LU factorization with partial pivoting, its buffers kept between factorizations.
@@ -198,15 +209,25 @@ impl BandLu {
         // for the common bandwidths (no per-row dispatch on the length); then the last kl.
         let interior = n.saturating_sub(kl);
         let pivots = &self.pivots[..interior];
-        macro_rules! forward {
-            ($($k:literal)*) => {
-                match kl {
-                    $($k => forward_rows(ab, (ldab, kv, $k), pivots, b, sub_scaled_fixed::<$k>),)*
-                    _ => forward_rows(ab, (ldab, kv, kl), pivots, b, sub_scaled),
-                }
-            };
+        match kl {
+            1 => forward_window_1(ab, (ldab, kv), pivots, b),
+            2 => forward_window_2(ab, (ldab, kv), pivots, b),
+            3 => forward_window_3(ab, (ldab, kv), pivots, b),
+            4 => forward_window_4(ab, (ldab, kv), pivots, b),
+            5 => forward_window_5(ab, (ldab, kv), pivots, b),
+            6 => forward_window_6(ab, (ldab, kv), pivots, b),
+            7 => forward_window_7(ab, (ldab, kv), pivots, b),
+            8 => forward_window_8(ab, (ldab, kv), pivots, b),
+            9 => forward_window_9(ab, (ldab, kv), pivots, b),
+            10 => forward_window_10(ab, (ldab, kv), pivots, b),
+            11 => forward_window_11(ab, (ldab, kv), pivots, b),
+            12 => forward_window_12(ab, (ldab, kv), pivots, b),
+            13 => forward_window_13(ab, (ldab, kv), pivots, b),
+            14 => forward_window_14(ab, (ldab, kv), pivots, b),
+            15 => forward_window_15(ab, (ldab, kv), pivots, b),
+            16 => forward_window_16(ab, (ldab, kv), pivots, b),
+            _ => forward_rows(ab, (ldab, kv, kl), pivots, b, sub_scaled),
         }
-        forward!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16);
         for j in interior..n {
             let p = self.pivots[j];
             if p != j {
@@ -226,15 +247,33 @@ impl BandLu {
         // above it (fewer than w <= kv, all stored).
         let w = self.u_width.min(n);
         let inv_diag = &self.inv_diag;
-        macro_rules! backward {
-            ($($k:literal)*) => {
-                match w {
-                    $($k => backward_rows(ab, (ldab, kv, $k), inv_diag, b, sub_scaled_fixed::<$k>),)*
-                    _ => backward_rows(ab, (ldab, kv, w), inv_diag, b, sub_scaled),
-                }
-            };
+        match w {
+            1 => backward_window_1(ab, (ldab, kv), inv_diag, b),
+            2 => backward_window_2(ab, (ldab, kv), inv_diag, b),
+            3 => backward_window_3(ab, (ldab, kv), inv_diag, b),
+            4 => backward_window_4(ab, (ldab, kv), inv_diag, b),
+            5 => backward_window_5(ab, (ldab, kv), inv_diag, b),
+            6 => backward_window_6(ab, (ldab, kv), inv_diag, b),
+            7 => backward_window_7(ab, (ldab, kv), inv_diag, b),
+            8 => backward_window_8(ab, (ldab, kv), inv_diag, b),
+            9 => backward_window_9(ab, (ldab, kv), inv_diag, b),
+            10 => backward_window_10(ab, (ldab, kv), inv_diag, b),
+            11 => backward_window_11(ab, (ldab, kv), inv_diag, b),
+            12 => backward_window_12(ab, (ldab, kv), inv_diag, b),
+            13 => backward_window_13(ab, (ldab, kv), inv_diag, b),
+            14 => backward_window_14(ab, (ldab, kv), inv_diag, b),
+            15 => backward_window_15(ab, (ldab, kv), inv_diag, b),
+            16 => backward_window_16(ab, (ldab, kv), inv_diag, b),
+            17 => backward_window_17(ab, (ldab, kv), inv_diag, b),
+            18 => backward_window_18(ab, (ldab, kv), inv_diag, b),
+            19 => backward_window_19(ab, (ldab, kv), inv_diag, b),
+            20 => backward_window_20(ab, (ldab, kv), inv_diag, b),
+            21 => backward_window_21(ab, (ldab, kv), inv_diag, b),
+            22 => backward_window_22(ab, (ldab, kv), inv_diag, b),
+            23 => backward_window_23(ab, (ldab, kv), inv_diag, b),
+            24 => backward_window_24(ab, (ldab, kv), inv_diag, b),
+            _ => backward_rows(ab, (ldab, kv, w), inv_diag, b, sub_scaled),
         }
-        backward!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24);
         for j in (0..w).rev() {
             let bj = b[j] * self.inv_diag[j];
             b[j] = bj;
@@ -285,6 +324,163 @@ fn backward_rows(
         }
     }
 }
+
+/// Defines `$name`, [`forward_rows`] with kl = K fixed at compile time (K = the number of
+/// locals given) and the K entries the next columns update held in registers: the i-th local
+/// is b[j + 1 + i] while column j is eliminated, `pivot` is b[j]. Each column's update then
+/// feeds the next one without a store and a reload of b (that round trip's store-to-load
+/// latency was most of the solve's time); b[j] is stored once, final, and b[j + 1 + K] is read
+/// once, untouched. The same operations in the same order as [`forward_rows`] (the skip of a
+/// zero b_j is left out: it changes at most a zero's sign).
+///
+/// The window is K named locals rather than an array: the row interchange picks an entry by a
+/// run-time offset, and LLVM keeps an array so indexed on the stack (each column's update then
+/// reloaded across stores of another width, the slow path of store-to-load forwarding), while
+/// named locals stay in registers. The running index `i` of each repetition is a constant
+/// after unrolling.
+macro_rules! forward_window {
+    ($name:ident; $($w:ident)+) => {
+        #[allow(unused_assignments)]
+        fn $name(ab: &[f64], (ldab, kv): (usize, usize), pivots: &[usize], b: &mut [f64]) {
+            const K: usize = [$(stringify!($w)),+].len();
+            let (m, n) = (pivots.len(), b.len());
+            if m == 0 {
+                return;
+            }
+            // The rows of `pivots` end K rows before the matrix does.
+            assert!(n >= m + K, "forward_window: {n} rows for {m} pivots");
+            let mut pivot = b[0];
+            let mut i = 0;
+            $(
+                i += 1;
+                let mut $w = b[i];
+            )+
+            for (j, &p) in pivots.iter().enumerate() {
+                // The row interchange with row j + offset, inside the window.
+                let offset = p - j;
+                if offset != 0 {
+                    i = 0;
+                    $(
+                        i += 1;
+                        if offset == i {
+                            std::mem::swap(&mut pivot, &mut $w);
+                        }
+                    )+
+                }
+                let l: &[f64; K] = ab[j * ldab + kv + 1..j * ldab + kv + 1 + K]
+                    .try_into()
+                    .unwrap();
+                i = 0;
+                $(
+                    $w -= l[i] * pivot;
+                    i += 1;
+                )+
+                b[j] = pivot;
+                // The window moves down a row; row j + 1 + K enters it (past the last row the
+                // slot is never read).
+                let incoming = if j + 1 + K < n { b[j + 1 + K] } else { 0.0 };
+                shift_down!(pivot; $($w)+; incoming);
+            }
+            b[m] = pivot;
+            i = 0;
+            $(
+                if i + 1 < K {
+                    b[m + 1 + i] = $w;
+                }
+                i += 1;
+            )+
+        }
+    };
+}
+
+/// `a = b; b = c; ...; z = incoming` for the locals `a; b c ... z; incoming`, in that order.
+macro_rules! shift_down {
+    ($dst:ident; $next:ident $($rest:ident)*; $incoming:ident) => {
+        $dst = $next;
+        shift_down!($next; $($rest)*; $incoming);
+    };
+    ($dst:ident; ; $incoming:ident) => {
+        $dst = $incoming;
+    };
+}
+
+/// Defines `$name`, [`backward_rows`] with the window width w = W fixed at compile time (W =
+/// the number of locals given) and the window held in registers, as in [`forward_window`]: the
+/// i-th local is b[j - 1 - i] while row j is solved, `top` is b[j].
+macro_rules! backward_window {
+    ($name:ident; $($w:ident)+) => {
+        #[allow(unused_assignments)]
+        fn $name(ab: &[f64], (ldab, kv): (usize, usize), inv_diag: &[f64], b: &mut [f64]) {
+            const W: usize = [$(stringify!($w)),+].len();
+            let n = b.len();
+            if n <= W {
+                return;
+            }
+            let mut top = b[n - 1];
+            let mut i = 0;
+            $(
+                i += 1;
+                let mut $w = b[n - 1 - i];
+            )+
+            for j in (W..n).rev() {
+                let bj = top * inv_diag[j];
+                b[j] = bj;
+                // U(j - 1 - i, j) sits at kv - 1 - i in column j.
+                let u: &[f64; W] = ab[j * ldab + kv - W..j * ldab + kv].try_into().unwrap();
+                i = 0;
+                $(
+                    $w -= u[W - 1 - i] * bj;
+                    i += 1;
+                )+
+                // The window moves up a row; row j - 1 - W enters it (below row 0 the slot is
+                // never read).
+                let incoming = if j > W { b[j - 1 - W] } else { 0.0 };
+                shift_down!(top; $($w)+; incoming);
+            }
+            // Rows W - 1 down to 0 are left: top and the first W - 1 locals.
+            b[W - 1] = top;
+            i = 0;
+            $(
+                if i + 1 < W {
+                    b[W - 2 - i] = $w;
+                }
+                i += 1;
+            )+
+        }
+    };
+}
+
+/// Both windows of one width (the forward ones go up to kl = 16, the backward ones to 24).
+macro_rules! substitution_windows {
+    ($forward:ident, $backward:ident; $($w:ident)+) => {
+        forward_window!($forward; $($w)+);
+        backward_window!($backward; $($w)+);
+    };
+}
+substitution_windows!(forward_window_1, backward_window_1; w0);
+substitution_windows!(forward_window_2, backward_window_2; w0 w1);
+substitution_windows!(forward_window_3, backward_window_3; w0 w1 w2);
+substitution_windows!(forward_window_4, backward_window_4; w0 w1 w2 w3);
+substitution_windows!(forward_window_5, backward_window_5; w0 w1 w2 w3 w4);
+substitution_windows!(forward_window_6, backward_window_6; w0 w1 w2 w3 w4 w5);
+substitution_windows!(forward_window_7, backward_window_7; w0 w1 w2 w3 w4 w5 w6);
+substitution_windows!(forward_window_8, backward_window_8; w0 w1 w2 w3 w4 w5 w6 w7);
+substitution_windows!(forward_window_9, backward_window_9; w0 w1 w2 w3 w4 w5 w6 w7 w8);
+substitution_windows!(forward_window_10, backward_window_10; w0 w1 w2 w3 w4 w5 w6 w7 w8 w9);
+substitution_windows!(forward_window_11, backward_window_11; w0 w1 w2 w3 w4 w5 w6 w7 w8 w9 w10);
+substitution_windows!(forward_window_12, backward_window_12; w0 w1 w2 w3 w4 w5 w6 w7 w8 w9 w10 w11);
+substitution_windows!(forward_window_13, backward_window_13; w0 w1 w2 w3 w4 w5 w6 w7 w8 w9 w10 w11 w12);
+substitution_windows!(forward_window_14, backward_window_14; w0 w1 w2 w3 w4 w5 w6 w7 w8 w9 w10 w11 w12 w13);
+substitution_windows!(forward_window_15, backward_window_15; w0 w1 w2 w3 w4 w5 w6 w7 w8 w9 w10 w11 w12 w13 w14);
+substitution_windows!(forward_window_16, backward_window_16; w0 w1 w2 w3 w4 w5 w6 w7 w8 w9 w10 w11 w12 w13 w14 w15);
+backward_window!(backward_window_17; w0 w1 w2 w3 w4 w5 w6 w7 w8 w9 w10 w11 w12 w13 w14 w15 w16);
+backward_window!(backward_window_18; w0 w1 w2 w3 w4 w5 w6 w7 w8 w9 w10 w11 w12 w13 w14 w15 w16 w17);
+backward_window!(backward_window_19; w0 w1 w2 w3 w4 w5 w6 w7 w8 w9 w10 w11 w12 w13 w14 w15 w16 w17 w18);
+backward_window!(backward_window_20; w0 w1 w2 w3 w4 w5 w6 w7 w8 w9 w10 w11 w12 w13 w14 w15 w16 w17 w18 w19);
+backward_window!(backward_window_21; w0 w1 w2 w3 w4 w5 w6 w7 w8 w9 w10 w11 w12 w13 w14 w15 w16 w17 w18 w19 w20);
+backward_window!(backward_window_22; w0 w1 w2 w3 w4 w5 w6 w7 w8 w9 w10 w11 w12 w13 w14 w15 w16 w17 w18 w19 w20 w21);
+backward_window!(backward_window_23; w0 w1 w2 w3 w4 w5 w6 w7 w8 w9 w10 w11 w12 w13 w14 w15 w16 w17 w18 w19 w20 w21 w22);
+backward_window!(backward_window_24; w0 w1 w2 w3 w4 w5 w6 w7 w8 w9 w10 w11 w12 w13 w14 w15 w16 w17 w18 w19 w20 w21 w22 w23);
 
 /// y -= a x on exactly K entries (y and x of length K).
 #[inline(always)]
@@ -374,6 +570,52 @@ mod tests {
                     x_true[i]
                 );
             }
+        }
+    }
+
+    /// The plain substitutions of `dgbtrs` over the stored factors: every row over its full
+    /// length, no fixed windows.
+    fn plain_solve(lu: &BandLu, b: &mut [f64]) {
+        let (n, kl, ldab, kv) = (lu.n, lu.kl, lu.ldab(), lu.kv());
+        for j in 0..n {
+            b.swap(j, lu.pivots[j]);
+            for r in j + 1..(j + kl + 1).min(n) {
+                b[r] -= lu.ab[j * ldab + kv + r - j] * b[j];
+            }
+        }
+        for j in (0..n).rev() {
+            b[j] *= lu.inv_diag[j];
+            for r in j.saturating_sub(kv)..j {
+                b[r] -= lu.ab[j * ldab + kv + r - j] * b[j];
+            }
+        }
+    }
+
+    #[test]
+    fn register_windows_give_the_plain_substitutions_bit_for_bit() {
+        // kl = 1..=16 take the forward windows, 17 the fallback; the U widths reach past the
+        // 24 of the backward windows at kl = ku = 16.
+        for (n, kl, ku) in [
+            (60, 1, 1),
+            (60, 3, 9),
+            (80, 7, 7),
+            (90, 9, 4),
+            (120, 16, 16),
+            (70, 17, 2),
+            (8, 7, 7),
+        ] {
+            let a = banded_matrix(n, kl, ku);
+            let mut lu = BandLu::default();
+            lu.factor(n, kl, ku, |i, j| a[i * n + j]).unwrap();
+            let b: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin() + 0.1).collect();
+            let (mut fast, mut plain) = (b.clone(), b);
+            lu.solve(&mut fast);
+            plain_solve(&lu, &mut plain);
+            assert_eq!(
+                fast, plain,
+                "n {n} kl {kl} ku {ku} (U width {})",
+                lu.u_width
+            );
         }
     }
 
