@@ -17,6 +17,39 @@ pub trait JacobianMut {
     fn add(&mut self, row: usize, col: usize, value: f64);
     /// Number of rows (= columns = system size).
     fn nrows(&self) -> usize;
+    /// Direct access to the storage when the matrix is banded: [`BandStorageMut::add`] is
+    /// the same write as [`JacobianMut::add`], inlined into the caller's loops instead of a
+    /// call through the trait object per entry.
+    fn band(&mut self) -> Option<BandStorageMut<'_>> {
+        None
+    }
+}
+
+/// A band matrix's storage: entry (row, col) of the band is `data[col * ldim + s_mu + row -
+/// col]` (SUNDIALS' band layout, columns of `ldim` reals, the diagonal `s_mu` into each).
+pub struct BandStorageMut<'a> {
+    data: &'a mut [f64],
+    n: usize,
+    ldim: usize,
+    s_mu: usize,
+    upper: usize,
+    lower: usize,
+}
+
+impl BandStorageMut<'_> {
+    /// Add `value` to entry (row, col); panics outside the matrix or its band, as
+    /// [`JacobianMut::add`] does.
+    #[inline]
+    pub fn add(&mut self, row: usize, col: usize, value: f64) {
+        assert!(
+            row < self.n && col < self.n && col <= row + self.upper && row <= col + self.lower,
+            "Jacobian entry ({row}, {col}) outside the {n} x {n} band (upper {upper}, lower {lower})",
+            n = self.n,
+            upper = self.upper,
+            lower = self.lower
+        );
+        self.data[col * self.ldim + self.s_mu + row - col] += value;
+    }
 }
 
 /// A view of an IDA-owned SUNMatrix as a [`JacobianMut`].
@@ -27,6 +60,8 @@ pub(crate) struct MatrixView<'a> {
     layout: MatrixLayout,
     /// Band storage: offset of the main diagonal inside each column (`s_mu`).
     diagonal_offset: usize,
+    /// Band storage: the contiguous data (`ldata` reals, column j at `j * ldim`), `ldim`.
+    band_data: (*mut f64, usize, usize),
 }
 
 impl<'a> MatrixView<'a> {
@@ -42,6 +77,7 @@ impl<'a> MatrixView<'a> {
                     n,
                     layout,
                     diagonal_offset: 0,
+                    band_data: (std::ptr::null_mut(), 0, 0),
                 }
             }
             MatrixLayout::Band { .. } => {
@@ -51,6 +87,11 @@ impl<'a> MatrixView<'a> {
                     n,
                     layout,
                     diagonal_offset: (*content).s_mu as usize,
+                    band_data: (
+                        (*content).data,
+                        (*content).ldata as usize,
+                        (*content).ldim as usize,
+                    ),
                 }
             }
         }
@@ -99,6 +140,27 @@ impl JacobianMut for MatrixView<'_> {
     fn nrows(&self) -> usize {
         self.n
     }
+    fn band(&mut self) -> Option<BandStorageMut<'_>> {
+        let MatrixLayout::Band { upper, lower } = self.layout else {
+            return None;
+        };
+        let (data, ldata, ldim) = self.band_data;
+        if data.is_null() || ldata < self.n * ldim {
+            return None;
+        }
+        // SAFETY: a live band SUNMatrix's `data` holds `ldata` reals (its columns are the
+        // `ldim`-real runs the column pointers of `entry` point into), lent to us exclusively
+        // for 'a, and `&mut self` keeps `entry` from writing while the slice lives.
+        let data = unsafe { std::slice::from_raw_parts_mut(data, ldata) };
+        Some(BandStorageMut {
+            data,
+            n: self.n,
+            ldim,
+            s_mu: self.diagonal_offset,
+            upper,
+            lower,
+        })
+    }
 }
 
 /// A [`JacobianMut`] that discards everything: used once in [`crate::Ida::new`] to learn
@@ -145,5 +207,72 @@ impl JacobianMut for DenseJacobian {
     }
     fn nrows(&self) -> usize {
         self.n
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{JacobianMut, MatrixView};
+    use crate::handle::{Context, Matrix};
+    use sundials_sys as sys;
+
+    /// The entries of a band SUNMatrix, row-major, zero outside the band.
+    fn entries(m: &Matrix, n: usize) -> Vec<f64> {
+        let mut out = vec![0.0; n * n];
+        let crate::handle::MatrixLayout::Band { upper, lower } = m.layout() else {
+            unreachable!()
+        };
+        for c in 0..n {
+            for r in c.saturating_sub(upper)..(c + lower + 1).min(n) {
+                // SAFETY: a live band matrix, (r, c) inside its band.
+                out[r * n + c] = unsafe {
+                    let content = (*m.as_raw()).content as sys::SUNMatrixContent_Band;
+                    *(*(*content).cols.add(c)).add((*content).s_mu as usize + r - c)
+                };
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn band_storage_writes_the_entries_the_trait_writes_and_refuses_the_same() {
+        let ctx = Context::new().unwrap();
+        let (n, upper, lower) = (9, 2, 3);
+        // Storage wider than the band (as IDA's band LU keeps it) and as narrow as the band.
+        for storage_upper in [upper + lower, upper] {
+            let (a, b) = (
+                Matrix::band_with_storage(n, upper, lower, storage_upper, &ctx).unwrap(),
+                Matrix::band_with_storage(n, upper, lower, storage_upper, &ctx).unwrap(),
+            );
+            let writes: Vec<(usize, usize, f64)> = (0..n)
+                .flat_map(|c| {
+                    (c.saturating_sub(upper)..(c + lower + 1).min(n))
+                        .map(move |r| (r, c, 1.0 + r as f64 * 0.5 - c as f64 * 0.25))
+                })
+                .chain([(4, 4, 0.125), (5, 3, -2.0)])
+                .collect();
+            // SAFETY: live band matrices of size n, lent to the views alone.
+            let (mut va, mut vb) = unsafe {
+                (
+                    MatrixView::new(a.as_raw(), n, a.layout()),
+                    MatrixView::new(b.as_raw(), n, b.layout()),
+                )
+            };
+            let mut band = va.band().expect("a band view");
+            for &(r, c, v) in &writes {
+                band.add(r, c, v);
+                vb.add(r, c, v);
+            }
+            assert_eq!(entries(&a, n), entries(&b, n));
+            assert_eq!(entries(&a, n)[5 * n + 3], 1.0 + 2.5 - 0.75 - 2.0);
+            let refused = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                va.band().unwrap().add(0, 3, 1.0)
+            }));
+            let message = *refused.unwrap_err().downcast::<String>().unwrap();
+            assert!(
+                message.contains("(0, 3) outside the 9 x 9 band"),
+                "{message}"
+            );
+        }
     }
 }

@@ -88,7 +88,7 @@ pub use ida::{
     IcMode, Ida, IdaOptions, IdaStats, LinearSolverKind, OutcomeKind, SolveOutcome, StepAdaptivity,
     Tolerance,
 };
-pub use jacobian::{DenseJacobian, JacobianMut};
+pub use jacobian::{BandStorageMut, DenseJacobian, JacobianMut};
 pub use linear_solver::{BandMatrixRef, RustBandLinearSolver, RustLinearSolver};
 pub use problem::DaeProblem;
 

@@ -235,7 +235,10 @@ fn sum_of_squares(x: &[f64], w: &[f64], mask: Option<&[f64]>) -> f64 {
                 let mc: &[f64; 8] = m[at..at + 8].try_into().unwrap();
                 for l in 0..8 {
                     let p = xc[l] * wc[l];
-                    lanes[l] += if mc[l] > 0.0 { p * p } else { 0.0 };
+                    // p^2 where the mask is positive, +0 elsewhere: as a bit mask, which
+                    // vectorizes (a select on the comparison compiled to a branch per entry).
+                    let keep = 0u64.wrapping_sub(u64::from(mc[l] > 0.0));
+                    lanes[l] += f64::from_bits((p * p).to_bits() & keep);
                 }
             }
         }
@@ -460,6 +463,26 @@ mod tests {
                 "{masked}"
             );
         }
+    }
+
+    /// The masked sum of squares against its definition: entry i in lane i mod 8, masked-out
+    /// entries adding nothing (even non-finite ones), lanes added in order; bit for bit.
+    #[test]
+    fn masked_sum_of_squares_is_its_lane_by_lane_definition() {
+        let n = 61;
+        let (mut xs, ws) = (values(n, 1.5), values(n, 3.1));
+        let mask: Vec<f64> = (0..n).map(|i| f64::from(u8::from(i % 3 != 0))).collect();
+        xs[3] = f64::NAN;
+        xs[9] = f64::INFINITY;
+        let mut lanes = [0.0f64; 8];
+        for i in 0..n {
+            if mask[i] > 0.0 {
+                lanes[i % 8] += (xs[i] * ws[i]).powi(2);
+            }
+        }
+        let expected: f64 = lanes.iter().sum();
+        let got = super::sum_of_squares(&xs, &ws, Some(&mask));
+        assert_eq!(got.to_bits(), expected.to_bits(), "{got} vs {expected}");
     }
 
     /// The AVX2 build of the loops against the baseline one, bit for bit (where the CPU has

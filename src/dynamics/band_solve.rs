@@ -591,19 +591,81 @@ mod tests {
         }
     }
 
+    /// (n, kl, ku) of the bit-for-bit checks: kl = 1..=16 take the forward windows, 0 and 17
+    /// the fallback; the U widths reach past the 24 of the backward windows at kl = ku = 16;
+    /// n = 8 leaves a single interior row.
+    const SHAPES: [(usize, usize, usize); 8] = [
+        (60, 1, 1),
+        (60, 3, 9),
+        (80, 7, 7),
+        (90, 9, 4),
+        (120, 16, 16),
+        (70, 17, 2),
+        (8, 7, 7),
+        (30, 0, 3),
+    ];
+
+    /// `dgbtf2`'s right-looking elimination, plainly: step j picks its pivot, interchanges rows
+    /// j and p over the columns the band reaches, scales the multipliers and updates every
+    /// column it reaches at once. Returns the compact storage, the pivots and 1 / U(j, j).
+    fn right_looking(
+        a: &[f64],
+        n: usize,
+        kl: usize,
+        ku: usize,
+    ) -> (Vec<f64>, Vec<usize>, Vec<f64>) {
+        let (kv, ldab) = (kl + ku, 2 * kl + ku + 1);
+        let at = |r: usize, c: usize| c * ldab + kv + r - c;
+        let mut ab = vec![0.0; n * ldab];
+        for c in 0..n {
+            for r in c.saturating_sub(ku)..(c + kl + 1).min(n) {
+                ab[at(r, c)] = a[r * n + c];
+            }
+        }
+        let (mut pivots, mut inv) = (vec![0; n], vec![0.0; n]);
+        for j in 0..n {
+            let last = (j + kl).min(n - 1);
+            let p = (j..=last).fold(j, |b, r| {
+                if ab[at(r, j)].abs() > ab[at(b, j)].abs() {
+                    r
+                } else {
+                    b
+                }
+            });
+            pivots[j] = p;
+            for c in j..(j + kv + 1).min(n) {
+                ab.swap(at(j, c), at(p, c));
+            }
+            inv[j] = 1.0 / ab[at(j, j)];
+            for r in j + 1..=last {
+                ab[at(r, j)] *= inv[j];
+            }
+            for c in j + 1..(j + kv + 1).min(n) {
+                let u = ab[at(j, c)];
+                for r in j + 1..=last {
+                    ab[at(r, c)] -= ab[at(r, j)] * u;
+                }
+            }
+        }
+        (ab, pivots, inv)
+    }
+
+    #[test]
+    fn factors_are_the_plain_right_looking_ones_bit_for_bit() {
+        for (n, kl, ku) in SHAPES {
+            let a = banded_matrix(n, kl, ku);
+            let mut lu = BandLu::default();
+            lu.factor(n, kl, ku, |i, j| a[i * n + j]).unwrap();
+            let (ab, pivots, inv) = right_looking(&a, n, kl, ku);
+            assert_eq!(lu.pivots, pivots, "n {n} kl {kl} ku {ku}");
+            assert_eq!(lu.inv_diag, inv, "n {n} kl {kl} ku {ku}");
+            assert_eq!(lu.ab, ab, "n {n} kl {kl} ku {ku}");
+        }
+    }
+
     #[test]
     fn register_windows_give_the_plain_substitutions_bit_for_bit() {
-        // kl = 1..=16 take the forward windows, 17 the fallback; the U widths reach past the
-        // 24 of the backward windows at kl = ku = 16.
-        for (n, kl, ku) in [
-            (60, 1, 1),
-            (60, 3, 9),
-            (80, 7, 7),
-            (90, 9, 4),
-            (120, 16, 16),
-            (70, 17, 2),
-            (8, 7, 7),
-        ] {
+        for (n, kl, ku) in SHAPES {
             let a = banded_matrix(n, kl, ku);
             let mut lu = BandLu::default();
             lu.factor(n, kl, ku, |i, j| a[i * n + j]).unwrap();

@@ -61,8 +61,14 @@ impl DaeProblem for RodProblem {
         _r: &[f64],
         jac: &mut dyn JacobianMut,
     ) -> Result<bool, CallbackError> {
-        self.model
-            .jacobian(t, cj, y, yp, &mut |row, col, v| jac.add(row, col, v));
+        // Band storage written directly (the writes inline); any other matrix through the trait.
+        if let Some(mut band) = jac.band() {
+            self.model
+                .jacobian(t, cj, y, yp, &mut |row, col, v| band.add(row, col, v));
+        } else {
+            self.model
+                .jacobian(t, cj, y, yp, &mut |row, col, v| jac.add(row, col, v));
+        }
         Ok(true)
     }
 }
