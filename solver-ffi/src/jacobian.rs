@@ -25,6 +25,43 @@ pub trait JacobianMut {
     }
 }
 
+/// Panics unless (row, col) is inside the n x n matrix.
+#[inline(always)]
+fn check_inside(n: usize, row: usize, col: usize) {
+    if row >= n || col >= n {
+        outside(n, None, row, col);
+    }
+}
+
+/// Where entry (row, col) sits in its column of band storage whose diagonal is `s_mu` into
+/// the column; panics outside the n x n matrix or outside the band (upper, lower). One test on
+/// the hot path, the messages in [`outside`].
+#[inline(always)]
+fn band_offset(
+    n: usize,
+    (upper, lower): (usize, usize),
+    s_mu: usize,
+    row: usize,
+    col: usize,
+) -> usize {
+    if row >= n || col >= n || col > row + upper || row > col + lower {
+        outside(n, Some((upper, lower)), row, col);
+    }
+    s_mu + row - col
+}
+
+/// The panic of a write outside the matrix, or outside its band.
+#[cold]
+#[inline(never)]
+fn outside(n: usize, band: Option<(usize, usize)>, row: usize, col: usize) -> ! {
+    match band {
+        Some((upper, lower)) if row < n && col < n => {
+            panic!("Jacobian entry ({row}, {col}) outside the band (upper {upper}, lower {lower})")
+        }
+        _ => panic!("Jacobian entry ({row}, {col}) outside the {n} x {n} matrix"),
+    }
+}
+
 /// A band matrix's storage: entry (row, col) of the band is `data[col * ldim + s_mu + row -
 /// col]` (SUNDIALS' band layout, columns of `ldim` reals, the diagonal `s_mu` into each).
 pub struct BandStorageMut<'a> {
@@ -41,14 +78,8 @@ impl BandStorageMut<'_> {
     /// [`JacobianMut::add`] does.
     #[inline]
     pub fn add(&mut self, row: usize, col: usize, value: f64) {
-        assert!(
-            row < self.n && col < self.n && col <= row + self.upper && row <= col + self.lower,
-            "Jacobian entry ({row}, {col}) outside the {n} x {n} band (upper {upper}, lower {lower})",
-            n = self.n,
-            upper = self.upper,
-            lower = self.lower
-        );
-        self.data[col * self.ldim + self.s_mu + row - col] += value;
+        let offset = band_offset(self.n, (self.upper, self.lower), self.s_mu, row, col);
+        self.data[col * self.ldim + offset] += value;
     }
 }
 
@@ -98,19 +129,13 @@ impl<'a> MatrixView<'a> {
     }
 
     fn entry(&mut self, row: usize, col: usize) -> &mut f64 {
-        assert!(
-            row < self.n && col < self.n,
-            "Jacobian entry ({row}, {col}) outside the {n} x {n} matrix",
-            n = self.n
-        );
         let offset = match self.layout {
-            MatrixLayout::Dense => row,
+            MatrixLayout::Dense => {
+                check_inside(self.n, row, col);
+                row
+            }
             MatrixLayout::Band { upper, lower } => {
-                assert!(
-                    col <= row + upper && row <= col + lower,
-                    "Jacobian entry ({row}, {col}) outside the band (upper {upper}, lower {lower})"
-                );
-                self.diagonal_offset + row - col
+                band_offset(self.n, (upper, lower), self.diagonal_offset, row, col)
             }
         };
         // SAFETY: `col < n` indexes a column pointer; dense columns hold n reals and `row < n`;
@@ -270,7 +295,7 @@ mod tests {
             }));
             let message = *refused.unwrap_err().downcast::<String>().unwrap();
             assert!(
-                message.contains("(0, 3) outside the 9 x 9 band"),
+                message.contains("(0, 3) outside the band (upper 2, lower 3)"),
                 "{message}"
             );
         }

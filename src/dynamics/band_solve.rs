@@ -226,7 +226,7 @@ impl BandLu {
             14 => forward_window_14(ab, (ldab, kv), pivots, b),
             15 => forward_window_15(ab, (ldab, kv), pivots, b),
             16 => forward_window_16(ab, (ldab, kv), pivots, b),
-            _ => forward_rows(ab, (ldab, kv, kl), pivots, b, sub_scaled),
+            _ => forward_rows(ab, (ldab, kv, kl), pivots, b),
         }
         for j in interior..n {
             let p = self.pivots[j];
@@ -272,7 +272,7 @@ impl BandLu {
             22 => backward_window_22(ab, (ldab, kv), inv_diag, b),
             23 => backward_window_23(ab, (ldab, kv), inv_diag, b),
             24 => backward_window_24(ab, (ldab, kv), inv_diag, b),
-            _ => backward_rows(ab, (ldab, kv, w), inv_diag, b, sub_scaled),
+            _ => backward_rows(ab, (ldab, kv, w), inv_diag, b),
         }
         for j in (0..w).rev() {
             let bj = b[j] * self.inv_diag[j];
@@ -285,15 +285,13 @@ impl BandLu {
 }
 
 /// The forward substitution (interchange, then b[j + 1..=j + kl] -= l_j b_j) over the rows j of
-/// `pivots`, all of whose kl multipliers lie inside the matrix; `update` is y -= a x on kl
-/// entries ([`sub_scaled_fixed`] for a length fixed at compile time).
-#[inline(always)]
+/// `pivots`, all of whose kl multipliers lie inside the matrix: the fallback of the bands too
+/// wide for a [`forward_window`].
 fn forward_rows(
     ab: &[f64],
     (ldab, kv, kl): (usize, usize, usize),
     pivots: &[usize],
     b: &mut [f64],
-    update: impl Fn(&mut [f64], &[f64], f64),
 ) {
     for (j, (col, &p)) in ab.chunks_exact(ldab).zip(pivots).enumerate() {
         if p != j {
@@ -301,26 +299,24 @@ fn forward_rows(
         }
         let bj = b[j];
         if bj != 0.0 {
-            update(&mut b[j + 1..j + 1 + kl], &col[kv + 1..kv + 1 + kl], bj);
+            sub_scaled(&mut b[j + 1..j + 1 + kl], &col[kv + 1..kv + 1 + kl], bj);
         }
     }
 }
 
 /// The back-substitution (b_j /= U(j, j), then b[j - w..j] -= U(j - w..j, j) b_j) of the rows
-/// j = n - 1 down to w; `update` as in [`forward_rows`], on w entries.
-#[inline(always)]
+/// j = n - 1 down to w: the fallback of the U widths too wide for a [`backward_window`].
 fn backward_rows(
     ab: &[f64],
     (ldab, kv, w): (usize, usize, usize),
     inv_diag: &[f64],
     b: &mut [f64],
-    update: impl Fn(&mut [f64], &[f64], f64),
 ) {
     for j in (w..b.len()).rev() {
         let bj = b[j] * inv_diag[j];
         b[j] = bj;
         if bj != 0.0 {
-            update(&mut b[j - w..j], &ab[j * ldab + kv - w..j * ldab + kv], bj);
+            sub_scaled(&mut b[j - w..j], &ab[j * ldab + kv - w..j * ldab + kv], bj);
         }
     }
 }
