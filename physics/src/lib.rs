@@ -16,6 +16,8 @@
 //! - [`yaw`]: turning a floating sheet in the water plane: steering couple and yaw drag (seed 3.1.6).
 //! - [`beam_drag`]: the drag torque on a beam turning about its centre in a liquid (seed Fig. S5).
 //! - [`surface_mesh`]: nodes and cells of a surface (the geometry the surface fluid models use).
+//! - [`ode_step`], [`root_bracket`]: the one RK4 step and the one bisection the laws and the
+//!   magsheet crate's studies use.
 #![forbid(unsafe_code)]
 
 pub mod beam_drag;
@@ -26,6 +28,8 @@ pub mod interface;
 pub mod magnetic_couple;
 pub mod magnetization;
 pub mod meniscus;
+pub mod ode_step;
+pub mod root_bracket;
 pub mod stray_field;
 pub mod surface_mesh;
 pub mod yaw;

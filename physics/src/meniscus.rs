@@ -18,6 +18,8 @@
 //! 1/l_c (the seed's Eq. 16 has 384.7 /m; see [`fit_line`]).
 //!
 //! **Seed-linear (Eq. 16).** theta_t = 7.652e-6 rad - 384.7 rad/m * h(0).
+use crate::ode_step::rk4_step;
+use crate::root_bracket::bisect;
 use std::sync::Arc;
 
 /// Eq. 16 intercept, rad.
@@ -177,7 +179,7 @@ pub fn solve_young_laplace(theta_t: f64, rho_g: f64, gamma: f64, far: f64) -> f6
     let lc = capillary_length(rho_g, gamma);
     let slope0 = theta_t.tan();
     // The decaying solution has h(0) of the opposite sign to h'(0), |h(0)| < 2 l_c.
-    let (mut lo, mut hi) = if slope0 > 0.0 {
+    let (lo, hi) = if slope0 > 0.0 {
         (-2.5 * lc, 0.0)
     } else {
         (0.0, 2.5 * lc)
@@ -186,34 +188,20 @@ pub fn solve_young_laplace(theta_t: f64, rho_g: f64, gamma: f64, far: f64) -> f6
     // f(h0) = sign of h at `far` (or where the solution diverges): increasing in h0.
     let end_value = |h0: f64| -> f64 {
         let dx = far / steps as f64;
-        let rhs =
-            |h: f64, p: f64| -> (f64, f64) { (p, rho_g / gamma * h * (1.0 + p * p).powf(1.5)) };
-        let (mut h, mut p) = (h0, slope0);
+        let rhs = |y: &[f64; 2]| -> [f64; 2] {
+            [y[1], rho_g / gamma * y[0] * (1.0 + y[1] * y[1]).powf(1.5)]
+        };
+        let mut y = [h0, slope0];
         for _ in 0..steps {
-            let (k1h, k1p) = rhs(h, p);
-            let (k2h, k2p) = rhs(h + 0.5 * dx * k1h, p + 0.5 * dx * k1p);
-            let (k3h, k3p) = rhs(h + 0.5 * dx * k2h, p + 0.5 * dx * k2p);
-            let (k4h, k4p) = rhs(h + dx * k3h, p + dx * k3p);
-            h += dx / 6.0 * (k1h + 2.0 * k2h + 2.0 * k3h + k4h);
-            p += dx / 6.0 * (k1p + 2.0 * k2p + 2.0 * k3p + k4p);
+            y = rk4_step(rhs, &y, dx);
+            let h = y[0];
             if h.abs() > 4.0 * lc || !h.is_finite() {
                 return if h > 0.0 { 1.0 } else { -1.0 };
             }
         }
-        h
+        y[0]
     };
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if mid == lo || mid == hi {
-            break;
-        }
-        if end_value(mid) > 0.0 {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
-    0.5 * (lo + hi)
+    bisect(lo, hi, 200, |h0| end_value(h0) <= 0.0)
 }
 
 /// Least-squares line theta = intercept + slope h through (h, theta) points, with R^2.

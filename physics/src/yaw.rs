@@ -140,11 +140,7 @@ mod tests {
         };
         let (chi, mut psi, dt) = (1.0, -1.5, 1e-3);
         for _ in 0..2000 {
-            let k1 = m.rate(psi, chi);
-            let k2 = m.rate(psi + 0.5 * dt * k1, chi);
-            let k3 = m.rate(psi + 0.5 * dt * k2, chi);
-            let k4 = m.rate(psi + dt * k3, chi);
-            psi += dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+            psi = crate::ode_step::rk4_step(|y: &[f64; 1]| [m.rate(y[0], chi)], &[psi], dt)[0];
         }
         let expect = m.error_after(2.5, 2.0);
         assert!((chi - psi - expect).abs() < 1e-10, "{} {expect}", chi - psi);

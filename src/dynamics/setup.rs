@@ -28,6 +28,7 @@ use crate::physics::fluid::rft::RftDrag;
 use crate::physics::interface::Interface;
 use crate::physics::magnetic_couple::MagneticCouple;
 use crate::physics::magnetization::MagnetizationProfile;
+use crate::physics::root_bracket::bisect;
 
 /// The sheet as the dynamics sees it (SI).
 #[derive(Debug, Clone)]
@@ -360,16 +361,7 @@ fn mode_amplitude(shape: &dyn Fn(f64) -> f64, n: usize, ratio: f64) -> f64 {
             .sum::<f64>()
             / n as f64
     };
-    let (mut lo, mut hi) = (0.0, 2.4);
-    for _ in 0..100 {
-        let mid = 0.5 * (lo + hi);
-        if mean_cos(mid) > ratio {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    0.5 * (lo + hi)
+    bisect(0.0, 2.4, 100, |a| mean_cos(a) > ratio)
 }
 
 /// Newton solve of the static elastica of a framed sheet (see the module doc).

@@ -30,6 +30,7 @@
 //! flow each swimmer makes at the other (24 mm apart, 10 sheet lengths).
 use crate::dynamics::scene_run::{OutputRequest, PreparedRun, SceneRunError};
 use crate::physics::beam_drag::BeamDrag;
+use crate::physics::root_bracket::bisect;
 use crate::scene::mill::MillSpec;
 use crate::scene::{FieldKind, Scene};
 
@@ -71,16 +72,7 @@ pub fn angular_velocity(thrust_torque: f64, axial_drag: f64, beam: &BeamDrag) ->
     while residual(hi) * sg > 0.0 {
         hi *= 2.0;
     }
-    let mut lo = 0.0;
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if residual(mid) * sg > 0.0 {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    0.5 * (lo + hi)
+    bisect(0.0, hi, 200, |om| residual(om) * sg > 0.0)
 }
 
 /// Runs the swimmer's dynamics at each of the spec's frequencies and balances the torques.

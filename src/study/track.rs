@@ -45,6 +45,7 @@
 //! The equations are integrated with classical Runge-Kutta, at least 8 steps a camera interval
 //! and at least 40 a heading time constant.
 use crate::dynamics::scene_run::{OutputRequest, PreparedRun, SceneRunError};
+use crate::physics::ode_step::rk4_step;
 use crate::physics::yaw::{net_moment_x, rft_yaw_drag, steering_stiffness, HeadingModel};
 use crate::scene::path::PathSpec;
 use crate::scene::Scene;
@@ -284,22 +285,17 @@ pub fn follow(
             break;
         }
         // Hold the commands until the next reading: RK4 on (X, Y, psi).
-        let f = |psi: f64| -> [f64; 3] {
+        let f = |y: &[f64; 3]| -> [f64; 3] {
             [
-                command.speed * psi.cos(),
-                command.speed * psi.sin(),
-                command.model.rate(psi, command.chi),
+                command.speed * y[2].cos(),
+                command.speed * y[2].sin(),
+                command.model.rate(y[2], command.chi),
             ]
         };
         let mut t_step = t;
         for step in 0..sub {
-            let k1 = f(psi);
-            let k2 = f(psi + 0.5 * h * k1[2]);
-            let k3 = f(psi + 0.5 * h * k2[2]);
-            let k4 = f(psi + h * k3[2]);
-            let rk = |k: usize| h / 6.0 * (k1[k] + 2.0 * k2[k] + 2.0 * k3[k] + k4[k]);
-            p = [p[0] + rk(0), p[1] + rk(1)];
-            psi += rk(2);
+            let y = rk4_step(f, &[p[0], p[1], psi], h);
+            (p, psi) = ([y[0], y[1]], y[2]);
             t_step += h;
             // The last step's state is the next reading's.
             if every_step && step + 1 < sub {
