@@ -46,6 +46,13 @@ pub trait Observer {
     fn on_finish(&mut self) {}
 }
 
+/// The trapezoidal rule's impulse of a force (x, z) over one sample interval `dt`:
+/// dt (f0 + f1) / 2, the one quadrature of [`ThrustImpulse`] and [`LoadImpulse`].
+fn trapezoid(dt: f64, f0: [f64; 2], f1: [f64; 2]) -> [f64; 2] {
+    let half = 0.5 * dt;
+    [half * (f0[0] + f1[0]), half * (f0[1] + f1[1])]
+}
+
 /// The frame impulse: integral of the frame force over each frame interval.
 ///
 /// With 10 frames per period the mean of the frame forces alone was 7.5 % low on the
@@ -71,8 +78,9 @@ impl Observer for ThrustImpulse {
     fn on_sample(&mut self, _t: f64, dt: f64, model: &RodModel, y: &[f64], _yp: &[f64]) {
         if let Some(f0) = self.previous {
             let f1 = model.frame_force(y).unwrap_or(f0);
-            self.impulse[0] += 0.5 * dt * (f0[0] + f1[0]);
-            self.impulse[1] += 0.5 * dt * (f0[1] + f1[1]);
+            let step = trapezoid(dt, f0, f1);
+            self.impulse[0] += step[0];
+            self.impulse[1] += step[1];
             self.previous = Some(f1);
         }
     }
@@ -149,12 +157,7 @@ impl Observer for LoadImpulse {
                 .iter()
                 .find(|(p, _)| *p == part)
                 .map_or([0.0, 0.0], |(_, f)| *f);
-            let half = 0.5 * dt;
-            add_part(
-                &mut self.impulse,
-                part,
-                [half * (f0[0] + f1[0]), half * (f0[1] + f1[1])],
-            );
+            add_part(&mut self.impulse, part, trapezoid(dt, f0, f1));
         }
     }
 
