@@ -133,31 +133,15 @@ pub fn twc_vector(s: &[f64], w: &[f64], length: f64) -> TwcVector {
     }
 }
 
-#[allow(clippy::needless_range_loop)] // Gaussian elimination reads clearer with indices.
-fn solve3(mut a: [[f64; 3]; 3], mut b: [f64; 3]) -> [f64; 3] {
-    for col in 0..3 {
-        let piv = (col..3)
-            .max_by(|&i, &j| a[i][col].abs().total_cmp(&a[j][col].abs()))
-            .unwrap();
-        a.swap(col, piv);
-        b.swap(col, piv);
-        for row in col + 1..3 {
-            let f = a[row][col] / a[col][col];
-            for k in col..3 {
-                a[row][k] -= f * a[col][k];
-            }
-            b[row] -= f * b[col];
-        }
-    }
-    let mut x = [0.0; 3];
-    for row in (0..3).rev() {
-        let mut v = b[row];
-        for k in row + 1..3 {
-            v -= a[row][k] * x[k];
-        }
-        x[row] = v / a[row][row];
-    }
-    x
+/// The 3 x 3 normal equations g c = rhs of the fit (LU with partial pivoting; the Gram matrix of
+/// 1, cos ks, sin ks on [0, L] is regular for three or more distinct samples).
+fn solve3(g: [[f64; 3]; 3], rhs: [f64; 3]) -> [f64; 3] {
+    let a = nalgebra::Matrix3::from_fn(|i, j| g[i][j]);
+    let x = a
+        .lu()
+        .solve(&nalgebra::Vector3::from(rhs))
+        .unwrap_or_else(|| nalgebra::Vector3::repeat(f64::NAN));
+    [x[0], x[1], x[2]]
 }
 
 /// Eqs. 21-24 over a cyclic sequence of TWC vectors (one field turn), R_nor = R_e / L.
