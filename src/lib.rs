@@ -21,14 +21,17 @@ pub mod study;
 /// `magsheet::physics`.
 pub use physics;
 
+/// The causes of an error, nearest first (its `source()`, that one's source, ...).
+pub fn causes<'a>(
+    e: &'a (dyn std::error::Error + 'static),
+) -> impl Iterator<Item = &'a (dyn std::error::Error + 'static)> {
+    std::iter::successors(e.source(), |cause| cause.source())
+}
+
 /// An error and its chain of causes on one line: "error: cause: cause".
-pub fn error_chain(e: &dyn std::error::Error) -> String {
-    let mut text = e.to_string();
-    let mut source = e.source();
-    while let Some(cause) = source {
-        text.push_str(": ");
-        text.push_str(&cause.to_string());
-        source = cause.source();
-    }
-    text
+pub fn error_chain(e: &(dyn std::error::Error + 'static)) -> String {
+    std::iter::once(e.to_string())
+        .chain(causes(e).map(|cause| cause.to_string()))
+        .collect::<Vec<_>>()
+        .join(": ")
 }

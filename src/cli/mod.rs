@@ -48,10 +48,8 @@ impl std::error::Error for Hinted {
 /// Prints an error, its chain of causes and, for a [`Hinted`] error, its hint on stderr.
 pub fn report_error(e: &(dyn std::error::Error + 'static)) {
     eprintln!("error: {e}");
-    let mut source = e.source();
-    while let Some(cause) = source {
+    for cause in magsheet::causes(e) {
         eprintln!("  caused by: {cause}");
-        source = cause.source();
     }
     if let Some(h) = e.downcast_ref::<Hinted>() {
         eprintln!("hint: {}", h.hint);
