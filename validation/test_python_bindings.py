@@ -155,6 +155,16 @@ def test_sweep_equals_cli_json(tmp_path, run_magsheet):
         rows[0]["swim_speed_m_s"], rel=REL)
 
 
+def test_a_failed_run_raises_with_the_hint_of_what_to_change():
+    """The CLI's "hint:" line reaches Python: in the RunError of run(), in a sweep point's error."""
+    bad = _small("run_floating_table1.toml", **{"solver.rtol": 1e-30, "solver.atol": 1e-30})
+    with pytest.raises(magsheet.RunError, match="IDA failed") as failed:
+        magsheet.run(bad)
+    assert "hint: " in str(failed.value) and "rtol = 1e-30 is near round-off" in str(failed.value)
+    rows = magsheet.sweep(bad, {"field.frequency": ["20 Hz"]}, jobs=1, as_frame=False)
+    assert "IDA failed" in rows[0]["error"] and "(hint: " in rows[0]["error"], rows[0]["error"]
+
+
 def test_sweep_columns_are_si_numbers(monkeypatch):
     """The swept keys are numbers in SI (given in mixed units, they sort as numbers: "40 Hz" <
     "5 Hz" as text), the units in attrs, a free swimmer's thrust NaN; without pandas an

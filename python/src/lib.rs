@@ -30,6 +30,7 @@ use pyo3::types::{PyBool, PyBytes, PyDict, PyFloat, PyInt, PyList, PyString, PyT
 
 use magsheet::dynamics::driver::DynamicsError;
 use magsheet::dynamics::scene_run::{OutputRequest, PreparedRun, SceneRunError};
+use magsheet::dynamics::time_scales::failure_advice;
 use magsheet::error_chain;
 use magsheet::scene::Scene as CoreScene;
 use magsheet::staggered::node_angles;
@@ -55,7 +56,7 @@ fn error(py: Python<'_>, name: &str, message: String) -> PyErr {
     }
 }
 
-fn scene_error(py: Python<'_>, e: &dyn std::error::Error) -> PyErr {
+fn scene_error(py: Python<'_>, e: &(dyn std::error::Error + 'static)) -> PyErr {
     error(py, "SceneError", error_chain(e))
 }
 
@@ -271,17 +272,28 @@ fn run<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let core = scene.inner.clone();
     let outcome = detached(py, move |cancel| {
-        let mut prepared = PreparedRun::new(&core, None)?;
+        let mut prepared = PreparedRun::new(&core, None).map_err(|e| Box::new((e, None)))?;
         prepared.setup.progress = progress;
         let request = OutputRequest {
             file: output.or_else(|| core.output.file.clone()),
             force,
             command_line,
         };
-        let done = prepared.execute(&request, &|| cancel.load(Ordering::SeqCst))?;
-        Ok::<_, SceneRunError>((done, prepared.warnings))
+        let done = prepared
+            .execute(&request, &|| cancel.load(Ordering::SeqCst))
+            .map_err(|e| {
+                let advice = match &e {
+                    SceneRunError::Dynamics(d) => failure_advice(d, &prepared.setup),
+                    _ => None,
+                };
+                Box::new((e, advice))
+            })?;
+        Ok::<_, Box<(SceneRunError, Option<String>)>>((done, prepared.warnings))
     })?;
-    let (done, warnings) = outcome.map_err(|e| run_error(py, e))?;
+    let (done, warnings) = outcome.map_err(|failed| {
+        let (e, advice) = *failed;
+        run_error(py, e, advice)
+    })?;
     let frames = &done.run.frames;
     let out = PyDict::new(py);
     out.set_item("summary", done.to_json().to_string())?;
@@ -309,8 +321,9 @@ fn run<'py>(
     Ok(out)
 }
 
-/// The Python exception of a failed dynamics run.
-fn run_error(py: Python<'_>, e: SceneRunError) -> PyErr {
+/// The Python exception of a failed dynamics run, with the hint of what to change in the scene
+/// when there is one (the CLI's "hint:" line).
+fn run_error(py: Python<'_>, e: SceneRunError, advice: Option<String>) -> PyErr {
     let class = match &e {
         SceneRunError::Setup(_) | SceneRunError::Dynamics(DynamicsError::Setup(_)) => "SceneError",
         SceneRunError::Output(_) | SceneRunError::Dynamics(DynamicsError::Output { .. }) => {
@@ -318,7 +331,11 @@ fn run_error(py: Python<'_>, e: SceneRunError) -> PyErr {
         }
         _ => "RunError",
     };
-    error(py, class, error_chain(&e))
+    let message = match advice {
+        Some(hint) => format!("{}\nhint: {hint}", error_chain(&e)),
+        None => error_chain(&e),
+    };
+    error(py, class, message)
 }
 
 /// The statics sweep of `scene` over its field directions: the `magsheet statics --json

@@ -10,11 +10,11 @@ use std::path::PathBuf;
 use plotters::style::RGBColor;
 use serde_json::json;
 
-use super::CliResult;
+use super::{CliResult, Hinted};
 use magsheet::io::axis::{max_abs, si_scale};
 use magsheet::io::interrupt;
 use magsheet::io::plot::{colour, draw_stacked, svg_path, Curve, LineChart};
-use magsheet::study::response::{frequency_response, Response, DEFAULT_MAX_PERIODS};
+use magsheet::study::response::{frequency_response, Response, ResponseError, DEFAULT_MAX_PERIODS};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -114,7 +114,8 @@ pub fn run(args: Args) -> CliResult {
         "response: {} frequencies, each to its periodic state (at most {periods} periods), {jobs} at a time",
         frequencies.len()
     );
-    let response = frequency_response(&scene, &frequencies, periods, jobs, &interrupt::requested)?;
+    let response = frequency_response(&scene, &frequencies, periods, jobs, &interrupt::requested)
+        .map_err(with_advice)?;
     for w in &response.warnings {
         eprintln!("warning: {w}");
     }
@@ -297,4 +298,21 @@ fn plot_response(path: &std::path::Path, scene_name: &str, r: &Response) -> CliR
         path,
         &[(amplitude, curves), (phase, vec![phase_curve])],
     )?)
+}
+
+/// A frequency whose run failed carries its hint ([`ResponseError::Run`]'s advice) to the CLI's
+/// "hint:" line.
+fn with_advice(e: ResponseError) -> Box<dyn std::error::Error> {
+    match &e {
+        ResponseError::Run {
+            advice: Some(hint), ..
+        } => {
+            let hint = hint.clone();
+            Box::new(Hinted {
+                error: Box::new(e),
+                hint,
+            })
+        }
+        _ => Box::new(e),
+    }
 }

@@ -8,10 +8,9 @@
 //! `.partial`): see [`magsheet::dynamics::restart`] for the semantics.
 use std::path::PathBuf;
 
-use magsheet::dynamics::driver::DynamicsError;
 use magsheet::dynamics::restart::RestartSource;
 use magsheet::dynamics::scene_run::{OutputRequest, PreparedRun, SceneRunError};
-use magsheet::dynamics::time_scales::TimeScales;
+use magsheet::dynamics::time_scales::failure_advice;
 use magsheet::io::interrupt;
 use magsheet::names::Named;
 use magsheet::scene::Scene;
@@ -115,61 +114,18 @@ pub fn run(args: Args) -> CliResult {
     Ok(())
 }
 
-/// A solver failure gets a hint: what to change in the scene ([`solver_hint`]) and, when one of
-/// them stands out, the scene's time scales ([`TimeScales::hint`]: an extreme but finite value
-/// otherwise fails deep in IDA unnamed).
+/// A solver failure gets a hint ([`failure_advice`]: what to change in the scene, and the scene's
+/// time scales when one of them stands out).
 fn with_time_scale_hint(e: SceneRunError, prepared: &PreparedRun) -> Box<dyn std::error::Error> {
-    let ida_code = match &e {
-        SceneRunError::Dynamics(DynamicsError::Ida { source, .. }) => Some(match source {
-            solver_ffi::IdaError::Ida { name, .. } => *name,
-            _ => "",
+    let advice = match &e {
+        SceneRunError::Dynamics(d) => failure_advice(d, &prepared.setup),
+        _ => None,
+    };
+    match advice {
+        Some(hint) => Box::new(Hinted {
+            error: Box::new(e),
+            hint,
         }),
-        // Radau's failures (a step-size collapse or a Newton failure) get the generic hint.
-        SceneRunError::Dynamics(DynamicsError::Radau { .. }) => Some(""),
-        SceneRunError::Dynamics(DynamicsError::Setup(_)) => None,
-        _ => return Box::new(e),
-    };
-    let scales = TimeScales::of(&prepared.setup).hint();
-    let hint = match (
-        ida_code.map(|code| solver_hint(code, &prepared.setup)),
-        scales,
-    ) {
-        (Some(h), Some(s)) => format!("{s}\n{h}"),
-        (Some(h), None) => h,
-        (None, Some(s)) => s,
-        (None, None) => return Box::new(e),
-    };
-    Box::new(Hinted {
-        error: Box::new(e),
-        hint,
-    })
-}
-
-/// What to change when IDA stops (`code`: the name of its return code): the step cap for
-/// IDA_TOO_MUCH_WORK, the tolerance and the mesh otherwise, with the scene's current values.
-fn solver_hint(code: &str, setup: &magsheet::dynamics::setup::DynamicsSetup) -> String {
-    let current = format!(
-        "now [solver] rtol = {:e}, elements = {}, frames_per_period = {}",
-        setup.rtol, setup.elements, setup.frames_per_period
-    );
-    if setup.rtol < 1e-10 {
-        format!(
-            "[solver] rtol = {:e} is near round-off: IDA cannot meet it and its steps collapse; \
-             1e-6 to 1e-8 is accurate for the summaries ({current})",
-            setup.rtol
-        )
-    } else if code == "IDA_TOO_MUCH_WORK" {
-        format!(
-            "IDA reached its cap of steps between two frames: more [solver] frames_per_period \
-             (shorter intervals, the same cap each) lets it through; if the steps are tiny \
-             because the motion is stiff, more elements or a looser rtol help more ({current})"
-        )
-    } else {
-        format!(
-            "the step size collapsed: a tighter [solver] rtol (IDA then follows the motion with \
-             smaller, safer steps), more [solver] elements (a coarse rod can kink), or more \
-             frames_per_period (the step cap is per frame interval) usually get a run through \
-             ({current})"
-        )
+        None => Box::new(e),
     }
 }

@@ -22,8 +22,13 @@
 //! The thresholds (1e-6 of a period for tau_m, 1e3 drive periods per ring and a ring that lasts
 //! beyond one mode period) mark where the scale is the likely cause; the hint states the numbers
 //! so a user can judge.
+//!
+//! [`failure_advice`] is the one hint of a failed run, shared by `run`, `response`, the sweeps
+//! and Python: what to change in the scene's `[solver]` section for the solver's return code,
+//! with the time-scale hint above it when one stands out.
 use std::f64::consts::PI;
 
+use crate::dynamics::driver::DynamicsError;
 use crate::dynamics::setup::DynamicsSetup;
 
 /// Euler-Bernoulli first clamped-free eigenvalue beta_1 L.
@@ -105,6 +110,56 @@ impl TimeScales {
             },
             causes.join("; ")
         ))
+    }
+}
+
+/// What to change when a run fails with `e` (None for a failure no scene change mends: an
+/// interrupt, an output error): the time-scale hint ([`TimeScales::hint`]) and the solver hint
+/// ([`solver_hint`]; IDA's return code picks it, Radau's failures get the generic one).
+pub fn failure_advice(e: &DynamicsError, setup: &DynamicsSetup) -> Option<String> {
+    let code = match e {
+        DynamicsError::Ida { source, .. } => Some(match source {
+            solver_ffi::IdaError::Ida { name, .. } => *name,
+            _ => "",
+        }),
+        DynamicsError::Radau { .. } => Some(""),
+        DynamicsError::Setup(_) => None,
+        _ => return None,
+    };
+    let scales = TimeScales::of(setup).hint();
+    match (code.map(|c| solver_hint(c, setup)), scales) {
+        (Some(h), Some(s)) => Some(format!("{s}\n{h}")),
+        (Some(h), None) => Some(h),
+        (None, s) => s,
+    }
+}
+
+/// What to change when IDA stops (`code`: the name of its return code): the step cap for
+/// IDA_TOO_MUCH_WORK, the tolerance and the mesh otherwise, with the scene's current values.
+fn solver_hint(code: &str, setup: &DynamicsSetup) -> String {
+    let current = format!(
+        "now [solver] rtol = {:e}, elements = {}, frames_per_period = {}",
+        setup.rtol, setup.elements, setup.frames_per_period
+    );
+    if setup.rtol < 1e-10 {
+        format!(
+            "[solver] rtol = {:e} is near round-off: IDA cannot meet it and its steps collapse; \
+             1e-6 to 1e-8 is accurate for the summaries ({current})",
+            setup.rtol
+        )
+    } else if code == "IDA_TOO_MUCH_WORK" {
+        format!(
+            "IDA reached its cap of steps between two frames: more [solver] frames_per_period \
+             (shorter intervals, the same cap each) lets it through; if the steps are tiny \
+             because the motion is stiff, more elements or a looser rtol help more ({current})"
+        )
+    } else {
+        format!(
+            "the step size collapsed: a tighter [solver] rtol (IDA then follows the motion with \
+             smaller, safer steps), more [solver] elements (a coarse rod can kink), or more \
+             frames_per_period (the step cap is per frame interval) usually get a run through \
+             ({current})"
+        )
     }
 }
 

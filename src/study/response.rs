@@ -22,6 +22,7 @@ use crate::analysis::swim::{periodicity_at, PeriodicityCheck, SHAPE_PERIODICITY_
 use crate::dynamics::driver::observers::Observer;
 use crate::dynamics::driver::DynamicsError;
 use crate::dynamics::scene_setup::{setup_from_scene, SceneSetupError};
+use crate::dynamics::time_scales::failure_advice;
 use crate::names::Named;
 use crate::scene::{FieldKind, Scene};
 
@@ -44,17 +45,19 @@ pub enum ResponseError {
     TooFewPeriods(usize),
     #[error("{origin}: `[solver] frames_per_period` = {frames}: the harmonic of a period needs at least 3 frames per period")]
     TooFewFrames { origin: String, frames: usize },
-    #[error("{frequency} Hz: {source}")]
+    #[error("the set-up of the run at {frequency} Hz failed")]
     Setup {
         frequency: f64,
         #[source]
         source: SceneSetupError,
     },
-    #[error("{frequency} Hz: {source}")]
+    #[error("the run at {frequency} Hz failed")]
     Run {
         frequency: f64,
         #[source]
-        source: DynamicsError,
+        source: Box<DynamicsError>,
+        /// What to change in the scene ([`failure_advice`]), if a change can mend it.
+        advice: Option<String>,
     },
 }
 
@@ -223,7 +226,11 @@ fn response_point(
     };
     let run = setup
         .run_observed(None, &|| interrupted(), &mut [&mut watch])
-        .map_err(|source| ResponseError::Run { frequency, source })?;
+        .map_err(|source| ResponseError::Run {
+            frequency,
+            advice: failure_advice(&source, &setup),
+            source: Box::new(source),
+        })?;
     let periods = (watch.frames.len() - 1) / per;
     let last = &watch.frames[(periods - 1) * per..periods * per];
     let times: Vec<f64> = last.iter().map(|f| f.time).collect();

@@ -17,6 +17,7 @@ use rayon::prelude::*;
 
 use crate::dynamics::scene_setup::setup_from_scene;
 use crate::dynamics::summary::summarize_run;
+use crate::dynamics::time_scales::failure_advice;
 use crate::error_chain;
 use crate::io::progress::Bar;
 use crate::scene::Scene;
@@ -77,11 +78,14 @@ pub fn run_point(
         wall_s: 0.0,
         warnings: Vec::new(),
     };
+    let mut advice = None;
     let result = (|| -> Result<(), Box<dyn std::error::Error>> {
         let (mut setup, warnings) = setup_from_scene(scene)?;
         out.warnings = warnings;
         setup.progress = false;
-        let run = setup.run(interrupted, &mut |_| Ok(()))?;
+        let run = setup
+            .run(interrupted, &mut |_| Ok(()))
+            .inspect_err(|e| advice = failure_advice(e, &setup))?;
         out.steps = Some(run.report.stats.steps);
         let summary = summarize_run(&setup, &run)?;
         out.warnings.extend(summary.warnings.iter().cloned());
@@ -101,7 +105,10 @@ pub fn run_point(
         Ok(())
     })();
     if let Err(e) = result {
-        out.error = Some(error_chain(e.as_ref()));
+        out.error = Some(match &advice {
+            Some(hint) => format!("{} (hint: {hint})", error_chain(e.as_ref())),
+            None => error_chain(e.as_ref()),
+        });
     }
     out.warnings.sort();
     out.warnings.dedup();
