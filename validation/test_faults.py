@@ -445,6 +445,7 @@ WRITERS = [
     ["field", "--nx", "5", "--ny", "5", "--cells", "10", "--csv", "NODE"],
     ["mesh", "--length", "1mm", "--width", "1mm", "--grid", "4x4", "-o", "NODE"],
     ["response", "cantilever.toml", "--frequencies", "50,60", "--png", "NODE"],
+    ["response", "cantilever.toml", "--frequencies", "50,60", "-o", "NODE"],
     ["convergence", "scene.toml", "--plot", "NODE"],
 ]
 

@@ -148,3 +148,30 @@ def test_sweep_csv_has_numeric_swept_columns(files):
         rows = list(csv.DictReader(fh))
     assert [r["field.frequency"] for r in rows] == ["20 Hz", "40 Hz"]
     assert [float(r["field.frequency_si"]) for r in rows] == [20.0, 40.0]
+
+
+@pytest.mark.parametrize("name,axis", [("dynamics", "time"), ("framed", "time"),
+                                       ("statics", "field_angle")])
+def test_frames_carry_dimension_scales_that_xarray_and_h5ds_read(files, name, axis):
+    """The /frames datasets are labelled with HDF5 dimension scales: h5netcdf (netCDF-4's
+    conventions, through xarray) names the dimensions and reads the same numbers as h5py; the
+    HDF5 library's own H5DS functions (h5py's ``Dataset.dims``) find the same scales."""
+    import xarray as xr  # with h5netcdf, in validation/requirements.txt: missing is a failure
+    path = files[name]
+    with xr.open_dataset(path, group="frames", engine="h5netcdf") as ds, \
+            h5py.File(path, "r") as f:
+        for var in ("x", "z", "theta"):
+            assert ds[var].dims == (axis, "s"), (var, ds[var].dims)
+            assert np.array_equal(ds[var].values, f[f"frames/{var}"][()])
+            assert ds[var].attrs["units"] == f[f"frames/{var}"].attrs["units"]
+            scales = f[f"frames/{var}"].dims
+            assert [d.keys() for d in scales] == [[axis], ["s"]]
+            assert scales[1][0].name == "/frames/s"
+        other = "field_angle" if axis == "time" else "time"
+        assert ds[other].dims == (axis,)
+        assert np.array_equal(ds[axis].values, f[f"frames/{axis}"][()])
+        assert np.array_equal(ds["s"].values, f["mesh/s"][()])
+        assert h5py.h5ds.is_scale(f[f"frames/{axis}"].id) and h5py.h5ds.is_scale(
+            f["frames/s"].id)
+        if name != "statics":
+            assert ds["vx"].dims == ("time", "s") and ds["vx"].attrs["units"] == "m/s"

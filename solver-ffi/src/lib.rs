@@ -1,6 +1,6 @@
 //! Safe Rust API over SUNDIALS IDA (Debian's libsundials 6.4, linked through `sundials-sys`
-//! with only the `ida` feature). The only crate of the workspace with `unsafe`; every unsafe
-//! block carries a `// SAFETY:` comment.
+//! with only the `ida` feature). With `hdf5-ffi` (one HDF5 datatype) the only crates of the
+//! workspace with `unsafe`; every unsafe block carries a `// SAFETY:` comment.
 //!
 //! # Use
 //! ```

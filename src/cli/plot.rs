@@ -34,7 +34,9 @@ pub fn run(args: Args) -> CliResult {
     let kind = ResultFile::open(&args.file)?.kind();
     let written = match kind {
         RunKind::Sweep => sweep_figures(&args.file, &dir)?,
-        RunKind::Track | RunKind::Flow => return Err(drawn_elsewhere(&args.file, kind).into()),
+        RunKind::Track | RunKind::Flow | RunKind::Response => {
+            return Err(drawn_elsewhere(&args.file, kind).into())
+        }
         RunKind::Statics | RunKind::Dynamics => plot_result(&args.file, &dir)?,
     };
     if args.json {
@@ -70,6 +72,10 @@ fn drawn_elsewhere(file: &Path, kind: RunKind) -> String {
         RunKind::Track => (
             "a path-following result (`magsheet track`: the trajectory, no frames)",
             "`magsheet track SCENE --png PREFIX`",
+        ),
+        RunKind::Response => (
+            "a frequency-response result (`magsheet response`: one row per drive frequency, no frames)",
+            "`magsheet response SCENE --frequencies ... --png F.png`",
         ),
         _ => (
             "a flow-field result (`magsheet flow`: velocities on a plane, no frames)",

@@ -1,19 +1,23 @@
-//! `magsheet response SCENE --frequencies F1,F2,... [--json] [--png F.png]`: the frequency
-//! response of a sheet driven by an oscillating field (a cantilever, typically): per frequency
-//! the tip amplitude and phase against the field at the periodic state (each frequency runs until
-//! its motion repeats, at most `--periods` periods), the damped oscillator fitted to the
-//! amplitudes (natural frequency f0, quality factor Q), and the amplitude peak: read off the
+//! `magsheet response SCENE --frequencies F1,F2,... [--json] [--png F.png] [-o F.h5]`: the
+//! frequency response of a sheet driven by an oscillating field (a cantilever, typically): per
+//! frequency the tip amplitude and phase against the field at the periodic state (each frequency
+//! runs until its motion repeats, at most `--periods` periods), the damped oscillator fitted to
+//! the amplitudes (natural frequency f0, quality factor Q), and the amplitude peak: read off the
 //! samples (the vertex of a parabola in ln A through the largest amplitude and its neighbours)
 //! and that of the fitted curve, f0 sqrt(1 - 1/(2 Q^2)) ([`magsheet::study::response`]).
-use std::path::PathBuf;
+//! `-o F.h5` writes the same numbers as a result file (`run_kind = "response"`, `docs/hdf5.md`)
+//! through [`ResultWriter`], with its lock and `.partial` rules.
+use std::path::{Path, PathBuf};
 
 use plotters::style::RGBColor;
 use serde_json::json;
 
 use super::CliResult;
 use magsheet::io::axis::{max_abs, si_scale};
+use magsheet::io::hdf5::{ResultWriter, RunKind};
 use magsheet::io::interrupt;
 use magsheet::io::plot::{colour, draw_stacked, svg_path, Curve, LineChart};
+use magsheet::scene::Scene;
 use magsheet::study::response::{frequency_response, Response, DEFAULT_MAX_PERIODS};
 
 #[derive(clap::Args)]
@@ -40,7 +44,11 @@ pub struct Args {
     /// (`F.png` and `F.svg`, as every figure of magsheet).
     #[arg(long)]
     pub png: Option<PathBuf>,
-    /// Overwrite existing --png (and SVG) files.
+    /// Write the response (one row per frequency, the fit and the peak) to this HDF5 result
+    /// file (`run_kind = "response"`).
+    #[arg(short = 'o', long = "output")]
+    pub output: Option<PathBuf>,
+    /// Overwrite existing --png (and SVG) and -o files.
     #[arg(long)]
     pub force: bool,
     /// Print machine-readable JSON on stdout.
@@ -108,6 +116,9 @@ pub fn run(args: Args) -> CliResult {
         let svg = svg_path(png);
         magsheet::io::output_file::check_new_files([png.as_path(), svg.as_path()], args.force)?;
     }
+    if let Some(o) = &args.output {
+        ResultWriter::check_target(o, args.force)?;
+    }
     let periods = args.periods.unwrap_or(DEFAULT_MAX_PERIODS);
     let jobs = magsheet::limits::worker_threads("--jobs", args.jobs.unwrap_or(0))?;
     eprintln!(
@@ -117,6 +128,10 @@ pub fn run(args: Args) -> CliResult {
     let response = frequency_response(&scene, &frequencies, periods, jobs, &interrupt::requested)?;
     for w in &response.warnings {
         eprintln!("warning: {w}");
+    }
+    if let Some(o) = &args.output {
+        let written = write_h5(o, &scene, &response, args.force)?;
+        eprintln!("response written to {}", written.display());
     }
     if let Some(png) = &args.png {
         plot_response(png, &scene.name(), &response)?;
@@ -128,35 +143,7 @@ pub fn run(args: Args) -> CliResult {
     }
     let p = &response.points;
     if args.json {
-        let out = json!({
-            "scene": scene.origin,
-            "frequencies_Hz": p.iter().map(|p| p.frequency).collect::<Vec<_>>(),
-            "tip_amplitude_m": p.iter().map(|p| p.tip.amplitude).collect::<Vec<_>>(),
-            "tip_phase_rad": p.iter().map(|p| p.tip.phase).collect::<Vec<_>>(),
-            "periodic": p.iter().map(|p| p.periodic).collect::<Vec<_>>(),
-            "periods": p.iter().map(|p| p.periods).collect::<Vec<_>>(),
-            "shape_repeat_error": p.iter().map(|p| p.periodicity.shape_error).collect::<Vec<_>>(),
-            "wall_s": p.iter().map(|p| p.wall_s).collect::<Vec<_>>(),
-            "steps": p.iter().map(|p| p.steps).collect::<Vec<_>>(),
-            "resonance_Hz": response.resonance.map(|r| r.frequency),
-            "quality_factor": response.resonance.map(|r| r.quality_factor),
-            "peak_Hz": response.peak,
-            "fit_peak_Hz": response.resonance.and_then(|r| r.peak_frequency()),
-            "resonance_Hz_stderr": response.resonance.map(|r| r.frequency_stderr),
-            "quality_factor_stderr": response.resonance.map(|r| r.quality_factor_stderr),
-            "fit_rms_log_residual": response.resonance.map(|r| r.rms_log_residual),
-            "meaning": {
-                "resonance_Hz": "f0: natural (undamped) frequency of the damped oscillator fitted to the tip amplitudes",
-                "quality_factor": "Q of that oscillator",
-                "resonance_Hz_stderr": "standard error of f0 from the fit's covariance (J^T J)^-1 s^2",
-                "quality_factor_stderr": "standard error of Q, likewise",
-                "peak_Hz": "frequency of the largest tip amplitude: vertex of the parabola in ln(amplitude) through the largest sample and its two neighbours in frequency; null when the largest sample is at an end of the sweep",
-                "fit_peak_Hz": "maximum of the fitted oscillator's curve, f0 sqrt(1 - 1/(2 Q^2)); null when Q <= 1/sqrt(2); differs from peak_Hz where the load's frequency dependence bends the curve",
-                "periodic": "whether the run reached the periodic state (the periodicity test of `magsheet run` at every frame of the last period) before the cap",
-                "shape_repeat_error": "the test's shape measure over the last period (periodic below 1e-3)",
-            },
-            "warnings": response.warnings,
-        });
+        let out = to_json(&scene, &response);
         println!("{}", serde_json::to_string_pretty(&out)?);
     } else {
         println!("scene: {}", scene.origin);
@@ -164,6 +151,73 @@ pub fn run(args: Args) -> CliResult {
         print_resonance(&response);
     }
     Ok(())
+}
+
+/// The `--json` object (also `/analysis/summary` of the `-o` file).
+fn to_json(scene: &Scene, response: &Response) -> serde_json::Value {
+    let p = &response.points;
+    json!({
+        "scene": scene.origin,
+        "frequencies_Hz": p.iter().map(|p| p.frequency).collect::<Vec<_>>(),
+        "tip_amplitude_m": p.iter().map(|p| p.tip.amplitude).collect::<Vec<_>>(),
+        "tip_phase_rad": p.iter().map(|p| p.tip.phase).collect::<Vec<_>>(),
+        "periodic": p.iter().map(|p| p.periodic).collect::<Vec<_>>(),
+        "periods": p.iter().map(|p| p.periods).collect::<Vec<_>>(),
+        "shape_repeat_error": p.iter().map(|p| p.periodicity.shape_error).collect::<Vec<_>>(),
+        "wall_s": p.iter().map(|p| p.wall_s).collect::<Vec<_>>(),
+        "steps": p.iter().map(|p| p.steps).collect::<Vec<_>>(),
+        "resonance_Hz": response.resonance.map(|r| r.frequency),
+        "quality_factor": response.resonance.map(|r| r.quality_factor),
+        "peak_Hz": response.peak,
+        "fit_peak_Hz": response.resonance.and_then(|r| r.peak_frequency()),
+        "resonance_Hz_stderr": response.resonance.map(|r| r.frequency_stderr),
+        "quality_factor_stderr": response.resonance.map(|r| r.quality_factor_stderr),
+        "fit_rms_log_residual": response.resonance.map(|r| r.rms_log_residual),
+        "meaning": {
+            "resonance_Hz": "f0: natural (undamped) frequency of the damped oscillator fitted to the tip amplitudes",
+            "quality_factor": "Q of that oscillator",
+            "resonance_Hz_stderr": "standard error of f0 from the fit's covariance (J^T J)^-1 s^2",
+            "quality_factor_stderr": "standard error of Q, likewise",
+            "peak_Hz": "frequency of the largest tip amplitude: vertex of the parabola in ln(amplitude) through the largest sample and its two neighbours in frequency; null when the largest sample is at an end of the sweep",
+            "fit_peak_Hz": "maximum of the fitted oscillator's curve, f0 sqrt(1 - 1/(2 Q^2)); null when Q <= 1/sqrt(2); differs from peak_Hz where the load's frequency dependence bends the curve",
+            "periodic": "whether the run reached the periodic state (the periodicity test of `magsheet run` at every frame of the last period) before the cap",
+            "shape_repeat_error": "the test's shape measure over the last period (periodic below 1e-3)",
+        },
+        "warnings": response.warnings,
+    })
+}
+
+/// The response as a result file: per frequency (`/analysis/response/...`) the drive
+/// frequency, tip amplitude and phase, periodicity and cost; `/analysis/summary` the `--json`
+/// object.
+fn write_h5(
+    path: &Path,
+    scene: &Scene,
+    response: &Response,
+    force: bool,
+) -> Result<PathBuf, Box<dyn std::error::Error>> {
+    let mut w = super::scene_result_writer(path, RunKind::Response, scene, force)?;
+    let p = &response.points;
+    let col = |f: &dyn Fn(&magsheet::study::response::ResponsePoint) -> f64| -> Vec<f64> {
+        p.iter().map(f).collect()
+    };
+    let group = "analysis/response";
+    w.write_series(group, "frequency", &col(&|q| q.frequency), "Hz")?;
+    w.write_series(group, "tip_amplitude", &col(&|q| q.tip.amplitude), "m")?;
+    w.write_series(group, "tip_phase", &col(&|q| q.tip.phase), "rad")?;
+    w.write_series(
+        group,
+        "periodic",
+        &col(&|q| f64::from(u8::from(q.periodic))),
+        "1",
+    )?;
+    w.write_series(group, "periods", &col(&|q| q.periods as f64), "1")?;
+    let repeat = col(&|q| q.periodicity.shape_error);
+    w.write_series(group, "shape_repeat_error", &repeat, "1")?;
+    w.write_series(group, "steps", &col(&|q| q.steps as f64), "1")?;
+    w.write_series(group, "wall_time", &col(&|q| q.wall_s), "s")?;
+    w.write_json("analysis", "summary", &to_json(scene, response))?;
+    Ok(w.finish()?)
 }
 
 /// The fitted oscillator and the two readings of the amplitude peak, each said what it is.

@@ -12,7 +12,7 @@
 //! its SVG. `-o F.h5` writes the trajectory and the table (`run_kind = "track"`).
 use std::path::{Path, PathBuf};
 
-use magsheet::io::hdf5::{Provenance, ResultWriter, RunKind};
+use magsheet::io::hdf5::{ResultWriter, RunKind};
 use magsheet::io::interrupt;
 use magsheet::io::output_file::check_new_files;
 use magsheet::io::plot::{svg_path, Curve, LineChart};
@@ -178,13 +178,7 @@ fn write_h5(
     tau: f64,
     force: bool,
 ) -> Result<(), Box<dyn std::error::Error>> {
-    let mut w = ResultWriter::create(path, RunKind::Track, force)?;
-    w.write_provenance(&Provenance {
-        scene_text: &scene.text,
-        scene_origin: &scene.origin,
-        resolved: &magsheet::assemble::resolved::resolved_parameters(scene),
-        command_line: std::env::args().collect::<Vec<_>>().join(" "),
-    })?;
+    let mut w = super::scene_result_writer(path, RunKind::Track, scene, force)?;
     for (name, v, unit) in [
         ("time", &track.time, "s"),
         ("x", &track.x, "m"),

@@ -15,6 +15,9 @@ pub enum RunKind {
     /// The fluid velocity on a plane around a Stokeslet run (`magsheet flow`): no frames, the
     /// velocities in /flow, indexed by the run's frame times.
     Flow,
+    /// A frequency response (`magsheet response -o`): no frames, one row per drive frequency
+    /// in /analysis/response.
+    Response,
 }
 
 crate::named_enum!(RunKind {
@@ -23,6 +26,7 @@ crate::named_enum!(RunKind {
     Sweep => "sweep",
     Track => "track",
     Flow => "flow",
+    Response => "response",
 });
 
 impl RunKind {
@@ -44,6 +48,7 @@ impl RunKind {
             RunKind::Sweep => "index",
             RunKind::Track => "time",
             RunKind::Flow => "time",
+            RunKind::Response => "frequency",
         }
     }
 }

@@ -1,6 +1,6 @@
 //! The schema of a dynamics result file (`run_kind = "dynamics"`, `docs/hdf5.md`) in one place:
 //! provenance (and the restart origin), the mesh, one frame per output time as it comes, and at
-//! the end `/analysis` (centroid and frame force per frame, the TWC of the last period, the swim
+//! the end `/analysis` (centroid, its velocity and frame force per frame, the TWC of the last period, the swim
 //! speed and the JSON summary).
 //!
 //! Frames store the tangent angle per node (`/frames/theta`, [`crate::staggered::node_angles`]):
@@ -85,7 +85,7 @@ impl DynamicsResult {
         }
     }
 
-    /// `/analysis`: centroid and frame force per frame, TWC of the last period, swim speed,
+    /// `/analysis`: centroid, centroid velocity and frame force per frame, TWC of the last period, swim speed,
     /// summary.
     fn write_analysis(
         &mut self,
@@ -100,6 +100,11 @@ impl DynamicsResult {
         let c = |i: usize| series(&|f| centroid(&f.x, &f.z)[i]);
         w.write_series("analysis", "centroid_x", &c(0), "m")?;
         w.write_series("analysis", "centroid_z", &c(1), "m")?;
+        // The centroid is a fixed linear mean of the nodes, so its velocity is the same mean of
+        // the node velocities (exact, no differencing of frames).
+        let v = |i: usize| series(&|f| centroid(&f.vx, &f.vz)[i]);
+        w.write_series("analysis", "centroid_vx", &v(0), "m/s")?;
+        w.write_series("analysis", "centroid_vz", &v(1), "m/s")?;
         if frames.iter().all(|f| f.frame_force.is_some()) {
             let force = |i: usize| series(&|f| f.frame_force.map_or(f64::NAN, |v| v[i]));
             w.write_series("analysis", "frame_force_x", &force(0), "N")?;

@@ -14,6 +14,7 @@
 //! Statics, dynamics and sweeps share one layout; they differ in the root attribute `run_kind` and
 //! in what indexes the frames (`frame_axis`: field angle for statics, time for dynamics).
 mod child_processes;
+mod dimension_scales;
 mod dynamics_result;
 mod reader;
 mod writer;

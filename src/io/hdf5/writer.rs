@@ -549,7 +549,57 @@ impl ResultWriter {
         )?;
         let mesh = self.group("mesh")?;
         self.write_segments(&mesh, nodes)?;
+        self.label_frame_dimensions(&frames, &mesh, velocity)?;
         Ok(datasets)
+    }
+
+    /// The dimension scales of `/frames` ([`super::dimension_scales`]): the frame axis
+    /// (`time` for dynamics, `field_angle` for statics: [`RunKind::frame_axis`]) on the first
+    /// dimension of every frame dataset, and `/frames/s`, a copy of `/mesh/s` (N,) m, on the
+    /// node dimension of the (F, N) ones. Without `/mesh/s` (a writer given frames before its
+    /// mesh) only the 1-D series are labelled.
+    fn label_frame_dimensions(
+        &self,
+        frames: &Group,
+        mesh: &Group,
+        velocity: bool,
+    ) -> Result<(), OutputError> {
+        let path = &self.partial;
+        let axis = match self.kind.frame_axis() {
+            "field_angle" => "field_angle",
+            _ => "time",
+        };
+        let mut series = vec!["time", "field_angle"];
+        series.retain(|n| *n != axis);
+        let mut fields = vec!["x", "z", "theta"];
+        if velocity {
+            fields.extend(["vx", "vz"]);
+        }
+        let mut labelled: Vec<(&str, Vec<&str>)> =
+            series.iter().map(|n| (*n, vec![axis])).collect();
+        let mut scales = vec![axis];
+        if mesh.link_exists("s") {
+            let s: Vec<f64> = mesh
+                .dataset("s")
+                .and_then(|d| d.read_raw::<f64>())
+                .ctx(path, || "reading /mesh/s".into())?;
+            let ds = frames
+                .new_dataset_builder()
+                .with_data(&s)
+                .create("s")
+                .ctx(path, || "writing /frames/s".into())?;
+            set_str_attr(&ds, "units", "m", path)?;
+            set_str_attr(
+                &ds,
+                "description",
+                "arc length of the nodes from the s = 0 end (a copy of /mesh/s, the node dimension \
+                 scale)",
+                path,
+            )?;
+            scales.push("s");
+            labelled.extend(fields.iter().map(|n| (*n, vec![axis, "s"])));
+        }
+        super::dimension_scales::label_dimensions(frames, &scales, &labelled, path)
     }
 
     /// `/mesh/ribbon_y` (2N,) m: the y of the ribbon's nodes, -W/2 for the first N (edge 0) and
@@ -720,7 +770,7 @@ impl ResultWriter {
         let axis = match self.kind {
             RunKind::Statics => frame.field_angle,
             RunKind::Dynamics | RunKind::Track => frame.time,
-            RunKind::Sweep | RunKind::Flow => k as f64,
+            RunKind::Sweep | RunKind::Flow | RunKind::Response => k as f64,
         };
         self.axis_values.push(axis);
         self.frames_written
