@@ -156,20 +156,21 @@ def test_sweep_equals_cli_json(tmp_path, run_magsheet):
 
 
 def test_sweep_columns_are_si_numbers(monkeypatch):
-    """The swept keys are numbers in SI (given in mixed units, they sort as numbers: "40 Hz" <
-    "5 Hz" as text), the units in attrs, a free swimmer's thrust NaN; without pandas an
-    ImportError names the extra instead of a list in the frame's place."""
+    """The swept keys are numbers in SI, the rows sorted by them as numbers (given in mixed
+    units: "40 Hz" < "5 Hz" as text), the units in attrs and beside, a free swimmer's thrust
+    NaN; without pandas an ImportError names the extra instead of a list in the frame's
+    place."""
     pd = pytest.importorskip("pandas")
     scene = _small("run_floating_table1.toml", **{"solver.elements": 16})
     grid = {"field.frequency": ["40 Hz", "5 Hz", 20, "0.03 kHz"]}
     frame = magsheet.sweep(scene, grid, jobs=2)
     col = frame["field.frequency"]
-    assert col.dtype == np.float64 and list(col) == [40.0, 5.0, 20.0, 30.0]
-    assert list(frame.sort_values("field.frequency")["field.frequency"]) == [5.0, 20.0, 30.0,
-                                                                           40.0]
+    assert col.dtype == np.float64 and list(col) == [5.0, 20.0, 30.0, 40.0]
+    assert list(frame["index"]) == [1, 2, 3, 0]  # the points as numbered in the grid given
     # the column is the point's field frequency, read back from each point's scene
     assert np.array_equal(col.to_numpy(), frame["frequency_hz"].to_numpy())
-    assert list(frame["field.frequency (given)"]) == grid["field.frequency"]
+    assert list(frame["field.frequency (given)"]) == ["5 Hz", 20, "0.03 kHz", "40 Hz"]
+    assert list(frame["field.frequency_unit"]) == ["Hz"] * 4
     assert frame.attrs["units"] == {"field.frequency": "Hz"}
     assert frame["thrust_x_n"].isna().all() and frame["thrust_x_n"].dtype == np.float64
     assert frame["error"].isna().all()

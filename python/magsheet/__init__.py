@@ -17,7 +17,9 @@ What the CLI prints as a warning is raised with :func:`warnings.warn` as a
 :class:`MagsheetWarning` (:class:`UnitsWarning` for a plain number outside a key's plausible
 range, such as ``9`` for ``field.magnitude``, read as 9 T; :class:`RegimeWarning`,
 :class:`PeriodicityWarning`, :class:`FitQualityWarning`, :class:`SolverWarning`) and kept in
-``run.warnings``. Arrays are writeable numpy arrays owned by the result.
+``run.warnings``. Arrays are writeable numpy arrays owned by the result;
+``run.to_xarray()`` and ``sweep(..., as_="xarray")`` give ``xarray`` Datasets (the optional
+extra ``magsheet[xarray]``).
 Ctrl-C during a solve raises ``KeyboardInterrupt``; the GIL is released while a solve runs.
 
 :func:`load` needs only numpy and h5py: it works where the compiled extension is missing.
@@ -33,7 +35,8 @@ import numpy as np
 
 from ._errors import MagsheetError, OutputError, RunError, SceneError
 from ._load import load
-from ._results import Run, Statics, as_table, sweep_rows
+from ._results import (FileResult, Flow, Response, Run, Statics, Track, as_table, sweep_rows,
+                       table_kind)
 from ._warnings import (FitQualityWarning, MagsheetWarning, PeriodicityWarning, RegimeWarning,
                         SolverWarning, UnitsWarning, emit)
 
@@ -45,7 +48,8 @@ except ImportError as _e:  # load() still works
 else:
     _import_error = None
 
-__all__ = ["Scene", "Run", "Statics", "run", "statics", "sweep", "load", "MagsheetError",
+__all__ = ["Scene", "Run", "Statics", "Track", "Flow", "Response", "FileResult", "run",
+           "statics", "sweep", "load", "MagsheetError",
            "SceneError", "RunError", "OutputError", "MagsheetWarning", "UnitsWarning",
            "RegimeWarning", "PeriodicityWarning", "FitQualityWarning", "SolverWarning"]
 __version__ = getattr(_magsheet, "__version__", "unknown")
@@ -196,12 +200,24 @@ def run(scene: Scene, output: Optional[PathLike] = None, *, force: bool = False,
         # a copy: frombuffer's view of the bytes is read-only
         return np.frombuffer(out[name], dtype=np.float64).reshape(shape).copy()
 
+    def pair(a: str, b: str) -> Optional[np.ndarray]:
+        if a not in out:
+            return None
+        return np.stack([arr(a, (f,)), arr(b, (f,))], axis=1)
+
     summary = json.loads(out["summary"])
     said = emit(list(scene._inner.warnings) + list(out["warnings"])
                 + list(summary.get("warnings", [])))
+    motion = {"node_vx": arr("node_vx", (f, n)), "node_vz": arr("node_vz", (f, n)),
+              "vx": arr("centroid_vx", (f,)), "vz": arr("centroid_vz", (f,)),
+              "centroid": pair("centroid_x", "centroid_z"),
+              "frame_force": pair("frame_force_x", "frame_force_z")}
+    provenance = {"scene_origin": scene.origin, "program_version": __version__,
+                  "command_line": _command_line(), "scene_text": scene.to_toml()}
     return Run(summary, arr("time", (f,)), arr("field_angle", (f,)), arr("x", (f, n)),
                arr("z", (f, n)), arr("theta", (f, n)), arr("s", (n,)),
-               output=summary.get("output_file"), warnings=said)
+               output=summary.get("output_file"), warnings=said, motion=motion,
+               provenance=provenance)
 
 
 def statics(scene: Scene, output: Optional[PathLike] = None, *, force: bool = False) -> Statics:
@@ -215,7 +231,8 @@ def statics(scene: Scene, output: Optional[PathLike] = None, *, force: bool = Fa
 
 
 def sweep(scene: Scene, grid: Mapping[str, Sequence[Value]], jobs: Optional[int] = None,
-          as_frame: Optional[bool] = None) -> Union[List[Dict[str, Any]], Any]:
+          as_frame: Optional[bool] = None, as_: Optional[str] = None
+          ) -> Union[List[Dict[str, Any]], Any]:
     """Runs the dynamics at every point of ``grid`` over ``scene``, as ``magsheet sweep``.
 
     ``grid`` maps dotted scene keys to lists of values, e.g. ``{"field.frequency": ["10 Hz",
@@ -225,21 +242,29 @@ def sweep(scene: Scene, grid: Mapping[str, Sequence[Value]], jobs: Optional[int]
     starts).
 
     Returns a pandas DataFrame (``pip install "magsheet[dataframe]"``, i.e. pandas), one row per
-    point: ``index``; each swept key as a column of numbers in SI units (a quantity or count
-    key; other keys, such as ``fluid.model``, keep their values) with the value as given in
-    ``<key> (given)`` and the SI units in ``frame.attrs["units"]`` (``{"field.frequency":
-    "Hz"}``); then ``frequency_hz``, ``viscosity_m2_s``, ``dynamic_viscosity_pa_s``,
-    ``swim_speed_m_s``, ``thrust_x_n``, ``thrust_z_n``, ``periodic_from_period``, ``r_nor``,
-    ``steps``, ``wall_s`` (NaN where a point has no value), ``error`` (None or the failure's
-    text) and ``warnings``. Without pandas it raises ImportError; ``as_frame=False`` returns the
-    same rows as a list of dicts (the units under each row's ``"units"``) with or without pandas.
+    point, sorted numerically by the swept keys (alphabetical order of keys; ``index`` keeps
+    each point's number): ``index``; each swept key as a column of numbers in SI units (a
+    quantity or count key; NaN for a value without an SI number; a key none of whose values
+    has one, such as ``fluid.model``, keeps its values as given), its SI unit in
+    ``<key>_unit`` (``field.magnitude`` in T, ``field.magnitude_unit`` = ``"T"``; also in
+    ``frame.attrs["units"]``) and the value as given in ``<key> (given)``; then
+    ``frequency_hz``, ``viscosity_m2_s``, ``dynamic_viscosity_pa_s``, ``swim_speed_m_s``,
+    ``thrust_x_n``, ``thrust_z_n``, ``periodic_from_period``, ``r_nor``, ``steps``, ``wall_s``
+    (NaN where a point has no value), ``error`` (None or the failure's text) and ``warnings``.
+    Without pandas it raises ImportError (never a list in the DataFrame's place).
+    ``as_="records"`` (or the older ``as_frame=False``) returns the same rows as a list of
+    dicts (the units under each row's ``"units"``) with or without pandas; ``as_="xarray"`` an
+    ``xarray.Dataset`` with one dimension per swept key (coordinates in SI with their
+    ``units``), the numeric columns as variables over them (``pip install "magsheet[xarray]"``).
     A failing point has its error text in ``error`` and the others go on; a bad key raises
     :class:`SceneError` before anything runs. The scene's own warnings are raised as
     :class:`MagsheetWarning` first.
     """
+    table = table_kind(as_, as_frame)
     grid_pairs = [(k, list(v)) for k, v in grid.items()]
     for key, values in grid_pairs:
         _check_integer(key, values, scene.origin)
     emit(scene._inner.warnings)
     points = json.loads(_core().sweep(scene._inner, grid_pairs, 0 if jobs is None else int(jobs)))
-    return as_table(sweep_rows(points, sorted(grid), _core().quantity_si), as_frame)
+    keys = sorted(grid)
+    return as_table(sweep_rows(points, keys, _core().quantity_si), table, keys)

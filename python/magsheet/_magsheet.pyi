@@ -30,7 +30,9 @@ class Scene:
 def run(scene: Scene, output: Optional[str], force: bool, command_line: str,
         progress: bool) -> Dict[str, Any]:
     """Keys: summary (JSON text, its own "warnings" inside), warnings (of the setup), frames,
-    nodes, and float64 bytes time, field_angle, x, z, theta (frames x nodes, row-major), s."""
+    nodes, and float64 bytes time, field_angle, x, z, theta (frames x nodes, row-major), s,
+    node_vx, node_vz (frames x nodes), centroid_x, centroid_z, centroid_vx, centroid_vz
+    (frames) and, for a sheet on a fixed frame, frame_force_x, frame_force_z (frames)."""
     ...
 
 def statics(scene: Scene, output: Optional[str], force: bool, command_line: str) -> str:

@@ -28,6 +28,8 @@ use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyBytes, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 
+use magsheet::analysis::record::FrameRecord;
+use magsheet::analysis::swim::centroid;
 use magsheet::dynamics::driver::DynamicsError;
 use magsheet::dynamics::scene_run::{OutputRequest, PreparedRun, SceneRunError};
 use magsheet::error_chain;
@@ -258,7 +260,8 @@ fn f64_bytes<'py>(py: Python<'py>, v: impl IntoIterator<Item = f64>) -> Bound<'p
 
 /// A dynamics run of `scene` as `magsheet run` does it. Returns a dict: `summary` (the `--json`
 /// text), `warnings` (of the setup), `frames`, `nodes` and the float64 bytes `time`,
-/// `field_angle` (F), `x`, `z`, `theta` (F x N, row-major) and `s` (N).
+/// `field_angle` (F), `x`, `z`, `theta` (F x N, row-major) and `s` (N), and the motion series of
+/// [`set_motion_series`].
 #[pyfunction]
 #[pyo3(signature = (scene, output, force, command_line, progress))]
 fn run<'py>(
@@ -306,7 +309,35 @@ fn run<'py>(
         f64_bytes(py, frames.iter().flat_map(|f| node_angles(&f.theta))),
     )?;
     out.set_item("s", f64_bytes(py, done.run.node_s.iter().copied()))?;
+    set_motion_series(py, &out, frames)?;
     Ok(out)
+}
+
+/// The motion series of a run's `frames`, as its result file holds them: `node_vx`, `node_vz`
+/// (F x N, `/frames/vx`, `vz`), `centroid_x`, `centroid_z`, `centroid_vx`, `centroid_vz` (F,
+/// `/analysis/centroid_*`, by [`centroid`]) and, when every frame has it (a sheet on a fixed
+/// frame), `frame_force_x`, `frame_force_z` (F, `/analysis/frame_force_*`), all float64 bytes.
+fn set_motion_series(
+    py: Python<'_>,
+    out: &Bound<'_, PyDict>,
+    frames: &[FrameRecord],
+) -> PyResult<()> {
+    let nodes = |v: &dyn Fn(&FrameRecord) -> &[f64]| {
+        f64_bytes(py, frames.iter().flat_map(|f| v(f).iter().copied()))
+    };
+    out.set_item("node_vx", nodes(&|f| f.vx.as_slice()))?;
+    out.set_item("node_vz", nodes(&|f| f.vz.as_slice()))?;
+    let series = |v: &dyn Fn(&FrameRecord) -> f64| f64_bytes(py, frames.iter().map(v));
+    out.set_item("centroid_x", series(&|f| centroid(&f.x, &f.z)[0]))?;
+    out.set_item("centroid_z", series(&|f| centroid(&f.x, &f.z)[1]))?;
+    out.set_item("centroid_vx", series(&|f| centroid(&f.vx, &f.vz)[0]))?;
+    out.set_item("centroid_vz", series(&|f| centroid(&f.vx, &f.vz)[1]))?;
+    if !frames.is_empty() && frames.iter().all(|f| f.frame_force.is_some()) {
+        let force = |i: usize| series(&move |f| f.frame_force.map_or(f64::NAN, |v| v[i]));
+        out.set_item("frame_force_x", force(0))?;
+        out.set_item("frame_force_z", force(1))?;
+    }
+    Ok(())
 }
 
 /// The Python exception of a failed dynamics run.
