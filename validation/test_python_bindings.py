@@ -416,5 +416,6 @@ def test_examples_run(tmp_path):
     assert "swim speed" in out and (tmp_path / "run_shapes.png").stat().st_size > 10_000
     out = run("read_hdf5.py", tmp_path / "run.h5")
     assert "swim speed" in out and "frames/x" in out
+    assert "xarray: frames/x dims ('time', 's') units m" in out
     out = run("sweep_frequency_viscosity.py", tmp_path)
     assert "6 points, 0 failed" in out and (tmp_path / "sweep.csv").is_file()

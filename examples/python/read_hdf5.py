@@ -1,5 +1,5 @@
 """Reading a magsheet result file: with magsheet.load (h5py only, no compiled extension
-needed) and with plain h5py.
+needed), with plain h5py, and its frames with xarray (when installed).
 
     python examples/python/read_hdf5.py [FILE.h5]      (default: run.h5 of run_and_plot.py)
 """
@@ -27,3 +27,13 @@ if isinstance(result, magsheet.Run):
 with h5py.File(path) as f:
     print("root:", {k: f.attrs[k] for k in ("format", "run_kind", "complete")})
     print("frames/x", f["frames/x"].shape, f["frames/x"].attrs["units"])
+
+# The frames as a labelled xarray Dataset, through the file's HDF5 dimension scales (the extra
+# magsheet[xarray]: xarray and h5netcdf).
+try:
+    import xarray as xr
+except ImportError:
+    print('(pip install "magsheet[xarray]" for the xarray view of the frames)')
+else:
+    with xr.open_dataset(path, group="frames", engine="h5netcdf") as frames:
+        print("xarray: frames/x dims", frames["x"].dims, "units", frames["x"].attrs["units"])
