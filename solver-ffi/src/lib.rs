@@ -1,6 +1,7 @@
 //! Safe Rust API over SUNDIALS IDA (Debian's libsundials 6.4, linked through `sundials-sys`
-//! with only the `ida` feature). The only crate of the workspace with `unsafe`; every unsafe
-//! block carries a `// SAFETY:` comment.
+//! with only the `ida` feature), and the few other C calls magsheet makes (descriptors, one HDF5
+//! datatype). The only crate of the workspace with `unsafe`; every unsafe block carries a
+//! `// SAFETY:` comment.
 //!
 //! # Use
 //! ```
@@ -68,6 +69,10 @@
 //! [`set_close_on_exec`] marks a descriptor that a C library opened without `O_CLOEXEC` (HDF5
 //! does) so that child processes do not inherit it; module [`descriptor`].
 //!
+//! # HDF5 strings
+//! [`hdf5_string::null_terminated_ascii`]: the null-terminated fixed-length string datatype that
+//! HDF5's dimension-scale attributes need and hdf5-metno's safe API cannot make.
+//!
 //! # Threads
 //! [`Ida`] is neither `Send` nor `Sync` (it holds raw C handles); create one per thread.
 
@@ -75,6 +80,7 @@ mod callback;
 pub mod descriptor;
 mod error;
 mod handle;
+pub mod hdf5_string;
 mod ida;
 mod jacobian;
 pub mod linear_solver;
