@@ -35,8 +35,94 @@
 //! as are the reduced bandwidths (the kept entries and the fill B D^-1 C, renumbered). An
 //! eliminated row that holds another eliminated unknown, or lacks its diagonal, is refused
 //! ([`CondensationError`]): D would not be diagonal.
-use crate::dynamics::band_solve::BandLu;
+//!
+//! # Real and complex shifts
+//! The elimination needs only D diagonal, not real: [`CondensedBandLu`] is generic over the
+//! scalar ([`BandScalar`]). IDA's iteration matrix J_y + cj J_y' and Radau's real stage system
+//! (gamma/h) J_y' + J_y are real, Radau's complex one ((alpha + i beta)/h) J_y' + J_y
+//! ([`crate::dynamics::radau::linear`]) is complex: a memory state's diagonal is then
+//! (alpha + i beta)/h + lambda, never zero for lambda > 0, and the same structure (the pattern
+//! of J_y and J_y' together) serves all three.
+use std::fmt::Debug;
+use std::iter::Sum;
+use std::ops::{Add, Div, Mul, Sub, SubAssign};
+
+use nalgebra::Complex;
 use solver_ffi::{BandMatrixRef, CallbackError, RustBandLinearSolver};
+
+use crate::dynamics::band_solve::{BandLu, SingularBand};
+use crate::dynamics::radau::complex_band::ComplexBandLu;
+
+/// A scalar of a condensed solve and its band LU: f64 ([`BandLu`]) or Complex<f64>
+/// ([`ComplexBandLu`]).
+pub trait BandScalar:
+    Copy
+    + Debug
+    + PartialEq
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + SubAssign
+    + Sum
+    + 'static
+{
+    /// The band LU of matrices of this scalar.
+    type Lu: Debug + Clone + Default;
+    const ZERO: Self;
+    const ONE: Self;
+    fn is_finite(self) -> bool;
+    /// Factorizes the n x n band matrix whose column j holds rows j - ku ..= j + kl in
+    /// `band[j * (kl + ku + 1)..]` (SUNDIALS' band storage).
+    fn factor_band(
+        lu: &mut Self::Lu,
+        shape: (usize, usize, usize),
+        band: &[Self],
+    ) -> Result<(), SingularBand>;
+    /// Overwrites `x` with the solution for the last factorization.
+    fn solve_band(lu: &Self::Lu, x: &mut [Self]);
+}
+
+impl BandScalar for f64 {
+    type Lu = BandLu;
+    const ZERO: f64 = 0.0;
+    const ONE: f64 = 1.0;
+    fn is_finite(self) -> bool {
+        f64::is_finite(self)
+    }
+    fn factor_band(
+        lu: &mut BandLu,
+        (n, kl, ku): (usize, usize, usize),
+        band: &[f64],
+    ) -> Result<(), SingularBand> {
+        let width = kl + ku + 1;
+        lu.factor_columns(n, kl, ku, |j| &band[j * width..(j + 1) * width])
+    }
+    fn solve_band(lu: &BandLu, x: &mut [f64]) {
+        lu.solve(x);
+    }
+}
+
+impl BandScalar for Complex<f64> {
+    type Lu = ComplexBandLu;
+    const ZERO: Complex<f64> = Complex::new(0.0, 0.0);
+    const ONE: Complex<f64> = Complex::new(1.0, 0.0);
+    fn is_finite(self) -> bool {
+        self.re.is_finite() && self.im.is_finite()
+    }
+    fn factor_band(
+        lu: &mut ComplexBandLu,
+        (n, kl, ku): (usize, usize, usize),
+        band: &[Complex<f64>],
+    ) -> Result<(), SingularBand> {
+        let width = kl + ku + 1;
+        lu.factor_columns((n, kl, ku), |j| &band[j * width..(j + 1) * width])
+            .map_err(|e| SingularBand { column: e.column })
+    }
+    fn solve_band(lu: &ComplexBandLu, x: &mut [Complex<f64>]) {
+        lu.solve(x);
+    }
+}
 
 /// Why a set of unknowns cannot be condensed out.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
@@ -148,6 +234,11 @@ impl Condensation {
         })
     }
 
+    /// Unknowns of the full system.
+    pub fn size(&self) -> usize {
+        self.n
+    }
+
     /// Unknowns left in the factorized system.
     pub fn reduced_size(&self) -> usize {
         self.kept.len()
@@ -225,54 +316,54 @@ pub enum SingularCondensed {
 }
 
 /// The condensed band solver: [`Condensation`]'s structure, the values of D, B and C of the last
-/// setup and the band LU of the reduced matrix.
+/// setup and the band LU of the reduced matrix, in reals or complex numbers ([`BandScalar`]).
 #[derive(Debug, Clone)]
-pub struct CondensedBandLu {
+pub struct CondensedBandLu<T: BandScalar = f64> {
     structure: Condensation,
     /// 1 / D(e, e) per eliminated unknown, in order.
-    inv_diag: Vec<f64>,
+    inv_diag: Vec<T>,
     /// B and C, group by group ([`Group`]).
-    b_values: Vec<f64>,
-    c_values: Vec<f64>,
+    b_values: Vec<T>,
+    c_values: Vec<T>,
     /// The reduced matrix in SUNDIALS' band columns (rows j - ku ..= j + kl of column j).
-    band: Vec<f64>,
-    lu: BandLu,
+    band: Vec<T>,
+    lu: T::Lu,
     /// The reduced right-hand side.
-    rhs: Vec<f64>,
+    rhs: Vec<T>,
     /// A group's D^-1 b_e, then its x_e.
-    scratch: Vec<f64>,
+    scratch: Vec<T>,
 }
 
-impl CondensedBandLu {
-    pub fn new(structure: Condensation) -> CondensedBandLu {
+impl<T: BandScalar> CondensedBandLu<T> {
+    pub fn new(structure: Condensation) -> CondensedBandLu<T> {
         let r = structure.kept.len();
         let (kl, ku) = (structure.kl, structure.ku);
         let size = |f: fn(&Group) -> usize| structure.groups.iter().map(|g| f(g) * g.len).sum();
         let longest = structure.groups.iter().map(|g| g.len).max().unwrap_or(0);
         CondensedBandLu {
-            inv_diag: vec![0.0; structure.eliminated()],
-            b_values: vec![0.0; size(|g| g.rows.len())],
-            c_values: vec![0.0; size(|g| g.cols.len())],
-            band: vec![0.0; r * (kl + ku + 1)],
-            lu: BandLu::default(),
-            rhs: vec![0.0; r],
-            scratch: vec![0.0; longest],
+            inv_diag: vec![T::ZERO; structure.eliminated()],
+            b_values: vec![T::ZERO; size(|g| g.rows.len())],
+            c_values: vec![T::ZERO; size(|g| g.cols.len())],
+            band: vec![T::ZERO; r * (kl + ku + 1)],
+            lu: T::Lu::default(),
+            rhs: vec![T::ZERO; r],
+            scratch: vec![T::ZERO; longest],
             structure,
         }
     }
 
     /// Factorizes the matrix whose entry (i, j) is `entry(i, j)` (zero outside its pattern):
     /// reads D, B and C, forms A - B D^-1 C and factorizes it.
-    pub fn factor(&mut self, entry: impl Fn(usize, usize) -> f64) -> Result<(), SingularCondensed> {
+    pub fn factor(&mut self, entry: impl Fn(usize, usize) -> T) -> Result<(), SingularCondensed> {
         let s = &self.structure;
         for g in &s.groups {
             let inv = &mut self.inv_diag[g.d_offset..g.d_offset + g.len];
             for (q, v) in inv.iter_mut().enumerate() {
                 let d = entry(g.first + q, g.first + q);
-                if d == 0.0 || !d.is_finite() {
+                if d == T::ZERO || !d.is_finite() {
                     return Err(SingularCondensed::Eliminated { index: g.first + q });
                 }
-                *v = 1.0 / d;
+                *v = T::ONE / d;
             }
             let b = &mut self.b_values[g.b_offset..g.b_offset + g.rows.len() * g.len];
             for (&(i, _), row) in g.rows.iter().zip(b.chunks_exact_mut(g.len)) {
@@ -294,7 +385,7 @@ impl CondensedBandLu {
                 // Row rj - ku + offset of the reduced matrix.
                 *value = match (rj + offset).checked_sub(ku) {
                     Some(ri) if ri < r => entry(s.kept[ri], s.kept[rj]),
-                    _ => 0.0,
+                    _ => T::ZERO,
                 };
             }
         }
@@ -304,20 +395,18 @@ impl CondensedBandLu {
             let c = &self.c_values[g.c_offset..g.c_offset + g.cols.len() * g.len];
             for (&(_, ri), b_row) in g.rows.iter().zip(b.chunks_exact(g.len)) {
                 for (&(_, rj), c_col) in g.cols.iter().zip(c.chunks_exact(g.len)) {
-                    let fill: f64 = (0..g.len).map(|q| b_row[q] * inv[q] * c_col[q]).sum();
+                    let fill: T = (0..g.len).map(|q| b_row[q] * inv[q] * c_col[q]).sum();
                     self.band[rj * width + ri + ku - rj] -= fill;
                 }
             }
         }
-        let band = &self.band;
-        self.lu
-            .factor_columns(r, kl, ku, |j| &band[j * width..(j + 1) * width])?;
+        T::factor_band(&mut self.lu, (r, kl, ku), &self.band)?;
         Ok(())
     }
 
     /// Overwrites `x` (the right-hand side b, full length) with the solution of J x = b for
     /// the last factorization.
-    pub fn solve(&mut self, x: &mut [f64]) {
+    pub fn solve(&mut self, x: &mut [T]) {
         let s = &self.structure;
         assert_eq!(x.len(), s.n, "right-hand side length");
         // b_a - B D^-1 b_e.
@@ -335,7 +424,7 @@ impl CondensedBandLu {
         for (v, &i) in self.rhs.iter_mut().zip(&s.kept) {
             *v = x[i];
         }
-        self.lu.solve(&mut self.rhs);
+        T::solve_band(&self.lu, &mut self.rhs);
         for (&v, &i) in self.rhs.iter().zip(&s.kept) {
             x[i] = v;
         }
@@ -346,7 +435,7 @@ impl CondensedBandLu {
             let c = &self.c_values[g.c_offset..g.c_offset + g.cols.len() * g.len];
             for (&(j, _), c_col) in g.cols.iter().zip(c.chunks_exact(g.len)) {
                 let xj = x[j];
-                for (v, c) in v.iter_mut().zip(c_col) {
+                for (v, &c) in v.iter_mut().zip(c_col) {
                     *v -= c * xj;
                 }
             }
@@ -356,31 +445,31 @@ impl CondensedBandLu {
                 .zip(v.iter())
                 .zip(inv)
             {
-                *x = v * inv;
+                *x = *v * *inv;
             }
         }
     }
 }
 
 /// sum a_q b_q over four running sums (a plain running sum is one chain of dependent adds).
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    let mut sums = [0.0; 4];
+fn dot<T: BandScalar>(a: &[T], b: &[T]) -> T {
+    let mut sums = [T::ZERO; 4];
     let (a4, b4) = (a.chunks_exact(4), b.chunks_exact(4));
-    let tail: f64 = a4
+    let tail: T = a4
         .remainder()
         .iter()
         .zip(b4.remainder())
-        .map(|(x, y)| x * y)
+        .map(|(&x, &y)| x * y)
         .sum();
     for (x, y) in a4.zip(b4) {
         for l in 0..4 {
-            sums[l] += x[l] * y[l];
+            sums[l] = sums[l] + x[l] * y[l];
         }
     }
     (sums[0] + sums[1]) + (sums[2] + sums[3]) + tail
 }
 
-impl RustBandLinearSolver for CondensedBandLu {
+impl RustBandLinearSolver for CondensedBandLu<f64> {
     fn setup(&mut self, a: BandMatrixRef<'_>) -> Result<(), CallbackError> {
         if a.n != self.structure.n {
             return Err(CallbackError::Fatal(format!(
@@ -458,6 +547,52 @@ mod tests {
                 (x[i] - x_true[i]).abs() < 1e-12,
                 "{i}: {} vs {}",
                 x[i],
+                x_true[i]
+            );
+        }
+    }
+
+    /// Radau's complex stage system (alpha + i beta)/h M + J on the toy pattern: the condensed
+    /// complex solve against the whole matrix factorized densely (a complex band LU of full
+    /// width, no elimination) and against the exact solution it was built from.
+    #[test]
+    fn condensed_complex_solve_is_the_dense_complex_solve() {
+        let (n, eliminate, j) = toy();
+        // A "mass" matrix on the same pattern: the diagonal and a few couplings, and the shift
+        // of Radau IIA's complex eigenvalue alpha + i beta at h = 1, of the size of the toy's
+        // entries, so that B D^-1 C changes the reduced matrix at order one.
+        let m: Vec<f64> = (0..n * n)
+            .map(|p| match (p / n, p % n) {
+                (i, k) if i == k => 1.0 + 0.1 * i as f64,
+                (i, k) if j[p] != 0.0 && (i + k) % 3 == 0 => 0.25,
+                _ => 0.0,
+            })
+            .collect();
+        let shift = Complex::new(2.681_082_873_627_752, 3.050_430_199_247_411);
+        let a: Vec<Complex<f64>> = (0..n * n).map(|p| shift * m[p] + j[p]).collect();
+        let structure = Condensation::new(n, &pattern(n, &j), &eliminate).unwrap();
+        let mut condensed = CondensedBandLu::<Complex<f64>>::new(structure);
+        condensed.factor(|i, k| a[i * n + k]).unwrap();
+        let x_true: Vec<Complex<f64>> = (0..n)
+            .map(|i| Complex::new((1.3 * i as f64).sin() + 0.2, (0.7 * i as f64).cos()))
+            .collect();
+        let b: Vec<Complex<f64>> = (0..n)
+            .map(|i| (0..n).map(|k| a[i * n + k] * x_true[k]).sum())
+            .collect();
+        let mut dense = ComplexBandLu::default();
+        dense.factor(n, n - 1, n - 1, |i, k| a[i * n + k]).unwrap();
+        let (mut x_dense, mut x) = (b.clone(), b);
+        dense.solve(&mut x_dense);
+        condensed.solve(&mut x);
+        // A 12 x 12 system of entries of order one: both solves are backward stable, so they
+        // agree with each other and with the exact solution to round-off times the condition
+        // number (of order 10 to 100 here): 1e-12 for solution entries of order one.
+        for i in 0..n {
+            assert!(
+                (x[i] - x_dense[i]).norm() < 1e-12 && (x[i] - x_true[i]).norm() < 1e-12,
+                "{i}: condensed {} dense {} exact {}",
+                x[i],
+                x_dense[i],
                 x_true[i]
             );
         }

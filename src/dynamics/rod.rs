@@ -1054,7 +1054,7 @@ mod tests {
             );
             let mut full = BandLu::default();
             full.factor(size, kl, ku, |i, j| a[i * size + j]).unwrap();
-            let mut condensed = CondensedBandLu::new(structure);
+            let mut condensed = CondensedBandLu::<f64>::new(structure);
             condensed.factor(|i, j| a[i * size + j]).unwrap();
             let b: Vec<f64> = (0..size).map(|i| (0.37 * i as f64).sin() + 0.1).collect();
             let (mut x_full, mut x_condensed) = (b.clone(), b);
@@ -1073,6 +1073,51 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// Radau with the memory states condensed out of both stage systems against Radau
+    /// factorizing the whole band: the same trajectory (a sheet with body inertia and the
+    /// unsteady fluid, from rest, one field period of the 250 rad/s drive).
+    #[test]
+    fn condensed_radau_follows_the_uncondensed_trajectory() {
+        use crate::dynamics::driver::{atol_vector, RodProblem};
+        use crate::dynamics::radau::{Radau, RadauOptions};
+        use crate::dynamics::unsteady_fluid::TrailingEdge;
+        let run = |condensed: bool| {
+            let mut m = model(Boundary::Free, true)
+                .with_inertia(Some(2.7e-4))
+                .with_unsteady_fluid(unsteady(TrailingEdge::End));
+            let guess = m.state_from_angles([0.0, 0.0], &vec![0.0; m.layout.segments]);
+            let (y0, yp0) = m
+                .consistent_initial_conditions(0.0, &guess)
+                .unwrap()
+                .unwrap();
+            let atol = atol_vector(&m, 1e-10, 0.025);
+            let mut opts = RadauOptions::new(1e-6, atol.clone());
+            opts.bandwidths = Some(m.bandwidths());
+            opts.error_test = Some(m.layout.differential());
+            opts.condensation = condensed.then(|| m.memory_condensation().unwrap().unwrap());
+            let mut radau = Radau::new(RodProblem { model: m }, 0.0, &y0, &yp0, opts).unwrap();
+            radau.solve_to(2.0 * std::f64::consts::PI / 250.0).unwrap();
+            (radau.y().to_vec(), radau.stats().steps, atol)
+        };
+        let (y_full, steps_full, atol) = run(false);
+        let (y_condensed, steps_condensed, _) = run(true);
+        // The Newton iterates differ by round-off (condensed_newton_solve_is_the_full_one), and
+        // Newton stops at a tolerance, not at round-off, so the end states differ by up to the
+        // Newton tolerance: within the error tolerance atol + rtol |y| of every unknown
+        // (measured: 0.19 of it at worst, relative differences up to 2e-7, 169 steps each).
+        for (i, (a, b)) in y_condensed.iter().zip(&y_full).enumerate() {
+            let tol = atol[i] + 1e-6 * b.abs();
+            assert!(
+                (a - b).abs() <= tol,
+                "unknown {i}: condensed {a:e}, full {b:e} (tolerance {tol:e})"
+            );
+        }
+        assert!(
+            steps_full.abs_diff(steps_condensed) <= steps_full / 50,
+            "steps {steps_condensed} condensed, {steps_full} full"
+        );
     }
 
     #[test]

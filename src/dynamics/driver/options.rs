@@ -74,7 +74,7 @@ pub fn ida_options(model: &mut RodModel, settings: &IntegrationSettings) -> IdaO
         // condensed out first (crate::dynamics::condensed_solve: the same Newton iterates, the
         // band of the rod alone); a pattern that cannot be condensed keeps the plain band LU.
         let solver: Box<dyn solver_ffi::RustBandLinearSolver> = match model.memory_condensation() {
-            Some(Ok(structure)) => Box::new(CondensedBandLu::new(structure)),
+            Some(Ok(structure)) => Box::new(CondensedBandLu::<f64>::new(structure)),
             _ => Box::new(crate::dynamics::band_solve::BandLu::default()),
         };
         LinearSolverKind::CustomBand {
@@ -110,6 +110,12 @@ pub fn radau_options(model: &mut RodModel, settings: &IntegrationSettings) -> Ra
         atol_vector(model, settings.atol, settings.time_scale),
     );
     opts.bandwidths = banded.then_some((upper, lower));
+    // The memory states condensed out of both stage systems, as out of IDA's (a pattern that
+    // cannot be condensed keeps the whole band).
+    opts.condensation = match (banded, model.memory_condensation()) {
+        (true, Some(Ok(structure))) => Some(structure),
+        _ => None,
+    };
     opts.error_test = Some(model.layout.differential());
     opts.max_steps = settings.max_steps.map_or(100_000, |m| m.max(1) as u64);
     opts

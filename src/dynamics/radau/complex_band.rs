@@ -54,6 +54,24 @@ impl ComplexBandLu {
         self.eliminate()
     }
 
+    /// [`ComplexBandLu::factor`] from whole band columns: `column(j)` holds rows
+    /// j - ku ..= j + kl of column j (ku + kl + 1 entries, zero outside the matrix).
+    pub fn factor_columns<'c>(
+        &mut self,
+        (n, kl, ku): (usize, usize, usize),
+        column: impl Fn(usize) -> &'c [Complex<f64>],
+    ) -> Result<(), SingularComplexBand> {
+        (self.n, self.kl, self.ku) = (n, kl, ku);
+        let ldab = self.ldab();
+        self.ab.resize(n * ldab, Complex::new(0.0, 0.0));
+        self.pivots.resize(n, 0);
+        for (j, col) in self.ab.chunks_exact_mut(ldab).enumerate() {
+            col[..kl].fill(Complex::new(0.0, 0.0));
+            col[kl..].copy_from_slice(column(j));
+        }
+        self.eliminate()
+    }
+
     /// [`ComplexBandLu::factor`] of a * P + Q for real band matrices P, Q given by columns:
     /// `p(j)`, `q(j)` hold rows j - ku ..= j + kl of column j (ku + kl + 1 reals).
     pub fn factor_combination<'c>(

@@ -6,12 +6,17 @@
 //!   E2 = ((alpha + i beta) / h) J_y' + J_y     (complex: ComplexBandLu)
 //! ```
 //!
-//! A dense Jacobian is the band of full width (upper = lower = n - 1).
+//! A dense Jacobian is the band of full width (upper = lower = n - 1). With the unsteady fluid's
+//! memory states (diagonal and linear, see [`crate::dynamics::condensed_solve`]) both systems are
+//! factorized as Schur complements on the rod's own band, E1 in reals and E2 in complex numbers:
+//! a memory state of rate lambda has the diagonal gamma/h + lambda in E1 and
+//! (alpha + i beta)/h + lambda in E2, exactly as IDA's c_j + lambda.
 use nalgebra::Complex;
 use solver_ffi::JacobianMut;
 
 use super::complex_band::ComplexBandLu;
 use crate::dynamics::band_solve::BandLu;
+use crate::dynamics::condensed_solve::{Condensation, CondensedBandLu, SingularCondensed};
 
 /// An n x n band matrix, entry (i, j) for j - upper <= i <= j + lower stored by columns at
 /// `values[j * (upper + lower + 1) + upper + i - j]`.
@@ -110,11 +115,36 @@ pub struct StageSystems {
     e1: Vec<f64>,
     real: BandLu,
     complex: ComplexBandLu,
+    /// With the unsteady fluid's memory states condensed out: E1 and E2 as Schur complements
+    /// on the rod's band ([`crate::dynamics::condensed_solve`]), in place of `real` and
+    /// `complex`.
+    condensed: Option<Box<CondensedPair>>,
     /// The step size of the factorizations (None: none yet, or invalidated).
     pub h: Option<f64>,
 }
 
+/// The condensed E1 (real) and E2 (complex).
+#[derive(Debug, Clone)]
+struct CondensedPair {
+    real: CondensedBandLu<f64>,
+    complex: CondensedBandLu<Complex<f64>>,
+}
+
 impl StageSystems {
+    /// Stage systems factorized whole (None) or with the unknowns of `condensation` eliminated
+    /// (its pattern must hold every entry of J_y and J_y').
+    pub fn new(condensation: Option<Condensation>) -> StageSystems {
+        StageSystems {
+            condensed: condensation.map(|c| {
+                Box::new(CondensedPair {
+                    real: CondensedBandLu::new(c.clone()),
+                    complex: CondensedBandLu::new(c),
+                })
+            }),
+            ..StageSystems::default()
+        }
+    }
+
     /// Factorizes E1 and E2 from J_y and J_y' for the step size h.
     pub fn factor(
         &mut self,
@@ -124,6 +154,25 @@ impl StageSystems {
         h: f64,
     ) -> Result<(), SingularStageSystem> {
         self.h = None;
+        if let Some(pair) = &mut self.condensed {
+            let singular = |complex, e: SingularCondensed| SingularStageSystem {
+                complex,
+                column: match e {
+                    SingularCondensed::Eliminated { index } => index,
+                    SingularCondensed::Reduced(band) => band.column,
+                },
+            };
+            let g = gamma / h;
+            pair.real
+                .factor(|i, j| g * jyp.get(i, j) + jy.get(i, j))
+                .map_err(|e| singular(false, e))?;
+            let a = Complex::new(alpha / h, beta / h);
+            pair.complex
+                .factor(|i, j| a * jyp.get(i, j) + jy.get(i, j))
+                .map_err(|e| singular(true, e))?;
+            self.h = Some(h);
+            return Ok(());
+        }
         let (n, kl, ku) = (jy.n, jy.lower, jy.upper);
         let g = gamma / h;
         self.e1.clear();
@@ -150,13 +199,19 @@ impl StageSystems {
     }
 
     /// b <- E1^-1 b.
-    pub fn solve_real(&self, b: &mut [f64]) {
-        self.real.solve(b);
+    pub fn solve_real(&mut self, b: &mut [f64]) {
+        match &mut self.condensed {
+            Some(pair) => pair.real.solve(b),
+            None => self.real.solve(b),
+        }
     }
 
     /// b <- E2^-1 b.
-    pub fn solve_complex(&self, b: &mut [Complex<f64>]) {
-        self.complex.solve(b);
+    pub fn solve_complex(&mut self, b: &mut [Complex<f64>]) {
+        match &mut self.condensed {
+            Some(pair) => pair.complex.solve(b),
+            None => self.complex.solve(b),
+        }
     }
 }
 

@@ -51,6 +51,8 @@
 //! step: [`Radau::solve_to`] steps past the output time and interpolates, as IDA does.
 use solver_ffi::{CallbackError, DaeProblem};
 
+use crate::dynamics::condensed_solve::Condensation;
+
 pub mod collocation;
 pub mod complex_band;
 pub mod linear;
@@ -87,6 +89,9 @@ pub struct RadauOptions {
     /// the step and its factorizations stay (RADAU5's QUOT1, QUOT2: 1 and 1.2; for large
     /// systems Hairer suggests 0.99 and 2).
     pub keep_step: (f64, f64),
+    /// Unknowns eliminated from both stage systems before their band LUs (the unsteady fluid's
+    /// memory states, [`crate::dynamics::condensed_solve`]); None: the whole band is factorized.
+    pub condensation: Option<Condensation>,
 }
 
 impl RadauOptions {
@@ -102,6 +107,7 @@ impl RadauOptions {
             jacobian_reuse: 0.001,
             max_newton: 7,
             keep_step: (1.0, 1.2),
+            condensation: None,
         }
     }
 }
@@ -217,6 +223,7 @@ impl<P: DaeProblem> Radau<P> {
         let rtol = 0.1 * opts.rtol.powf(2.0 / 3.0);
         let atol = opts.atol.iter().map(|a| a * rtol / opts.rtol).collect();
         let newton_tol = (10.0 * f64::EPSILON / rtol).max(0.03f64.min(rtol.sqrt()));
+        let systems = StageSystems::new(opts.condensation.clone());
         Ok(Radau {
             problem,
             tab: Tableau::radau_iia_3(),
@@ -231,7 +238,7 @@ impl<P: DaeProblem> Radau<P> {
             yp: yp0.to_vec(),
             jy: BandMatrix::zeros(n, upper, lower),
             jyp: BandMatrix::zeros(n, upper, lower),
-            systems: StageSystems::default(),
+            systems,
             z: std::array::from_fn(|_| vec![0.0; n]),
             dense: None,
             control: Control {
@@ -409,6 +416,14 @@ fn check_options(n: usize, y0: &[f64], yp0: &[f64], opts: &RadauOptions) -> Resu
         .is_some_and(|m| m.len() != n || !m.contains(&true))
     {
         return bad("error_test", format!("need {n} flags, at least one set"));
+    }
+    if let Some(c) = &opts.condensation {
+        if c.size() != n {
+            return bad(
+                "condensation",
+                format!("built for {} unknowns, the problem has {n}", c.size()),
+            );
+        }
     }
     if opts.max_newton < 2
         || opts

@@ -135,7 +135,7 @@ impl<P: DaeProblem> Radau<P> {
     }
 
     /// The increments dV of one simplified Newton iteration from the stage residuals g.
-    fn newton_increments(&self, g: &[Vec<f64>; 3], dv: &mut [Vec<f64>; 3]) {
+    fn newton_increments(&mut self, g: &[Vec<f64>; 3], dv: &mut [Vec<f64>; 3]) {
         transform(&self.tab.t_inv, g, dv);
         dv.iter_mut().flatten().for_each(|v| *v = -*v);
         self.systems.solve_real(&mut dv[0]);
