@@ -1,8 +1,9 @@
 //! One field period of the Fig. 9 swimmer (`scenes/run_floating_fig9.toml`, 32 elements, rtol
 //! 1e-6, from rest) in the three models of README's "What inertia changes": massless (as
 //! shipped), with the body's inertia (`[sheet] density = "1876 kg/m^3"`, `[solver] inertia =
-//! true`) and with body and water (`[fluid] model = "unsteady"`); prints the IDA statistics of
-//! each case once, so that the cost per step can be read beside the time.
+//! true`) and with body and water (`[fluid] model = "unsteady"`), the last with IDA's BDF and
+//! with Radau IIA (`[solver] method = "radau5"`); prints the integrator's statistics of each
+//! case once, so that the cost per step can be read beside the time.
 use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -30,10 +31,12 @@ fn one_period(c: &mut Criterion) {
     group.sample_size(10);
     let body = ["sheet.density=1876 kg/m^3", "solver.inertia=true"];
     let water = [body[0], body[1], "fluid.model=unsteady"];
+    let water_radau = [water[0], water[1], water[2], "solver.method=radau5"];
     for (label, changes) in [
         ("fig9_massless", &[][..]),
         ("fig9_body", &body[..]),
         ("fig9_body_water", &water[..]),
+        ("fig9_body_water_radau5", &water_radau[..]),
     ] {
         let (mut setup, _) = setup_from_scene(&fig9(changes)).unwrap();
         setup.progress = false;

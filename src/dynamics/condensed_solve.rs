@@ -149,7 +149,7 @@ struct Group {
     rows: Vec<(usize, usize)>,
     /// Kept columns j with A(e, j), likewise.
     cols: Vec<(usize, usize)>,
-    /// Where the group's values start in `b_values` (rows x len, by row) and `c_values`
+    /// Where the group's values start in `bd_values` (rows x len, by row) and `c_values`
     /// (cols x len, by column) and its 1 / D in `inv_diag` (len).
     b_offset: usize,
     c_offset: usize,
@@ -322,15 +322,17 @@ pub struct CondensedBandLu<T: BandScalar = f64> {
     structure: Condensation,
     /// 1 / D(e, e) per eliminated unknown, in order.
     inv_diag: Vec<T>,
-    /// B and C, group by group ([`Group`]).
-    b_values: Vec<T>,
+    /// B D^-1 and C, group by group ([`Group`]).
+    bd_values: Vec<T>,
     c_values: Vec<T>,
+    /// The entries a factorization reads ([`CondensedBandLu::positions`]).
+    positions: Vec<(usize, usize)>,
     /// The reduced matrix in SUNDIALS' band columns (rows j - ku ..= j + kl of column j).
     band: Vec<T>,
     lu: T::Lu,
     /// The reduced right-hand side.
     rhs: Vec<T>,
-    /// A group's D^-1 b_e, then its x_e.
+    /// A group's x_e.
     scratch: Vec<T>,
 }
 
@@ -342,8 +344,9 @@ impl<T: BandScalar> CondensedBandLu<T> {
         let longest = structure.groups.iter().map(|g| g.len).max().unwrap_or(0);
         CondensedBandLu {
             inv_diag: vec![T::ZERO; structure.eliminated()],
-            b_values: vec![T::ZERO; size(|g| g.rows.len())],
+            bd_values: vec![T::ZERO; size(|g| g.rows.len())],
             c_values: vec![T::ZERO; size(|g| g.cols.len())],
+            positions: read_positions(&structure),
             band: vec![T::ZERO; r * (kl + ku + 1)],
             lu: T::Lu::default(),
             rhs: vec![T::ZERO; r],
@@ -355,48 +358,66 @@ impl<T: BandScalar> CondensedBandLu<T> {
     /// Factorizes the matrix whose entry (i, j) is `entry(i, j)` (zero outside its pattern):
     /// reads D, B and C, forms A - B D^-1 C and factorizes it.
     pub fn factor(&mut self, entry: impl Fn(usize, usize) -> T) -> Result<(), SingularCondensed> {
+        let positions = std::mem::take(&mut self.positions);
+        let result = self.factor_at(|k| {
+            let (i, j) = positions[k];
+            entry(i, j)
+        });
+        self.positions = positions;
+        result
+    }
+
+    /// The entries (i, j) a factorization reads, in the order [`CondensedBandLu::factor_at`]
+    /// numbers them.
+    pub fn positions(&self) -> &[(usize, usize)] {
+        &self.positions
+    }
+
+    /// [`CondensedBandLu::factor`] with the entry at `positions()[k]` given as `value(k)`: a
+    /// caller that stores the matrix maps the positions to its storage once.
+    pub fn factor_at(&mut self, value: impl Fn(usize) -> T) -> Result<(), SingularCondensed> {
         let s = &self.structure;
+        let mut k = 0;
+        let mut next = || {
+            k += 1;
+            value(k - 1)
+        };
+        // Group by group (the order of `read_positions`): D, then B D^-1 by rows, then C.
         for g in &s.groups {
             let inv = &mut self.inv_diag[g.d_offset..g.d_offset + g.len];
             for (q, v) in inv.iter_mut().enumerate() {
-                let d = entry(g.first + q, g.first + q);
+                let d = next();
                 if d == T::ZERO || !d.is_finite() {
                     return Err(SingularCondensed::Eliminated { index: g.first + q });
                 }
                 *v = T::ONE / d;
             }
-            let b = &mut self.b_values[g.b_offset..g.b_offset + g.rows.len() * g.len];
-            for (&(i, _), row) in g.rows.iter().zip(b.chunks_exact_mut(g.len)) {
-                for (q, v) in row.iter_mut().enumerate() {
-                    *v = entry(i, g.first + q);
+            let b = &mut self.bd_values[g.b_offset..g.b_offset + g.rows.len() * g.len];
+            for row in b.chunks_exact_mut(g.len) {
+                for (v, &inv) in row.iter_mut().zip(inv.iter()) {
+                    *v = next() * inv;
                 }
             }
             let c = &mut self.c_values[g.c_offset..g.c_offset + g.cols.len() * g.len];
-            for (&(j, _), col) in g.cols.iter().zip(c.chunks_exact_mut(g.len)) {
-                for (q, v) in col.iter_mut().enumerate() {
-                    *v = entry(g.first + q, j);
-                }
-            }
+            c.iter_mut().for_each(|v| *v = next());
         }
         let (r, kl, ku) = (s.kept.len(), s.kl, s.ku);
         let width = kl + ku + 1;
         for (rj, column) in self.band.chunks_exact_mut(width).enumerate() {
-            for (offset, value) in column.iter_mut().enumerate() {
+            for (offset, entry) in column.iter_mut().enumerate() {
                 // Row rj - ku + offset of the reduced matrix.
-                *value = match (rj + offset).checked_sub(ku) {
-                    Some(ri) if ri < r => entry(s.kept[ri], s.kept[rj]),
+                *entry = match (rj + offset).checked_sub(ku) {
+                    Some(ri) if ri < r => next(),
                     _ => T::ZERO,
                 };
             }
         }
         for g in &s.groups {
-            let inv = &self.inv_diag[g.d_offset..g.d_offset + g.len];
-            let b = &self.b_values[g.b_offset..g.b_offset + g.rows.len() * g.len];
+            let bd = &self.bd_values[g.b_offset..g.b_offset + g.rows.len() * g.len];
             let c = &self.c_values[g.c_offset..g.c_offset + g.cols.len() * g.len];
-            for (&(_, ri), b_row) in g.rows.iter().zip(b.chunks_exact(g.len)) {
+            for (&(_, ri), bd_row) in g.rows.iter().zip(bd.chunks_exact(g.len)) {
                 for (&(_, rj), c_col) in g.cols.iter().zip(c.chunks_exact(g.len)) {
-                    let fill: T = (0..g.len).map(|q| b_row[q] * inv[q] * c_col[q]).sum();
-                    self.band[rj * width + ri + ku - rj] -= fill;
+                    self.band[rj * width + ri + ku - rj] -= dot(bd_row, c_col);
                 }
             }
         }
@@ -411,14 +432,10 @@ impl<T: BandScalar> CondensedBandLu<T> {
         assert_eq!(x.len(), s.n, "right-hand side length");
         // b_a - B D^-1 b_e.
         for g in &s.groups {
-            let t = &mut self.scratch[..g.len];
-            let inv = &self.inv_diag[g.d_offset..g.d_offset + g.len];
-            for ((t, &be), &inv) in t.iter_mut().zip(&x[g.first..g.first + g.len]).zip(inv) {
-                *t = be * inv;
-            }
-            let b = &self.b_values[g.b_offset..g.b_offset + g.rows.len() * g.len];
-            for (&(i, _), b_row) in g.rows.iter().zip(b.chunks_exact(g.len)) {
-                x[i] -= dot(b_row, t);
+            let bd = &self.bd_values[g.b_offset..g.b_offset + g.rows.len() * g.len];
+            for (&(i, _), bd_row) in g.rows.iter().zip(bd.chunks_exact(g.len)) {
+                let shift = dot(bd_row, &x[g.first..g.first + g.len]);
+                x[i] -= shift;
             }
         }
         for (v, &i) in self.rhs.iter_mut().zip(&s.kept) {
@@ -449,6 +466,31 @@ impl<T: BandScalar> CondensedBandLu<T> {
             }
         }
     }
+}
+
+/// The entries [`CondensedBandLu::factor_at`] reads, in its order: group by group D, B by rows
+/// and C by columns, then the kept block in band columns.
+fn read_positions(s: &Condensation) -> Vec<(usize, usize)> {
+    let mut positions = Vec::new();
+    for g in &s.groups {
+        let states = g.first..g.first + g.len;
+        positions.extend(states.clone().map(|e| (e, e)));
+        for &(i, _) in &g.rows {
+            positions.extend(states.clone().map(|e| (i, e)));
+        }
+        for &(j, _) in &g.cols {
+            positions.extend(states.clone().map(|e| (e, j)));
+        }
+    }
+    let (r, ku, width) = (s.kept.len(), s.ku, s.kl + s.ku + 1);
+    for rj in 0..r {
+        for offset in 0..width {
+            if let Some(ri) = (rj + offset).checked_sub(ku).filter(|&ri| ri < r) {
+                positions.push((s.kept[ri], s.kept[rj]));
+            }
+        }
+    }
+    positions
 }
 
 /// sum a_q b_q over four running sums (a plain running sum is one chain of dependent adds).

@@ -128,6 +128,9 @@ pub struct StageSystems {
 struct CondensedPair {
     real: CondensedBandLu<f64>,
     complex: CondensedBandLu<Complex<f64>>,
+    /// The band-storage index in J_y and J_y' of each entry the condensation reads (None:
+    /// outside the band, zero); empty until the first factorization.
+    slots: Vec<Option<usize>>,
 }
 
 impl StageSystems {
@@ -139,6 +142,7 @@ impl StageSystems {
                 Box::new(CondensedPair {
                     real: CondensedBandLu::new(c.clone()),
                     complex: CondensedBandLu::new(c),
+                    slots: Vec::new(),
                 })
             }),
             ..StageSystems::default()
@@ -162,13 +166,25 @@ impl StageSystems {
                     SingularCondensed::Reduced(band) => band.column,
                 },
             };
+            if pair.slots.is_empty() {
+                // Where each entry the condensation reads sits in the Jacobians' band storage
+                // (the same shape for J_y and J_y'), found once.
+                pair.slots = pair
+                    .real
+                    .positions()
+                    .iter()
+                    .map(|&(i, j)| jy.slot(i, j))
+                    .collect();
+            }
+            let (slots, p, q) = (&pair.slots, &jyp.values, &jy.values);
             let g = gamma / h;
             pair.real
-                .factor(|i, j| g * jyp.get(i, j) + jy.get(i, j))
+                .factor_at(|k| slots[k].map_or(0.0, |s| g * p[s] + q[s]))
                 .map_err(|e| singular(false, e))?;
             let a = Complex::new(alpha / h, beta / h);
+            let zero = Complex::new(0.0, 0.0);
             pair.complex
-                .factor(|i, j| a * jyp.get(i, j) + jy.get(i, j))
+                .factor_at(|k| slots[k].map_or(zero, |s| a * p[s] + q[s]))
                 .map_err(|e| singular(true, e))?;
             self.h = Some(h);
             return Ok(());
