@@ -23,7 +23,9 @@
 //!   ((alpha + i beta)/h J_y' + J_y) (dV_2 + i dV_3) = -(G_2 + i G_3),   G = (T^-1 x I) F(stages)
 //! ```
 //!
-//! one real and one complex band LU ([`linear`]). The iteration stops when
+//! one real and one complex band LU ([`linear`]); with [`RadauOptions::condensation`] (the
+//! unsteady fluid's memory states) both are Schur complements on the rod's own band
+//! ([`crate::dynamics::condensed_solve`]). The iteration stops when
 //! theta/(1 - theta) |dV| <= kappa (RADAU5's FNEWT, theta the observed contraction), is
 //! abandoned (step halved) when theta >= 0.99 or after `max_newton` iterations, and the step
 //! shrunk early when the predicted final error will not meet kappa in time.
