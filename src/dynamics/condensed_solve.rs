@@ -53,7 +53,7 @@ use solver_ffi::{BandMatrixRef, CallbackError, RustBandLinearSolver};
 use crate::dynamics::band_solve::{BandLu, SingularBand};
 use crate::dynamics::radau::complex_band::ComplexBandLu;
 
-/// A scalar of a condensed solve and its band LU: f64 ([`BandLu`]) or Complex<f64>
+/// A scalar of a condensed solve and its band LU: f64 ([`BandLu`]) or `Complex<f64>`
 /// ([`ComplexBandLu`]).
 pub trait BandScalar:
     Copy
