@@ -25,12 +25,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     let out = args.get(3).map(String::as_str).unwrap_or("/tmp/pencil.txt");
     let (setup, _) = setup_from_scene(&scene)?;
-    let mut model = setup.build_model();
-    let (origin, theta) = setup.initial_shape()?;
-    let guess = model.state_from_angles(origin, &theta);
-    let (y0, yp0) = model
-        .consistent_initial_conditions(0.0, &guess)?
-        .ok_or("singular consistent initial conditions")?;
+    let (mut model, y0, yp0) = setup.start_from_rest()?;
     let n = model.size();
     let mut fy = vec![0.0; n * n];
     let mut with_cj = vec![0.0; n * n];

@@ -37,13 +37,7 @@ fn cpu_seconds() -> f64 {
 fn run(scene: &Scene, tune: impl Fn(&mut RadauOptions), label: &str) -> Outcome {
     let (setup, _) = setup_from_scene(scene).expect("setup");
     let settings = setup.integration_settings(0.0);
-    let mut model = setup.build_model();
-    let (origin, theta) = setup.initial_shape().expect("initial shape");
-    let guess = model.state_from_angles(origin, &theta);
-    let (y0, yp0) = model
-        .consistent_initial_conditions(0.0, &guess)
-        .expect("terms")
-        .expect("consistent initial conditions");
+    let (mut model, y0, yp0) = setup.start_from_rest().expect("consistent start");
     let mut opts = radau_options(&mut model, &settings);
     tune(&mut opts);
     let layout = model.layout;

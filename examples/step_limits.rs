@@ -62,13 +62,7 @@ fn main() {
     let memory_factor: f64 = args.get(5).map_or(1.0, |f| f.parse().expect(usage));
     let (setup, _) = setup_from_scene(&sc).expect("setup");
     let settings = setup.integration_settings(0.0);
-    let mut model = setup.build_model();
-    let (origin, theta) = setup.initial_shape().expect("initial shape");
-    let guess = model.state_from_angles(origin, &theta);
-    let (y0, yp0) = model
-        .consistent_initial_conditions(0.0, &guess)
-        .expect("terms")
-        .expect("consistent initial conditions");
+    let (mut model, y0, yp0) = setup.start_from_rest().expect("consistent start");
     let kind = kinds(&model);
     let (upper, lower) = model.bandwidths();
     println!(

@@ -192,6 +192,20 @@ impl DynamicsSetup {
         m
     }
 
+    /// The rod model and its consistent state (y0, y0') at t = 0 from the initial shape, as a
+    /// run from rest starts (for tools that drive an integrator themselves).
+    pub fn start_from_rest(&self) -> Result<(RodModel, Vec<f64>, Vec<f64>), DynamicsError> {
+        let mut model = self.build_model();
+        let (origin, theta) = self.initial_shape()?;
+        let guess = model.state_from_angles(origin, &theta);
+        let (y0, yp0) = model
+            .consistent_initial_conditions(0.0, &guess)?
+            .ok_or_else(|| {
+                DynamicsError::Setup("consistent initial conditions: singular system".into())
+            })?;
+        Ok((model, y0, yp0))
+    }
+
     /// Initial reference-node position and segment angles.
     pub fn initial_shape(&self) -> Result<([f64; 2], Vec<f64>), DynamicsError> {
         let n = self.elements;
