@@ -23,7 +23,9 @@
 //!   ((alpha + i beta)/h J_y' + J_y) (dV_2 + i dV_3) = -(G_2 + i G_3),   G = (T^-1 x I) F(stages)
 //! ```
 //!
-//! one real and one complex band LU ([`linear`]). The iteration stops when
+//! one real and one complex band LU ([`linear`]); with [`RadauOptions::condensation`] (the
+//! unsteady fluid's memory states) both are Schur complements on the rod's own band
+//! ([`crate::dynamics::condensed_solve`]). The iteration stops when
 //! theta/(1 - theta) |dV| <= kappa (RADAU5's FNEWT, theta the observed contraction), is
 //! abandoned (step halved) when theta >= 0.99 or after `max_newton` iterations, and the step
 //! shrunk early when the predicted final error will not meet kappa in time.
@@ -50,6 +52,8 @@
 //! The collocation polynomial ([`collocation`]) gives y and y' at output times inside the last
 //! step: [`Radau::solve_to`] steps past the output time and interpolates, as IDA does.
 use solver_ffi::{CallbackError, DaeProblem};
+
+use crate::dynamics::condensed_solve::Condensation;
 
 pub mod collocation;
 pub mod complex_band;
@@ -87,6 +91,9 @@ pub struct RadauOptions {
     /// the step and its factorizations stay (RADAU5's QUOT1, QUOT2: 1 and 1.2; for large
     /// systems Hairer suggests 0.99 and 2).
     pub keep_step: (f64, f64),
+    /// Unknowns eliminated from both stage systems before their band LUs (the unsteady fluid's
+    /// memory states, [`crate::dynamics::condensed_solve`]); None: the whole band is factorized.
+    pub condensation: Option<Condensation>,
 }
 
 impl RadauOptions {
@@ -102,6 +109,7 @@ impl RadauOptions {
             jacobian_reuse: 0.001,
             max_newton: 7,
             keep_step: (1.0, 1.2),
+            condensation: None,
         }
     }
 }
@@ -217,6 +225,7 @@ impl<P: DaeProblem> Radau<P> {
         let rtol = 0.1 * opts.rtol.powf(2.0 / 3.0);
         let atol = opts.atol.iter().map(|a| a * rtol / opts.rtol).collect();
         let newton_tol = (10.0 * f64::EPSILON / rtol).max(0.03f64.min(rtol.sqrt()));
+        let systems = StageSystems::new(opts.condensation.clone());
         Ok(Radau {
             problem,
             tab: Tableau::radau_iia_3(),
@@ -231,7 +240,7 @@ impl<P: DaeProblem> Radau<P> {
             yp: yp0.to_vec(),
             jy: BandMatrix::zeros(n, upper, lower),
             jyp: BandMatrix::zeros(n, upper, lower),
-            systems: StageSystems::default(),
+            systems,
             z: std::array::from_fn(|_| vec![0.0; n]),
             dense: None,
             control: Control {
@@ -409,6 +418,14 @@ fn check_options(n: usize, y0: &[f64], yp0: &[f64], opts: &RadauOptions) -> Resu
         .is_some_and(|m| m.len() != n || !m.contains(&true))
     {
         return bad("error_test", format!("need {n} flags, at least one set"));
+    }
+    if let Some(c) = &opts.condensation {
+        if c.size() != n {
+            return bad(
+                "condensation",
+                format!("built for {} unknowns, the problem has {n}", c.size()),
+            );
+        }
     }
     if opts.max_newton < 2
         || opts
