@@ -1,6 +1,6 @@
 //! Observers of computed shapes: the frame records a run stores ([`record`]), the
 //! travelling-wave-component analysis ([`twc`]), swimming observers ([`swim`]), regime numbers
-//! ([`regime`]), the thrust budget ([`thrust_budget`]), a dynamics run's summary ([`summary`]), the flow around a Stokeslet swimmer
+//! ([`regime`]), the thrust budget ([`thrust_budget`]), the fluid model's 2-D limit on prescribed kinematics ([`towed_sheet`]), a dynamics run's summary ([`summary`]), the flow around a Stokeslet swimmer
 //! ([`flow_field`], from the stored frames and the fluid law of [`crate::physics::fluid`]), and
 //! the seed tool [`modulus`] (Young's modulus from a force-displacement record, Eq. S5). Nothing
 //! here depends on the solvers: they produce what these modules read.
@@ -12,4 +12,5 @@ pub mod response;
 pub mod summary;
 pub mod swim;
 pub mod thrust_budget;
+pub mod towed_sheet;
 pub mod twc;

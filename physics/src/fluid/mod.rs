@@ -21,11 +21,13 @@
 //! - [`finite_width`]: the finite-width correction of Sader's strip law for a travelling wave
 //!   (its table and the law that uses it);
 //! - [`travelling_wave`]: the normal load on a sheet carrying a travelling wave (3-D solver and
-//!   the closed-form plane sheet).
+//!   the closed-form plane sheet);
+//! - [`plane_limit`]: the unsteady model's loads per area at unbounded width (its 2-D limit).
 pub mod finite_width;
 pub mod line_force;
 pub mod mobility;
 pub mod oscillatory_resistance;
+pub mod plane_limit;
 pub mod plate_friction;
 pub mod reactive;
 pub mod rft;
