@@ -21,6 +21,7 @@ mod fluid_sbt_swimmer;
 mod fluid_sheet;
 mod fluid_skin_friction;
 mod fluid_travelling_wave;
+mod ns_swimmer;
 mod period_map;
 mod seedtools_field;
 mod seedtools_modulus;

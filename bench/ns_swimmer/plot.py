@@ -1,0 +1,82 @@
+"""Plot the towed swimmer's mean force per width against the tow speed: the 2-D Navier-Stokes
+points (swimmer_thrust_fig9.csv, with their uncertainty) and the unsteady model's 2-D limit
+(the CSV `cargo run --release --example towed_sheet_model -- KINEMATICS.csv --csv MODEL.csv`
+writes), with the self-propelled speeds where each crosses zero.
+
+Usage: python3 plot.py NS.csv MODEL.csv OUT.png [--model-speed M_S --length M]
+"""
+import io
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+
+def load(path):
+    """A CSV with '#' header lines (genfromtxt would take the first of them for the names)."""
+    with open(path) as fh:
+        lines = [line for line in fh if not line.startswith("#")]
+    return np.genfromtxt(io.StringIO("".join(lines)), delimiter=",", names=True)
+
+
+def zero(u, f):
+    """Linear interpolation of the first sign change of f(u)."""
+    for i in range(len(u) - 1):
+        if f[i] * f[i + 1] <= 0:
+            return u[i] - f[i] * (u[i + 1] - u[i]) / (f[i + 1] - f[i])
+    return np.nan
+
+
+ns, model = load(sys.argv[1]), load(sys.argv[2])
+out = sys.argv[3]
+length = float(sys.argv[sys.argv.index("--length") + 1]) if "--length" in sys.argv else 1.85e-3
+u3d = float(sys.argv[sys.argv.index("--model-speed") + 1]) if "--model-speed" in sys.argv else None
+mm = 1e3
+fig, (ax, bx) = plt.subplots(1, 2, figsize=(12, 4.8))
+ax.axhline(0, color="0.6", lw=0.8)
+ax.errorbar(ns["U_m_s"] * mm, ns["thrust_N_per_m"] * 1e6, yerr=ns["thrust_uncertainty_N_per_m"] * 1e6,
+            fmt="o", color="C0", capsize=4, label="2-D Navier-Stokes (FreeFem++), last period")
+ax.plot(model["U_m_s"] * mm, model["total_N_per_m"] * 1e6, "-", color="C1",
+        label="unsteady model, 2-D limit (no reactive load)")
+with_te = model["total_N_per_m"] + model["reactive_trailing_edge_at_width"]
+ax.plot(model["U_m_s"] * mm, with_te * 1e6, "--", color="C1", alpha=0.6,
+        label="2-D limit + Lighthill's trailing-edge term at W")
+u_ns = zero(ns["U_m_s"], ns["thrust_N_per_m"])
+u_mod = zero(model["U_m_s"], model["total_N_per_m"])
+for u, c, name in [(u_ns, "C0", "NS"), (u_mod, "C1", "2-D limit")]:
+    if np.isfinite(u):
+        ax.plot(u * mm, 0, "v", color=c, ms=9)
+        ax.annotate(f"U* {name} {u * mm:.2f} mm/s", (u * mm, 0), textcoords="offset points",
+                    xytext=(-10, 22) if name == "NS" else (6, -16), color=c, fontsize=9)
+if u3d:
+    ax.axvline(u3d * mm, color="0.4", ls=":", lw=1)
+    ax.annotate(f"3-D model run\n{u3d * mm:.2f} mm/s", (u3d * mm, ax.get_ylim()[1]), textcoords="offset points",
+                xytext=(4, -28), fontsize=8, color="0.3")
+ax.set_xlabel("tow speed U (mm/s)")
+ax.set_ylabel("mean force along the swimming direction (uN per m width)\nthrust positive")
+ax.set_title(f"Fig. 9 swimmer's kinematics, towed in 2-D (L = {length * mm:.2f} mm, 40 Hz, 1 cSt)", fontsize=10)
+secax = ax.secondary_xaxis("top", functions=(lambda x: x / (length * mm), lambda x: x * length * mm))
+secax.set_xlabel("body lengths per second")
+ax.legend(fontsize=8, loc="lower left")
+# the parts: the normal (pressure) load's thrust and the viscous (tangential) drag
+normal = model["normal_damping"] + model["normal_added_mass"] + model["normal_steady"]
+drag = model["tangential_oscillatory"] + model["steady_drag"]
+bx.axhline(0, color="0.6", lw=0.8)
+bx.errorbar(ns["U_m_s"] * mm, ns["pressure_thrust_N_per_m"] * 1e6,
+            yerr=ns["pressure_thrust_uncertainty_N_per_m"] * 1e6, fmt="o", color="C0", capsize=4,
+            label="NS: pressure")
+bx.plot(ns["U_m_s"] * mm, ns["viscous_thrust_N_per_m"] * 1e6, "s", color="C2", label="NS: viscous")
+bx.plot(ns["U_m_s"] * mm, -ns["straight_drag_N_per_m"] * 1e6, "x", color="0.4", ms=8,
+        label="NS: the straight body's steady drag")
+bx.plot(model["U_m_s"] * mm, normal * 1e6, "-", color="C0", label="2-D limit: normal load")
+bx.plot(model["U_m_s"] * mm, drag * 1e6, "-", color="C2", label="2-D limit: tangential (boundary-layer drag)")
+bx.set_xlabel("tow speed U (mm/s)")
+bx.set_ylabel("its parts (uN per m width)")
+bx.set_title("pressure thrust agrees at low U; the undulating sheet's viscous drag is larger", fontsize=10)
+bx.legend(fontsize=8, loc="lower left")
+fig.tight_layout()
+fig.savefig(out, dpi=130)
+print(f"U* NS {u_ns:.4e} m/s, 2-D limit {u_mod:.4e} m/s")
