@@ -103,6 +103,7 @@ pub mod rod;
 pub mod scene_run;
 pub mod scene_setup;
 pub mod setup;
+pub mod stepping;
 pub mod summary;
 pub mod terms;
 pub mod time_scales;

@@ -107,8 +107,7 @@ impl<'a> PreparedRun<'a> {
                 return Err(e.into());
             }
         };
-        let mut summary = summarize_run(&self.setup, &run)?;
-        summary.fluid_model = Some(self.scene.fluid.model.name());
+        let summary = self.summarize(&run)?;
         let written = match sink.0 {
             Some(r) => Some(r.finish(&run.frames, &summary)?),
             None => None,
@@ -124,7 +123,16 @@ impl<'a> PreparedRun<'a> {
         })
     }
 
-    fn create_result(
+    /// The summary of `run` (of this setup), with the scene's fluid model named.
+    pub fn summarize(&self, run: &DynamicsRun) -> Result<RunSummary, DynamicsError> {
+        let mut summary = summarize_run(&self.setup, run)?;
+        summary.fluid_model = Some(self.scene.fluid.model.name());
+        Ok(summary)
+    }
+
+    /// Creates the result file `path` (under `<path>.partial` until finished, locked) with
+    /// this run's provenance and mesh.
+    pub fn create_result(
         &self,
         path: &Path,
         output: &OutputRequest,

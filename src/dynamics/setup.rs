@@ -247,6 +247,29 @@ impl DynamicsSetup {
         interrupted: &dyn Fn() -> bool,
         observers: &mut [&mut dyn Observer],
     ) -> Result<DynamicsRun, DynamicsError> {
+        let field = self.field.clone();
+        let field = move |t: f64| field(t);
+        let mut frames = FrameCollector::default();
+        let mut all: Vec<&mut dyn Observer> = vec![&mut frames];
+        all.extend(observers.iter_mut().map(|o| &mut **o as &mut dyn Observer));
+        let (integrator, node_s) = self.integrator(start, &field, interrupted)?;
+        let report = integrator.run(&mut all)?;
+        Ok(DynamicsRun {
+            frames: frames.frames,
+            report,
+            node_s,
+        })
+    }
+
+    /// The integrator of a run from `start` (None: [`Self::initial_shape`] at t = 0) with the
+    /// frames' field `field` and the interrupt flag `interrupted`, and the nodes' arc lengths;
+    /// refuses what cannot run.
+    pub fn integrator<'a>(
+        &self,
+        start: Option<&InitialState>,
+        field: &'a dyn Fn(f64) -> [f64; 2],
+        interrupted: &'a dyn Fn() -> bool,
+    ) -> Result<(Integrator<'a>, Vec<f64>), DynamicsError> {
         self.check_runnable(start.is_some())?;
         let (t0, origin, theta0) = match start {
             Some(s) => (s.time, s.origin, s.theta.clone()),
@@ -257,22 +280,12 @@ impl DynamicsSetup {
         };
         let model = self.build_model();
         let node_s = model.node_s();
-        let field = self.field.clone();
-        let field = move |t: f64| field(t);
-        let mut frames = FrameCollector::default();
-        let mut all: Vec<&mut dyn Observer> = vec![&mut frames];
-        all.extend(observers.iter_mut().map(|o| &mut **o as &mut dyn Observer));
-        let report = Integrator::new(model, self.integration_settings(t0))
+        let integrator = Integrator::new(model, self.integration_settings(t0))
             .with_start(t0, origin, &theta0)
-            .with_field(&field)
+            .with_field(field)
             .with_interrupt(interrupted)
-            .with_period_map(self.period_map_settings())
-            .run(&mut all)?;
-        Ok(DynamicsRun {
-            frames: frames.frames,
-            report,
-            node_s,
-        })
+            .with_period_map(self.period_map_settings());
+        Ok((integrator, node_s))
     }
 
     /// The period map's extrapolation schedule, when [`Self::extrapolate_period_map`] is on and

@@ -68,3 +68,58 @@ fn extrapolated_short_run_matches_a_long_run_without_it() {
         assert!(rel(a, b) < 2e-3, "{p:?}: {a:e} against {b:e}");
     }
 }
+
+/// The same run advanced in pieces ([`magsheet::dynamics::driver::Integration`], as the Python
+/// `Simulation` does): stops on a frame, between two frames and just before the jumps at the
+/// ends of periods 4 and 7 give the one-shot run's frames and jumps. The solver is asked for the
+/// same output times in the same order (a stop only adds an interpolated output), so the
+/// frames agree to round-off: 1e-12 relative asserted, observed 0.
+#[test]
+#[cfg_attr(debug_assertions, ignore = "heavy: run with --release")]
+fn advancing_in_pieces_gives_the_one_shot_run() {
+    use magsheet::dynamics::driver::observers::FrameCollector;
+    use magsheet::dynamics::driver::AdvanceEnd;
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/run_floating_fig9.toml");
+    let mut scene = Scene::from_file(&path).unwrap();
+    scene.fluid.model = FluidModel::Unsteady;
+    scene.sheet.density = Some(1876.0);
+    scene.solver.inertia = true;
+    scene.solver.elements = 16;
+    scene.solver.periods = 9.0;
+    scene.solver.extrapolate_period_map = true;
+    let (mut setup, _warnings) = setup_from_scene(&scene).unwrap();
+    setup.progress = false;
+    let whole = setup.run(&no_interrupt, &mut |_| Ok(())).unwrap();
+    let field = setup.field.clone();
+    let field = move |t: f64| field(t);
+    let (integrator, _) = setup.integrator(None, &field, &no_interrupt).unwrap();
+    let mut integration = integrator.start().unwrap();
+    let mut frames = FrameCollector::default();
+    let t = setup.period;
+    for stop in [1.0, 1.37, 3.99, 4.0, 6.5, 9.0] {
+        let end = integration
+            .advance_to(stop * t, &mut [&mut frames])
+            .unwrap();
+        assert_eq!(end, AdvanceEnd::Reached);
+        assert!((integration.time() - stop * t).abs() < 1e-12 * t);
+    }
+    let report = integration.finish(&mut []);
+    let jumps = |r: &magsheet::dynamics::driver::IntegrationReport| -> Vec<usize> {
+        r.extrapolations.iter().map(|e| e.period).collect()
+    };
+    assert_eq!(jumps(&report), jumps(&whole.report));
+    assert_eq!(jumps(&report), vec![4, 7]);
+    assert_eq!(frames.frames.len(), whole.frames.len());
+    let scale = whole.frames[0].x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    for (a, b) in frames.frames.iter().zip(&whole.frames) {
+        assert_eq!(a.time, b.time);
+        for (p, q) in a.x.iter().chain(&a.z).zip(b.x.iter().chain(&b.z)) {
+            assert!(
+                (p - q).abs() <= 1e-12 * scale,
+                "t = {}: {p} against {q}",
+                a.time
+            );
+        }
+    }
+}

@@ -9,6 +9,8 @@
 //! dense analytic Jacobian ([`ida_options`]), frames at fixed intervals handed to the
 //! [`observers`] in order. The frame impulse ([`observers::ThrustImpulse`]) is always the first
 //! observer and the progress line ([`observers::Progress`], with `settings.progress`) the last.
+//! [`Integrator::start`] instead gives an [`Integration`] that advances in steps to any later
+//! time, its solver kept between them (`run` is `start`, one advance to `t_end`, `finish`).
 //!
 //! Period-map acceleration ([`Integrator::with_period_map`], [`period_map`]): at the period
 //! boundaries on its schedule the state is replaced by the extrapolated fixed point of the period
@@ -19,7 +21,8 @@
 //! Interrupts: the `interrupted` flag is polled before each frame interval and at every residual
 //! evaluation, so that a long step (a dense Stokeslet mobility per residual) stops within one
 //! residual. An interrupted residual returns IDA's unrecoverable callback error and the run ends
-//! with [`DynamicsError::Interrupted`] at the time of that residual.
+//! with [`DynamicsError::Interrupted`] at the time of that residual; an [`Integration`] keeps
+//! the state of the last output reached and restarts from it at its next advance.
 use std::time::Instant;
 
 use solver_ffi::{CallbackError, DaeProblem, IcMode, Ida, IdaError, IdaStats, JacobianMut};
@@ -30,11 +33,13 @@ use crate::analysis::record::FrameRecord;
 use crate::dynamics::radau::{Radau, RadauError};
 use crate::dynamics::rod::RodModel;
 
+mod integration;
 pub mod observers;
 mod options;
 pub mod period_map;
 mod stepper;
 
+pub use integration::{AdvanceEnd, Integration};
 pub use observers::Observer;
 pub use options::{atol_vector, default_max_order, ida_options, radau_options, IntegrationMethod};
 pub use period_map::{Extrapolation, PeriodMapSettings};
@@ -271,11 +276,22 @@ impl<'a> Integrator<'a> {
     /// Integrates, handing the samples and frames (at t0 and t0 + k `frame_interval`) to the
     /// observers in order, after the built-in frame impulse and before the progress line; ends
     /// early at the first frame after which an observer has seen enough
-    /// ([`Observer::has_seen_enough`]).
+    /// ([`Observer::has_seen_enough`]). The same as [`Self::start`], one
+    /// [`Integration::advance_to`] to `settings.t_end` and [`Integration::finish`].
     pub fn run(
         self,
         observers: &mut [&mut dyn Observer],
     ) -> Result<IntegrationReport, DynamicsError> {
+        let frames =
+            ((self.settings.t_end - self.start.t0) / self.settings.frame_interval).round() as usize;
+        let mut integration = self.start()?;
+        integration.advance_frames(frames, None, observers)?;
+        Ok(integration.finish(observers))
+    }
+
+    /// Sets up the integrator (consistent initial conditions) without integrating: the
+    /// [`Integration`] then advances in steps and keeps its solver between them.
+    pub fn start(self) -> Result<Integration<'a>, DynamicsError> {
         let clock = Instant::now();
         self.check()?;
         let Integrator {
@@ -290,54 +306,42 @@ impl<'a> Integrator<'a> {
             let atol = atol_vector(&model, settings.atol, settings.time_scale);
             period_map::PeriodMap::new(p, &model.layout, start.t0, settings.rtol, &atol)
         });
-        let (mut started, mut warnings) = start_solver(model, &settings, &start, interrupted)?;
-        let solver = started.as_mut();
-        let mut restarts = Restarts::default();
+        let (solver, warnings) = start_solver(model, &settings, &start, interrupted)?;
         if let Some(map) = period_map.as_mut() {
             // The start is the first state of the sequence (period 0: never a jump).
             let _ = map.at_frame(start.t0, solver.y(), 0.0);
         }
-        let mut thrust = observers::ThrustImpulse::default();
         // The thrust budget's load impulse over the last period (the frame that opens it
         // starts the integration; half an interval of slack against rounding).
-        let mut loads = observers::LoadImpulse::after(
+        let loads = observers::LoadImpulse::after(
             settings.t_end - settings.time_scale - 0.5 * settings.frame_interval,
         );
-        let mut progress = settings
+        let progress = settings
             .progress
             .then(|| observers::Progress::new(start.t0, settings.t_end));
-        let mut all: Vec<&mut dyn Observer> = vec![&mut thrust, &mut loads];
-        all.extend(observers.iter_mut().map(|o| &mut **o as &mut dyn Observer));
-        if let Some(p) = progress.as_mut() {
-            all.push(p);
-        }
-        let frames = ((settings.t_end - start.t0) / settings.frame_interval).round() as usize;
-        emit_frame(solver, start.t0, field, &mut all)?;
-        for i in 1..=frames {
-            if interrupted() {
-                return Err(DynamicsError::Interrupted { t: solver.t() });
-            }
-            let t_out = start.t0 + i as f64 * settings.frame_interval;
-            advance(solver, t_out, settings.frame_interval, &mut all)?;
-            if let Some(map) = period_map.as_mut() {
-                let jump = map.at_frame(t_out, solver.y(), settings.t_end - t_out);
-                if let Some((y, jump)) = jump {
-                    restarts.jump_to(solver, &settings, y, jump, &mut all)?;
-                }
-            }
-            emit_frame(solver, t_out, field, &mut all)?;
-            if all.iter().any(|o| o.has_seen_enough()) {
-                break;
-            }
-        }
-        all.iter_mut().for_each(|o| o.on_finish());
-        warnings.extend(restarts.warnings);
-        warnings.extend(solver.warnings());
-        Ok(IntegrationReport {
-            stats: add_counts(&restarts.counts, &solver.stats()),
-            wall_s: clock.elapsed().as_secs_f64(),
+        let last_good = integration::Saved {
+            t: start.t0,
+            y: solver.y().to_vec(),
+            yp: solver.yp().to_vec(),
+        };
+        Ok(Integration {
+            solver,
+            settings,
+            t0: start.t0,
+            field,
+            interrupted,
+            period_map,
+            restarts: Restarts::default(),
             warnings,
-            extrapolations: restarts.done,
+            thrust: observers::ThrustImpulse::default(),
+            loads,
+            progress,
+            emitted: 0,
+            interval: None,
+            last_good,
+            resume: false,
+            replace_pending: false,
+            clock,
         })
     }
 
@@ -433,37 +437,78 @@ struct Restarts {
 }
 
 impl Restarts {
-    /// Continues from the differential state of `y` at the jump's time: node positions from the
-    /// kinematics, the algebraic unknowns and y' solved (as at the start), IDA restarted there
-    /// with its options kept, the observers told. A state that has no consistent completion is
-    /// not jumped to (a warning; the run goes on as integrated).
+    /// Continues from the differential state of `y` at the jump's time (see
+    /// [`Self::restart_at`]); a state that has no consistent completion is not jumped to (a
+    /// warning; the run goes on as integrated).
     fn jump_to(
         &mut self,
         solver: &mut dyn TimeStepper<'_>,
         settings: &IntegrationSettings,
-        mut y: Vec<f64>,
+        y: Vec<f64>,
         jump: Extrapolation,
         observers: &mut [&mut dyn Observer],
     ) -> Result<(), DynamicsError> {
         let t = jump.time;
-        let model = &mut solver.problem_mut().rod.model;
-        model.place_nodes(&mut y);
-        let Ok(Some((y0, yp0))) = model.consistent_initial_conditions(t, &y) else {
+        if self.restart_at(solver, settings, t, y, observers)? {
+            self.done.push(jump);
+        } else {
             self.warnings.push(format!(
                 "the period map's extrapolated state at t = {t:.6e} s has no consistent \
                  completion; not applied"
             ));
-            return Ok(());
+        }
+        Ok(())
+    }
+
+    /// Restarts the solver at `t` from the differential state of `y`: node positions from the
+    /// kinematics, the algebraic unknowns and y' solved (as at the start), the solver restarted
+    /// there with its options kept, the observers told. False (nothing done) when the state has
+    /// no consistent completion.
+    fn restart_at(
+        &mut self,
+        solver: &mut dyn TimeStepper<'_>,
+        settings: &IntegrationSettings,
+        t: f64,
+        mut y: Vec<f64>,
+        observers: &mut [&mut dyn Observer],
+    ) -> Result<bool, DynamicsError> {
+        let model = &mut solver.problem_mut().rod.model;
+        model.place_nodes(&mut y);
+        let Ok(Some((y0, yp0))) = model.consistent_initial_conditions(t, &y) else {
+            return Ok(false);
         };
-        self.counts = add_counts(&self.counts, &solver.stats());
-        let first = t + settings.frame_interval.min(settings.t_end - t);
-        self.warnings.extend(solver.restart(t, &y0, &yp0, first)?);
+        self.resume(solver, settings, t, &y0, &yp0)?;
         let model = &solver.problem().rod.model;
         for o in observers.iter_mut() {
             o.on_state_replaced(t, model, solver.y(), solver.yp());
         }
-        self.done.push(jump);
+        Ok(true)
+    }
+
+    /// Restarts the solver at `t` from the consistent state (`y`, `yp`), its counts so far kept.
+    fn resume(
+        &mut self,
+        solver: &mut dyn TimeStepper<'_>,
+        settings: &IntegrationSettings,
+        t: f64,
+        y: &[f64],
+        yp: &[f64],
+    ) -> Result<(), DynamicsError> {
+        self.counts = add_counts(&self.counts, &solver.stats());
+        self.warnings
+            .extend(solver.restart(t, y, yp, first_output(settings, t))?);
         Ok(())
+    }
+}
+
+/// The first output time after `t` (IDACalcIC's direction of integration): a frame interval
+/// later, or the end time when that comes first.
+fn first_output(settings: &IntegrationSettings, t: f64) -> f64 {
+    let left = settings.t_end - t;
+    t + if left > 0.0 {
+        settings.frame_interval.min(left)
+    } else {
+        settings.frame_interval
     }
 }
 
@@ -483,39 +528,33 @@ fn add_counts(earlier: &IdaStats, later: &IdaStats) -> IdaStats {
     }
 }
 
-/// Steps to `t_out` through the sub-samples the observers ask for.
-fn advance(
+/// The frame record at `t` of the solver's current state.
+fn frame_record(
     solver: &mut dyn TimeStepper<'_>,
-    t_out: f64,
-    interval: f64,
-    observers: &mut [&mut dyn Observer],
-) -> Result<(), DynamicsError> {
-    let t_prev = t_out - interval;
-    let samples = observers
-        .iter()
-        .map(|o| o.samples_per_interval())
-        .max()
-        .unwrap_or(1)
-        .max(1);
-    for q in 1..=samples {
-        let t_q = if q == samples {
-            t_out
-        } else {
-            t_prev + interval * q as f64 / samples as f64
-        };
-        solver.solve_to(t_q)?;
-        let dt = interval / samples as f64;
-        for o in observers.iter_mut() {
-            o.on_sample(
-                t_q,
-                dt,
-                &solver.problem().rod.model,
-                solver.y(),
-                solver.yp(),
-            );
-        }
+    t: f64,
+    field: &dyn Fn(f64) -> [f64; 2],
+) -> FrameRecord {
+    let (y, yp) = (solver.y().to_vec(), solver.yp().to_vec());
+    record_of(&mut solver.problem_mut().rod.model, t, field(t), &y, &yp)
+}
+
+/// The frame record of the state (`y`, `yp`) of `model` at `t` under the field `field` (no
+/// impulses).
+fn record_of(model: &mut RodModel, t: f64, field: [f64; 2], y: &[f64], yp: &[f64]) -> FrameRecord {
+    let frame_force = model.frame_force(y);
+    let st = model.unpack(y, yp);
+    FrameRecord {
+        time: t,
+        field,
+        x: st.x.clone(),
+        z: st.z.clone(),
+        vx: st.vx.clone(),
+        vz: st.vz.clone(),
+        theta: st.theta.clone(),
+        frame_force,
+        frame_impulse: None,
+        load_impulse: None,
     }
-    Ok(())
 }
 
 /// The frame at `t` from the integrator's current state, handed to every observer.
@@ -525,22 +564,7 @@ fn emit_frame(
     field: &dyn Fn(f64) -> [f64; 2],
     observers: &mut [&mut dyn Observer],
 ) -> Result<(), DynamicsError> {
-    let (y, yp) = (solver.y().to_vec(), solver.yp().to_vec());
-    let model = &mut solver.problem_mut().rod.model;
-    let frame_force = model.frame_force(&y);
-    let st = model.unpack(&y, &yp);
-    let mut rec = FrameRecord {
-        time: t,
-        field: field(t),
-        x: st.x.clone(),
-        z: st.z.clone(),
-        vx: st.vx.clone(),
-        vz: st.vz.clone(),
-        theta: st.theta.clone(),
-        frame_force,
-        frame_impulse: None,
-        load_impulse: None,
-    };
+    let mut rec = frame_record(solver, t, field);
     for o in observers.iter_mut() {
         o.on_frame(&mut rec)?;
     }
