@@ -19,6 +19,14 @@ range, such as ``9`` for ``field.magnitude``, read as 9 T; :class:`RegimeWarning
 :class:`PeriodicityWarning`, :class:`FitQualityWarning`, :class:`SolverWarning`) and kept in
 ``run.warnings``. Arrays are writeable numpy arrays owned by the result.
 Ctrl-C during a solve raises ``KeyboardInterrupt``; the GIL is released while a solve runs.
+Ctrl-C also cancels the solves of other threads (:func:`cancel_all`; such a run raises
+:class:`Cancelled`): ``import magsheet`` wraps Python's default SIGINT handler to do so.
+
+:class:`Simulation` advances a scene's dynamics in steps, the field changed between them::
+
+    sim = magsheet.Simulation(scene)
+    sim.advance(periods=2); sim.set_field(magnitude="6 mT"); sim.advance("0.2 s")
+    sim.state.centroid, sim.save("steps.h5")
 
 :func:`load` needs only numpy and h5py: it works where the compiled extension is missing.
 """
@@ -31,7 +39,7 @@ from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
-from ._errors import MagsheetError, OutputError, RunError, SceneError
+from ._errors import Cancelled, MagsheetError, OutputError, RunError, SceneError
 from ._load import load
 from ._results import Run, Statics, as_table, sweep_rows
 from ._warnings import (FitQualityWarning, MagsheetWarning, PeriodicityWarning, RegimeWarning,
@@ -45,9 +53,10 @@ except ImportError as _e:  # load() still works
 else:
     _import_error = None
 
-__all__ = ["Scene", "Run", "Statics", "run", "statics", "sweep", "load", "MagsheetError",
-           "SceneError", "RunError", "OutputError", "MagsheetWarning", "UnitsWarning",
-           "RegimeWarning", "PeriodicityWarning", "FitQualityWarning", "SolverWarning"]
+__all__ = ["Scene", "Run", "Statics", "Simulation", "State", "run", "statics", "sweep", "load",
+           "cancel_all", "install_sigint_handler", "MagsheetError", "SceneError", "RunError",
+           "Cancelled", "OutputError", "MagsheetWarning", "UnitsWarning", "RegimeWarning",
+           "PeriodicityWarning", "FitQualityWarning", "SolverWarning"]
 __version__ = getattr(_magsheet, "__version__", "unknown")
 
 PathLike = Union[str, "os.PathLike[str]"]
@@ -99,6 +108,11 @@ def _pairs(values: Mapping[str, Any], origin: str) -> List[Tuple[str, Any]]:
     for key, value in out:
         _check_integer(key, value, origin)
     return out
+
+
+from ._simulation import Simulation, State, cancel_all, install_sigint_handler  # noqa: E402
+
+install_sigint_handler()
 
 
 def _command_line() -> str:

@@ -220,6 +220,7 @@ fn detached<T: Send + 'static>(
     work: impl FnOnce(&AtomicBool) -> T + Send + 'static,
 ) -> PyResult<T> {
     let cancel = Arc::new(AtomicBool::new(false));
+    register_cancellable(&cancel);
     let flag = cancel.clone();
     let handle = std::thread::Builder::new()
         .name("magsheet".into())
@@ -316,6 +317,7 @@ fn run_error(py: Python<'_>, e: SceneRunError) -> PyErr {
         SceneRunError::Output(_) | SceneRunError::Dynamics(DynamicsError::Output { .. }) => {
             "OutputError"
         }
+        SceneRunError::Dynamics(DynamicsError::Interrupted { .. }) => "Cancelled",
         _ => "RunError",
     };
     error(py, class, error_chain(&e))
@@ -386,6 +388,9 @@ fn sweep(
     serde_json::to_string(&points).map_err(|e| error(py, "MagsheetError", e.to_string()))
 }
 
+mod simulation;
+use simulation::{cancel_all, register_cancellable, Simulation};
+
 #[pymodule]
 fn _magsheet(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Scene>()?;
@@ -393,6 +398,8 @@ fn _magsheet(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(statics, m)?)?;
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
     m.add_function(wrap_pyfunction!(quantity_si, m)?)?;
+    m.add_class::<Simulation>()?;
+    m.add_function(wrap_pyfunction!(cancel_all, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }
