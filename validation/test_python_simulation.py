@@ -68,6 +68,23 @@ def test_two_advances_give_the_one_shot_run(tmp_path, stops):
     assert saved.swim_speed == pytest.approx(run.swim_speed, rel=1e-10)
 
 
+def test_save_before_a_period_keeps_a_partial_file(tmp_path):
+    """Less than a period has no summary: the frames stay in `<path>.partial` (marked
+    incomplete), no file under the final name; an existing file needs force=True."""
+    sim = magsheet.Simulation(_scene())
+    sim.advance(periods=0.5)
+    written = sim.save(tmp_path / "early.h5")
+    assert written == str(tmp_path / "early.h5") + ".partial"
+    assert not (tmp_path / "early.h5").exists()
+    early = magsheet.load(written)
+    assert not early.complete and len(early.time) == 6  # frames at 0, T/10, ..., T/2
+    sim.advance(periods=1)
+    assert sim.save(tmp_path / "later.h5") == str(tmp_path / "later.h5")
+    with pytest.raises(magsheet.OutputError, match="later.h5"):
+        sim.save(tmp_path / "later.h5")
+    assert magsheet.load(sim.save(tmp_path / "later.h5", force=True)).complete
+
+
 # The straight segment of the controller test: `scenes/track_ut.toml`'s swimmer, gains and
 # camera rate, on one 0.6 mm segment without reading noise.
 STRAIGHT_PATH = """
