@@ -239,11 +239,7 @@ fn detached<T: Send + 'static>(
         }
     }
     handle.join().map_err(|panic| {
-        let text = panic
-            .downcast_ref::<&str>()
-            .map(|s| s.to_string())
-            .or_else(|| panic.downcast_ref::<String>().cloned())
-            .unwrap_or_default();
+        let text = magsheet::dynamics::stepping::panic_text(&*panic);
         error(
             py,
             "MagsheetError",
