@@ -220,8 +220,9 @@ impl RunSummary {
             match (s.periodic_from, self.extrapolated_at.last()) {
                 (Some(p), None) => format!("from period {p}"),
                 (Some(p), Some(e)) => format!(
-                    "from period {p} (state extrapolated to the period map's fixed point at the \
-                     end of period {e}; the periods before are a start-up transient)"
+                    "from period {p} (state replaced at the end of period {e}: the warm start's \
+                     periodic memory or the period map's extrapolated fixed point; the periods \
+                     before are a start-up transient)"
                 ),
                 (None, _) => "not reached".into(),
             },

@@ -107,6 +107,7 @@ pub mod summary;
 pub mod terms;
 pub mod time_scales;
 pub mod unsteady_fluid;
+pub mod warm_start;
 
 pub use boundary::{Boundary, EndKind};
 pub use contract::RodState;

@@ -192,6 +192,19 @@ impl RodModel {
         &self.state
     }
 
+    /// The unsteady fluid's section velocities per node at (y, y')
+    /// ([`UnsteadyFluid::section_velocities`]); None without the unsteady fluid.
+    pub fn section_velocities(
+        &self,
+        y: &[f64],
+        yp: &[f64],
+    ) -> Option<Vec<crate::dynamics::unsteady_fluid::SectionVelocity>> {
+        let fluid = self.unsteady.as_ref()?;
+        let mut st = RodState::new(self.layout.segments, self.h());
+        unpack_into(self.layout, y, yp, &mut st);
+        Some(fluid.section_velocities(&self.layout, &st, y))
+    }
+
     /// Unpacks y, y' into the model's [`RodState`].
     pub fn unpack(&mut self, y: &[f64], yp: &[f64]) -> &RodState {
         unpack_into(self.layout, y, yp, &mut self.state);

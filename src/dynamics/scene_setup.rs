@@ -173,6 +173,7 @@ pub fn setup_from_scene(scene: &Scene) -> Result<(DynamicsSetup, Vec<String>), S
         max_order: scene.solver.max_order,
         method: scene.solver.method,
         extrapolate_period_map: scene.solver.extrapolate_period_map,
+        warm_start: scene.solver.warm_start,
     };
     Ok((setup, warnings))
 }

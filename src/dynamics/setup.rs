@@ -13,7 +13,9 @@ use std::sync::Arc;
 use crate::analysis::record::FrameRecord;
 use crate::dynamics::boundary::{Boundary, EndKind};
 use crate::dynamics::driver::observers::{FrameCallback, FrameCollector, Observer};
-use crate::dynamics::driver::period_map::{DEFAULT_SCHEDULE, DEFAULT_WINDOW};
+use crate::dynamics::driver::period_map::{
+    DEFAULT_SCHEDULE, DEFAULT_WINDOW, PERIODIC_MEMORY_SCHEDULE,
+};
 use crate::dynamics::driver::{
     default_max_order, DynamicsError, IntegrationMethod, IntegrationReport, IntegrationSettings,
     Integrator, PeriodMapSettings,
@@ -75,6 +77,7 @@ impl SheetParams {
 }
 
 /// Everything a dynamics run needs.
+#[derive(Clone)]
 pub struct DynamicsSetup {
     pub sheet: SheetParams,
     /// The air-water interface of a floating sheet (buoyancy, surface tension, seed Eqs. 3-6;
@@ -111,6 +114,9 @@ pub struct DynamicsSetup {
     /// [`crate::dynamics::driver::period_map`]); it acts only on runs with rod inertia from rest
     /// that cannot turn freely ([`Self::period_map_settings`]).
     pub extrapolate_period_map: bool,
+    /// Start a run with the unsteady fluid from the massless periodic state
+    /// ([`crate::dynamics::warm_start`], `[solver] warm_start`, default true) instead of rest.
+    pub warm_start: bool,
 }
 
 /// A given start of a run instead of [`DynamicsSetup::initial_shape`] at t = 0: the state a
@@ -257,13 +263,23 @@ impl DynamicsSetup {
         };
         let model = self.build_model();
         let node_s = model.node_s();
+        let warm = match start {
+            None if self.warm_start_applies() => {
+                crate::dynamics::warm_start::massless_periodic_start(self, &model, interrupted)?
+            }
+            _ => None,
+        };
         let field = self.field.clone();
         let field = move |t: f64| field(t);
         let mut frames = FrameCollector::default();
         let mut all: Vec<&mut dyn Observer> = vec![&mut frames];
         all.extend(observers.iter_mut().map(|o| &mut **o as &mut dyn Observer));
-        let report = Integrator::new(model, self.integration_settings(t0))
-            .with_start(t0, origin, &theta0)
+        let integrator = Integrator::new(model, self.integration_settings(t0));
+        let integrator = match &warm {
+            Some(w) => integrator.with_start_state(t0, &w.state),
+            None => integrator.with_start(t0, origin, &theta0),
+        };
+        let report = integrator
             .with_field(&field)
             .with_interrupt(interrupted)
             .with_period_map(self.period_map_settings())
@@ -275,8 +291,8 @@ impl DynamicsSetup {
         })
     }
 
-    /// The period map's extrapolation schedule, when [`Self::extrapolate_period_map`] is on and
-    /// it applies: rod inertia (a massless rod is periodic within two or three periods) and a
+    /// The period map's schedule, when [`Self::extrapolate_period_map`] or
+    /// [`Self::warm_start_applies`] is on and it applies: rod inertia (a massless rod is periodic within two or three periods) and a
     /// rod that cannot turn freely (a free sheet under water turns as it swims, and its period
     /// map is not defined without the rigid rotation removed), not a cantilever (its slow
     /// transient rings near the drive frequency, a pair of complex multipliers close to the
@@ -284,22 +300,47 @@ impl DynamicsSetup {
     /// a swimmer or a free frame, along z too when it is submerged (a floating sheet's height is
     /// held by buoyancy).
     pub fn period_map_settings(&self) -> Option<PeriodMapSettings> {
-        let free = matches!(self.boundary, Boundary::Free | Boundary::FreeFrame { .. });
-        let turns_freely = matches!(self.boundary, Boundary::Free) && self.interface.is_none();
-        let cantilever = matches!(self.boundary, Boundary::Cantilever { .. });
-        if !self.extrapolate_period_map
-            || self.mass_per_length.is_none()
-            || turns_freely
-            || cantilever
-        {
+        let warm = self.warm_start_applies();
+        if !(self.extrapolate_period_map || warm) || !self.period_map_applies() {
             return None;
         }
         Some(PeriodMapSettings {
             period: self.period,
-            drifting: [free, free && self.interface.is_none()],
-            extrapolate_at: DEFAULT_SCHEDULE.to_vec(),
+            drifting: self.drifting(),
+            extrapolate_at: if self.extrapolate_period_map {
+                DEFAULT_SCHEDULE.to_vec()
+            } else {
+                Vec::new()
+            },
+            periodic_memory_at: if warm {
+                PERIODIC_MEMORY_SCHEDULE.to_vec()
+            } else {
+                Vec::new()
+            },
             window: DEFAULT_WINDOW,
         })
+    }
+
+    /// Rod inertia on a rod that cannot turn freely and is not a cantilever (see
+    /// [`Self::period_map_settings`]).
+    fn period_map_applies(&self) -> bool {
+        let turns_freely = matches!(self.boundary, Boundary::Free) && self.interface.is_none();
+        let cantilever = matches!(self.boundary, Boundary::Cantilever { .. });
+        self.mass_per_length.is_some() && !turns_freely && !cantilever
+    }
+
+    /// [`Self::warm_start`] on a run it applies to: the unsteady fluid, where the period map
+    /// applies.
+    pub fn warm_start_applies(&self) -> bool {
+        self.warm_start && self.unsteady.is_some() && self.period_map_applies()
+    }
+
+    /// The components (x, z) of the reference node along which the motion drifts: x for a
+    /// swimmer or a free frame, z too when it is submerged (a floating sheet's height is held by
+    /// buoyancy).
+    pub fn drifting(&self) -> [bool; 2] {
+        let free = matches!(self.boundary, Boundary::Free | Boundary::FreeFrame { .. });
+        [free, free && self.interface.is_none()]
     }
 
     /// IDA's settings for a run from `t0`: `periods` periods, `frames_per_period` frames each.

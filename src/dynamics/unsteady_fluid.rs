@@ -92,6 +92,28 @@ pub struct UnsteadyLoadParts {
     pub tangential_steady: [f64; 2],
 }
 
+/// A node's velocity in the frame of its section: what the kernels filter.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SectionVelocity {
+    /// Tangential velocity u = v . t, m/s.
+    pub u: f64,
+    /// Normal velocity w = v . n, m/s.
+    pub w: f64,
+    /// The section's unit tangent t (n = (-t_z, t_x)).
+    pub t: [f64; 2],
+}
+
+impl SectionVelocity {
+    /// (u, w) with the rigid translation `shift` (m/s) added to the node's velocity.
+    pub fn shifted(&self, shift: [f64; 2]) -> (f64, f64) {
+        let [tx, tz] = self.t;
+        (
+            self.u + shift[0] * tx + shift[1] * tz,
+            self.w - shift[0] * tz + shift[1] * tx,
+        )
+    }
+}
+
 impl UnsteadyFluid {
     /// Auxiliary states per node (normal kernel first, then tangential).
     pub fn states(&self) -> usize {
@@ -183,6 +205,52 @@ impl UnsteadyFluid {
                 (-c0 * u * (g - 1.0), -c0 * (dug - 1.0))
             }
             None => (0.0, 0.0),
+        }
+    }
+
+    /// The velocities each kernel filters, per node, with the section's tangent.
+    pub fn section_velocities(&self, l: &Layout, st: &RodState, y: &[f64]) -> Vec<SectionVelocity> {
+        (0..st.x.len())
+            .map(|k| {
+                let q = self.kinematics(l, st, y, k);
+                SectionVelocity {
+                    u: q.u,
+                    w: q.w,
+                    t: q.t,
+                }
+            })
+            .collect()
+    }
+
+    /// Writes into each `ys[m]` (a y of layout `l`) the memory states of the periodic response
+    /// of every pole to a period of section velocities ([`MemoryKernel::periodic_states`]):
+    /// `history[m][k]` is node k's [`SectionVelocity`] at the m-th of equally spaced times `dt`
+    /// apart, from the period's start to its end, with the rigid translation `shift` (m/s)
+    /// added. `ys` holds one y per sample, or only the last (the period's end).
+    pub fn set_periodic_memory(
+        &self,
+        l: &Layout,
+        history: &[Vec<SectionVelocity>],
+        dt: f64,
+        shift: [f64; 2],
+        ys: &mut [Vec<f64>],
+    ) {
+        let first = history.len() - ys.len().min(history.len());
+        for k in 0..=l.segments {
+            let along = |normal: bool| -> Vec<f64> {
+                history
+                    .iter()
+                    .map(|h| h[k].shifted(shift))
+                    .map(|(u, w)| if normal { w } else { u })
+                    .collect()
+            };
+            let normal = self.normal.periodic_states(&along(true), dt);
+            let tangential = self.tangential.periodic_states(&along(false), dt);
+            for (i, states) in normal.iter().chain(&tangential).enumerate() {
+                for (y, p) in ys.iter_mut().zip(&states[first..]) {
+                    y[l.memory(k, i)] = *p;
+                }
+            }
         }
     }
 

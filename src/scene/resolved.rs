@@ -84,7 +84,8 @@ impl Scene {
                        "step_size": v.step_size, "tolerance": v.tolerance,
                        "large_deflection": v.large_deflection, "inertia": v.inertia,
                        "max_order": v.max_order, "method": v.method.name(),
-                       "extrapolate_period_map": v.extrapolate_period_map},
+                       "extrapolate_period_map": v.extrapolate_period_map,
+                       "warm_start": v.warm_start},
             "output": {"file": self.output.file.as_ref().map(|p| p.display().to_string())},
             "ignored_keys": self.ignored_keys,
         })

@@ -33,6 +33,10 @@ pub struct SolverSpec {
     /// (`[solver] extrapolate_period_map`, default false; see
     /// [`crate::dynamics::driver::period_map`]).
     pub extrapolate_period_map: bool,
+    /// Start a run with the unsteady fluid from the massless periodic state and replace its
+    /// memory states at the end of periods 1 and 2 (`[solver] warm_start`, default true; see
+    /// [`crate::dynamics::warm_start`]).
+    pub warm_start: bool,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -142,6 +146,13 @@ pub const EXTRAPOLATE_PERIOD_MAP: Key = Key::new(
 )
 .default("false")
 .dynamics_only();
+pub const WARM_START: Key = Key::new(
+    "solver.warm_start",
+    Kind::Bool,
+    "with the unsteady fluid (a swimmer or a frame, not a cantilever), start from the massless run's periodic state with the memory states of its motion, and at the end of periods 1 and 2 replace the memory states by their periodic response to the period's motion at the drift speed (and floating height) that balance its loads (the summary reads only the periods after period 2); false: start from rest",
+)
+.default("true")
+.dynamics_only();
 
 pub const METHOD: Key = Key::new(
     "solver.method",
@@ -169,6 +180,7 @@ pub const SECTION: Section = Section {
         MAX_ORDER,
         METHOD,
         EXTRAPOLATE_PERIOD_MAP,
+        WARM_START,
     ],
 };
 
@@ -209,6 +221,7 @@ pub fn read(r: &Reader, sheet: &Sheet, boundary: &BoundarySpec) -> Result<Solver
         },
         method: r.required_choice(&METHOD)?,
         extrapolate_period_map: r.boolean(&EXTRAPOLATE_PERIOD_MAP)?.unwrap_or(false),
+        warm_start: r.boolean(&WARM_START)?.unwrap_or(true),
     };
     for (key, v) in [
         (&RTOL, solver.rtol),

@@ -59,6 +59,7 @@ pub fn floating(b: f64, f: f64, sense: f64, elements: usize) -> DynamicsSetup {
         max_order: None,
         method: magsheet::dynamics::driver::IntegrationMethod::Bdf,
         extrapolate_period_map: false,
+        warm_start: false,
     }
 }
 

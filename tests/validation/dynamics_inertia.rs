@@ -42,6 +42,7 @@ fn rotor(elements: usize, youngs_scale: f64) -> (DynamicsSetup, f64, f64, f64) {
         max_order: None,
         method: magsheet::dynamics::driver::IntegrationMethod::Bdf,
         extrapolate_period_map: false,
+        warm_start: false,
         sheet,
     };
     let n = elements;

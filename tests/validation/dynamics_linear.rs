@@ -95,6 +95,7 @@ fn driven_filament_matches_linear_hyperdiffusion() {
         max_order: None,
         method: magsheet::dynamics::driver::IntegrationMethod::Bdf,
         extrapolate_period_map: false,
+        warm_start: false,
     };
     let w_lin = linear_filament(ei, drag.xi_n, omega, tau, l);
     let run = setup.run(&no_interrupt, &mut |_| Ok(())).unwrap();

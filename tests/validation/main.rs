@@ -30,3 +30,4 @@ mod statics_solvers;
 mod statics_table1_readings;
 mod thrust_budget;
 mod unsteady_thrust;
+mod warm_start;

@@ -33,6 +33,8 @@ fn run(periods: f64, extrapolate: bool) -> (RunSummary, Vec<usize>) {
     scene.solver.elements = 16;
     scene.solver.periods = periods;
     scene.solver.extrapolate_period_map = extrapolate;
+    // The extrapolation alone, from rest (the warm start has its own test, warm_start.rs).
+    scene.solver.warm_start = false;
     let (mut setup, _warnings) = setup_from_scene(&scene).unwrap();
     setup.progress = false;
     let run = setup.run(&no_interrupt, &mut |_| Ok(())).unwrap();

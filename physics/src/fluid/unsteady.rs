@@ -352,6 +352,51 @@ impl MemoryKernel {
     pub fn state_rate(&self, k: usize, v: f64, p: f64) -> f64 {
         -self.rates[k] * (p + self.weights[k] * v)
     }
+
+    /// The periodic solution of p_k' = -lambda_k (p_k + a_k v) for a periodic velocity history:
+    /// the states a motion that has repeated for ever would carry (instead of the zeros of a
+    /// start from rest). `velocity` holds v at M + 1 equally spaced times `dt` apart, from the
+    /// period's start to its end; the result holds, per pole, its state at those times.
+    ///
+    /// With v linear between samples (v_0 to v_1 over dt, E = exp(-lambda dt)), the exact step
+    /// is p_1 = E p_0 - a (v_1 - E v_0) + a (v_1 - v_0) (1 - E) / (lambda dt), so one period
+    /// from p = 0 gives P, and the periodic state p(T) = E_T p(T) + P is P / (1 - E_T),
+    /// E_T = exp(-lambda M dt); the period is then stepped again from it. A constant v gives
+    /// -a v; a harmonic v = Re[V e^{i w t}] gives Re[-a lambda / (lambda + i w) V e^{i w t}] as
+    /// dt -> 0 (the Maxwell element's response).
+    pub fn periodic_states(&self, velocity: &[f64], dt: f64) -> Vec<Vec<f64>> {
+        let steps = velocity.len().saturating_sub(1);
+        self.rates
+            .iter()
+            .zip(&self.weights)
+            .map(|(&lambda, &a)| {
+                let x = lambda * dt;
+                let e = (-x).exp();
+                // (1 - E) / (lambda dt), by its series where lambda dt is tiny.
+                let gain = if x < 1e-8 {
+                    1.0 - 0.5 * x
+                } else {
+                    -(-x).exp_m1() / x
+                };
+                let step =
+                    |p: f64, v: &[f64]| e * p - a * (v[1] - e * v[0]) + a * (v[1] - v[0]) * gain;
+                let from_rest = velocity.windows(2).fold(0.0, step);
+                let decay = -(-x * steps as f64).exp_m1();
+                let start = if decay > 0.0 {
+                    from_rest / decay
+                } else {
+                    -a * velocity.last().copied().unwrap_or(0.0)
+                };
+                let mut states = Vec::with_capacity(velocity.len());
+                states.push(start);
+                for v in velocity.windows(2) {
+                    let p = step(*states.last().unwrap_or(&start), v);
+                    states.push(p);
+                }
+                states
+            })
+            .collect()
+    }
 }
 
 /// One Maxwell element's impedance i w / (i w + lambda) (weight 1).
@@ -463,6 +508,48 @@ mod tests {
     /// The argument Gamma_circ passes: z = -i sqrt(i Re_w).
     fn sader_argument(reynolds: f64) -> C64 {
         -C64::i() * (C64::i() * reynolds).sqrt()
+    }
+
+    /// The periodic states against the closed forms: -a V for a constant velocity V; for
+    /// v = V cos(w t) the Maxwell element's steady response Re[-a lambda / (lambda + i w) V
+    /// e^{i w t}] at every sample of the period, for a slow, a matched and a fast pole (the sampled
+    /// history's linear interpolation errs by O((w dt)^2): 320 samples per period, 1e-4).
+    #[test]
+    fn periodic_states_are_the_maxwell_response_to_a_steady_drive() {
+        let kernel = MemoryKernel {
+            drag: 0.0,
+            added_mass: 0.0,
+            rates: vec![2.0, 60.0, 3.0e4],
+            weights: vec![0.5, 2.0, 0.1],
+            band: (1.0, 10.0),
+        };
+        let (w, v0, m) = (2.0 * PI * 10.0, 0.3, 320);
+        let period = 2.0 * PI / w;
+        let dt = period / m as f64;
+        let constant = kernel.periodic_states(&vec![v0; m + 1], dt);
+        for (p, a) in constant.iter().zip(&kernel.weights) {
+            assert!(
+                p.iter().all(|p| (p + a * v0).abs() < 1e-12 * a * v0),
+                "{p:?}"
+            );
+        }
+        // Start the history at a phase 0.7 so that the end state is not at a zero of cos.
+        let v: Vec<f64> = (0..=m)
+            .map(|i| v0 * (w * i as f64 * dt + 0.7).cos())
+            .collect();
+        let states = kernel.periodic_states(&v, dt);
+        for ((p, &a), &lam) in states.iter().zip(&kernel.weights).zip(&kernel.rates) {
+            let scale = a * v0 * lam / (lam * lam + w * w).sqrt();
+            for (i, p) in p.iter().enumerate() {
+                let phase = C64::new(0.0, w * i as f64 * dt + 0.7).exp();
+                let response = -a * lam / C64::new(lam, w) * v0 * phase;
+                assert!(
+                    (p - response.re).abs() < 1e-4 * scale,
+                    "{i}: {p} vs {}",
+                    response.re
+                );
+            }
+        }
     }
 
     #[test]

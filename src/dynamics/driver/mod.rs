@@ -33,11 +33,12 @@ use crate::dynamics::rod::RodModel;
 pub mod observers;
 mod options;
 pub mod period_map;
+mod periodic_memory;
 mod stepper;
 
 pub use observers::Observer;
 pub use options::{atol_vector, default_max_order, ida_options, radau_options, IntegrationMethod};
-pub use period_map::{Extrapolation, PeriodMapSettings};
+pub use period_map::{Extrapolation, JumpKind, PeriodMapSettings};
 
 /// The rod model as an IDA problem.
 pub struct RodProblem {
@@ -199,6 +200,9 @@ struct Start {
     t0: f64,
     origin: [f64; 2],
     theta: Vec<f64>,
+    /// The whole differential state to start from (velocities, angular rates, memory states
+    /// too), when given; else they start at rest.
+    state: Option<Vec<f64>>,
 }
 
 /// An integration of a rod model, configured then [`run`](Integrator::run) once.
@@ -231,6 +235,7 @@ impl<'a> Integrator<'a> {
                 t0: 0.0,
                 origin: [0.0, 0.0],
                 theta: vec![0.0; n],
+                state: None,
             },
             field: &no_field,
             interrupted: &never,
@@ -246,6 +251,21 @@ impl<'a> Integrator<'a> {
             t0,
             origin,
             theta: theta.to_vec(),
+            state: None,
+        };
+        self
+    }
+
+    /// Starts at time `t0` from the differential unknowns of `y` (a vector of the model's
+    /// layout: r_0, the angles and, with inertia, v_0, the angular rates and the memory states;
+    /// the other unknowns are solved for, as at any start).
+    pub fn with_start_state(mut self, t0: f64, y: &[f64]) -> Integrator<'a> {
+        let l = self.model.layout;
+        self.start = Start {
+            t0,
+            origin: [y[l.x(0)], y[l.z(0)]],
+            theta: (0..l.segments).map(|j| y[l.theta(j)]).collect(),
+            state: Some(y.to_vec()),
         };
         self
     }
@@ -295,7 +315,9 @@ impl<'a> Integrator<'a> {
         let mut restarts = Restarts::default();
         if let Some(map) = period_map.as_mut() {
             // The start is the first state of the sequence (period 0: never a jump).
-            let _ = map.at_frame(start.t0, solver.y(), 0.0);
+            let model = &solver.problem().rod.model;
+            map.on_sample(start.t0, model, solver.y(), solver.yp());
+            let _ = map.at_frame(start.t0, model, solver.y(), 0.0);
         }
         let mut thrust = observers::ThrustImpulse::default();
         // The thrust budget's load impulse over the last period (the frame that opens it
@@ -318,11 +340,20 @@ impl<'a> Integrator<'a> {
                 return Err(DynamicsError::Interrupted { t: solver.t() });
             }
             let t_out = start.t0 + i as f64 * settings.frame_interval;
-            advance(solver, t_out, settings.frame_interval, &mut all)?;
+            advance(
+                solver,
+                t_out,
+                settings.frame_interval,
+                &mut all,
+                period_map.as_mut(),
+            )?;
             if let Some(map) = period_map.as_mut() {
-                let jump = map.at_frame(t_out, solver.y(), settings.t_end - t_out);
+                let model = &solver.problem().rod.model;
+                let jump = map.at_frame(t_out, model, solver.y(), settings.t_end - t_out);
                 if let Some((y, jump)) = jump {
                     restarts.jump_to(solver, &settings, y, jump, &mut all)?;
+                    let model = &solver.problem().rod.model;
+                    map.restart_history(t_out, model, solver.y(), solver.yp());
                 }
             }
             emit_frame(solver, t_out, field, &mut all)?;
@@ -370,7 +401,14 @@ fn start_solver<'a>(
     interrupted: &'a dyn Fn() -> bool,
 ) -> Result<(Box<dyn TimeStepper<'a> + 'a>, Vec<String>), DynamicsError> {
     let t0 = start.t0;
-    let guess = model.state_from_angles(start.origin, &start.theta);
+    let guess = match &start.state {
+        Some(y) if y.len() == model.size() => {
+            let mut y = y.clone();
+            model.place_nodes(&mut y);
+            y
+        }
+        _ => model.state_from_angles(start.origin, &start.theta),
+    };
     let (y0, yp0) = model
         .consistent_initial_conditions(t0, &guess)?
         .ok_or_else(|| {
@@ -489,11 +527,13 @@ fn advance(
     t_out: f64,
     interval: f64,
     observers: &mut [&mut dyn Observer],
+    mut period_map: Option<&mut period_map::PeriodMap>,
 ) -> Result<(), DynamicsError> {
     let t_prev = t_out - interval;
     let samples = observers
         .iter()
         .map(|o| o.samples_per_interval())
+        .chain(period_map.as_deref().map(|m| m.samples_per_interval()))
         .max()
         .unwrap_or(1)
         .max(1);
@@ -513,6 +553,9 @@ fn advance(
                 solver.y(),
                 solver.yp(),
             );
+        }
+        if let Some(map) = period_map.as_deref_mut() {
+            map.on_sample(t_q, &solver.problem().rod.model, solver.y(), solver.yp());
         }
     }
     Ok(())

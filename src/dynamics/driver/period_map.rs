@@ -39,6 +39,10 @@
 //! there; the frames before the last jump are a start-up transient, and the run's summary uses
 //! only the periods after it.
 use crate::dynamics::layout::Layout;
+use crate::dynamics::rod::RodModel;
+
+/// A sample of the integration: (t, y, y').
+pub type Sample = (f64, Vec<f64>, Vec<f64>);
 
 /// When and how a run extrapolates its period map.
 #[derive(Debug, Clone, PartialEq)]
@@ -53,6 +57,11 @@ pub struct PeriodMapSettings {
     /// remain after it (the periodicity test needs two) or fewer than three states were
     /// recorded since the previous jump.
     pub extrapolate_at: Vec<usize>,
+    /// Periods at whose end the memory states of the unsteady fluid are replaced by their
+    /// periodic response to that period's section velocities ([`PeriodMap::on_sample`],
+    /// [`crate::physics::fluid::unsteady::MemoryKernel::periodic_states`]). A period on both
+    /// lists gets the memory replacement.
+    pub periodic_memory_at: Vec<usize>,
     /// Most period-boundary states an extrapolation uses (the latest ones; at least 3).
     pub window: usize,
 }
@@ -72,16 +81,33 @@ pub struct PeriodMapSettings {
 /// 10), at 3 and 6 periodic from 8 but 0.8 % slow.
 pub const DEFAULT_SCHEDULE: [usize; 2] = [4, 7];
 
+/// The periodic-memory replacements of a warm start ([`crate::dynamics::warm_start`]): at the
+/// end of periods 1 and 2. Measured on the Fig. 9 swimmer (32 elements, 20 periods, the
+/// default unsteady physics): from rest periodic from period 6; from the massless state alone
+/// 11 (its speed starts 30 times too low and the memory follows it slowly); with the
+/// replacements at 1 and 2, 5 (one at 1 or at 2 alone: 7).
+pub const PERIODIC_MEMORY_SCHEDULE: [usize; 2] = [1, 2];
+
 /// Period-boundary states an extrapolation uses by default: four (k = 2 slow modes). Three
 /// (Aitken along one mode) did not help: jumps at 3 and 5 from three states each left the
 /// Fig. 9 speed 1.5 % short at 12 periods, as without.
 pub const DEFAULT_WINDOW: usize = 4;
+
+/// What a replacement of the state changed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum JumpKind {
+    /// Every periodic unknown: the RRE fixed point.
+    FixedPoint,
+    /// The memory states alone: their periodic response to the period's section velocities.
+    PeriodicMemory,
+}
 
 /// One replacement of the state by the extrapolated fixed point.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Extrapolation {
     /// The period at whose end it was applied (counted from the run's start).
     pub period: usize,
+    pub kind: JumpKind,
     /// The time of the jump, s.
     pub time: f64,
     /// Period-boundary states it used.
@@ -102,6 +128,12 @@ pub struct PeriodMap {
     rtol: f64,
     /// The states recorded since the start or the last jump (oldest first).
     states: Vec<Vec<f64>>,
+    /// The samples (t, y, y') of the current period, its start first (only while a
+    /// periodic-memory replacement is due, with the unsteady fluid).
+    samples: Vec<Sample>,
+    last_sample: f64,
+    /// r_0 at the last period boundary.
+    origin: Option<[f64; 2]>,
 }
 
 impl PeriodMap {
@@ -129,7 +161,43 @@ impl PeriodMap {
             periodic,
             rtol,
             states: Vec::new(),
+            samples: Vec::new(),
+            last_sample: t0,
+            origin: None,
         }
+    }
+
+    /// Records a sample at `t` (every sample of the integration is passed, the start and the
+    /// state after a jump too) while a periodic-memory replacement is due.
+    pub fn on_sample(&mut self, t: f64, model: &RodModel, y: &[f64], yp: &[f64]) {
+        self.last_sample = t;
+        if model.unsteady.is_some() && self.memory_due() {
+            self.samples.push((t, y.to_vec(), yp.to_vec()));
+        }
+    }
+
+    /// Whether a periodic-memory replacement is still to come.
+    fn memory_due(&self) -> bool {
+        let period = ((self.last_sample - self.t0) / self.settings.period - 1e-9).floor();
+        let period = period.max(0.0) as usize;
+        self.settings.periodic_memory_at.iter().any(|&p| p > period)
+    }
+
+    /// Sub-samples per frame interval the memory history needs: the frame impulse's
+    /// [`super::THRUST_SUBSAMPLES`] until the last period on the periodic-memory schedule, then
+    /// one (the frames).
+    pub fn samples_per_interval(&self) -> usize {
+        if self.memory_due() {
+            super::THRUST_SUBSAMPLES
+        } else {
+            1
+        }
+    }
+
+    /// The history restarts at a jump: its state's sample opens the next period.
+    pub fn restart_history(&mut self, t: f64, model: &RodModel, y: &[f64], yp: &[f64]) {
+        self.samples.clear();
+        self.on_sample(t, model, y, yp);
     }
 
     /// The whole period that ends at `t`, if `t` is a period boundary.
@@ -146,15 +214,39 @@ impl PeriodMap {
     pub fn at_frame(
         &mut self,
         t: f64,
+        model: &RodModel,
         y: &[f64],
         remaining: f64,
     ) -> Option<(Vec<f64>, Extrapolation)> {
         let p = self.period_ending_at(t)?;
+        let l = model.layout;
+        let origin = [y[l.x(0)], y[l.z(0)]];
+        let velocity = self.origin.map(|o| {
+            let v = |c: usize| {
+                if self.settings.drifting[c] {
+                    (origin[c] - o[c]) / self.settings.period
+                } else {
+                    0.0
+                }
+            };
+            [v(0), v(1)]
+        });
+        self.origin = Some(origin);
         self.states
             .push(self.periodic.iter().map(|&i| y[i]).collect());
-        let due = self.settings.extrapolate_at.contains(&p)
-            && remaining >= 2.0 * self.settings.period * (1.0 - 1e-9)
-            && self.states.len() >= 3;
+        let samples = std::mem::take(&mut self.samples);
+        // The boundary's sample opens the next period's.
+        if let (Some(last), true) = (samples.last(), self.memory_due()) {
+            self.samples.push(last.clone());
+        }
+        let room = remaining >= 2.0 * self.settings.period * (1.0 - 1e-9);
+        if let (true, Some(velocity)) = (
+            room && self.settings.periodic_memory_at.contains(&p),
+            velocity,
+        ) {
+            return self.periodic_memory(p, t, model, &samples, velocity);
+        }
+        let due = self.settings.extrapolate_at.contains(&p) && room && self.states.len() >= 3;
         if !due {
             return None;
         }
@@ -170,6 +262,7 @@ impl PeriodMap {
         }
         let jump = Extrapolation {
             period: p,
+            kind: JumpKind::FixedPoint,
             time: t,
             states: take,
             state_change: (change / weights.len().max(1) as f64).sqrt(),
@@ -177,6 +270,50 @@ impl PeriodMap {
         // The jumped-to state starts the next sequence.
         self.states = vec![fixed_point];
         Some((next, jump))
+    }
+
+    /// The state at the end of `samples` (the period that ends at `t`, of mean drift velocity
+    /// `velocity`) with its memory states replaced by their periodic response and its drift
+    /// velocity balanced ([`super::periodic_memory::balanced_periodic_state`]); None when the
+    /// samples do not cover the whole period.
+    fn periodic_memory(
+        &mut self,
+        p: usize,
+        t: f64,
+        model: &RodModel,
+        samples: &[Sample],
+        velocity: [f64; 2],
+    ) -> Option<(Vec<f64>, Extrapolation)> {
+        let covered = match (samples.first(), samples.last()) {
+            (Some(a), Some(b)) => b.0 - a.0,
+            _ => return None,
+        };
+        if (covered - self.settings.period).abs() > 1e-6 * self.settings.period {
+            return None;
+        }
+        let floating = self.settings.drifting == [true, false];
+        let (next, _shift) =
+            super::periodic_memory::balanced_periodic_state(model, samples, velocity, floating)?;
+        let y = &samples.last()?.1;
+        let fixed: Vec<f64> = self.periodic.iter().map(|&i| next[i]).collect();
+        let weights = self.weights(&fixed);
+        let change = self
+            .periodic
+            .iter()
+            .zip(&weights)
+            .map(|(&i, w)| ((next[i] - y[i]) * w).powi(2))
+            .sum::<f64>();
+        self.states = vec![fixed];
+        Some((
+            next,
+            Extrapolation {
+                period: p,
+                kind: JumpKind::PeriodicMemory,
+                time: t,
+                states: samples.len(),
+                state_change: (change / weights.len().max(1) as f64).sqrt(),
+            },
+        ))
     }
 
     /// IDA's error weights 1 / (rtol |x| + atol) at the state `x`.
@@ -297,16 +434,13 @@ mod tests {
     /// and leaves the drifting coordinate (x_0) as integrated.
     #[test]
     fn the_map_jumps_at_the_scheduled_period_and_keeps_the_drift() {
-        let layout = Layout {
-            segments: 2,
-            reactions: false,
-            inertia: false,
-            memory: 0,
-        };
+        let model = RodModel::new(2, 1.0, 1.0, crate::dynamics::boundary::Boundary::Free);
+        let layout = model.layout;
         let settings = PeriodMapSettings {
             period: 1.0,
             drifting: [true, false],
             extrapolate_at: vec![2],
+            periodic_memory_at: vec![],
             window: 3,
         };
         let mut map = PeriodMap::new(settings, &layout, 0.0, 1e-6, &vec![1e-9; layout.size()]);
@@ -318,10 +452,10 @@ mod tests {
             y[layout.theta(1)] = -0.2 + 0.4 * 0.5f64.powi(p as i32);
             y
         };
-        assert!(map.at_frame(0.0, &state(0), 10.0).is_none());
-        assert!(map.at_frame(0.5, &state(0), 9.5).is_none());
-        assert!(map.at_frame(1.0, &state(1), 9.0).is_none());
-        let (y, jump) = map.at_frame(2.0, &state(2), 8.0).unwrap();
+        assert!(map.at_frame(0.0, &model, &state(0), 10.0).is_none());
+        assert!(map.at_frame(0.5, &model, &state(0), 9.5).is_none());
+        assert!(map.at_frame(1.0, &model, &state(1), 9.0).is_none());
+        let (y, jump) = map.at_frame(2.0, &model, &state(2), 8.0).unwrap();
         assert_eq!((jump.period, jump.states), (2, 3));
         assert_eq!(y[layout.x(0)], 14.0);
         for (i, v) in [

@@ -1,0 +1,173 @@
+//! The start of a run with the water's inertia from the massless periodic state instead of
+//! rest.
+//!
+//! A run with rod inertia and the unsteady fluid that starts from rest spends its first periods
+//! on a start-up transient: the shape settles within a few periods, but the memory states of the
+//! kernel's slow poles (rates down to w_lo / 10, 0.3 per drive period with the default band)
+//! build up the Stokes layer's drag over many (the liquid's memory of an impulsive start, the
+//! Basset force), and the swimming speed follows them. A start on the periodic orbit needs no
+//! transient. This module builds an approximation of it from the massless model (resistive-force
+//! drag without inertia, periodic within three periods and some hundred times cheaper per
+//! period):
+//!
+//! 1. the massless run of the same scene over [`MASSLESS_PERIODS`] periods; its state at the last
+//!    period boundary has the field's phase of t = 0 (the field is periodic; a run whose field is
+//!    not, e.g. ramped, starts from rest);
+//! 2. its shape (the angles), node-0 velocity and angular rates theta' become the differential
+//!    unknowns of the inertial model;
+//! 3. the memory states are the periodic response of each pole to the section velocities of the
+//!    massless run's last period ([`MemoryKernel::periodic_states`]): the states a liquid would
+//!    carry after that motion had repeated for ever.
+//!
+//! The massless speed is far below the inertial one (30 times on the Fig. 9 swimmer), so the
+//! start is not yet periodic: alone it delays the periodic state (Fig. 9: from period 11
+//! instead of 6 from rest). The replacements of the memory states at the end of periods 1 and
+//! 2 by their periodic response to the run's own period at the balanced drift speed
+//! ([`crate::dynamics::driver::period_map`], the private `periodic_memory` module) remove most
+//! of the rest (Fig. 9: periodic from 5; README "The warm start").
+//!
+//! [`MemoryKernel::periodic_states`]: crate::physics::fluid::unsteady::MemoryKernel::periodic_states
+use crate::dynamics::driver::observers::Observer;
+use crate::dynamics::driver::{DynamicsError, THRUST_SUBSAMPLES};
+use crate::dynamics::layout::Layout;
+use crate::dynamics::rod::RodModel;
+use crate::dynamics::setup::DynamicsSetup;
+use crate::dynamics::unsteady_fluid::SectionVelocity;
+
+/// Periods of the massless run: its motion repeats from the third (the seed's sheets).
+pub const MASSLESS_PERIODS: usize = 3;
+
+/// The sub-samples of the massless run's last period, mapped onto the inertial model's layout.
+struct LastPeriod {
+    /// The inertial layout to map onto.
+    target: Layout,
+    /// Samples from this time on are kept, s.
+    from: f64,
+    /// (t, y, y') in the target layout.
+    samples: Vec<(f64, Vec<f64>, Vec<f64>)>,
+}
+
+impl LastPeriod {
+    /// The massless (y, y') as the inertial unknowns: positions, velocities, angles and internal
+    /// forces copied, the angular rates the massless theta', accelerations and memory zero.
+    fn map(&self, source: Layout, y: &[f64], yp: &[f64]) -> (Vec<f64>, Vec<f64>) {
+        let l = self.target;
+        let mut yi = vec![0.0; l.size()];
+        let mut ypi = vec![0.0; l.size()];
+        for k in 0..=l.segments {
+            for (a, b) in [
+                (l.x(k), source.x(k)),
+                (l.z(k), source.z(k)),
+                (l.vx(k), source.vx(k)),
+                (l.vz(k), source.vz(k)),
+            ] {
+                yi[a] = y[b];
+            }
+            ypi[l.x(k)] = yp[source.x(k)];
+            ypi[l.z(k)] = yp[source.z(k)];
+        }
+        for j in 0..l.segments {
+            yi[l.theta(j)] = y[source.theta(j)];
+            ypi[l.theta(j)] = yp[source.theta(j)];
+            yi[l.omega(j)] = yp[source.theta(j)];
+            yi[l.nx(j)] = y[source.nx(j)];
+            yi[l.nz(j)] = y[source.nz(j)];
+        }
+        if l.reactions && source.reactions {
+            for (a, b) in [(l.r0(), source.r0()), (l.rn(), source.rn())] {
+                yi[a] = y[b];
+                yi[a + 1] = y[b + 1];
+            }
+        }
+        (yi, ypi)
+    }
+}
+
+impl Observer for LastPeriod {
+    fn samples_per_interval(&self) -> usize {
+        THRUST_SUBSAMPLES
+    }
+
+    fn on_sample(&mut self, t: f64, _dt: f64, model: &RodModel, y: &[f64], yp: &[f64]) {
+        if t >= self.from {
+            let (yi, ypi) = self.map(model.layout, y, yp);
+            self.samples.push((t, yi, ypi));
+        }
+    }
+}
+
+/// Whether the field repeats with the period (a ramped field does not): compared at a few
+/// phases one and [`MASSLESS_PERIODS`] periods apart.
+fn field_is_periodic(setup: &DynamicsSetup) -> bool {
+    let t = setup.period;
+    (0..8).all(|i| {
+        let s = (i as f64 + 0.37) * t / 8.0;
+        let (a, b) = (
+            (setup.field)(s),
+            (setup.field)(s + MASSLESS_PERIODS as f64 * t),
+        );
+        let scale = a[0].hypot(a[1]).max(b[0].hypot(b[1])).max(1e-300);
+        (a[0] - b[0]).hypot(a[1] - b[1]) <= 1e-9 * scale
+    })
+}
+
+/// A start on (near) the periodic orbit.
+#[derive(Debug, Clone)]
+pub struct WarmStart {
+    /// A y of the inertial model's layout, its differential unknowns set.
+    pub state: Vec<f64>,
+}
+
+/// The inertial start state from the massless periodic state (module doc); None when it does
+/// not apply: no unsteady fluid, a field that does not repeat, or a massless run without
+/// samples.
+pub fn massless_periodic_start(
+    setup: &DynamicsSetup,
+    model: &RodModel,
+    interrupted: &dyn Fn() -> bool,
+) -> Result<Option<WarmStart>, DynamicsError> {
+    if model.unsteady.is_none() || !model.layout.inertia || !field_is_periodic(setup) {
+        return Ok(None);
+    }
+    let mut massless = setup.clone();
+    massless.mass_per_length = None;
+    massless.unsteady = None;
+    massless.max_order = None;
+    massless.periods = MASSLESS_PERIODS as f64;
+    massless.progress = false;
+    massless.extrapolate_period_map = false;
+    massless.warm_start = false;
+    let mut last = LastPeriod {
+        target: model.layout,
+        from: (MASSLESS_PERIODS as f64 - 1.0 - 1e-9) * setup.period,
+        samples: Vec::new(),
+    };
+    massless.run_observed(None, interrupted, &mut [&mut last])?;
+    let Some((_, end, _)) = last.samples.last() else {
+        return Ok(None);
+    };
+    let mut start = end.clone();
+    // The start is at the origin's drift-free position: only the shape and the rates matter.
+    let l = model.layout;
+    let (x0, z0) = (start[l.x(0)], start[l.z(0)]);
+    let [ox, oz] = setup.initial_shape()?.0;
+    let drifting = setup.drifting();
+    start[l.x(0)] = if drifting[0] { ox } else { x0 };
+    start[l.z(0)] = if drifting[1] { oz } else { z0 };
+    model.place_nodes(&mut start);
+    let history: Vec<Vec<SectionVelocity>> = last
+        .samples
+        .iter()
+        .filter_map(|(_, y, yp)| model.section_velocities(y, yp))
+        .collect();
+    let dt = match last.samples.as_slice() {
+        [first, second, ..] => second.0 - first.0,
+        _ => return Ok(None),
+    };
+    let mut end = vec![start];
+    if let Some(fluid) = &model.unsteady {
+        fluid.set_periodic_memory(&l, &history, dt, [0.0, 0.0], &mut end);
+    }
+    let start = end.pop().unwrap_or_default();
+    Ok(Some(WarmStart { state: start }))
+}
