@@ -71,7 +71,7 @@ impl Drop for Busy<'_> {
 
 fn stepping_error(py: Python<'_>, e: SteppingError) -> PyErr {
     match e {
-        SteppingError::Run(e) => run_error(py, e),
+        SteppingError::Run(e) => run_error(py, e, None),
         e @ SteppingError::Argument { .. } => error(py, "SceneError", error_chain(&e)),
         e @ SteppingError::Worker(_) => error(py, "MagsheetError", error_chain(&e)),
     }

@@ -162,8 +162,11 @@ impl<'a> Integration<'a> {
             s.step_interval(t_out, t_out, all)?;
             if let Some(map) = s.period_map.as_mut() {
                 let left = s.settings.t_end - t_out;
-                if let Some((y, jump)) = map.at_frame(t_out, s.solver.y(), left) {
+                let model = &s.solver.problem().rod.model;
+                if let Some((y, jump)) = map.at_frame(t_out, model, s.solver.y(), left) {
                     s.restarts.jump_to(s.solver, s.settings, y, jump, all)?;
+                    let model = &s.solver.problem().rod.model;
+                    map.restart_history(t_out, model, s.solver.y(), s.solver.yp());
                     s.save();
                 }
             }
@@ -311,6 +314,7 @@ impl Steps<'_, '_> {
             count: all
                 .iter()
                 .map(|o| o.samples_per_interval())
+                .chain(self.period_map.as_ref().map(|m| m.samples_per_interval()))
                 .max()
                 .unwrap_or(1)
                 .max(1),
@@ -339,6 +343,9 @@ impl Steps<'_, '_> {
             let model = &self.solver.problem().rod.model;
             for o in all.iter_mut() {
                 o.on_sample(t_q, dt, model, self.solver.y(), self.solver.yp());
+            }
+            if let Some(map) = self.period_map.as_mut() {
+                map.on_sample(t_q, model, self.solver.y(), self.solver.yp());
             }
         }
         if done == count {
