@@ -278,11 +278,35 @@ impl SurfaceMesh {
         n_width: usize,
         spacing: GridSpacing,
     ) -> Self {
-        let (nl, nw) = (n_length.max(1), n_width.max(1));
-        let (xs, ys) = (spacing.lines(length, nl), spacing.lines(width, nw));
+        Self::rectangle_lines(
+            &spacing.lines(length, n_length.max(1)),
+            &spacing.lines(width, n_width.max(1)),
+        )
+    }
+
+    /// [`SurfaceMesh::rectangle`] with equal cells along `x` and the lines across spaced by
+    /// `across` (the cosine grid clusters the cells at the long sides `y = +-width/2`).
+    pub fn rectangle_spaced_across(
+        length: f64,
+        width: f64,
+        n_length: usize,
+        n_width: usize,
+        across: GridSpacing,
+    ) -> Self {
+        Self::rectangle_lines(
+            &GridSpacing::Uniform.lines(length, n_length.max(1)),
+            &across.lines(width, n_width.max(1)),
+        )
+    }
+
+    /// The rectangle with grid lines at `xs` along and `-width/2 + ys` across (`width` the last
+    /// of `ys`), node `i * (ys.len()) + j`, cell `i * (ys.len() - 1) + j`.
+    fn rectangle_lines(xs: &[f64], ys: &[f64]) -> Self {
+        let (nl, nw) = (xs.len() - 1, ys.len() - 1);
+        let width = ys[nw];
         let mut nodes = Vec::with_capacity((nl + 1) * (nw + 1));
-        for x in &xs {
-            for y in &ys {
+        for x in xs {
+            for y in ys {
                 nodes.push([*x, -0.5 * width + y, 0.0]);
             }
         }

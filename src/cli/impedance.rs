@@ -28,8 +28,8 @@ pub struct Args {
     /// magnetization wavelength.
     #[arg(long, allow_hyphen_values = true)]
     pub wavelength: Option<String>,
-    /// Scene form: cells along x across the sheet, "NxM" (default: at most a tenth of the
-    /// wavelength and a quarter of the width along, 6 to 12 across).
+    /// Scene form: cells along x across the sheet, "NxM", cosine-spaced across (default: at most
+    /// a twelfth of the wavelength and of the width along, 0.8 sqrt(Re_w) across, 16 to 32).
     #[arg(long)]
     pub grid: Option<String>,
     /// Scene form: the drive frequency f and its harmonics 2f .. N f, the n-th with wavenumber
@@ -241,7 +241,7 @@ fn print_json(
         "viscosity_Pa_s": liquid.viscosity,
         "frequencies_Hz": frequencies,
         "lambda_abs_per_m": results.iter().map(|z| z.lambda_abs).collect::<Vec<_>>(),
-        "max_subcells": results.iter().map(|z| z.max_subcells).collect::<Vec<_>>(),
+        "max_rule_points": results.iter().map(|z| z.max_rule_points).collect::<Vec<_>>(),
         "rows": ROWS,
         "columns": COLS,
         "resistance_re": part(|v| v.re),
@@ -276,9 +276,9 @@ fn print_text(
     println!("load on the body = -Z V; rows Fx Fy Fz Tx Ty Tz, columns Ux Uy Uz Ox Oy Oz (SI)");
     for (f, z) in frequencies.iter().zip(results) {
         println!(
-            "\nf = {f} Hz  |lambda| L = {:.3}  (sub-cells up to {} per side)",
+            "\nf = {f} Hz  |lambda| L = {:.3}  (near-cell rule up to {} points per side)",
             z.lambda_abs * size,
-            z.max_subcells
+            z.max_rule_points
         );
         for (name, pick) in [("Re Z", 0), ("Im Z", 1)] {
             println!("{name}:");

@@ -19,6 +19,7 @@ use magsheet::physics::fluid::travelling_wave::{
     plane_sheet_impedance, sheet_wave_impedance, wave_grid, WaveImpedance,
 };
 use magsheet::physics::fluid::unsteady::BladeImpedance;
+use magsheet::physics::surface_mesh::GridSpacing;
 use magsheet::scene::{parse_quantity, Dimension, MagnetizationProfile, Medium, Scene};
 
 /// One frequency's result.
@@ -99,9 +100,15 @@ pub fn run(args: &Args) -> CliResult {
         _ => None,
     };
     let k_max = waves.iter().fold(0.0f64, |m, w| m.max(w.1));
+    let f_max = waves.iter().fold(0.0f64, |m, w| m.max(w.0));
+    let liquid = Liquid {
+        density: scene.environment.fluid_density,
+        viscosity: scene.environment.dynamic_viscosity(),
+    };
+    let re_max = liquid.density * 2.0 * PI * f_max * width * width / (4.0 * liquid.viscosity);
     let grid = match &args.grid {
         Some(text) => parse_grid(text)?,
-        None => wave_grid(length, width, k_max),
+        None => wave_grid(length, width, k_max, re_max),
     };
     let n = 3.0 * (grid.0 * grid.1) as f64;
     magsheet::limits::check(
@@ -113,10 +120,6 @@ pub fn run(args: &Args) -> CliResult {
     )?;
     let floating = scene.environment.medium == Medium::OnWater;
     let faces = if floating { 0.5 } else { 1.0 };
-    let liquid = Liquid {
-        density: scene.environment.fluid_density,
-        viscosity: scene.environment.dynamic_viscosity(),
-    };
     let blade = BladeImpedance {
         fluid_density: liquid.density,
         viscosity: liquid.viscosity,
@@ -126,7 +129,14 @@ pub fn run(args: &Args) -> CliResult {
     let mut rows = Vec::with_capacity(waves.len());
     for &(f, k) in &waves {
         let omega = 2.0 * PI * f;
-        let mut wave = sheet_wave_impedance(length, width, Some(grid), &liquid, omega, k)?;
+        let mut wave = sheet_wave_impedance(
+            (length, width),
+            grid,
+            GridSpacing::Cosine,
+            &liquid,
+            omega,
+            k,
+        )?;
         wave.per_length *= faces;
         let rod = rod_kernel.as_ref().map(|m| {
             let z = m.impedance(omega);
@@ -170,7 +180,7 @@ fn print_json(scene: &Scene, grid: (usize, usize), floating: bool, rows: &[Row])
         "frequencies_Hz": col(&|r| r.frequency),
         "reynolds_w": col(&|r| r.reynolds),
         "lambda_abs_per_m": col(&|r| r.wave.lambda_abs),
-        "max_subcells": rows.iter().map(|r| r.wave.max_subcells).collect::<Vec<_>>(),
+        "max_rule_points": rows.iter().map(|r| r.wave.max_rule_points).collect::<Vec<_>>(),
         "normal_impedance_re": col(&|r| r.wave.per_length.re),
         "normal_impedance_im": col(&|r| r.wave.per_length.im),
         "strip_impedance_re": col(&|r| r.strip.re),

@@ -44,12 +44,10 @@ fn sphere_errors(b: &OscillatingBody, a: f64, beta: f64) -> (f64, f64) {
 }
 
 /// Oscillating sphere against Stokes' F = -6 pi mu a U (1 + lambda a + lambda^2 a^2 / 9) on the
-/// 384-cell cube sphere, beta = 0.1 to 3. The refinement study (`sphere_refinement_study`,
-/// N = 216 to 864) measured errors within -3.4 % .. +2.3 % on every grid over this range and
-/// -2.1 % .. +1.8 % at N = 384 (at beta -> 0 the steady regularized-Stokeslet error of the
-/// sphere, +0.9 % .. +0.8 %, falling slowly with h; at beta >= 1 the near-field panels, not
-/// monotone in h): 4 % allowed. At beta = 10 the damping is +15 to +20 % high (not asserted;
-/// see the solver's module doc).
+/// 384-cell cube sphere, beta = 0.1 to 10. Measured (`sphere_refinement_study`, the panels with
+/// the whole kernel integrated over each cell): within 1.9 % at beta = 0.1 to 3; at beta = 10
+/// (Stokes layer a/10, |lambda| h = 2.6) damping +4.3 %, added mass -3.0 %, converging with the
+/// grid (+10.5, +4.3, +0.2 % at N = 216, 384, 864): 4 % allowed up to beta = 3, 6 % at 10.
 #[test]
 #[cfg_attr(debug_assertions, ignore = "heavy: run with --release")]
 fn sphere_matches_stokes_oscillating_sphere() {
@@ -59,10 +57,14 @@ fn sphere_matches_stokes_oscillating_sphere() {
         "beta  Re Z/Re Z_exact - 1  Im Z/Im Z_exact - 1  (N = {})",
         b.grid.len()
     );
-    for beta in [0.1, 1.0, 3.0] {
+    for beta in [0.1, 1.0, 3.0, 10.0] {
         let (re, im) = sphere_errors(&b, a, beta);
         println!("{beta:4}  {re:+.4}  {im:+.4}");
-        assert!(re.abs() < 0.04 && im.abs() < 0.04, "beta {beta}: {re} {im}");
+        let allowed = if beta > 3.0 { 0.06 } else { 0.04 };
+        assert!(
+            re.abs() < allowed && im.abs() < allowed,
+            "beta {beta}: {re} {im}"
+        );
     }
 }
 
@@ -169,10 +171,10 @@ fn zero_frequency_is_the_steady_solver() {
 /// and 6 per W along): the difference of the two lengths' Z_zz over the difference of lengths
 /// removes the two ends, leaving the middle's 2-D load, compared with Sader's strip
 /// (pi/4) rho W^2 omega (Gamma_i + i Gamma_r) at Re_w = rho omega W^2 / (4 mu) = 1, 10, 100.
-/// Measured at Re_w = 1, 10, 100: damping -4.3, -5.7, -3.1 %, added mass -8.3, -7.3, -5.0 %
-/// (six cells across the width resolve the edge-singular traction of a plate to a few per cent,
-/// as for the steady sheet; removing the end effects moves the result by 0.4-2.5 % against the
-/// whole plate divided by its length): 12 % allowed.
+/// Measured at Re_w = 1, 10, 100: damping -4.2, -7.1, -8.3 %, added mass -6.5, -6.4, -4.5 %
+/// (six equal cells across resolve the edge-singular traction of a plate to several per cent,
+/// less well as the Stokes layer at the edges thins; removing the end effects moves the result
+/// by 0.4-2.5 % against the whole plate divided by its length): 12 % allowed.
 #[test]
 #[cfg_attr(debug_assertions, ignore = "heavy: run with --release")]
 fn long_plate_heave_matches_sader_strip() {

@@ -12,40 +12,46 @@
 //! `h_k = sqrt(A_k)`), the point force `F_k = q_k A_k` (constant traction on the cell), and the
 //! mobility `M_jk` (velocity at `x_j` per force of cell `k`), built column by column:
 //!
-//! - **Low frequency** (`n_k = ceil(4 |lambda| h_k) = 1`, i.e. `|lambda| h_k <= 1/4`,
-//!   `|lambda| = sqrt(omega / nu)`): `M_jk = S_eps(x_j - x_k) + C(x_j - x_k)`, `S_eps` the
+//! - **Zero and very low frequency** (`|lambda| h_max <= 0.02`, `|lambda| = sqrt(omega / nu)`,
+//!   `h_max` the largest `sqrt(A_k)`): `M_jk = S_eps(x_j - x_k) + C(x_j - x_k)`, `S_eps` the
 //!   regularized steady Stokeslet of the existing solver (blob per point `eps_k = c sqrt(A_k)`,
 //!   pairs with `sqrt(eps_j eps_k)`, [`DenseMobility::regularized_stokeslets_local`]) and
 //!   `C = G - G_steady` the bounded correction. At `omega = 0`, `C = 0` and the matrix is the
 //!   steady solver's exactly.
-//! - **Higher frequency** (`n_k > 1`): the kernel varies over `1/|lambda|`, shorter than the
-//!   cell. Adding a cell-averaged `C` to a point-evaluated `S_eps` was tried first and fails
-//!   (measured: sphere damping +29 % at beta = 3, +110 % at beta = 10, N = 216): near the source
-//!   `G = S + C` is much smaller than either part, so the steady part's quadrature error
-//!   (harmless at `omega = 0`) is not cancelled. So the whole kernel is integrated over the source
-//!   cell for the pairs closer than `r_near = h_k + ln((|lambda| h_k)^2 / 0.024) / (|lambda|
-//!   cos(pi/4))` (at least `h_k + 1.41/|lambda|`): beyond it the midpoint error of the
-//!   exponential part of `C`, `(|lambda| h)^2 / 24` of it, times its decay
-//!   `exp(-|lambda| r cos(pi/4))`, is below 1e-3, and the point value of the singular `G` is
-//!   used. Not `S_eps + C`: there `G ~ S / (|lambda| r)^2`, and the blob's relative change of
-//!   `S`, `O(eps^2 / r^2)`, would be an `O((|lambda| eps)^2)` error of `G` at every distance
-//!   (measured: sphere damping at beta = 10 +28 to +55 % with `S_eps`). The own cell exactly
-//!   (`self_panel`: Gauss-Legendre in polar coordinates about `x_k`, where `r G` is smooth), the
-//!   other cells with `n_k x n_k` sub-cells (quads mapped bilinearly, triangles cut into `n^2`
-//!   equal triangles), each a regularized point force with its own blob
-//!   `c sqrt(A_k) / n_k` plus `C` at the sub-cell centre. This is a constant-traction panel method
-//!   in the near field; the switch at `|lambda| h = 1/4` changes the matrix by the steady
-//!   discretization error (about 1 %).
+//! - **Otherwise: constant-traction panels, the whole singular kernel integrated over each
+//!   source cell, no blob.** Near the source `G = S + C` is much smaller than either part
+//!   (`G ~ S / (|lambda| r)^2` beyond the Stokes layer), so a blob's relative change of `S`,
+//!   `O(eps^2 / r^2)`, is an `O((|lambda| eps)^2)` error of `G` at every distance: the earlier
+//!   near field of `n x n` blob sub-cells (`|lambda| eps ~ 1/8` on every grid) left the sphere's
+//!   damping +15 % at beta = 10 on every grid. Now: the own cell exactly (`self_panel`:
+//!   Gauss-Legendre in polar coordinates about `x_k`, where `r G` is smooth; more points in `t`
+//!   for a side long against its distance), the cells within eight cell diameters or
+//!   `near_radius` (where the exponential part has not decayed) by an `m x m` Gauss-Legendre
+//!   product rule on the cell, `m` from the target's gap to the cell and `|lambda| h`
+//!   (`near_rule_points`: below 1e-7 for the `1/r` part, 1e-8 for the exponential), the rest by
+//!   the point value of `G`. The unit tests check the self cell against the plane's zero
+//!   integral of `G_zz` (a cancellation to `1/(|lambda| L)^2`) and the product rule against
+//!   twice its points.
+//! - **Modulated panels** ([`OscillatingBody::modulated_point_forces`], the travelling-wave
+//!   solve): the traction on cell `k` is `q_k e^{-i k (y_x - x_k,x)}`, the wave's phase carried
+//!   inside the cell, so the plane sheet's traction `q_0 e^{-i k x}` is represented exactly.
+//!   Without it the damping of a wave at `|lambda| / k >> 1` is the small part of a cancellation
+//!   (the plane sheet's `Z` is `2 i omega rho / k` plus a damping `k / |lambda|` smaller): the
+//!   piecewise-constant phase cost +17 % at `|lambda| / k = 5`, +40 % at 10 (12 cells per
+//!   wavelength); with it +1.1 % and -0.5 %.
 //!
-//! **Accuracy and range.** Measured (`tests/validation/fluid_oscillatory.rs`): a sphere against
-//! Stokes' closed form, `beta = a sqrt(omega / 2 nu)`, within 3.4 % for `beta <= 3` on every
-//! grid of 216 to 864 cells; at `beta = 10` (`|lambda| h = 1.7` to 3.4) the added mass is within
-//! 1.6 to 5.6 % but the damping 15 to 20 % high, levelling off at about +15 % with the grid: the
-//! near-field sub-cells carry blobs `|lambda| eps_s ~ 1/8` at every grid, which thicken the
-//! Stokes layer (`sqrt(2 nu / omega) = a / 10` there). A long plate in heave against Sader's
-//! strip within 3 to 8 % at `Re_w = 1` to 100 (six cells across). So: accurate to a few per cent
-//! while the Stokes layer is thicker than about a fifth of the body; beyond, the damping is
-//! high by up to ~15 %.
+//! **Accuracy and range.** Measured (`tests/validation/fluid_oscillatory.rs`,
+//! `physics/examples/solver_convergence.rs`): a sphere against Stokes' closed form,
+//! `beta = a sqrt(omega / 2 nu)`: at beta = 10 damping +10.5, +4.3, +0.2 % and added mass -6.0,
+//! -3.0, -2.1 % at N = 216, 384, 864 (converging, where the blob sub-cells stayed at +15 to
+//! +20 %); at beta = 0.1 to 1 within 1.6 % on N = 384. The plane sheet (3 x 1.5 wavelengths,
+//! central quarter, 12 cells per wavelength) at `|lambda| / k` = 2, 5, 10, 20: damping +0.7,
+//! +1.1, -0.5, -10 %, added mass -1.7 to -2.6 %. Sheets at `Re_w` up to 1000 need the cells
+//! across clustered at the long edges (cosine spacing), where the Stokes layer's edge flow
+//! carries much of the damping: a long strip (kW 0.1, Re_w 1000) gives damping / Sader's 0.84,
+//! 0.91, 0.914, 0.914 at 16, 24, 32, 40 cosine-spaced cells across, while equal cells drift
+//! (0.92, 0.89, 0.88 at 16, 24, 32); the cells along may be many Stokes layers long (0.1 %
+//! between 48 and 96 along).
 //!
 //! **Loads.** For a rigid motion `V = (U, Omega)` (about the origin) the surface velocity is
 //! `U + Omega x x_k`; the point forces solve `M F = B V` (`B` the `3N x 6` rigid-motion matrix)
@@ -87,14 +93,18 @@ use faer::{c64, Mat};
 use rayon::prelude::*;
 
 use super::mobility::{DenseMobility, MobilityError};
-use super::stokeslet::{Domain, RegularizedStokeslet};
+use super::stokeslet::Domain;
 use super::surface_grid::{BlobRule, SurfaceGrid};
 use super::unsteady_stokeslet::{ComplexBlock, UnsteadyStokeslet};
 
-/// Sub-cells per decay length `1/|lambda|` of the kernel (module doc).
-const SUBCELLS_PER_DECAY_LENGTH: f64 = 4.0;
-/// The most sub-cells along a side.
-const MAX_SUBCELLS: usize = 16;
+/// `|lambda| h` above which a cell's column is a panel integral of the whole kernel (module doc).
+const PANEL_THRESHOLD: f64 = 0.02;
+/// Cell sizes within which the kernel is integrated over the source cell whatever the decay of
+/// its exponential part: the midpoint rule on the far field's dipole `1/r^3`, relative error
+/// about `(h/r)^2 / 2`, is within 1 % beyond (module doc).
+const PRODUCT_RULE_CELLS: f64 = 8.0;
+/// The most Gauss-Legendre points along a side of a near cell's product rule.
+const MAX_RULE_POINTS: usize = 24;
 /// Relative error allowed for the centroid value of the exponential part of the kernel on a
 /// far cell (module doc).
 const FAR_FIELD_TOLERANCE: f64 = 1e-3;
@@ -147,6 +157,9 @@ pub enum OscillatoryResistanceError {
     },
 }
 
+/// Quadrature points on a cell with their complex (phase-carrying) weights, m^2.
+type WeightedPoints = Vec<([f64; 3], c64)>;
+
 /// A flat surface cell by its corners (counter-clockwise seen from outside for closed bodies).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum CellShape {
@@ -177,38 +190,48 @@ fn triangle_area(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> f64 {
 }
 
 impl CellShape {
-    /// `n x n` sub-cell quadrature points with their weights, summing to `area`: a quad mapped
-    /// bilinearly from the unit square (midpoints of `n x n` squares, weights the areas of the
-    /// mapped squares' two triangles, scaled to `area`), a triangle cut into `n^2` equal
-    /// triangles (their centroids, weights `area / n^2`).
-    pub fn subcells(&self, n: usize, area: f64) -> Vec<([f64; 3], f64)> {
-        let n = n.max(1);
-        let step = 1.0 / n as f64;
-        let mut out = Vec::with_capacity(n * n);
+    /// The largest distance between two corners.
+    pub fn diameter(&self) -> f64 {
+        let c = self.corners();
+        c.iter()
+            .flat_map(|a| c.iter().map(move |b| distance(*a, *b)))
+            .fold(0.0, f64::max)
+    }
+
+    /// The corners, in order around the cell.
+    pub fn corners(&self) -> Vec<[f64; 3]> {
+        match self {
+            CellShape::Triangle(t) => t.to_vec(),
+            CellShape::Quad(q) => q.to_vec(),
+        }
+    }
+
+    /// The `m x m` Gauss-Legendre product rule over the cell, points with weights summing to
+    /// `area`: a quad mapped bilinearly from the unit square `(u, v)` (weight `w_u w_v |y_u x
+    /// y_v|`), a triangle `p0 p1 p2` collapsed from it, `y = p0 + s (p1 - p0) + s t (p2 - p1)`
+    /// (weight `w_s w_t 2 A s`). Exact for polynomials of degree `2m - 1` in the cell's
+    /// coordinates on flat parallelograms and triangles.
+    pub fn gauss_points(&self, m: usize, area: f64) -> Vec<([f64; 3], f64)> {
+        let rule = gauss_legendre(m.max(1));
+        let mut out = Vec::with_capacity(rule.len() * rule.len());
         match *self {
             CellShape::Quad([p0, p1, p2, p3]) => {
-                let at = |u: f64, v: f64| lerp(lerp(p0, p1, u), lerp(p3, p2, u), v);
-                for i in 0..n {
-                    for j in 0..n {
-                        let (u0, v0) = (i as f64 * step, j as f64 * step);
-                        let (a, b) = (at(u0, v0), at(u0 + step, v0));
-                        let (c, d) = (at(u0 + step, v0 + step), at(u0, v0 + step));
-                        let w = triangle_area(a, b, c) + triangle_area(a, c, d);
-                        out.push((at(u0 + 0.5 * step, v0 + 0.5 * step), w));
+                for &(u, wu) in &rule {
+                    for &(v, wv) in &rule {
+                        let y = lerp(lerp(p0, p1, u), lerp(p3, p2, u), v);
+                        let yu = lerp(sub3(p1, p0), sub3(p2, p3), v);
+                        let yv = lerp(sub3(p3, p0), sub3(p2, p1), u);
+                        out.push((y, wu * wv * norm3(cross(yu, yv))));
                     }
                 }
             }
             CellShape::Triangle([p0, p1, p2]) => {
-                let at = |u: f64, v: f64| {
-                    [0, 1, 2].map(|d| p0[d] + (p1[d] - p0[d]) * u + (p2[d] - p0[d]) * v)
-                };
-                for i in 0..n {
-                    for j in 0..n - i {
-                        let (u, v) = (i as f64 * step, j as f64 * step);
-                        out.push((at(u + step / 3.0, v + step / 3.0), 1.0));
-                        if i + j + 1 < n {
-                            out.push((at(u + 2.0 * step / 3.0, v + 2.0 * step / 3.0), 1.0));
-                        }
+                let twice_area = 2.0 * triangle_area(p0, p1, p2);
+                for &(s, ws) in &rule {
+                    for &(t, wt) in &rule {
+                        let y = [0, 1, 2]
+                            .map(|d| p0[d] + s * (p1[d] - p0[d]) + s * t * (p2[d] - p1[d]));
+                        out.push((y, ws * wt * twice_area * s));
                     }
                 }
             }
@@ -219,6 +242,10 @@ impl CellShape {
         }
         out
     }
+}
+
+fn norm3(a: [f64; 3]) -> f64 {
+    (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt()
 }
 
 /// Volume, centroid and second moment of the region a closed surface encloses.
@@ -293,8 +320,8 @@ pub struct Impedance {
     pub z: [[c64; 6]; 6],
     /// `|lambda| = sqrt(omega / nu)`, 1/m.
     pub lambda_abs: f64,
-    /// The most sub-cells along a cell side used for the correction.
-    pub max_subcells: usize,
+    /// The most Gauss-Legendre points along a near cell's side (0: the low-frequency regime).
+    pub max_rule_points: usize,
 }
 
 /// The point forces of [`OscillatingBody::point_forces`].
@@ -304,8 +331,8 @@ pub struct PointForces {
     pub forces: Mat<c64>,
     /// `|lambda| = sqrt(omega / nu)`, 1/m.
     pub lambda_abs: f64,
-    /// The most sub-cells along a cell side used for the near field.
-    pub max_subcells: usize,
+    /// The most Gauss-Legendre points along a near cell's side (0: the low-frequency regime).
+    pub max_rule_points: usize,
 }
 
 impl Impedance {
@@ -363,7 +390,7 @@ impl OscillatingBody {
             omega,
             z,
             lambda_abs: solved.lambda_abs,
-            max_subcells: solved.max_subcells,
+            max_rule_points: solved.max_rule_points,
         })
     }
 
@@ -379,16 +406,31 @@ impl OscillatingBody {
         omega: f64,
         velocities: &Mat<c64>,
     ) -> Result<PointForces, OscillatoryResistanceError> {
+        self.modulated_point_forces(liquid, omega, velocities, 0.0)
+    }
+
+    /// [`Self::point_forces`] with the traction on each cell modulated by the phase of a wave of
+    /// wavenumber `wavenumber` along `x`, `q(y) = q_k e^{-i k (y_x - x_k,x)}` (module doc,
+    /// "Modulated panels"); `F_k = q_k A_k` is the force the centroid's traction gives the cell.
+    /// `wavenumber = 0` is [`Self::point_forces`].
+    pub fn modulated_point_forces(
+        &self,
+        liquid: &Liquid,
+        omega: f64,
+        velocities: &Mat<c64>,
+        wavenumber: f64,
+    ) -> Result<PointForces, OscillatoryResistanceError> {
         check("density", liquid.density, true)?;
         check("viscosity", liquid.viscosity, true)?;
         check("angular frequency", omega, false)?;
+        check("wavenumber", wavenumber.abs(), false)?;
         if velocities.nrows() != 3 * self.grid.len() {
             return Err(OscillatoryResistanceError::VelocityRows {
                 rows: velocities.nrows(),
                 points: self.grid.len(),
             });
         }
-        let (mobility, max_subcells) = self.mobility(liquid, omega)?;
+        let (mobility, max_rule_points) = self.mobility(liquid, omega, wavenumber)?;
         let kernel = UnsteadyStokeslet::new(liquid.density, liquid.viscosity, omega);
         let lu = mobility.partial_piv_lu();
         let u = lu.U();
@@ -400,7 +442,7 @@ impl OscillatingBody {
         Ok(PointForces {
             forces: faer::linalg::solvers::Solve::solve(&lu, velocities),
             lambda_abs: kernel.lambda.norm(),
-            max_subcells,
+            max_rule_points,
         })
     }
 
@@ -417,12 +459,14 @@ impl OscillatingBody {
         })
     }
 
-    /// The complex mobility (steady regularized part plus the cell-averaged correction) and the
-    /// most sub-cells used.
+    /// The complex mobility (module doc: the steady regularized part plus the correction, or
+    /// panel integrals of the whole kernel, their traction modulated by `e^{-i k (y_x - x_k,x)}`,
+    /// `k = wavenumber`) and the most Gauss points along a near cell's side.
     fn mobility(
         &self,
         liquid: &Liquid,
         omega: f64,
+        wavenumber: f64,
     ) -> Result<(Mat<c64>, usize), OscillatoryResistanceError> {
         let grid = &self.grid;
         if self.cells.len() != grid.len() {
@@ -446,33 +490,33 @@ impl OscillatingBody {
         }
         let kernel = UnsteadyStokeslet::new(liquid.density, liquid.viscosity, omega);
         let lam = kernel.lambda.norm();
-        let subcell_counts: Vec<usize> = grid
-            .weights
-            .iter()
-            .map(|a| {
-                ((SUBCELLS_PER_DECAY_LENGTH * lam * a.sqrt()).ceil() as usize)
-                    .clamp(1, MAX_SUBCELLS)
-            })
-            .collect();
-        let ratio = self.blob_rule.ratio;
+        let largest = grid.weights.iter().fold(0.0f64, |m, a| m.max(a.sqrt()));
+        let panels = lam * largest > PANEL_THRESHOLD;
         let mut cols: Vec<_> = m.col_iter_mut().collect();
+        let most_points = std::sync::atomic::AtomicUsize::new(0);
         cols.par_chunks_mut(3).enumerate().for_each(|(k, chunk)| {
-            let near = near_radius(lam, grid.weights[k].sqrt());
-            let panel = (subcell_counts[k] > 1)
-                .then(|| self.cells[k].subcells(subcell_counts[k], grid.weights[k]));
+            let (cell, xk, area) = (&self.cells[k], grid.points[k], grid.weights[k]);
+            let size = cell.diameter();
+            let near = near_radius(lam, size).max(PRODUCT_RULE_CELLS * size);
+            let mut rules: Vec<Option<WeightedPoints>> = vec![None; MAX_RULE_POINTS + 1];
+            let phase = |y: [f64; 3]| c64::from_polar(1.0, -wavenumber * (y[0] - xk[0]));
             for (j, xj) in grid.points.iter().enumerate() {
-                let (b, replace) = match &panel {
-                    Some(_) if j == k => (
-                        self_panel(&kernel, &self.cells[k], grid.points[k], grid.weights[k]),
-                        true,
-                    ),
-                    Some(sub) if distance(*xj, grid.points[k]) < near => (
-                        panel_average(&kernel, ratio, *xj, sub, grid.weights[k]),
-                        true,
-                    ),
+                let d = sub3(*xj, xk);
+                let (b, replace) = if !panels {
+                    (kernel.correction(d), false)
+                } else if j == k {
+                    (self_panel(&kernel, cell, xk, area, &phase), true)
+                } else if norm3(d) < near {
+                    let points = near_rule_points(lam, size, gap_to_cell(*xj, cell));
+                    most_points.fetch_max(points, std::sync::atomic::Ordering::Relaxed);
+                    let rule = rules[points].get_or_insert_with(|| {
+                        let plain = cell.gauss_points(points, area);
+                        plain.into_iter().map(|(y, w)| (y, phase(y) * w)).collect()
+                    });
+                    (panel_average(&kernel, *xj, rule, area), true)
+                } else {
                     // far from a panel column: the singular kernel, no blob (module doc)
-                    Some(_) => (kernel.tensor(sub3(*xj, grid.points[k])), true),
-                    None => (kernel.correction(sub3(*xj, grid.points[k])), false),
+                    (kernel.tensor(d), true)
                 };
                 for (c, col) in chunk.iter_mut().enumerate() {
                     for r in 0..3 {
@@ -485,8 +529,8 @@ impl OscillatingBody {
                 }
             }
         });
-        let max_subcells = subcell_counts.iter().copied().max().unwrap_or(1);
-        Ok((m, max_subcells))
+        let max_rule_points = most_points.into_inner();
+        Ok((m, max_rule_points))
     }
 }
 
@@ -535,30 +579,33 @@ fn self_panel(
     cell: &CellShape,
     xc: [f64; 3],
     area: f64,
+    phase: &dyn Fn([f64; 3]) -> c64,
 ) -> ComplexBlock {
-    let corners: Vec<[f64; 3]> = match cell {
-        CellShape::Triangle(t) => t.to_vec(),
-        CellShape::Quad(q) => q.to_vec(),
-    };
+    let corners = cell.corners();
     let reach = corners.iter().map(|p| distance(*p, xc)).fold(0.0, f64::max);
     let m_s = (8 + (2.0 * kernel.lambda.norm() * reach).ceil() as usize).min(64);
-    let (rule_s, rule_t) = (gauss_legendre(m_s), gauss_legendre(12));
+    let rule_s = gauss_legendre(m_s);
     let c = 1.0 / (8.0 * PI * kernel.viscosity);
     let mut out = [[c64::new(0.0, 0.0); 3]; 3];
     for i in 0..corners.len() {
         let (pa, pb) = (corners[i], corners[(i + 1) % corners.len()]);
         let twice_area = 2.0 * triangle_area(xc, pa, pb);
-        for &(t, wt) in &rule_t {
+        // a side long against its distance from x_c (an elongated cell) needs more points in t:
+        // 1/|e(t)| has its poles at t = t_0 +- i (distance / side)
+        let (side, foot) = (distance(pa, pb), twice_area / distance(pa, pb));
+        let m_t = ((12.0 * side / (2.0 * foot)).ceil() as usize).clamp(12, 64);
+        for &(t, wt) in &gauss_legendre(m_t) {
             let e = sub3(lerp(pa, pb, t), xc);
             let len = distance(e, [0.0; 3]);
             let unit = e.map(|v| v / len);
             for &(s, ws) in &rule_s {
                 let (a, b) = super::unsteady_stokeslet::coefficients(kernel.lambda * (s * len));
                 // G dA = c [A delta + B e e] / (s len) * 2 A_T s ds dt
-                let f = c * twice_area / len * wt * ws / area;
+                let y = [0, 1, 2].map(|d| xc[d] + s * e[d]);
+                let f = phase(y) * (c * twice_area / len * wt * ws / area);
                 for (ii, row) in out.iter_mut().enumerate() {
                     for (jj, v) in row.iter_mut().enumerate() {
-                        *v += b * (f * unit[ii] * unit[jj]);
+                        *v += b * f * (unit[ii] * unit[jj]);
                         if ii == jj {
                             *v += a * f;
                         }
@@ -570,28 +617,59 @@ fn self_panel(
     out
 }
 
-/// The whole kernel averaged over a source cell of area `area` split into the sub-cells
-/// `(y_s, w_s)`: `(1/A) sum_s w_s [S_eps_s(x - y_s) + C(x - y_s)]`, each sub-cell with its own
-/// blob `eps_s = ratio sqrt(w_s)` (module doc).
+/// Gauss-Legendre points per side of a near cell's product rule for the target `x`: enough
+/// for the exponential part (`ceil(|lambda| h) + 4`, the error of an `m`-point rule on
+/// `e^{-lambda s}` over a cell of size `h` is about `(|lambda| h / 2)^(2m) / (2m)!`, below 1e-8)
+/// and for the `1/r` part seen from `x` at the gap `g` beyond the cell's half-size `h/2`: the
+/// nearest singularity of `1/|x - y|` on a side through `x` lies at `1 + 2g/h` in the side's
+/// coordinate `[-1, 1]`, so the rule converges like `rho^(-2m)`, `rho = 1 + d + sqrt((1 + d)^2 -
+/// 1)`, `d = 2g/h`; `2 m ln rho >= 16` makes that below 1e-7.
+fn near_rule_points(lambda_abs: f64, size: f64, gap: f64) -> usize {
+    let d = 2.0 * gap.max(1e-3 * size) / size;
+    let rho = 1.0 + d + ((1.0 + d).powi(2) - 1.0).sqrt();
+    let geometric = (8.0 / rho.ln()).ceil() as usize;
+    // the exponential part has decayed below 1e-8 of its value at the source beyond this gap
+    let decayed = lambda_abs * gap * std::f64::consts::FRAC_1_SQRT_2 > 18.0;
+    let exponential = if decayed {
+        0
+    } else {
+        (lambda_abs * size).ceil() as usize + 4
+    };
+    geometric.max(exponential).clamp(2, MAX_RULE_POINTS)
+}
+
+/// The distance from `x` to the nearest side (or corner) of a flat cell: the gap of
+/// [`near_rule_points`] for a target outside the cell (its own point is [`self_panel`]'s).
+fn gap_to_cell(x: [f64; 3], cell: &CellShape) -> f64 {
+    let corners = cell.corners();
+    (0..corners.len())
+        .map(|i| segment_distance(x, corners[i], corners[(i + 1) % corners.len()]))
+        .fold(f64::INFINITY, f64::min)
+}
+
+fn segment_distance(x: [f64; 3], a: [f64; 3], b: [f64; 3]) -> f64 {
+    let (ab, ax) = (sub3(b, a), sub3(x, a));
+    let len2 = ab[0] * ab[0] + ab[1] * ab[1] + ab[2] * ab[2];
+    let t = ((ab[0] * ax[0] + ab[1] * ax[1] + ab[2] * ax[2]) / len2).clamp(0.0, 1.0);
+    distance(x, lerp(a, b, t))
+}
+
+/// The whole singular kernel averaged over a source cell of area `area` seen from a target `x`
+/// outside it: `(1/A) int_cell G(x - y) dA_y` by the `m x m` Gauss-Legendre product rule of
+/// [`CellShape::gauss_points`], no blob (module doc).
 fn panel_average(
     kernel: &UnsteadyStokeslet,
-    ratio: f64,
     x: [f64; 3],
-    subcells: &[([f64; 3], f64)],
+    rule: &WeightedPoints,
     area: f64,
 ) -> ComplexBlock {
     let mut out = [[c64::new(0.0, 0.0); 3]; 3];
-    for (y, w) in subcells {
-        let d = sub3(x, *y);
-        let c = kernel.correction(d);
-        let s = RegularizedStokeslet {
-            viscosity: kernel.viscosity,
-            blob: ratio * w.sqrt(),
-        }
-        .tensor(d);
-        for ((orow, crow), srow) in out.iter_mut().zip(&c).zip(&s) {
-            for ((o, cv), sv) in orow.iter_mut().zip(crow).zip(srow) {
-                *o += (*cv + *sv) * (w / area);
+    for (y, w) in rule {
+        let g = kernel.tensor(sub3(x, *y));
+        let f = w / area;
+        for (orow, grow) in out.iter_mut().zip(&g) {
+            for (o, gv) in orow.iter_mut().zip(grow) {
+                *o += *gv * f;
             }
         }
     }
@@ -649,10 +727,11 @@ mod tests {
         }
     }
 
-    /// Sub-cells cover the cell: weights sum to its area and the weighted mean of the points
-    /// is its centroid (a parallelogram and a triangle, where both are exact).
+    /// The product rule covers the cell: weights sum to its area, the weighted mean of the
+    /// points is its centroid and `int x^2 dA` is exact (a parallelogram and a triangle, where
+    /// the rule is exact for these degrees at m >= 2).
     #[test]
-    fn subcells_cover_the_cell() {
+    fn gauss_points_cover_the_cell() {
         let q = CellShape::Quad([
             [0.0, 0.0, 0.0],
             [2.0, 0.0, 0.0],
@@ -660,18 +739,70 @@ mod tests {
             [1.0, 1.0, 0.0],
         ]);
         let t = CellShape::Triangle([[0.0, 0.0, 1.0], [3.0, 0.0, 1.0], [0.0, 3.0, 1.0]]);
-        for (cell, area, centroid) in [(q, 2.0, [1.5, 0.5, 0.0]), (t, 4.5, [1.0, 1.0, 1.0])] {
-            for n in [1, 2, 5] {
-                let s = cell.subcells(n, area);
-                assert_eq!(s.len(), n * n);
+        // int x^2 dA: the parallelogram (0 <= y <= 1, y <= x <= y + 2) int_0^1 ((y + 2)^3 -
+        // y^3) / 3 dy = 16/3; the right triangle with legs 3, int_0^3 x^2 (3 - x) dx = 81/12
+        for (cell, area, centroid, second) in [
+            (q, 2.0, [1.5, 0.5, 0.0], 16.0 / 3.0),
+            (t, 4.5, [1.0, 1.0, 1.0], 81.0 / 12.0),
+        ] {
+            for m in [2, 3, 5] {
+                let s = cell.gauss_points(m, area);
+                assert_eq!(s.len(), m * m);
                 let w: f64 = s.iter().map(|p| p.1).sum();
                 assert!((w - area).abs() < 1e-12);
                 for (d, want) in centroid.iter().enumerate() {
-                    let m: f64 = s.iter().map(|p| p.0[d] * p.1).sum::<f64>() / area;
-                    assert!((m - want).abs() < 1e-12, "{cell:?} n {n} d {d}");
+                    let c: f64 = s.iter().map(|p| p.0[d] * p.1).sum::<f64>() / area;
+                    assert!((c - want).abs() < 1e-12, "{cell:?} m {m} d {d}");
                 }
+                let x2: f64 = s.iter().map(|p| p.0[0] * p.0[0] * p.1).sum();
+                assert!((x2 - second).abs() < 1e-12, "{cell:?} m {m}: {x2}");
             }
         }
+    }
+
+    /// The in-plane normal kernel integrates to zero over the whole plane (the plane sheet's
+    /// `Z_plane -> inf` as `k -> 0`: `G_zz` has the Fourier transform `k / (2 mu q (q + k))`,
+    /// [`super::super::travelling_wave`]), so a square cell of side `L >> 1/|lambda|` keeps only
+    /// minus its outside, where `G_zz = c A / r = -2 c / (lambda^2 r^3)` to `e^{-|lambda| L
+    /// cos(pi/4) / 2}`: `(1/L^2) int_cell G_zz = (2 c / lambda^2) int_outside r^-3 dA / L^2 =
+    /// 16 sqrt(2) c / (lambda^2 L^3)` (`int_outside r^-3 = int dtheta / rho(theta) = 8 sqrt(2) /
+    /// L`), `c = 1 / (8 pi mu)`. A strong check of the self-cell rule: the result is `1 /
+    /// (|lambda| L)^2`, 2.8e-4 here, of either part. The neglected exponential is `e^{-21}
+    /// (|lambda| L)^2 ~ 3e-6` of the result: 1e-4 allowed. And a neighbour's product rule
+    /// agrees with one of twice the points to its design error, 1e-7 ([`near_rule_points`];
+    /// measured 1.4e-8).
+    #[test]
+    fn self_cell_cancels_the_plane_integral() {
+        let k = UnsteadyStokeslet::new(1000.0, 1e-3, 2.0 * PI * 200.0);
+        let side = 60.0 / k.lambda.norm();
+        let h = side / 2.0;
+        let cell = CellShape::Quad([[-h, -h, 0.0], [h, -h, 0.0], [h, h, 0.0], [-h, h, 0.0]]);
+        let one = |_: [f64; 3]| c64::new(1.0, 0.0);
+        let got = self_panel(&k, &cell, [0.0; 3], side * side, &one)[2][2];
+        let c = 1.0 / (8.0 * PI * 1e-3);
+        let want = c * 16.0 * 2f64.sqrt() / (k.lambda * k.lambda * side.powi(3));
+        assert!((got - want).norm() < 1e-4 * want.norm(), "{got} vs {want}");
+        let small = CellShape::Quad([
+            [0.0, 0.0, 0.0],
+            [3.0 / k.lambda.norm(), 0.0, 0.0],
+            [3.0 / k.lambda.norm(), 3.0 / k.lambda.norm(), 0.0],
+            [0.0, 3.0 / k.lambda.norm(), 0.0],
+        ]);
+        let area = 9.0 / k.lambda.norm().powi(2);
+        let x = [4.5 / k.lambda.norm(), 1.5 / k.lambda.norm(), 0.0];
+        let m = near_rule_points(k.lambda.norm(), small.diameter(), gap_to_cell(x, &small));
+        let rule = |m: usize| -> WeightedPoints {
+            small
+                .gauss_points(m, area)
+                .into_iter()
+                .map(|(y, w)| (y, c64::new(w, 0.0)))
+                .collect()
+        };
+        let (a, b) = (
+            panel_average(&k, x, &rule(m), area)[2][2],
+            panel_average(&k, x, &rule(2 * m), area)[2][2],
+        );
+        assert!((a - b).norm() < 1e-7 * b.norm(), "{a} vs {b} ({m} points)");
     }
 
     /// The enclosed volume of the unit cube [0,1]^3 (12 triangles, outward) is 1, centroid

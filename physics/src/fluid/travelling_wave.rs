@@ -49,7 +49,7 @@ use std::f64::consts::PI;
 use faer::{c64, Mat};
 
 use super::oscillatory_resistance::{Liquid, OscillatingBody, OscillatoryResistanceError};
-use crate::surface_mesh::SurfaceMesh;
+use crate::surface_mesh::{GridSpacing, SurfaceMesh};
 
 /// The closed-form normal impedance per area of an unbounded plane sheet carrying the
 /// travelling wave `w0 e^{i(omega t - k x)}`, liquid on both faces: `2 mu q (q + k) / k`,
@@ -63,7 +63,7 @@ pub fn plane_sheet_impedance(liquid: &Liquid, omega: f64, wavenumber: f64) -> c6
 
 /// The travelling-wave normal impedance of a flat sheet lying in `z = 0` along `x` (module
 /// doc): `Z = W sum_R F_kz e^{i k x_k} / sum_R A_k` over the cells whose centroid satisfies
-/// `in_region`, liquid on both faces, with the solver's `|lambda|` and most sub-cells.
+/// `in_region`, liquid on both faces, with the solver's `|lambda|` and most near-cell rule points.
 pub fn normal_wave_impedance(
     body: &OscillatingBody,
     liquid: &Liquid,
@@ -80,7 +80,7 @@ pub fn normal_wave_impedance(
             c64::new(0.0, 0.0)
         }
     });
-    let solved = body.point_forces(liquid, omega, &velocity)?;
+    let solved = body.modulated_point_forces(liquid, omega, &velocity, wavenumber)?;
     let (mut load, mut area) = (c64::new(0.0, 0.0), 0.0);
     for (k, p) in pts.iter().enumerate() {
         if in_region(*p) {
@@ -92,7 +92,7 @@ pub fn normal_wave_impedance(
         per_length: load * (width / area),
         points: pts.len(),
         lambda_abs: solved.lambda_abs,
-        max_subcells: solved.max_subcells,
+        max_rule_points: solved.max_rule_points,
     })
 }
 
@@ -105,33 +105,35 @@ pub struct WaveImpedance {
     pub points: usize,
     /// `|lambda| = sqrt(omega / nu)`, 1/m.
     pub lambda_abs: f64,
-    /// The most sub-cells along a cell side.
-    pub max_subcells: usize,
+    /// The most Gauss-Legendre points along a near cell's side.
+    pub max_rule_points: usize,
 }
 
-/// The grid of a waving sheet: cells along `x` at most a tenth of the wavelength and a quarter
-/// of the width, as many across as make the cells about square (6 to 12: six across resolve the
-/// heaving plate to 3-8 %, README "3-D oscillatory flow").
-pub fn wave_grid(length: f64, width: f64, wavenumber: f64) -> (usize, usize) {
+/// The grid of a waving sheet, to be cosine-spaced across ([`sheet_wave_impedance`] with
+/// [`GridSpacing::Cosine`]): cells along `x` at most a twelfth of the wavelength and of the
+/// width; across `0.8 sqrt(Re_w)` rounded up to even, 16 to 32, `Re_w = rho omega W^2 / (4 mu)`
+/// the highest frequency's (the finite-width table's rule,
+/// [`super::finite_width::correction_sheet`], where the convergence is measured).
+pub fn wave_grid(length: f64, width: f64, wavenumber: f64, re_w: f64) -> (usize, usize) {
     let wavelength = 2.0 * PI / wavenumber;
-    let step = (wavelength / 10.0).min(width / 4.0);
+    let step = (wavelength / 12.0).min(width / 12.0);
     let n_length = (length / step).ceil().max(4.0) as usize;
-    let n_width = ((width / step).round() as usize).clamp(6, 12);
+    let n_width = (2 * (0.4 * re_w.sqrt()).ceil() as usize).clamp(16, 32);
     (n_length, n_width)
 }
 
 /// The travelling-wave normal impedance per length of a flat `length x width` sheet (grid
-/// `n_length x n_width`, or [`wave_grid`]'s), averaged over its middle half, liquid on both faces.
+/// `n_length x n_width`; equal cells along, the lines across spaced by `across`), averaged over
+/// its middle half, liquid on both faces.
 pub fn sheet_wave_impedance(
-    length: f64,
-    width: f64,
-    grid: Option<(usize, usize)>,
+    (length, width): (f64, f64),
+    (nl, nw): (usize, usize),
+    across: GridSpacing,
     liquid: &Liquid,
     omega: f64,
     wavenumber: f64,
 ) -> Result<WaveImpedance, OscillatoryResistanceError> {
-    let (nl, nw) = grid.unwrap_or_else(|| wave_grid(length, width, wavenumber));
-    let mesh = SurfaceMesh::rectangle(length, width, nl, nw);
+    let mesh = SurfaceMesh::rectangle_spaced_across(length, width, nl, nw, across);
     let (body, _) = mesh
         .oscillating_body()
         .expect("a flat rectangle is an orientable open surface");
