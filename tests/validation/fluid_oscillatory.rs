@@ -46,8 +46,8 @@ fn sphere_errors(b: &OscillatingBody, a: f64, beta: f64) -> (f64, f64) {
 /// Oscillating sphere against Stokes' F = -6 pi mu a U (1 + lambda a + lambda^2 a^2 / 9) on the
 /// 384-cell cube sphere, beta = 0.1 to 10. Measured (`sphere_refinement_study`, the panels with
 /// the whole kernel integrated over each cell): within 1.9 % at beta = 0.1 to 3; at beta = 10
-/// (Stokes layer a/10, |lambda| h = 2.6) damping +4.3 %, added mass -3.0 %, converging with the
-/// grid (+10.5, +4.3, +0.2 % at N = 216, 384, 864): 4 % allowed up to beta = 3, 6 % at 10.
+/// (Stokes layer a/10, |lambda| h = 2.6) damping +5.2 %, added mass -2.6 %, converging with the
+/// grid (+10.7, +5.2, +1.4 % at N = 216, 384, 864): 4 % allowed up to beta = 3, 6 % at 10.
 #[test]
 #[cfg_attr(debug_assertions, ignore = "heavy: run with --release")]
 fn sphere_matches_stokes_oscillating_sphere() {

@@ -42,9 +42,9 @@
 //!
 //! **Accuracy and range.** Measured (`tests/validation/fluid_oscillatory.rs`,
 //! `physics/examples/solver_convergence.rs`): a sphere against Stokes' closed form,
-//! `beta = a sqrt(omega / 2 nu)`: at beta = 10 damping +10.5, +4.3, +0.2 % and added mass -6.0,
-//! -3.0, -2.1 % at N = 216, 384, 864 (converging, where the blob sub-cells stayed at +15 to
-//! +20 %); at beta = 0.1 to 1 within 1.6 % on N = 384. The plane sheet (3 x 1.5 wavelengths,
+//! `beta = a sqrt(omega / 2 nu)`: at beta = 10 damping +10.7, +5.2, +1.4 % and added mass -5.7,
+//! -2.6, -1.1 % at N = 216, 384, 864 (converging, where the blob sub-cells stayed at +15 to
+//! +20 %); at beta = 0.1 to 3 within 1.9 % on N = 384. The plane sheet (3 x 1.5 wavelengths,
 //! central quarter, 12 cells per wavelength) at `|lambda| / k` = 2, 5, 10, 20: damping +0.7,
 //! +1.1, -0.5, -10 %, added mass -1.7 to -2.6 %. Sheets at `Re_w` up to 1000 need the cells
 //! across clustered at the long edges (cosine spacing), where the Stokes layer's edge flow
