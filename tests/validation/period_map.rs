@@ -73,7 +73,8 @@ fn extrapolated_short_run_matches_a_long_run_without_it() {
 
 /// The same run advanced in pieces ([`magsheet::dynamics::driver::Integration`], as the Python
 /// `Simulation` does): stops on a frame, between two frames and just before the jumps at the
-/// ends of periods 4 and 7 give the one-shot run's frames and jumps. The solver is asked for the
+/// ends of periods 4 and 7 (the extrapolations; those at 1 and 2 are the warm start's memory
+/// replacements) give the one-shot run's frames and jumps. The solver is asked for the
 /// same output times in the same order (a stop only adds an interpolated output), so the
 /// frames agree to round-off: 1e-12 relative asserted, observed 0.
 #[test]
@@ -111,7 +112,7 @@ fn advancing_in_pieces_gives_the_one_shot_run() {
         r.extrapolations.iter().map(|e| e.period).collect()
     };
     assert_eq!(jumps(&report), jumps(&whole.report));
-    assert_eq!(jumps(&report), vec![4, 7]);
+    assert_eq!(jumps(&report), vec![1, 2, 4, 7]);
     assert_eq!(frames.frames.len(), whole.frames.len());
     let scale = whole.frames[0].x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     for (a, b) in frames.frames.iter().zip(&whole.frames) {
