@@ -64,19 +64,7 @@ fn main() {
     let settings = setup.integration_settings(0.0);
     let (mut model, y0, yp0) = setup.start_from_rest().expect("consistent start");
     let kind = kinds(&model);
-    let (upper, lower) = model.bandwidths();
-    println!(
-        "{} unknowns ({} memory states per node), half-bandwidths {lower} below, {upper} above",
-        model.size(),
-        model.layout.memory
-    );
-    if let Some(Ok(c)) = model.memory_condensation() {
-        let (kl, ku) = c.reduced_bandwidths();
-        println!(
-            "condensed: {} unknowns, half-bandwidths {kl} below, {ku} above",
-            c.reduced_size()
-        );
-    }
+    print_sizes(&mut model);
     let differential = model.layout.differential();
     let mut opts = ida_options(&mut model, &settings);
     opts.stop_time = Some(settings.t_end);
@@ -85,26 +73,7 @@ fn main() {
     opts.adaptivity.delta_cj_setup = args.get(7).map(|c| c.parse().expect(usage));
     // The former tolerance of the memory states, the load scale (atol / L) EI / L^3.
     let former = settings.atol * model.bending.stiffness / model.length.powi(4);
-    if let Tolerance::Vector(atol) = &mut opts.atol {
-        let ratios: Vec<f64> = atol
-            .iter()
-            .zip(&kind)
-            .filter(|(_, k)| k.starts_with("memory"))
-            .map(|(a, _)| a / former)
-            .collect();
-        if !ratios.is_empty() {
-            println!(
-                "memory-state atol / (atol / L) EI / L^3: {:.3e} .. {:.3e}",
-                ratios.iter().cloned().fold(f64::INFINITY, f64::min),
-                ratios.iter().cloned().fold(0.0, f64::max)
-            );
-        }
-        for (a, k) in atol.iter_mut().zip(&kind) {
-            if k.starts_with("memory") {
-                *a *= memory_factor;
-            }
-        }
-    }
+    scale_memory_atol(&mut opts.atol, &kind, former, memory_factor);
     let clock = std::time::Instant::now();
     let mut ida = Ida::new(RodProblem { model }, 0.0, &y0, &yp0, opts).expect("IDA");
     if ida
@@ -114,12 +83,6 @@ fn main() {
         ida.reinit(0.0, &y0, &yp0).expect("reinit");
     }
     let mut orders = [0usize; 6];
-    let mut names: Vec<&'static str> = kind.clone();
-    names.sort_unstable();
-    names.dedup();
-    let mut dominant = vec![0usize; names.len()];
-    let mut share = vec![0.0f64; names.len()];
-    let slot = |k: &str| names.iter().position(|n| *n == k).unwrap();
     // Which memory state (pole) dominates, when one does: pole i of any node.
     let layout = ida.problem().model.layout;
     let pole_of = |i: usize| {
@@ -142,7 +105,7 @@ fn main() {
             .copied()
             .collect()
     });
-    let mut by_pole = vec![0usize; layout.memory];
+    let mut tally = ErrorTally::new(&kind, layout.memory);
     while ida.t() < settings.t_end {
         ida.step_one(settings.t_end).expect("step");
         orders[ida.stats().last_order as usize] += 1;
@@ -150,26 +113,7 @@ fn main() {
             ida.local_error_estimates().expect("local errors"),
             ida.error_weights().expect("weights"),
         );
-        let mut worst = (0.0, 0);
-        let mut total = 0.0;
-        let mut by_kind = vec![0.0; names.len()];
-        for i in (0..e.len()).filter(|&i| differential[i]) {
-            let v = (e[i] * w[i]).powi(2);
-            total += v;
-            by_kind[slot(kind[i])] += v;
-            if v > worst.0 {
-                worst = (v, i);
-            }
-        }
-        dominant[slot(kind[worst.1])] += 1;
-        if let Some(p) = poles[worst.1] {
-            by_pole[p] += 1;
-        }
-        if total > 0.0 {
-            for (s, b) in share.iter_mut().zip(&by_kind) {
-                *s += b / total;
-            }
-        }
+        tally.record(&e, &w, &differential, &kind, &poles);
     }
     let wall = clock.elapsed().as_secs_f64();
     let s = ida.stats();
@@ -185,17 +129,129 @@ fn main() {
         1e6 * wall / s.steps as f64
     );
     println!("order histogram (1..5): {:?}", &orders[1..]);
-    println!("kind of unknown | steps it dominates the weighted error | mean share of the norm^2");
-    let steps = s.steps as f64;
-    for (i, n) in names.iter().enumerate() {
-        if share[i] > 0.0 || dominant[i] > 0 {
-            println!("{n} | {} | {:.3}", dominant[i], share[i] / steps);
+    tally.print(s.steps as f64, &rates);
+}
+
+/// Per kind of unknown: the steps at which it held the largest weighted local error and its
+/// mean share of the error norm^2; per memory pole: the steps at which it held the largest.
+struct ErrorTally {
+    names: Vec<&'static str>,
+    dominant: Vec<usize>,
+    share: Vec<f64>,
+    by_pole: Vec<usize>,
+}
+
+impl ErrorTally {
+    fn new(kind: &[&'static str], poles: usize) -> ErrorTally {
+        let mut names = kind.to_vec();
+        names.sort_unstable();
+        names.dedup();
+        ErrorTally {
+            dominant: vec![0; names.len()],
+            share: vec![0.0; names.len()],
+            names,
+            by_pole: vec![0; poles],
         }
     }
-    if layout.memory > 0 {
-        println!("memory state (pole rate lambda, 1/s): steps it dominates");
-        for (p, count) in by_pole.iter().enumerate().filter(|(_, c)| **c > 0) {
-            println!("  pole {p} ({:.3e}): {count}", rates[p]);
+
+    fn slot(&self, k: &str) -> usize {
+        self.names.iter().position(|n| *n == k).unwrap()
+    }
+
+    /// One step's local error estimates `e` with weights `w` over the differential unknowns.
+    fn record(
+        &mut self,
+        e: &[f64],
+        w: &[f64],
+        differential: &[bool],
+        kind: &[&'static str],
+        poles: &[Option<usize>],
+    ) {
+        let mut worst = (0.0, 0);
+        let mut total = 0.0;
+        let mut by_kind = vec![0.0; self.names.len()];
+        for i in (0..e.len()).filter(|&i| differential[i]) {
+            let v = (e[i] * w[i]).powi(2);
+            total += v;
+            by_kind[self.slot(kind[i])] += v;
+            if v > worst.0 {
+                worst = (v, i);
+            }
         }
+        let k = self.slot(kind[worst.1]);
+        self.dominant[k] += 1;
+        if let Some(p) = poles[worst.1] {
+            self.by_pole[p] += 1;
+        }
+        if total > 0.0 {
+            for (s, b) in self.share.iter_mut().zip(&by_kind) {
+                *s += b / total;
+            }
+        }
+    }
+
+    fn print(&self, steps: f64, rates: &[f64]) {
+        println!(
+            "kind of unknown | steps it dominates the weighted error | mean share of the norm^2"
+        );
+        for (i, n) in self.names.iter().enumerate() {
+            if self.share[i] > 0.0 || self.dominant[i] > 0 {
+                println!("{n} | {} | {:.3}", self.dominant[i], self.share[i] / steps);
+            }
+        }
+        print_poles(&self.by_pole, rates);
+    }
+}
+
+/// The model's unknowns and half-bandwidths, and those of the condensed system.
+fn print_sizes(model: &mut RodModel) {
+    let (upper, lower) = model.bandwidths();
+    println!(
+        "{} unknowns ({} memory states per node), half-bandwidths {lower} below, {upper} above",
+        model.size(),
+        model.layout.memory
+    );
+    if let Some(Ok(c)) = model.memory_condensation() {
+        let (kl, ku) = c.reduced_bandwidths();
+        println!(
+            "condensed: {} unknowns, half-bandwidths {kl} below, {ku} above",
+            c.reduced_size()
+        );
+    }
+}
+
+/// Prints the memory states' atol against the former load scale `former` and multiplies them
+/// by `factor`.
+fn scale_memory_atol(atol: &mut Tolerance, kind: &[&str], former: f64, factor: f64) {
+    if let Tolerance::Vector(atol) = atol {
+        let ratios: Vec<f64> = atol
+            .iter()
+            .zip(kind)
+            .filter(|(_, k)| k.starts_with("memory"))
+            .map(|(a, _)| a / former)
+            .collect();
+        if !ratios.is_empty() {
+            println!(
+                "memory-state atol / (atol / L) EI / L^3: {:.3e} .. {:.3e}",
+                ratios.iter().cloned().fold(f64::INFINITY, f64::min),
+                ratios.iter().cloned().fold(0.0, f64::max)
+            );
+        }
+        for (a, k) in atol.iter_mut().zip(kind) {
+            if k.starts_with("memory") {
+                *a *= factor;
+            }
+        }
+    }
+}
+
+/// How often each memory pole (rate lambda, 1/s) dominated the weighted error.
+fn print_poles(by_pole: &[usize], rates: &[f64]) {
+    if by_pole.is_empty() {
+        return;
+    }
+    println!("memory state (pole rate lambda, 1/s): steps it dominates");
+    for (p, count) in by_pole.iter().enumerate().filter(|(_, c)| **c > 0) {
+        println!("  pole {p} ({:.3e}): {count}", rates[p]);
     }
 }

@@ -889,22 +889,7 @@ impl MapChart<'_> {
         let x = Axis::new(xe[0]..xe[xe.len() - 1], false, 8);
         let y = Axis::new(ye[0]..ye[ye.len() - 1], false, 7);
         let main = if self.equal_aspect {
-            // Shrink the area so that the plotting area's pixel aspect is the data's.
-            let probe = ChartBuilder::on(&main)
-                .margin(20)
-                .x_label_area_size(55)
-                .y_label_area_size(85)
-                .build_cartesian_2d(x.clone(), y.clone())?;
-            let (w, h) = probe.plotting_area().dim_in_pixel();
-            let (dx, dy) = (x.range.end - x.range.start, y.range.end - y.range.start);
-            let (w, h) = (w as f64, h as f64);
-            if dx / dy > w / h {
-                let cut = (h - w * dy / dx).max(0.0) / 2.0;
-                main.margin(cut as i32, cut as i32, 0, 0)
-            } else {
-                let cut = (w - h * dx / dy).max(0.0) / 2.0;
-                main.margin(0, 0, cut as i32, cut as i32)
-            }
+            equal_aspect_area(main, &x, &y)?
         } else {
             main
         };
@@ -985,6 +970,30 @@ impl MapChart<'_> {
         }))?;
         Ok(())
     }
+}
+
+/// `area` shrunk (centred) so that a chart of `x` against `y` on it has the data's aspect in
+/// pixels: one metre as long along x as along z.
+fn equal_aspect_area<DB: DrawingBackend>(
+    area: DrawingArea<DB, Shift>,
+    x: &Axis,
+    y: &Axis,
+) -> Result<DrawingArea<DB, Shift>, DrawingAreaErrorKind<DB::ErrorType>> {
+    let probe = ChartBuilder::on(&area)
+        .margin(20)
+        .x_label_area_size(55)
+        .y_label_area_size(85)
+        .build_cartesian_2d(x.clone(), y.clone())?;
+    let (w, h) = probe.plotting_area().dim_in_pixel();
+    let (dx, dy) = (x.range.end - x.range.start, y.range.end - y.range.start);
+    let (w, h) = (w as f64, h as f64);
+    Ok(if dx / dy > w / h {
+        let cut = (h - w * dy / dx).max(0.0) / 2.0;
+        area.margin(cut as i32, cut as i32, 0, 0)
+    } else {
+        let cut = (w - h * dx / dy).max(0.0) / 2.0;
+        area.margin(0, 0, cut as i32, cut as i32)
+    })
 }
 
 /// Velocity arrows and lines drawn over a map ([`MapChart::draw_with_arrows`]).
