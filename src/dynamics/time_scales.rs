@@ -115,7 +115,7 @@ impl TimeScales {
 
 /// What to change when a run fails with `e` (None for a failure no scene change mends: an
 /// interrupt, an output error): the time-scale hint ([`TimeScales::hint`]) and the solver hint
-/// ([`solver_hint`]; IDA's return code picks it, Radau's failures get the generic one).
+/// (`solver_hint`; IDA's return code picks it, Radau's failures get the generic one).
 pub fn failure_advice(e: &DynamicsError, setup: &DynamicsSetup) -> Option<String> {
     let code = match e {
         DynamicsError::Ida { source, .. } => Some(match source {
