@@ -29,6 +29,7 @@ use std::f64::consts::PI;
 use physics::fluid::oscillatory_resistance::Liquid;
 use physics::fluid::plane_limit::PlaneSheetLimit;
 use physics::fluid::reactive::{ReactiveLoad, SectionMotion};
+use physics::root_bracket::bisect;
 
 /// Why a kinematics file could not be read.
 #[derive(thiserror::Error, Debug, Clone, PartialEq)]
@@ -364,20 +365,11 @@ impl TowedSheet {
     /// and `high` (m/s); `None` when the force does not change sign between them.
     pub fn self_propelled_speed(&self, low: f64, high: f64) -> Option<f64> {
         let f = |u: f64| self.mean_force(u).total;
-        let (mut a, mut b) = (low, high);
-        let (fa, fb) = (f(a), f(b));
+        let (fa, fb) = (f(low), f(high));
         if fa.signum() == fb.signum() {
             return None;
         }
-        for _ in 0..60 {
-            let mid = 0.5 * (a + b);
-            if f(mid).signum() == fa.signum() {
-                a = mid;
-            } else {
-                b = mid;
-            }
-        }
-        Some(0.5 * (a + b))
+        Some(bisect(low, high, 60, |u| f(u).signum() == fa.signum()))
     }
 }
 
