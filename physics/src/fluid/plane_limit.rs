@@ -44,8 +44,6 @@
 //!   (J. Fluid Mech. 10, 321, 1961: leading-edge suction and the wake), which is part of what
 //!   the Navier-Stokes solution contains and no term of the model. What the reactive load
 //!   would add at the sheet's real `W` is reported beside the limit by the analysis.
-use std::f64::consts::PI;
-
 use faer::c64;
 
 use super::oscillatory_resistance::Liquid;
@@ -86,14 +84,18 @@ impl PlaneSheetLimit {
     /// The tangential (Stokes-layer) impedance per area at frequency `omega` > 0, N s / m^3:
     /// Sader's `Z_t` of a unit width, `(faces / 2) 2 sqrt(i omega rho mu)`.
     pub fn tangential(&self, omega: f64) -> c64 {
-        let blade = BladeImpedance {
+        let z = self.blade(1.0).tangential(omega);
+        c64::new(z.re, z.im)
+    }
+
+    /// Sader's strip of width `width` in this liquid, wetted on `faces` faces.
+    fn blade(&self, width: f64) -> BladeImpedance {
+        BladeImpedance {
             fluid_density: self.liquid.density,
             viscosity: self.liquid.viscosity,
-            width: 1.0,
+            width,
             immersion: 0.5 * self.faces,
-        };
-        let z = blade.tangential(omega);
-        c64::new(z.re, z.im)
+        }
     }
 
     /// The steady drag per area on the sheet moving along itself at `u` (opposes `u`), Pa: the
@@ -122,7 +124,7 @@ impl PlaneSheetLimit {
     /// Lighthill's added mass per length of a section of width `width`, `(faces / 2) (pi/4) rho
     /// W^2` (kg/m): the model's reactive load at a finite width, which has no 2-D limit.
     pub fn strip_added_mass(&self, width: f64) -> f64 {
-        0.5 * self.faces * PI / 4.0 * self.liquid.density * width * width
+        self.blade(width).potential_added_mass()
     }
 }
 
@@ -131,6 +133,7 @@ mod tests {
     use super::*;
     use crate::fluid::plate_friction::skin_friction_coefficient;
     use crate::fluid::unsteady::BladeImpedance;
+    use std::f64::consts::PI;
 
     fn water() -> PlaneSheetLimit {
         PlaneSheetLimit {
