@@ -196,10 +196,8 @@ pub fn check_json(scene: &Scene, resolved: Json) -> Json {
     })
 }
 
-/// `x` to 12 significant digits, shortest form (`0.009`, not `0.009000000000000001`).
 fn short(x: f64) -> String {
-    let rounded: f64 = format!("{x:.11e}").parse().unwrap_or(x);
-    format!("{rounded}")
+    super::units::number_text(x)
 }
 
 /// `magsheet check`: the resolved value of every key, with its unit and where it came from.

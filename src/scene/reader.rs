@@ -51,7 +51,7 @@ impl<'a> Reader<'a> {
         SceneError::BadValue {
             file: self.file.into(),
             key: key.into(),
-            value: value.to_string(),
+            value: value_text(value),
             reason: reason.into(),
         }
     }
@@ -221,5 +221,15 @@ impl<'a> Reader<'a> {
             return Err(self.bad(key.key, v, "needs 0 < low < high"));
         }
         Ok(Some((f[0], f[1])))
+    }
+}
+
+/// A refused value as the message shows it; a number that f64's `Display` writes out in full
+/// (it never uses an exponent: 1e300 is 301 digits) is shortened ([`super::units::number_text`]).
+fn value_text(value: impl std::fmt::Display) -> String {
+    let text = value.to_string();
+    match text.parse::<f64>() {
+        Ok(x) if text.len() > 16 => super::units::number_text(x),
+        _ => text,
     }
 }

@@ -223,10 +223,33 @@ pub fn value_quantity(value: &toml::Value, dimension: Dimension) -> Option<Resul
     }
 }
 
+/// `x` to 12 significant digits in its shortest form: plain between 1e-6 and 1e9 (`0.009`, not
+/// `0.009000000000000001`), with an exponent outside (`1e-300`, where f64's `Display` would
+/// write 300 digits).
+pub fn number_text(x: f64) -> String {
+    let rounded: f64 = format!("{x:.11e}").parse().unwrap_or(x);
+    if rounded != 0.0 && rounded.is_finite() && !(1e-6..1e9).contains(&rounded.abs()) {
+        format!("{rounded:e}")
+    } else {
+        format!("{rounded}")
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
+
+    #[test]
+    fn numbers_print_short_at_any_magnitude() {
+        assert_eq!(number_text(0.009000000000000001), "0.009");
+        assert_eq!(number_text(3e-5), "0.00003");
+        assert_eq!(number_text(1e-300), "1e-300");
+        assert_eq!(number_text(-1e300), "-1e300");
+        assert_eq!(number_text(2.5e9), "2.5e9");
+        assert_eq!(number_text(0.0), "0");
+        assert_eq!(number_text(f64::NAN), "NaN");
+    }
 
     #[test]
     fn seed_quantities_convert_to_si() {
