@@ -131,7 +131,9 @@ pub fn setup_from_scene(scene: &Scene) -> Result<(DynamicsSetup, Vec<String>), S
         source,
     })?;
     // A vacuum's drag is zero by construction: the RFT coefficients' range does not apply.
-    if scene.fluid.model != FluidModel::None {
+    if unsteady {
+        warnings.extend(drag.quasi_steady_warnings());
+    } else if scene.fluid.model != FluidModel::None {
         warnings.extend(drag.warnings());
     }
     warnings.extend(rtol_warning(scene));

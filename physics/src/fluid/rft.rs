@@ -187,6 +187,23 @@ impl RftDrag {
         }
         w
     }
+
+    /// [`Self::warnings`] for a fluid model that uses these coefficients only as its
+    /// quasi-steady (slow-motion) limit, as the unsteady fluid's memory kernel does: the
+    /// oscillatory load that drives the swimmer there does not come from them.
+    pub fn quasi_steady_warnings(&self) -> Vec<String> {
+        let mut w = Vec::new();
+        if self.xi_n <= self.xi_t {
+            w.push(format!(
+                "RFT drag xi_n = {:.4e} <= xi_t = {:.4e} Pa*s (L/a < e^1.5): the log-based \
+                 coefficients are outside their range for this stubby body; the unsteady \
+                 fluid uses them only for its quasi-steady limit (motions much slower than the \
+                 field), not for its oscillatory load",
+                self.xi_n, self.xi_t
+            ));
+        }
+        w
+    }
 }
 
 #[cfg(test)]
@@ -216,6 +233,13 @@ mod tests {
         let d = RftDrag::from_geometry(1e-3, 2.2e-3, 2.1e-3 / 4.0).unwrap();
         assert!(d.xi_n < d.xi_t);
         assert_eq!(d.warnings().len(), 1);
+        // As the unsteady fluid's quasi-steady limit the same coefficients warn, but without
+        // the claim about the swimming direction, which the oscillatory load decides there.
+        let quasi = d.quasi_steady_warnings();
+        assert_eq!(quasi.len(), 1);
+        assert!(quasi[0].contains("quasi-steady") && !quasi[0].contains("wrong direction"));
+        let slender = RftDrag::from_geometry(1e-3, 1.0, (-50.0f64).exp()).unwrap();
+        assert!(slender.quasi_steady_warnings().is_empty());
         assert!(matches!(
             RftDrag::from_geometry(1e-3, 1.0, 0.7),
             Err(RftError::NotSlender { .. })
