@@ -44,7 +44,7 @@ use crate::assemble;
 use crate::dynamics::boundary::{Boundary, EndKind};
 use crate::dynamics::nonlocal_drag::NonlocalFluid;
 use crate::dynamics::setup::{DynamicsSetup, SheetParams};
-use crate::dynamics::unsteady_fluid::{TrailingEdge, UnsteadyFluid};
+use crate::dynamics::terms::unsteady_fluid::{TrailingEdge, UnsteadyFluid};
 use crate::mesh::{gmsh, SurfaceMesh};
 use crate::names::Named;
 use crate::physics::fluid::finite_width::{CorrectionTable, WavingBlade};

@@ -1,7 +1,7 @@
 //! The external loads on the whole rod at one state, summed over the nodes and sorted into the
 //! parts of the thrust budget ([`crate::analysis::thrust_budget`], where the balance they obey
 //! is derived): every nodal term by its [`LoadKind`], the unsteady fluid split by origin
-//! ([`UnsteadyFluid::load_parts`](crate::dynamics::unsteady_fluid::UnsteadyFluid::load_parts)),
+//! ([`UnsteadyFluid::load_parts`](crate::dynamics::terms::unsteady_fluid::UnsteadyFluid::load_parts)),
 //! the body's inertia -m_k a_k, and a free frame's drag -C v_0. Their sum is -(R_0 + R_N), the
 //! force on a held frame (the unit test below checks it on a residual).
 use crate::analysis::thrust_budget::{add_part, BudgetPart, PartForces};

@@ -102,7 +102,6 @@ pub mod rod;
 pub mod setup;
 pub mod terms;
 pub mod time_scales;
-pub mod unsteady_fluid;
 pub mod warm_start;
 
 pub use boundary::{Boundary, EndKind};

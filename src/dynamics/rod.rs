@@ -8,7 +8,7 @@ use crate::dynamics::contract::{
     ForceJacobian, NodalForce, RodState, SegmentCouple, TermError, Var,
 };
 use crate::dynamics::layout::Layout;
-use crate::dynamics::unsteady_fluid::UnsteadyFluid;
+use crate::dynamics::terms::unsteady_fluid::UnsteadyFluid;
 use crate::physics::elasticity::BendingLaw;
 
 /// Unpacks y, y' of a rod laid out as `l` into `st`.
@@ -144,7 +144,7 @@ impl RodModel {
         self
     }
 
-    /// Adds the unsteady fluid ([`crate::dynamics::unsteady_fluid`]); its auxiliary states join
+    /// Adds the unsteady fluid ([`crate::dynamics::terms::unsteady_fluid`]); its auxiliary states join
     /// the layout. Call after [`Self::with_inertia`]: the added mass acts on the accelerations.
     pub fn with_unsteady_fluid(mut self, fluid: UnsteadyFluid) -> RodModel {
         debug_assert!(self.layout.inertia, "the unsteady fluid needs rod inertia");
@@ -198,7 +198,7 @@ impl RodModel {
         &self,
         y: &[f64],
         yp: &[f64],
-    ) -> Option<Vec<crate::dynamics::unsteady_fluid::SectionVelocity>> {
+    ) -> Option<Vec<crate::dynamics::terms::unsteady_fluid::SectionVelocity>> {
         let fluid = self.unsteady.as_ref()?;
         let mut st = RodState::new(self.layout.segments, self.h());
         unpack_into(self.layout, y, yp, &mut st);
@@ -922,12 +922,12 @@ mod tests {
         }
     }
 
-    fn unsteady(trailing: crate::dynamics::unsteady_fluid::TrailingEdge) -> UnsteadyFluid {
+    fn unsteady(trailing: crate::dynamics::terms::unsteady_fluid::TrailingEdge) -> UnsteadyFluid {
         unsteady_with_suction(trailing, true)
     }
 
     fn unsteady_with_suction(
-        trailing: crate::dynamics::unsteady_fluid::TrailingEdge,
+        trailing: crate::dynamics::terms::unsteady_fluid::TrailingEdge,
         leading_edge_suction: bool,
     ) -> UnsteadyFluid {
         use crate::physics::fluid::unsteady::{BladeImpedance, MemoryKernel};
@@ -953,7 +953,7 @@ mod tests {
     /// (f_BL / f_S ~ 1, where the blend is most curved).
     fn unsteady_with_boundary_layer() -> UnsteadyFluid {
         use crate::physics::fluid::plate_friction::PlateFriction;
-        let mut f = unsteady(crate::dynamics::unsteady_fluid::TrailingEdge::End);
+        let mut f = unsteady(crate::dynamics::terms::unsteady_fluid::TrailingEdge::End);
         f.steady_drag = Some(PlateFriction::new(
             f.tangential.drag,
             150.0,
@@ -967,7 +967,7 @@ mod tests {
 
     #[test]
     fn jacobian_matches_finite_differences_with_unsteady_fluid() {
-        use crate::dynamics::unsteady_fluid::TrailingEdge;
+        use crate::dynamics::terms::unsteady_fluid::TrailingEdge;
         let rho_a = 2.7e-4;
         for trailing in [TrailingEdge::End, TrailingEdge::Start] {
             for suction in [true, false] {
@@ -1023,7 +1023,7 @@ mod tests {
                 let mut m = model(b, true).with_inertia(inertia);
                 if inertia.is_some() {
                     m = m.with_unsteady_fluid(unsteady(
-                        crate::dynamics::unsteady_fluid::TrailingEdge::Start,
+                        crate::dynamics::terms::unsteady_fluid::TrailingEdge::Start,
                     ));
                 }
                 let size = m.size();
@@ -1042,7 +1042,7 @@ mod tests {
     fn condensed_newton_solve_is_the_full_one() {
         use crate::dynamics::band_solve::BandLu;
         use crate::dynamics::condensed_solve::CondensedBandLu;
-        use crate::dynamics::unsteady_fluid::TrailingEdge;
+        use crate::dynamics::terms::unsteady_fluid::TrailingEdge;
         for boundary in [
             Boundary::Free,
             Boundary::Cantilever {
@@ -1122,7 +1122,7 @@ mod tests {
     fn condensed_dense_solve_is_the_full_one_on_a_free_frame() {
         use crate::dynamics::condensed_solve::CondensedBandLu;
         use crate::dynamics::dense_lu::DenseLu;
-        use crate::dynamics::unsteady_fluid::TrailingEdge;
+        use crate::dynamics::terms::unsteady_fluid::TrailingEdge;
         use nalgebra::Complex;
         use solver_ffi::RustLinearSolver;
         let mut m = model(free_frame(EndKind::Clamped), false)
@@ -1178,7 +1178,7 @@ mod tests {
     fn condensed_radau_follows_the_uncondensed_trajectory() {
         use crate::dynamics::driver::{atol_vector, RodProblem};
         use crate::dynamics::radau::{Radau, RadauOptions};
-        use crate::dynamics::unsteady_fluid::TrailingEdge;
+        use crate::dynamics::terms::unsteady_fluid::TrailingEdge;
         let run = |condensed: bool| {
             let mut m = model(Boundary::Free, true)
                 .with_inertia(Some(2.7e-4))

@@ -22,10 +22,10 @@ use crate::dynamics::driver::{
 };
 use crate::dynamics::nonlocal_drag::NonlocalFluid;
 use crate::dynamics::rod::RodModel;
+use crate::dynamics::terms::unsteady_fluid::UnsteadyFluid;
 use crate::dynamics::terms::{
     Buoyancy, LongEdgeTension, MagneticTorque, NodalRftDrag, ShortEdgeTension,
 };
-use crate::dynamics::unsteady_fluid::UnsteadyFluid;
 use crate::physics::fluid::rft::RftDrag;
 use crate::physics::interface::Interface;
 use crate::physics::magnetic_couple::MagneticCouple;

@@ -45,7 +45,7 @@ use crate::dynamics::driver::{DynamicsError, Integrator, StartUp, THRUST_SUBSAMP
 use crate::dynamics::layout::Layout;
 use crate::dynamics::rod::RodModel;
 use crate::dynamics::setup::DynamicsSetup;
-use crate::dynamics::unsteady_fluid::SectionVelocity;
+use crate::dynamics::terms::unsteady_fluid::SectionVelocity;
 
 /// Periods of the massless run: its motion repeats from the third (the seed's sheets).
 pub const MASSLESS_PERIODS: usize = 3;

@@ -26,6 +26,7 @@
 pub mod interface;
 pub mod magnetic;
 pub mod rft_drag;
+pub mod unsteady_fluid;
 
 pub use interface::{Buoyancy, LongEdgeTension, ShortEdgeTension};
 pub use magnetic::MagneticTorque;
