@@ -10,15 +10,17 @@
 //! IDASetDeltaCjLSetup 0.25). Prints one report.
 use magsheet::assemble::dynamics_setup::setup_from_scene;
 use magsheet::dynamics::driver::{ida_options, RodProblem};
+use magsheet::dynamics::terms::unsteady_fluid::UnsteadyFluid;
 use magsheet::dynamics::RodModel;
 use magsheet::scene::Scene;
 use solver_ffi::{IcMode, Ida, Tolerance};
 
-/// The kind of each unknown of the rod, for the error report.
-fn kinds(model: &RodModel) -> Vec<&'static str> {
+/// The kind of each unknown of the rod, for the error report (`fluid`: the unsteady fluid whose
+/// memory states the model's auxiliary states are).
+fn kinds(model: &RodModel, fluid: Option<&UnsteadyFluid>) -> Vec<&'static str> {
     let l = model.layout;
     let mut kind = vec!["force or reaction"; model.size()];
-    let normal = model.unsteady.as_ref().map_or(0, |f| f.normal.states());
+    let normal = fluid.map_or(0, |f| f.normal.states());
     for k in 0..=l.segments {
         kind[l.x(k)] = "position";
         kind[l.z(k)] = "position";
@@ -63,7 +65,7 @@ fn main() {
     let (setup, _) = setup_from_scene(&sc).expect("setup");
     let settings = setup.integration_settings(0.0);
     let (mut model, y0, yp0) = setup.start_from_rest().expect("consistent start");
-    let kind = kinds(&model);
+    let kind = kinds(&model, setup.unsteady.as_ref());
     print_sizes(&mut model);
     let differential = model.layout.differential();
     let mut opts = ida_options(&mut model, &settings);
@@ -97,7 +99,7 @@ fn main() {
             }
         })
         .collect();
-    let rates: Vec<f64> = ida.problem().model.unsteady.as_ref().map_or(vec![], |f| {
+    let rates: Vec<f64> = setup.unsteady.as_ref().map_or(vec![], |f| {
         f.normal
             .rates
             .iter()

@@ -1,6 +1,8 @@
-//! The Newton system of the rod DAE with the unsteady fluid's memory states condensed out: a
-//! Schur complement on IDA's band iteration matrix, so that the band LU
-//! ([`crate::dynamics::band_solve`]) factorizes only the rod's own unknowns.
+//! The Newton system of the rod DAE with the auxiliary states of its terms
+//! ([`crate::dynamics::contract::AuxiliaryStates`]: the unsteady fluid's memory states)
+//! condensed out: a Schur complement on IDA's band iteration matrix, so that the band LU
+//! ([`crate::dynamics::band_solve`]) factorizes only the rod's own unknowns. Nothing here knows
+//! the fluid: the eliminated unknowns and the structure come from the rod's sparsity pattern.
 //!
 //! # The elimination
 //! Order the unknowns as kept (a) and eliminated (e). The Newton system J dx = b reads

@@ -6,7 +6,13 @@
 //!
 //! A new kind of term plugs in by implementing [`NodalForce`] (a force per node that may depend
 //! on any unknown listed in [`Var`]) or [`SegmentCouple`] (a couple per segment of t and its
-//! angle); a term with its own state updates it in [`NodalForce::refresh`].
+//! angle); a term with its own state updates it in [`NodalForce::refresh`]. A nodal force with
+//! auxiliary states of its own, carried as unknowns of the DAE (a fluid's memory), implements
+//! [`AuxiliaryStates`] too: the rod then gives every node S more unknowns and rows, writes their
+//! rate equations p' = g and condenses them out of the Newton system, without knowing what they
+//! are. Such a force may depend on the node accelerations ([`Var::Ax`], [`Var::Az`]: an added
+//! mass) and on its states ([`Var::Auxiliary`]).
+use crate::analysis::thrust_budget::BudgetPart;
 use crate::staggered;
 
 /// The rod's unknowns unpacked from y, y' (what the terms see).
@@ -32,6 +38,13 @@ pub struct RodState {
     pub node_tangent: Vec<[f64; 2]>,
     /// Dual-cell length of each node: h inside, h/2 at the ends ([`staggered::dual_cell_lengths`]).
     pub weight: Vec<f64>,
+    /// Node accelerations (N + 1): unknowns with rod inertia, zero without.
+    pub ax: Vec<f64>,
+    pub az: Vec<f64>,
+    /// Auxiliary states per node ([`AuxiliaryStates`]; 0 without such a term).
+    pub auxiliary_per_node: usize,
+    /// The auxiliary states, node by node: state i of node k at `k * auxiliary_per_node + i`.
+    pub auxiliary: Vec<f64>,
 }
 
 impl RodState {
@@ -51,7 +64,22 @@ impl RodState {
             theta_node: vec![0.0; n + 1],
             node_tangent: vec![[1.0, 0.0]; n + 1],
             weight: staggered::dual_cell_lengths(n, h),
+            ax: vec![0.0; n + 1],
+            az: vec![0.0; n + 1],
+            auxiliary_per_node: 0,
+            auxiliary: Vec::new(),
         }
+    }
+
+    /// Node k's auxiliary states ([`Self::auxiliary`]).
+    pub fn auxiliary_of(&self, k: usize) -> &[f64] {
+        let s = self.auxiliary_per_node;
+        &self.auxiliary[k * s..(k + 1) * s]
+    }
+
+    /// Node k's acceleration.
+    pub fn acceleration(&self, k: usize) -> [f64; 2] {
+        [self.ax[k], self.az[k]]
     }
 
     pub fn segments(&self) -> usize {
@@ -87,6 +115,11 @@ pub enum Var {
     Theta(usize),
     /// The rate theta_j' of segment j (its column is theta_j's, times cj).
     ThetaDot(usize),
+    /// The acceleration of node k (an unknown with rod inertia only).
+    Ax(usize),
+    Az(usize),
+    /// Auxiliary state i of node k ([`AuxiliaryStates`]).
+    Auxiliary(usize, usize),
 }
 
 /// Receives d F_{node, component} / d var.
@@ -135,6 +168,42 @@ pub trait NodalForce: Send {
     fn add_forces(&self, t: f64, rod: &RodState, fx: &mut [f64], fz: &mut [f64]);
     /// Adds its derivatives.
     fn add_jacobian(&self, t: f64, rod: &RodState, jac: &mut dyn ForceJacobian);
+}
+
+/// Receives d g_{node, state} / d var, g the rate of an auxiliary state ([`AuxiliaryStates`]).
+pub trait RateJacobian {
+    fn add(&mut self, node: usize, state: usize, var: Var, value: f64);
+}
+
+/// A nodal force with S auxiliary states per node p_{k,i} of its own, each an unknown of the DAE
+/// obeying the rate equation p_{k,i}' = g_{k,i}(t, rod) (a fluid's memory states: the unsteady
+/// fluid, [`crate::dynamics::terms::unsteady_fluid`]). The rod writes the rows p' - g and their
+/// derivatives (cj on the diagonal, -dg/d var), puts the states in [`RodState::auxiliary`] and
+/// condenses them out of the Newton system ([`crate::dynamics::condensed_solve`]): that needs
+/// each g_{k,i} to depend on no auxiliary state but p_{k,i} itself (a diagonal block; the
+/// condensation refuses anything else), and each state to enter the forces of nearby nodes only.
+pub trait AuxiliaryStates: NodalForce {
+    /// S, the auxiliary states per node.
+    fn states_per_node(&self) -> usize;
+    /// Writes g_{k,i} into `rates[k * S + i]`.
+    fn rates(&self, t: f64, rod: &RodState, rates: &mut [f64]);
+    /// Adds the derivatives of the rates g.
+    fn add_rate_jacobian(&self, t: f64, rod: &RodState, jac: &mut dyn RateJacobian);
+    /// The states of the periodic response to one period of motion: `motion[m]` is the rod at
+    /// the m-th of equally spaced times `dt` apart, from the period's start to its end, with the
+    /// rigid translation `shift` (m/s) added to every node's velocity. Calls `set(m, k, i, p)`
+    /// for each of the last `last` samples (m counted from the first of them).
+    fn periodic_states(
+        &self,
+        motion: &[RodState],
+        dt: f64,
+        shift: [f64; 2],
+        last: usize,
+        set: &mut dyn FnMut(usize, usize, usize, f64),
+    );
+    /// The force summed over the nodes and split into parts of the thrust budget (the parts add
+    /// up to the sum of [`NodalForce::add_forces`]).
+    fn load_parts(&self, t: f64, rod: &RodState) -> Vec<(BudgetPart, [f64; 2])>;
 }
 
 /// A couple per unit length on segment j that depends on t and theta_j only (read from

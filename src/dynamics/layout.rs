@@ -4,8 +4,9 @@
 //! for k = 0..N-1 `[x_k, z_k, vx_k, vz_k, theta_k, nx_k, nz_k]`, then `[x_N, z_N, vx_N, vz_N]`,
 //! then the optional R_N (2). With rod inertia every node also carries its acceleration
 //! `[ax_k, az_k]` (after `vz_k`) and every segment its angular rate `omega_k` (after `theta_k`):
-//! blocks of 10 and a tail of 6. With the unsteady fluid every node also carries the S auxiliary
-//! states of its memory kernel `[p_k,0 .. p_k,S-1]` (after the accelerations): blocks of 10 + S,
+//! blocks of 10 and a tail of 6. With a term that has auxiliary states
+//! ([`crate::dynamics::contract::AuxiliaryStates`], the unsteady fluid's memory kernel) every
+//! node also carries its S states `[p_k,0 .. p_k,S-1]` (after the accelerations): blocks of 10 + S,
 //! a tail of 6 + S; slot p_k,i holds its own rate equation. Equations share the slots so that the
 //! Jacobian is banded
 //! (except for a free frame, whose force balance couples both ends):
@@ -27,7 +28,8 @@ pub struct Layout {
     pub reactions: bool,
     /// Whether node accelerations and segment angular rates are unknowns (rod inertia).
     pub inertia: bool,
-    /// Auxiliary (memory-kernel) states per node; 0 without the unsteady fluid.
+    /// Auxiliary states per node (a term's own states, e.g. the unsteady fluid's memory
+    /// kernel); 0 without such a term.
     pub memory: usize,
 }
 
@@ -73,7 +75,7 @@ impl Layout {
         debug_assert!(self.inertia);
         self.x(k) + 4
     }
-    /// Memory state i of node k. Only with the unsteady fluid.
+    /// Auxiliary state i of node k. Only with a term that has auxiliary states.
     pub fn memory(&self, k: usize, i: usize) -> usize {
         debug_assert!(i < self.memory);
         self.x(k) + 4 + if self.inertia { 2 } else { 0 } + i

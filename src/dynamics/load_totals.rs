@@ -1,7 +1,9 @@
 //! The external loads on the whole rod at one state, summed over the nodes and sorted into the
 //! parts of the thrust budget ([`crate::analysis::thrust_budget`], where the balance they obey
-//! is derived): every nodal term by its [`LoadKind`], the unsteady fluid split by origin
-//! ([`UnsteadyFluid::load_parts`](crate::dynamics::terms::unsteady_fluid::UnsteadyFluid::load_parts)),
+//! is derived): every nodal term by its [`LoadKind`], a term with auxiliary states split as it
+//! reports
+//! ([`AuxiliaryStates::load_parts`](crate::dynamics::contract::AuxiliaryStates::load_parts): the
+//! unsteady fluid by origin),
 //! the body's inertia -m_k a_k, and a free frame's drag -C v_0. Their sum is -(R_0 + R_N), the
 //! force on a held frame (the unit test below checks it on a residual).
 use crate::analysis::thrust_budget::{add_part, BudgetPart, PartForces};
@@ -37,17 +39,8 @@ impl RodModel {
             let a = |c: usize| -> f64 { (0..nodes).map(|k| -mass[k] * y[l.ax(k) + c]).sum() };
             add_part(&mut out, BudgetPart::BodyInertia, [a(0), a(1)]);
         }
-        if let Some(fluid) = &self.unsteady {
-            let p = fluid.load_parts(&l, &st, y);
-            for (part, f) in [
-                (BudgetPart::ReactiveTrailingEdge, p.trailing_edge),
-                (BudgetPart::ReactiveLeadingEdge, p.leading_edge),
-                (BudgetPart::LeadingEdgeSuction, p.leading_edge_suction),
-                (BudgetPart::ReactiveInterior, p.interior),
-                (BudgetPart::OscillatoryNormal, p.normal),
-                (BudgetPart::OscillatoryTangential, p.tangential_oscillatory),
-                (BudgetPart::SteadyDrag, p.tangential_steady),
-            ] {
+        if let Some(term) = &self.auxiliary_term {
+            for (part, f) in term.load_parts(t, &st) {
                 add_part(&mut out, part, f);
             }
         }

@@ -5,10 +5,10 @@
 use crate::dynamics::boundary::Boundary;
 use crate::dynamics::condensed_solve::Condensation;
 use crate::dynamics::contract::{
-    ForceJacobian, NodalForce, RodState, SegmentCouple, TermError, Var,
+    AuxiliaryStates, ForceJacobian, NodalForce, RateJacobian, RodState, SegmentCouple, TermError,
+    Var,
 };
 use crate::dynamics::layout::Layout;
-use crate::dynamics::terms::unsteady_fluid::UnsteadyFluid;
 use crate::physics::elasticity::BendingLaw;
 
 /// Unpacks y, y' of a rod laid out as `l` into `st`.
@@ -18,6 +18,18 @@ pub(crate) fn unpack_into(l: Layout, y: &[f64], yp: &[f64], st: &mut RodState) {
         st.z[k] = y[l.z(k)];
         st.vx[k] = y[l.vx(k)];
         st.vz[k] = y[l.vz(k)];
+        if l.inertia {
+            st.ax[k] = y[l.ax(k)];
+            st.az[k] = y[l.ax(k) + 1];
+        }
+    }
+    let s = l.memory;
+    st.auxiliary_per_node = s;
+    st.auxiliary.resize((l.segments + 1) * s, 0.0);
+    for k in 0..=l.segments {
+        for i in 0..s {
+            st.auxiliary[k * s + i] = y[l.memory(k, i)];
+        }
     }
     for j in 0..l.segments {
         st.theta[j] = y[l.theta(j)];
@@ -49,9 +61,12 @@ pub struct RodModel {
     pub layout: Layout,
     /// Lumped node masses rho A h_k, kg (rod inertia); None in Stokes flow without inertia.
     pub node_mass: Option<Vec<f64>>,
-    /// The water's inertia and memory (`[fluid] model = "unsteady"`); needs rod inertia.
-    pub unsteady: Option<UnsteadyFluid>,
+    /// A nodal force with auxiliary states of its own (at most one: the states of node k sit
+    /// in one block of the layout); it needs rod inertia when it depends on the accelerations.
+    pub auxiliary_term: Option<Box<dyn AuxiliaryStates>>,
     state: RodState,
+    /// The auxiliary states' rates g of the last residual, node by node.
+    rates: Vec<f64>,
     fx: Vec<f64>,
     fz: Vec<f64>,
     tau: Vec<f64>,
@@ -64,8 +79,9 @@ struct RowMap<'a, F: FnMut(usize, usize, f64)> {
     sink: &'a mut F,
 }
 
-impl<F: FnMut(usize, usize, f64)> ForceJacobian for RowMap<'_, F> {
-    fn add(&mut self, node: usize, component: usize, var: Var, value: f64) {
+impl<F: FnMut(usize, usize, f64)> RowMap<'_, F> {
+    /// The column of `var` and the factor its derivative takes there.
+    fn column(&self, var: Var) -> (usize, Option<f64>) {
         let l = self.layout;
         let col = match var {
             Var::X(k) => l.x(k),
@@ -73,19 +89,40 @@ impl<F: FnMut(usize, usize, f64)> ForceJacobian for RowMap<'_, F> {
             Var::Vx(k) => l.vx(k),
             Var::Vz(k) => l.vz(k),
             Var::Theta(j) => l.theta(j),
+            Var::Ax(k) => l.ax(k),
+            Var::Az(k) => l.ax(k) + 1,
+            Var::Auxiliary(k, i) => l.memory(k, i),
             Var::ThetaDot(j) => {
                 // The segment rate: the unknown omega_j with inertia, theta_j' (column theta_j
                 // times cj) without.
-                let (col, factor) = if l.inertia {
-                    (l.omega(j), 1.0)
+                return if l.inertia {
+                    (l.omega(j), Some(1.0))
                 } else {
-                    (l.theta(j), self.cj)
+                    (l.theta(j), Some(self.cj))
                 };
-                (self.sink)(l.force_row(node, component), col, factor * value);
-                return;
             }
         };
-        (self.sink)(l.force_row(node, component), col, value);
+        (col, None)
+    }
+
+    fn put(&mut self, row: usize, var: Var, value: f64) {
+        match self.column(var) {
+            (col, Some(factor)) => (self.sink)(row, col, factor * value),
+            (col, None) => (self.sink)(row, col, value),
+        }
+    }
+}
+
+impl<F: FnMut(usize, usize, f64)> ForceJacobian for RowMap<'_, F> {
+    fn add(&mut self, node: usize, component: usize, var: Var, value: f64) {
+        self.put(self.layout.force_row(node, component), var, value);
+    }
+}
+
+/// The rows p' - g of the auxiliary states take -dg/d var.
+impl<F: FnMut(usize, usize, f64)> RateJacobian for RowMap<'_, F> {
+    fn add(&mut self, node: usize, state: usize, var: Var, value: f64) {
+        self.put(self.layout.memory(node, state), var, -value);
     }
 }
 
@@ -107,8 +144,9 @@ impl RodModel {
             boundary,
             layout,
             node_mass: None,
-            unsteady: None,
+            auxiliary_term: None,
             state: RodState::new(segments, length / segments as f64),
+            rates: Vec::new(),
             fx: vec![0.0; segments + 1],
             fz: vec![0.0; segments + 1],
             tau: vec![0.0; segments],
@@ -121,12 +159,16 @@ impl RodModel {
         for term in &mut self.nodal {
             term.refresh(t, &self.state)?;
         }
+        if let Some(term) = &mut self.auxiliary_term {
+            term.refresh(t, &self.state)?;
+        }
         Ok(())
     }
 
     /// Whether every nodal term is local (banded Jacobian); false with a nonlocal fluid model.
     pub fn is_banded(&self) -> bool {
         self.nodal.iter().all(|t| t.is_local())
+            && self.auxiliary_term.as_ref().is_none_or(|t| t.is_local())
     }
 
     /// The same rod held differently (the layout follows).
@@ -144,12 +186,13 @@ impl RodModel {
         self
     }
 
-    /// Adds the unsteady fluid ([`crate::dynamics::terms::unsteady_fluid`]); its auxiliary states join
-    /// the layout. Call after [`Self::with_inertia`]: the added mass acts on the accelerations.
-    pub fn with_unsteady_fluid(mut self, fluid: UnsteadyFluid) -> RodModel {
-        debug_assert!(self.layout.inertia, "the unsteady fluid needs rod inertia");
-        self.layout.memory = fluid.states();
-        self.unsteady = Some(fluid);
+    /// Adds a nodal force with auxiliary states (the unsteady fluid,
+    /// [`crate::dynamics::terms::unsteady_fluid`]); its states join the layout, S per node, in
+    /// place of any such term before. Call after [`Self::with_inertia`] for a term that depends
+    /// on the accelerations (an added mass).
+    pub fn with_auxiliary_term(mut self, term: Box<dyn AuxiliaryStates>) -> RodModel {
+        self.layout.memory = term.states_per_node();
+        self.auxiliary_term = Some(term);
         self
     }
 
@@ -192,17 +235,33 @@ impl RodModel {
         &self.state
     }
 
-    /// The unsteady fluid's section velocities per node at (y, y')
-    /// ([`UnsteadyFluid::section_velocities`]); None without the unsteady fluid.
-    pub fn section_velocities(
-        &self,
-        y: &[f64],
-        yp: &[f64],
-    ) -> Option<Vec<crate::dynamics::terms::unsteady_fluid::SectionVelocity>> {
-        let fluid = self.unsteady.as_ref()?;
+    /// (y, y') unpacked into a new [`RodState`] (the model's own state untouched).
+    pub fn unpacked(&self, y: &[f64], yp: &[f64]) -> RodState {
         let mut st = RodState::new(self.layout.segments, self.h());
         unpack_into(self.layout, y, yp, &mut st);
-        Some(fluid.section_velocities(&self.layout, &st, y))
+        st
+    }
+
+    /// Writes into each `ys[m]` (a y of this model) the auxiliary states of the periodic
+    /// response to one period of motion ([`AuxiliaryStates::periodic_states`]): `motion[m]` the
+    /// rod at the m-th of equally spaced times `dt` apart, with the rigid translation `shift`
+    /// (m/s) added. `ys` holds one y per sample, or only the last (the period's end). False
+    /// (nothing written) without an auxiliary term.
+    pub fn set_periodic_auxiliary_states(
+        &self,
+        motion: &[RodState],
+        dt: f64,
+        shift: [f64; 2],
+        ys: &mut [Vec<f64>],
+    ) -> bool {
+        let Some(term) = &self.auxiliary_term else {
+            return false;
+        };
+        let l = self.layout;
+        term.periodic_states(motion, dt, shift, ys.len(), &mut |m, k, i, p| {
+            ys[m][l.memory(k, i)] = p
+        });
+        true
     }
 
     /// Unpacks y, y' into the model's [`RodState`].
@@ -298,8 +357,17 @@ impl RodModel {
                 self.fz[k] -= mass[k] * y[l.ax(k) + 1];
             }
         }
-        if let Some(fluid) = &self.unsteady {
-            fluid.residual(&l, &self.state, y, yp, &mut self.fx, &mut self.fz, r);
+        if let Some(term) = &self.auxiliary_term {
+            term.add_forces(t, &self.state, &mut self.fx, &mut self.fz);
+            let s = l.memory;
+            self.rates.resize((n + 1) * s, 0.0);
+            term.rates(t, &self.state, &mut self.rates);
+            for k in 0..=n {
+                for i in 0..s {
+                    let row = l.memory(k, i);
+                    r[row] = yp[row] - self.rates[k * s + i];
+                }
+            }
         }
         let st = &self.state;
         // Node force balance.
@@ -417,8 +485,20 @@ impl RodModel {
         let l = self.layout;
         self.kinematics_jacobian(cj, add);
         self.inertia_jacobian(cj, yp, add);
-        if let Some(fluid) = &self.unsteady {
-            fluid.jacobian(&l, &self.state, y, cj, &mut |r, c, v| add(r, c, v));
+        if let Some(term) = &self.auxiliary_term {
+            let mut map = RowMap {
+                layout: l,
+                cj,
+                sink: add,
+            };
+            term.add_jacobian(t, &self.state, &mut map);
+            term.add_rate_jacobian(t, &self.state, &mut map);
+            // The rows p' - g: cj on the diagonal.
+            for k in 0..=l.segments {
+                for i in 0..l.memory {
+                    add(l.memory(k, i), l.memory(k, i), cj);
+                }
+            }
         }
         self.force_balance_jacobian(add);
         {
@@ -662,8 +742,8 @@ impl RodModel {
         (upper, lower)
     }
 
-    /// The memory states of the unsteady fluid condensed out of the Newton system
-    /// ([`crate::dynamics::condensed_solve`]); None without memory states.
+    /// The auxiliary states (the unsteady fluid's memory states) condensed out of the Newton
+    /// system ([`crate::dynamics::condensed_solve`]); None without auxiliary states.
     pub fn memory_condensation(
         &mut self,
     ) -> Option<Result<Condensation, crate::dynamics::condensed_solve::CondensationError>> {
@@ -783,6 +863,7 @@ impl RodModel {
 mod tests {
     use super::*;
     use crate::dynamics::boundary::EndKind;
+    use crate::dynamics::terms::unsteady_fluid::UnsteadyFluid;
     use crate::dynamics::terms::{
         Buoyancy, LongEdgeTension, MagneticTorque, NodalRftDrag, ShortEdgeTension,
     };
@@ -974,7 +1055,7 @@ mod tests {
                 check_jacobian(
                     model(Boundary::Free, false)
                         .with_inertia(Some(rho_a))
-                        .with_unsteady_fluid(unsteady_with_suction(trailing, suction)),
+                        .with_auxiliary_term(Box::new(unsteady_with_suction(trailing, suction))),
                 );
             }
         }
@@ -986,12 +1067,12 @@ mod tests {
                 false,
             )
             .with_inertia(Some(rho_a))
-            .with_unsteady_fluid(unsteady(TrailingEdge::End)),
+            .with_auxiliary_term(Box::new(unsteady(TrailingEdge::End))),
         );
         check_jacobian(
             model(Boundary::Free, false)
                 .with_inertia(Some(rho_a))
-                .with_unsteady_fluid(unsteady_with_boundary_layer()),
+                .with_auxiliary_term(Box::new(unsteady_with_boundary_layer())),
         );
         // The wave-thinned drag f(u, w): its w-dependence enters the velocity and angle columns.
         let mut thinned = unsteady_with_boundary_layer();
@@ -999,8 +1080,101 @@ mod tests {
         check_jacobian(
             model(Boundary::Free, false)
                 .with_inertia(Some(rho_a))
-                .with_unsteady_fluid(thinned),
+                .with_auxiliary_term(Box::new(thinned)),
         );
+    }
+
+    /// A term with auxiliary states that is no fluid: a drag relaxing to -c v_z at rate lambda,
+    /// p_k' = -lambda (p_k + c v_z,k), F_z,k = h_k p_k, and an added mass m_a on a_z (two
+    /// states per node, the second idle at p' = -lambda p). The rod hosts it through the
+    /// contract alone.
+    struct RelaxingDrag;
+
+    impl RelaxingDrag {
+        const RATE: f64 = 300.0;
+        const DRAG: f64 = 4e-3;
+        const ADDED_MASS: f64 = 1e-4;
+    }
+
+    impl NodalForce for RelaxingDrag {
+        fn name(&self) -> &'static str {
+            "relaxing_drag"
+        }
+        fn kind(&self) -> crate::dynamics::contract::LoadKind {
+            crate::dynamics::contract::LoadKind::Fluid
+        }
+        fn add_forces(&self, _t: f64, rod: &RodState, _fx: &mut [f64], fz: &mut [f64]) {
+            for k in 0..rod.z.len() {
+                fz[k] += rod.weight[k] * (rod.auxiliary_of(k)[0] - Self::ADDED_MASS * rod.az[k]);
+            }
+        }
+        fn add_jacobian(&self, _t: f64, rod: &RodState, jac: &mut dyn ForceJacobian) {
+            for k in 0..rod.z.len() {
+                jac.add(k, 1, Var::Auxiliary(k, 0), rod.weight[k]);
+                jac.add(k, 1, Var::Az(k), -rod.weight[k] * Self::ADDED_MASS);
+            }
+        }
+    }
+
+    impl AuxiliaryStates for RelaxingDrag {
+        fn states_per_node(&self) -> usize {
+            2
+        }
+        fn rates(&self, _t: f64, rod: &RodState, rates: &mut [f64]) {
+            for k in 0..rod.z.len() {
+                let p = rod.auxiliary_of(k);
+                rates[2 * k] = -Self::RATE * (p[0] + Self::DRAG * rod.vz[k]);
+                rates[2 * k + 1] = -Self::RATE * p[1];
+            }
+        }
+        fn add_rate_jacobian(&self, _t: f64, rod: &RodState, jac: &mut dyn RateJacobian) {
+            for k in 0..rod.z.len() {
+                jac.add(k, 0, Var::Auxiliary(k, 0), -Self::RATE);
+                jac.add(k, 0, Var::Vz(k), -Self::RATE * Self::DRAG);
+                jac.add(k, 1, Var::Auxiliary(k, 1), -Self::RATE);
+            }
+        }
+        fn periodic_states(
+            &self,
+            _motion: &[RodState],
+            _dt: f64,
+            _shift: [f64; 2],
+            _last: usize,
+            _set: &mut dyn FnMut(usize, usize, usize, f64),
+        ) {
+        }
+        fn load_parts(
+            &self,
+            _t: f64,
+            _rod: &RodState,
+        ) -> Vec<(crate::analysis::thrust_budget::BudgetPart, [f64; 2])> {
+            Vec::new()
+        }
+    }
+
+    #[test]
+    fn a_term_with_auxiliary_states_is_hosted_through_the_contract() {
+        let mut m = model(Boundary::Free, true)
+            .with_inertia(Some(2.7e-4))
+            .with_auxiliary_term(Box::new(RelaxingDrag));
+        // The residual's state rows are p' - g: at p = 0, v_z,k = 1 and p' = 0, the row of node
+        // k's first state is lambda c (g = -lambda c), the second's 0.
+        let size = m.size();
+        let mut y = vec![0.0; size];
+        for k in 0..=m.segments() {
+            y[m.layout.vz(k)] = 1.0;
+        }
+        let mut r = vec![0.0; size];
+        m.residual(0.0, &y, &vec![0.0; size], &mut r).unwrap();
+        let expected = RelaxingDrag::RATE * RelaxingDrag::DRAG;
+        for k in 0..=m.segments() {
+            assert!((r[m.layout.memory(k, 0)] - expected).abs() < 1e-12 * expected);
+            assert_eq!(r[m.layout.memory(k, 1)], 0.0);
+        }
+        // Its derivatives (the cj diagonal the rod adds, -dg/d var, the added mass on a_z)
+        // against finite differences, and its states condensed out like the fluid's.
+        assert!(matches!(m.memory_condensation(), Some(Ok(_))));
+        check_jacobian(m);
     }
 
     /// Every equation row is written exactly once by the residual: a row left out would keep
@@ -1022,9 +1196,9 @@ mod tests {
             ] {
                 let mut m = model(b, true).with_inertia(inertia);
                 if inertia.is_some() {
-                    m = m.with_unsteady_fluid(unsteady(
+                    m = m.with_auxiliary_term(Box::new(unsteady(
                         crate::dynamics::terms::unsteady_fluid::TrailingEdge::Start,
-                    ));
+                    )));
                 }
                 let size = m.size();
                 let y = vec![0.01; size];
@@ -1051,7 +1225,7 @@ mod tests {
         ] {
             let mut m = model(boundary, true)
                 .with_inertia(Some(2.7e-4))
-                .with_unsteady_fluid(unsteady(TrailingEdge::End));
+                .with_auxiliary_term(Box::new(unsteady(TrailingEdge::End)));
             let size = m.size();
             let y: Vec<f64> = (0..size)
                 .map(|i| 1e-3 * ((i as f64 * 1.7).sin() + 0.3) + 0.2 * (i as f64 * 0.37).cos())
@@ -1127,7 +1301,7 @@ mod tests {
         use solver_ffi::RustLinearSolver;
         let mut m = model(free_frame(EndKind::Clamped), false)
             .with_inertia(Some(2.7e-4))
-            .with_unsteady_fluid(unsteady(TrailingEdge::End));
+            .with_auxiliary_term(Box::new(unsteady(TrailingEdge::End)));
         let size = m.size();
         let y: Vec<f64> = (0..size)
             .map(|i| 1e-3 * ((i as f64 * 1.7).sin() + 0.3) + 0.2 * (i as f64 * 0.37).cos())
@@ -1182,7 +1356,7 @@ mod tests {
         let run = |condensed: bool| {
             let mut m = model(Boundary::Free, true)
                 .with_inertia(Some(2.7e-4))
-                .with_unsteady_fluid(unsteady(TrailingEdge::End));
+                .with_auxiliary_term(Box::new(unsteady(TrailingEdge::End)));
             let guess = m.state_from_angles([0.0, 0.0], &vec![0.0; m.layout.segments]);
             let (y0, yp0) = m
                 .consistent_initial_conditions(0.0, &guess)

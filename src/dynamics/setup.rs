@@ -203,7 +203,7 @@ impl DynamicsSetup {
         let mut m = RodModel::new(n, sh.length, sh.bending_stiffness(), self.boundary)
             .with_inertia(self.mass_per_length);
         match (&self.nonlocal, &self.unsteady, nonlocal) {
-            (_, Some(fluid), _) => m = m.with_unsteady_fluid(fluid.clone()),
+            (_, Some(fluid), _) => m = m.with_auxiliary_term(Box::new(fluid.clone())),
             (Some(fluid), None, true) => m = m.with_force(Box::new(fluid.drag(sh.length))),
             _ => {
                 m = m.with_force(Box::new(NodalRftDrag {

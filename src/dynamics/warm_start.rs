@@ -45,7 +45,6 @@ use crate::dynamics::driver::{DynamicsError, Integrator, StartUp, THRUST_SUBSAMP
 use crate::dynamics::layout::Layout;
 use crate::dynamics::rod::RodModel;
 use crate::dynamics::setup::DynamicsSetup;
-use crate::dynamics::terms::unsteady_fluid::SectionVelocity;
 
 /// Periods of the massless run: its motion repeats from the third (the seed's sheets).
 pub const MASSLESS_PERIODS: usize = 3;
@@ -139,7 +138,7 @@ pub fn massless_periodic_start(
     model: &RodModel,
     interrupted: &dyn Fn() -> bool,
 ) -> Result<Option<WarmStart>, DynamicsError> {
-    if model.unsteady.is_none() || !model.layout.inertia || !field_is_periodic(setup) {
+    if model.auxiliary_term.is_none() || !model.layout.inertia || !field_is_periodic(setup) {
         return Ok(None);
     }
     let mut massless = setup.clone();
@@ -168,19 +167,17 @@ pub fn massless_periodic_start(
     start[l.x(0)] = if drifting[0] { ox } else { x0 };
     start[l.z(0)] = if drifting[1] { oz } else { z0 };
     model.place_nodes(&mut start);
-    let history: Vec<Vec<SectionVelocity>> = last
+    let motion: Vec<_> = last
         .samples
         .iter()
-        .filter_map(|(_, y, yp)| model.section_velocities(y, yp))
+        .map(|(_, y, yp)| model.unpacked(y, yp))
         .collect();
     let dt = match last.samples.as_slice() {
         [first, second, ..] => second.0 - first.0,
         _ => return Ok(None),
     };
     let mut end = vec![start];
-    if let Some(fluid) = &model.unsteady {
-        fluid.set_periodic_memory(&l, &history, dt, [0.0, 0.0], &mut end);
-    }
+    model.set_periodic_auxiliary_states(&motion, dt, [0.0, 0.0], &mut end);
     let start = end.pop().unwrap_or_default();
     Ok(Some(WarmStart { state: start }))
 }

@@ -177,7 +177,7 @@ impl PeriodMap {
     /// state after a jump too) while a periodic-memory replacement is due.
     pub fn on_sample(&mut self, t: f64, model: &RodModel, y: &[f64], yp: &[f64]) {
         self.last_sample = t;
-        if model.unsteady.is_some() && self.memory_due() {
+        if model.auxiliary_term.is_some() && self.memory_due() {
             self.samples.push((t, y.to_vec(), yp.to_vec()));
         }
     }

@@ -40,18 +40,18 @@ pub struct Balanced {
 }
 
 /// The state to continue from and the drift shift delta e applied (module doc); None without
-/// the unsteady fluid or with fewer than two samples.
+/// auxiliary states (the unsteady fluid's memory) or with fewer than two samples.
 pub fn balanced_periodic_state(
     model: &RodModel,
     samples: &[Sample],
     velocity: [f64; 2],
     floating: bool,
 ) -> Option<Balanced> {
-    let fluid = model.unsteady.as_ref()?;
-    let history: Vec<_> = samples
+    model.auxiliary_term.as_ref()?;
+    let motion: Vec<_> = samples
         .iter()
-        .map(|(_, y, yp)| model.section_velocities(y, yp))
-        .collect::<Option<_>>()?;
+        .map(|(_, y, yp)| model.unpacked(y, yp))
+        .collect();
     let (dt, period) = match samples {
         [a, b, .., c] => (b.0 - a.0, c.0 - a.0),
         _ => return None,
@@ -68,7 +68,7 @@ pub fn balanced_periodic_state(
                 y[l.z(k)] += heave;
             }
         }
-        fluid.set_periodic_memory(&l, &history, dt, shift, &mut ys);
+        model.set_periodic_auxiliary_states(&motion, dt, shift, &mut ys);
         ys
     };
     let mean_load = |shift: [f64; 2], heave: f64, e: [f64; 2]| {

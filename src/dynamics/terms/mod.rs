@@ -21,6 +21,14 @@
 //!   beta_j = angle(B) - (theta_j + phi(s_j)) at the segment midpoints
 //!   ([`crate::physics::magnetic_couple`]): turns the local magnetization towards B.
 //!
+//! - [`unsteady_fluid::UnsteadyFluid`] (`[fluid] model = "unsteady"`): the reactive load of
+//!   [`crate::physics::fluid::reactive`] (the added mass on the node accelerations, the flux in
+//!   conservation form) plus the memory kernel's viscous load
+//!   ([`crate::physics::fluid::unsteady::MemoryKernel::load`]), a nodal force with auxiliary
+//!   states ([`crate::dynamics::contract::AuxiliaryStates`]: the kernel's poles); a uniformly
+//!   translating rod feels no load inside (d'Alembert), a rigidly turning one no tangential
+//!   load inside.
+//!
 //! The nonlocal fluid drags (slender-body theory, Stokeslets) are terms too, with their own
 //! state: [`crate::dynamics::nonlocal_drag`].
 pub mod interface;

@@ -31,9 +31,17 @@
 //! node's viscous load is h_k [(K_n w - sum p_n) n + (K_t u - sum p_t) t] with
 //! K = -(c_0 + sum a_k). The reactive (inviscid) and viscous loads add: the first is the
 //! potential-flow limit of the impedance (its i w m_inf part), the kernel the rest.
+//!
+//! # As a term
+//! [`UnsteadyFluid`] is a [`NodalForce`] with auxiliary states ([`AuxiliaryStates`]): the
+//! memory states are its S = S_n + S_t states per node (normal poles first), the added mass
+//! enters through the node accelerations ([`Var::Ax`], [`Var::Az`]); the rod carries, writes and
+//! condenses the states without knowing they are a fluid's.
 #![allow(clippy::needless_range_loop)] // index loops mirror the equations (node k, segment j)
-use crate::dynamics::contract::RodState;
-use crate::dynamics::layout::Layout;
+use crate::analysis::thrust_budget::BudgetPart;
+use crate::dynamics::contract::{
+    AuxiliaryStates, ForceJacobian, LoadKind, NodalForce, RateJacobian, RodState, Var,
+};
 use crate::physics::fluid::plate_friction::PlateFriction;
 use crate::physics::fluid::reactive::{ReactiveLoad, SectionMotion};
 use crate::physics::fluid::unsteady::MemoryKernel;
@@ -70,8 +78,8 @@ pub struct UnsteadyFluid {
 }
 
 /// The unsteady fluid's load on the whole rod split by origin, each summed over the nodes, N
-/// ([`UnsteadyFluid::load_parts`]); the parts add up to the load [`UnsteadyFluid::residual`]
-/// puts on the nodes.
+/// ([`UnsteadyFluid::parts`]); the parts add up to the load its [`NodalForce::add_forces`] puts
+/// on the nodes.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct UnsteadyLoadParts {
     /// Lighthill's end term at the trailing edge, +Phi(TE) (the momentum shed into the wake;
@@ -100,7 +108,7 @@ pub struct UnsteadyLoadParts {
 
 /// A node's velocity in the frame of its section: what the kernels filter.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SectionVelocity {
+struct SectionVelocity {
     /// Tangential velocity u = v . t, m/s.
     pub u: f64,
     /// Normal velocity w = v . n, m/s.
@@ -111,7 +119,7 @@ pub struct SectionVelocity {
 
 impl SectionVelocity {
     /// (u, w) with the rigid translation `shift` (m/s) added to the node's velocity.
-    pub fn shifted(&self, shift: [f64; 2]) -> (f64, f64) {
+    fn shifted(&self, shift: [f64; 2]) -> (f64, f64) {
         let [tx, tz] = self.t;
         (
             self.u + shift[0] * tx + shift[1] * tz,
@@ -132,7 +140,7 @@ impl UnsteadyFluid {
     }
 
     /// The motion of node k's section (its rate of turn the weighted mean of the segments').
-    fn kinematics(&self, l: &Layout, st: &RodState, y: &[f64], k: usize) -> SectionMotion {
+    fn kinematics(&self, st: &RodState, k: usize) -> SectionMotion {
         let omega = st
             .node_angle_weights(k)
             .iter()
@@ -142,9 +150,19 @@ impl UnsteadyFluid {
         SectionMotion::new(
             st.node_tangent[k],
             [st.vx[k], st.vz[k]],
-            [y[l.ax(k)], y[l.ax(k) + 1]],
+            st.acceleration(k),
             omega,
         )
+    }
+
+    /// Node k's velocity in the frame of its section.
+    fn section_velocity(&self, st: &RodState, k: usize) -> SectionVelocity {
+        let q = self.kinematics(st, k);
+        SectionVelocity {
+            u: q.u,
+            w: q.w,
+            t: q.t,
+        }
     }
 
     /// The reactive law per length.
@@ -184,16 +202,10 @@ impl UnsteadyFluid {
     }
 
     /// The viscous loads per length at node k, normal K_n w - sum p_n and tangential
-    /// K_t u - sum p_t ([`MemoryKernel::load`], the memory states p read from y: node k's normal
-    /// states, then its tangential ones).
-    fn viscous_loads(&self, l: &Layout, y: &[f64], k: usize, q: &SectionMotion) -> (f64, f64) {
-        let (kn, kt) = (self.normal.states(), self.tangential.states());
-        let (pn, pt) = if kn + kt == 0 {
-            (&[][..], &[][..])
-        } else {
-            let first = l.memory(k, 0);
-            y[first..first + kn + kt].split_at(kn)
-        };
+    /// K_t u - sum p_t ([`MemoryKernel::load`], the memory states p node k's auxiliary states:
+    /// its normal states, then its tangential ones).
+    fn viscous_loads(&self, st: &RodState, k: usize, q: &SectionMotion) -> (f64, f64) {
+        let (pn, pt) = st.auxiliary_of(k).split_at(self.normal.states());
         let (excess, _, _) = self.steady_excess(q.u, q.w);
         (
             self.normal.load(q.w, pn),
@@ -223,99 +235,14 @@ impl UnsteadyFluid {
         }
     }
 
-    /// The velocities each kernel filters, per node, with the section's tangent.
-    pub fn section_velocities(&self, l: &Layout, st: &RodState, y: &[f64]) -> Vec<SectionVelocity> {
-        (0..st.x.len())
-            .map(|k| {
-                let q = self.kinematics(l, st, y, k);
-                SectionVelocity {
-                    u: q.u,
-                    w: q.w,
-                    t: q.t,
-                }
-            })
-            .collect()
-    }
-
-    /// Writes into each `ys[m]` (a y of layout `l`) the memory states of the periodic response
-    /// of every pole to a period of section velocities ([`MemoryKernel::periodic_states`]):
-    /// `history[m][k]` is node k's [`SectionVelocity`] at the m-th of equally spaced times `dt`
-    /// apart, from the period's start to its end, with the rigid translation `shift` (m/s)
-    /// added. `ys` holds one y per sample, or only the last (the period's end).
-    pub fn set_periodic_memory(
-        &self,
-        l: &Layout,
-        history: &[Vec<SectionVelocity>],
-        dt: f64,
-        shift: [f64; 2],
-        ys: &mut [Vec<f64>],
-    ) {
-        let first = history.len() - ys.len().min(history.len());
-        for k in 0..=l.segments {
-            let along = |normal: bool| -> Vec<f64> {
-                history
-                    .iter()
-                    .map(|h| h[k].shifted(shift))
-                    .map(|(u, w)| if normal { w } else { u })
-                    .collect()
-            };
-            let normal = self.normal.periodic_states(&along(true), dt);
-            let tangential = self.tangential.periodic_states(&along(false), dt);
-            for (i, states) in normal.iter().chain(&tangential).enumerate() {
-                for (y, p) in ys.iter_mut().zip(&states[first..]) {
-                    y[l.memory(k, i)] = *p;
-                }
-            }
-        }
-    }
-
-    /// Adds the loads to (fx, fz) and writes the memory-state rows of r.
-    #[allow(clippy::too_many_arguments)]
-    pub fn residual(
-        &self,
-        l: &Layout,
-        st: &RodState,
-        y: &[f64],
-        yp: &[f64],
-        fx: &mut [f64],
-        fz: &mut [f64],
-        r: &mut [f64],
-    ) {
-        let nodes = st.x.len();
-        let kn = self.normal.states();
-        let mut flux = vec![[0.0; 2]; nodes];
-        for k in 0..nodes {
-            let q = self.kinematics(l, st, y, k);
-            let (ln, lt) = self.viscous_loads(l, y, k, &q);
-            let h = st.weight[k];
-            let local = self.cell_reactive(st, k).local(&q);
-            fx[k] += h * (ln * q.n[0] + lt * q.t[0]) + local[0];
-            fz[k] += h * (ln * q.n[1] + lt * q.t[1]) + local[1];
-            flux[k] = self.reactive().flux(&q);
-            for i in 0..kn {
-                let p = y[l.memory(k, i)];
-                r[l.memory(k, i)] = yp[l.memory(k, i)] - self.normal.state_rate(i, q.w, p);
-            }
-            for i in 0..self.tangential.states() {
-                let row = l.memory(k, kn + i);
-                r[row] = yp[row] - self.tangential.state_rate(i, q.u, y[row]);
-            }
-        }
-        for k in 0..nodes {
-            for (j, coef) in self.flux_coefficients(k, nodes - 1) {
-                fx[k] += coef * flux[j][0];
-                fz[k] += coef * flux[j][1];
-            }
-        }
-    }
-
-    /// The load of [`Self::residual`] summed over the nodes and split by origin (the thrust
-    /// budget). The flux terms telescope: in conservation form the nodes' flux differences sum
-    /// to the fluxes outside the two ends, Phi_out(TE) - Phi_out(LE) with the trailing end's
-    /// outside flux its own, Phi(TE), and the leading end's zero with suction (Phi(LE) without).
-    /// That is Lighthill's two end terms, +Phi(TE) and -Phi(LE) (outward at each end), plus the
-    /// suction +Phi(LE) when on. The remaining terms are summed as they are lumped.
-    pub fn load_parts(&self, l: &Layout, st: &RodState, y: &[f64]) -> UnsteadyLoadParts {
+    /// The load of [`NodalForce::add_forces`] summed over the nodes and split by origin (the
+    /// thrust budget). The flux terms telescope: in conservation form the nodes' flux
+    /// differences sum to the fluxes outside the two ends, Phi_out(TE) - Phi_out(LE) with the
+    /// trailing end's outside flux its own, Phi(TE), and the leading end's zero with suction
+    /// (Phi(LE) without). That is Lighthill's two end terms, +Phi(TE) and -Phi(LE) (outward at
+    /// each end), plus the suction +Phi(LE) when on. The remaining terms are summed as they are
+    /// lumped.
+    pub fn parts(&self, st: &RodState) -> UnsteadyLoadParts {
         let nodes = st.x.len();
         let c0t = self.tangential.drag;
         let mut parts = UnsteadyLoadParts::default();
@@ -325,8 +252,8 @@ impl UnsteadyFluid {
             TrailingEdge::Start => ((0, -1.0), (nodes - 1, 1.0)),
         };
         for k in 0..nodes {
-            let q = self.kinematics(l, st, y, k);
-            let (ln, lt) = self.viscous_loads(l, y, k, &q);
+            let q = self.kinematics(st, k);
+            let (ln, lt) = self.viscous_loads(st, k, &q);
             let h = st.weight[k];
             let local = self.cell_reactive(st, k).local(&q);
             for c in 0..2 {
@@ -352,33 +279,74 @@ impl UnsteadyFluid {
         parts
     }
 
-    /// Derivatives of [`Self::residual`]: `add(row, col, value)`; `force_row(k, c)` is the row
-    /// of node k's force balance.
-    pub fn jacobian(
-        &self,
-        l: &Layout,
-        st: &RodState,
-        y: &[f64],
-        cj: f64,
-        add: &mut dyn FnMut(usize, usize, f64),
-    ) {
+    /// The flux's derivatives: node k gains coef * Phi_j, Phi_j = m (u w n - w^2 t / 2) at
+    /// node j.
+    fn add_flux_jacobian(&self, st: &RodState, jac: &mut dyn ForceJacobian) {
         let nodes = st.x.len();
+        for k in 0..nodes {
+            for (j, coef) in self.flux_coefficients(k, nodes - 1) {
+                if coef == 0.0 {
+                    continue;
+                }
+                let flux = self.reactive().flux_derivatives(&self.kinematics(st, j));
+                let v_cols = [Var::Vx(j), Var::Vz(j)];
+                for c in 0..2 {
+                    for d in 0..2 {
+                        jac.add(k, c, v_cols[d], coef * flux.velocity[c][d]);
+                    }
+                    for &(i, cw) in st.node_angle_weights(j).iter().flatten() {
+                        jac.add(k, c, Var::Theta(i), coef * cw * flux.angle[c]);
+                    }
+                }
+            }
+        }
+    }
+}
+
+impl NodalForce for UnsteadyFluid {
+    fn name(&self) -> &'static str {
+        "unsteady_fluid"
+    }
+
+    fn kind(&self) -> LoadKind {
+        LoadKind::Fluid
+    }
+
+    /// The reactive local part and the viscous loads of each node's dual cell, then the flux
+    /// differences in conservation form.
+    fn add_forces(&self, _t: f64, st: &RodState, fx: &mut [f64], fz: &mut [f64]) {
+        let nodes = st.x.len();
+        let mut flux = vec![[0.0; 2]; nodes];
+        for k in 0..nodes {
+            let q = self.kinematics(st, k);
+            let (ln, lt) = self.viscous_loads(st, k, &q);
+            let h = st.weight[k];
+            let local = self.cell_reactive(st, k).local(&q);
+            fx[k] += h * (ln * q.n[0] + lt * q.t[0]) + local[0];
+            fz[k] += h * (ln * q.n[1] + lt * q.t[1]) + local[1];
+            flux[k] = self.reactive().flux(&q);
+        }
+        for k in 0..nodes {
+            for (j, coef) in self.flux_coefficients(k, nodes - 1) {
+                fx[k] += coef * flux[j][0];
+                fz[k] += coef * flux[j][1];
+            }
+        }
+    }
+
+    fn add_jacobian(&self, _t: f64, st: &RodState, jac: &mut dyn ForceJacobian) {
         let (kn_dv, kt_dv) = (self.normal.load_dv(), self.tangential.load_dv());
         let kn = self.normal.states();
-        let kt = self.tangential.states();
-        // d/d(node angle) and d/d(node rate) go to the segments through the averaging weights.
-        let angle_cols = |k: usize| st.node_angle_weights(k);
-        for k in 0..nodes {
-            let q = self.kinematics(l, st, y, k);
-            let (ln, lt) = self.viscous_loads(l, y, k, &q);
+        for k in 0..st.x.len() {
+            let q = self.kinematics(st, k);
+            let (ln, lt) = self.viscous_loads(st, k, &q);
             let h = st.weight[k];
-            let v_cols = [l.vx(k), l.vz(k)];
-            let a_cols = [l.ax(k), l.ax(k) + 1];
+            let v_cols = [Var::Vx(k), Var::Vz(k)];
+            let a_cols = [Var::Ax(k), Var::Az(k)];
             let local = self.cell_reactive(st, k).local_derivatives(&q);
             let (_, excess_du, excess_dw) = self.steady_excess(q.u, q.w);
             let kt_dv = kt_dv + excess_du;
             for c in 0..2 {
-                let row = l.force_row(k, c);
                 for d in 0..2 {
                     // the tangential load's w-dependence (thinned drag): d w / d v = n
                     let dv = h
@@ -386,8 +354,8 @@ impl UnsteadyFluid {
                             + kt_dv * q.t[c] * q.t[d]
                             + excess_dw * q.t[c] * q.n[d])
                         + local.velocity[c][d];
-                    add(row, v_cols[d], dv);
-                    add(row, a_cols[d], local.acceleration[c][d]);
+                    jac.add(k, c, v_cols[d], dv);
+                    jac.add(k, c, a_cols[d], local.acceleration[c][d]);
                 }
                 // d u / d theta = w, d w / d theta = -u
                 let dth = h
@@ -395,62 +363,108 @@ impl UnsteadyFluid {
                         - excess_dw * q.u * q.t[c])
                     + local.angle[c];
                 let dom = local.rate_of_turn[c];
-                for &(j, cw) in angle_cols(k).iter().flatten() {
-                    add(row, l.theta(j), cw * dth);
-                    add(row, l.omega(j), cw * dom);
+                for &(j, cw) in st.node_angle_weights(k).iter().flatten() {
+                    jac.add(k, c, Var::Theta(j), cw * dth);
+                    jac.add(k, c, Var::ThetaDot(j), cw * dom);
                 }
                 for i in 0..kn {
-                    add(row, l.memory(k, i), -h * q.n[c]);
+                    jac.add(k, c, Var::Auxiliary(k, i), -h * q.n[c]);
                 }
-                for i in 0..kt {
-                    add(row, l.memory(k, kn + i), -h * q.t[c]);
+                for i in 0..self.tangential.states() {
+                    jac.add(k, c, Var::Auxiliary(k, kn + i), -h * q.t[c]);
                 }
             }
-            // Memory rows: p' + lambda (p + a w) (normal), with u (tangential).
+        }
+        self.add_flux_jacobian(st, jac);
+    }
+}
+
+impl AuxiliaryStates for UnsteadyFluid {
+    fn states_per_node(&self) -> usize {
+        self.states()
+    }
+
+    /// p' = -lambda (p + a w) for the normal kernel's poles, with u for the tangential ones
+    /// ([`MemoryKernel::state_rate`]).
+    fn rates(&self, _t: f64, st: &RodState, rates: &mut [f64]) {
+        let (kn, s) = (self.normal.states(), self.states());
+        for k in 0..st.x.len() {
+            let q = self.kinematics(st, k);
+            let p = st.auxiliary_of(k);
             for i in 0..kn {
-                let row = l.memory(k, i);
-                let (lam, a) = (self.normal.rates[i], self.normal.weights[i]);
-                add(row, row, cj + lam);
-                for d in 0..2 {
-                    add(row, v_cols[d], lam * a * q.n[d]);
-                }
-                for &(j, cw) in angle_cols(k).iter().flatten() {
-                    add(row, l.theta(j), cw * lam * a * (-q.u));
-                }
+                rates[k * s + i] = self.normal.state_rate(i, q.w, p[i]);
             }
-            for i in 0..kt {
-                let row = l.memory(k, kn + i);
-                let (lam, a) = (self.tangential.rates[i], self.tangential.weights[i]);
-                add(row, row, cj + lam);
-                for d in 0..2 {
-                    add(row, v_cols[d], lam * a * q.t[d]);
-                }
-                for &(j, cw) in angle_cols(k).iter().flatten() {
-                    add(row, l.theta(j), cw * lam * a * q.w);
+            for i in 0..self.tangential.states() {
+                rates[k * s + kn + i] = self.tangential.state_rate(i, q.u, p[kn + i]);
+            }
+        }
+    }
+
+    fn add_rate_jacobian(&self, _t: f64, st: &RodState, jac: &mut dyn RateJacobian) {
+        let kn = self.normal.states();
+        for k in 0..st.x.len() {
+            let q = self.kinematics(st, k);
+            // The filtered velocity and its derivatives in v (along `dir`) and in the node angle.
+            let kernels = [
+                (&self.normal, 0, q.n, -q.u),
+                (&self.tangential, kn, q.t, q.w),
+            ];
+            for (kernel, first, dir, d_angle) in kernels {
+                for i in 0..kernel.states() {
+                    let (lam, a) = (kernel.rates[i], kernel.weights[i]);
+                    jac.add(k, first + i, Var::Auxiliary(k, first + i), -lam);
+                    for (d, var) in [Var::Vx(k), Var::Vz(k)].into_iter().enumerate() {
+                        jac.add(k, first + i, var, -(lam * a * dir[d]));
+                    }
+                    for &(j, cw) in st.node_angle_weights(k).iter().flatten() {
+                        jac.add(k, first + i, Var::Theta(j), -(cw * lam * a * d_angle));
+                    }
                 }
             }
         }
-        // Flux: node k gains coef * Phi_j, Phi_j = m (u w n - w^2 t / 2) at node j.
+    }
+
+    /// The periodic response of every pole ([`MemoryKernel::periodic_states`]) to the section
+    /// velocities of the period, shifted.
+    fn periodic_states(
+        &self,
+        motion: &[RodState],
+        dt: f64,
+        shift: [f64; 2],
+        last: usize,
+        set: &mut dyn FnMut(usize, usize, usize, f64),
+    ) {
+        let first = motion.len() - last.min(motion.len());
+        let nodes = motion.first().map_or(0, |st| st.x.len());
         for k in 0..nodes {
-            for (j, coef) in self.flux_coefficients(k, nodes - 1) {
-                if coef == 0.0 {
-                    continue;
-                }
-                let flux = self
-                    .reactive()
-                    .flux_derivatives(&self.kinematics(l, st, y, j));
-                let v_cols = [l.vx(j), l.vz(j)];
-                for c in 0..2 {
-                    let row = l.force_row(k, c);
-                    for d in 0..2 {
-                        add(row, v_cols[d], coef * flux.velocity[c][d]);
-                    }
-                    for &(i, cw) in angle_cols(j).iter().flatten() {
-                        add(row, l.theta(i), coef * cw * flux.angle[c]);
-                    }
+            let along = |normal: bool| -> Vec<f64> {
+                motion
+                    .iter()
+                    .map(|st| self.section_velocity(st, k).shifted(shift))
+                    .map(|(u, w)| if normal { w } else { u })
+                    .collect()
+            };
+            let normal = self.normal.periodic_states(&along(true), dt);
+            let tangential = self.tangential.periodic_states(&along(false), dt);
+            for (i, states) in normal.iter().chain(&tangential).enumerate() {
+                for (m, p) in states[first..].iter().take(last).enumerate() {
+                    set(m, k, i, *p);
                 }
             }
         }
+    }
+
+    fn load_parts(&self, _t: f64, st: &RodState) -> Vec<(BudgetPart, [f64; 2])> {
+        let p = self.parts(st);
+        vec![
+            (BudgetPart::ReactiveTrailingEdge, p.trailing_edge),
+            (BudgetPart::ReactiveLeadingEdge, p.leading_edge),
+            (BudgetPart::LeadingEdgeSuction, p.leading_edge_suction),
+            (BudgetPart::ReactiveInterior, p.interior),
+            (BudgetPart::OscillatoryNormal, p.normal),
+            (BudgetPart::OscillatoryTangential, p.tangential_oscillatory),
+            (BudgetPart::SteadyDrag, p.tangential_steady),
+        ]
     }
 }
 
@@ -487,25 +501,17 @@ mod tests {
             steady_drag: None,
             thinning_wavenumber: None,
         };
-        let l = Layout {
-            segments: n,
-            reactions: false,
-            inertia: true,
-            memory: 0,
-        };
         let mut st = RodState::new(n, h);
-        let mut y = vec![0.0; l.size()];
         for k in 0..=n {
             let s = k as f64 * h;
             st.x[k] = s;
             [st.vx[k], st.vz[k]] = v(s);
-            [y[l.ax(k)], y[l.ax(k) + 1]] = a(s);
+            [st.ax[k], st.az[k]] = a(s);
         }
         st.theta_dot.iter_mut().for_each(|w| *w = omega);
         st.update_geometry();
         let (mut fx, mut fz) = (vec![0.0; n + 1], vec![0.0; n + 1]);
-        let mut r = vec![0.0; l.size()];
-        fluid.residual(&l, &st, &y, &y.clone(), &mut fx, &mut fz, &mut r);
+        fluid.add_forces(0.0, &st, &mut fx, &mut fz);
         (fx, fz)
     }
 
@@ -574,24 +580,16 @@ mod tests {
             steady_drag: None,
             thinning_wavenumber: None,
         };
-        let l = Layout {
-            segments: 8,
-            reactions: false,
-            inertia: true,
-            memory: 0,
-        };
         let mut st = RodState::new(8, h);
         for k in 0..=8 {
             st.x[k] = k as f64 * h;
             [st.vx[k], st.vz[k]] = [u, w];
         }
         st.update_geometry();
-        let y = vec![0.0; l.size()];
         for trailing in [TrailingEdge::End, TrailingEdge::Start] {
             fluid.trailing = trailing;
             let (mut fx, mut fz) = (vec![0.0; 9], vec![0.0; 9]);
-            let mut r = vec![0.0; l.size()];
-            fluid.residual(&l, &st, &y, &y, &mut fx, &mut fz, &mut r);
+            fluid.add_forces(0.0, &st, &mut fx, &mut fz);
             assert!(
                 fx.iter().chain(&fz).all(|f| f.abs() < 1e-15),
                 "{fx:?} {fz:?}"
@@ -633,14 +631,10 @@ mod tests {
                     thinning_wavenumber: (trailing == TrailingEdge::Start && !suction)
                         .then_some(3000.0),
                 };
-                let l = Layout {
-                    segments: n,
-                    reactions: false,
-                    inertia: true,
-                    memory: fluid.states(),
-                };
+                let s_per_node = fluid.states();
                 let mut st = RodState::new(n, h);
-                let mut y = vec![0.0; l.size()];
+                st.auxiliary_per_node = s_per_node;
+                st.auxiliary = vec![0.0; (n + 1) * s_per_node];
                 for j in 0..n {
                     st.theta[j] = 0.4 * (j as f64).sin();
                     st.theta_dot[j] = 0.7 * (1.3 * j as f64).cos();
@@ -648,16 +642,15 @@ mod tests {
                 for k in 0..=n {
                     let s = k as f64;
                     [st.vx[k], st.vz[k]] = [0.2 - 0.1 * s.cos(), 0.3 * (0.9 * s + 0.5).sin()];
-                    [y[l.ax(k)], y[l.ax(k) + 1]] = [(0.5 * s).cos(), -0.2 * s];
-                    for i in 0..fluid.states() {
-                        y[l.memory(k, i)] = 0.05 * (s + 2.0 * i as f64).sin();
+                    [st.ax[k], st.az[k]] = [(0.5 * s).cos(), -0.2 * s];
+                    for i in 0..s_per_node {
+                        st.auxiliary[k * s_per_node + i] = 0.05 * (s + 2.0 * i as f64).sin();
                     }
                 }
                 st.update_geometry();
                 let (mut fx, mut fz) = (vec![0.0; n + 1], vec![0.0; n + 1]);
-                let mut r = vec![0.0; l.size()];
-                fluid.residual(&l, &st, &y, &y.clone(), &mut fx, &mut fz, &mut r);
-                let p = fluid.load_parts(&l, &st, &y);
+                fluid.add_forces(0.0, &st, &mut fx, &mut fz);
+                let p = fluid.parts(&st);
                 let total = [fx.iter().sum::<f64>(), fz.iter().sum::<f64>()];
                 for c in 0..2 {
                     let sum = p.trailing_edge[c]
