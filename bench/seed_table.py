@@ -179,23 +179,20 @@ def short(label: str) -> str:
     return label.split(",")[0]
 
 
-def along(r, v) -> float:
-    """A held frame's thrust along the budget's direction (the way the sheet pushes it)."""
-    d = r["budget_N"]["direction"] if r.get("budget_N") else [1.0, 0.0]
-    return v[0] * d[0] + v[1] * d[1]
-
-
 def result(r, with_mm_s=False) -> str:
-    """A run's result: speed in body lengths/s (and mm/s) or the held frame's thrust in nN."""
+    """A run's result: speed along the mean axis in body lengths/s (and mm/s; negative: towards
+    s = 0, against the wave), or the held frame's mean thrust (x, z) in nN."""
     if r is None:
         return ""
     if "failed" in r:
         return "failed"
+    unsettled = "" if r["periodic_from"] is not None else ", not periodic"
     if r["thrust_N"] is not None:
-        return f"{along(r, r['thrust_N']) * 1e9:+.0f} nN"
+        t = r["thrust_N"]
+        return f"({t[0] * 1e9:+.0f}, {t[1] * 1e9:+.0f}) nN{unsettled}"
     if with_mm_s:
-        return f"{r['body_lengths_s']:+.2f} ({r['speed_m_s'] * 1e3:+.2f} mm/s)"
-    return f"{r['body_lengths_s']:+.2f}"
+        return f"{r['body_lengths_s']:+.2f} ({r['speed_m_s'] * 1e3:+.2f} mm/s{unsettled})"
+    return f"{r['body_lengths_s']:+.2f}" + (" (not periodic)" if unsettled else "")
 
 
 def speed_table(rows):
