@@ -29,11 +29,13 @@ OUT = os.path.join(HERE, "out")
 SCENE = os.path.join(ROOT, "scenes", "run_submerged_inertia.toml")
 BIN = os.environ.get("MAGSHEET_BIN", os.path.join(ROOT, "target", "release", "magsheet"))
 
-# Converged reference, um/s: Richardson extrapolation (second order in h, observed ratio 3.94
-# of successive differences in v_z) of magsheet at 128 and 256 elements with BDF2 at rtol 1e-8:
-# 128: (-137.35839, -110.71686), 256: (-137.34899, -110.63538). Time error at rtol 1e-8 (64
-# elements, 1e-7 against 1e-8): 4e-5 relative.
-V_REF = (-137.34586, -110.60822)
+# Converged reference, um/s: Richardson extrapolation (second order in h, observed ratio 4.0 of
+# successive differences in v_z from 64, 128, 256 elements) of magsheet with Radau IIA at rtol
+# 1e-7: 128: (-137.3561, -110.7076), 256: (-137.3404, -110.6251) (`reference` below). Time
+# error: at 64 elements rtol 1e-7 and 1e-9 agree to 6e-7 relative. The earlier BDF2 reference
+# (rtol 1e-8, (-137.34586, -110.60822)) is 8.5e-5 from it: BDF2's time error at rtol 1e-8 (its
+# 256-element run is 7.5e-5 from Radau's).
+V_REF = (-137.33517, -110.59760)
 
 MAGSHEET_RUNS = [(n, r) for n in (16, 32, 64, 128) for r in (1e-3, 1e-4, 1e-5)]
 # PyElastica's position Verlet is stable below two bounds: the stretch waves, dt < h / c with
@@ -47,14 +49,15 @@ def error(v):
     return math.hypot(v[0] - V_REF[0], v[1] - V_REF[1]) / math.hypot(*V_REF)
 
 
-def magsheet(n, rtol, max_order=None, periods=3):
+def magsheet(n, rtol, max_order=None, periods=3, method="bdf"):
     text = open(SCENE).read()
     text = re.sub(r"elements = \d+", f"elements = {n}", text)
     text = re.sub(r"rtol = [0-9.e-]+", f"rtol = {rtol:e}", text)
     text = re.sub(r"periods = \d+", f"periods = {periods}", text)
     if max_order:
         text += f"max_order = {max_order}\n"
-    path = os.path.join(OUT, f"scene_{n}_{rtol:e}_{max_order}.toml")
+    text += f'method = "{method}"\n'
+    path = os.path.join(OUT, f"scene_{n}_{rtol:e}_{max_order}_{method}.toml")
     with open(path, "w") as f:
         f.write(text)
     out = subprocess.run([BIN, "run", path, "--json"], capture_output=True, text=True)
@@ -141,7 +144,7 @@ def main():
             append("peer.jsonl", peer(n))
     elif what == "reference":
         for n in (64, 128, 256):
-            append("reference.jsonl", magsheet(n, 1e-8, 2))
+            append("reference.jsonl", magsheet(n, 1e-7, method="radau5"))
     table()
 
 
