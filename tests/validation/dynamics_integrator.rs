@@ -1,6 +1,7 @@
 //! The integrator for inertial rods: IDA with its BDF order capped at 2 (the default with
 //! `[solver] inertia = true`) against IDA's variable order 1..5, on a small inertial case
-//! converged in time; pinned step counts; the `[solver] max_order` key.
+//! converged in time; pinned step counts; the `[solver] max_order` key; Radau IIA's loose
+//! tolerance of the PyElastica comparison converged in time.
 use magsheet::analysis::swim::centroid;
 use magsheet::assemble::dynamics_setup::setup_from_scene;
 use magsheet::scene::Scene;
@@ -72,6 +73,41 @@ const LOOSE: f64 = 1e-2;
 /// arithmetic moves them a little (6390 BDF2 steps before the node tangents and the moment
 /// directions were computed without their own sines and cosines).
 const PINNED_STEPS: (i64, i64) = (6381, 1463);
+
+/// The centroid velocity over period 3 of the matched scene, 3 periods from rest, with Radau
+/// IIA (`method = "radau5"`) at `elements` and `rtol`, m/s (frames at 10 per period: frames 20
+/// and 30 end periods 2 and 3).
+fn radau_period3_velocity(elements: usize, rtol: f64) -> [f64; 2] {
+    let text = matched_scene_text()
+        .replace("elements = 32", &format!("elements = {elements}"))
+        .replace("rtol = 1e-6", &format!("rtol = {rtol:e}"))
+        + "method = \"radau5\"\n";
+    let scene = Scene::from_toml_str(&text, "<radau test>").unwrap();
+    let (mut setup, _) = setup_from_scene(&scene).unwrap();
+    setup.progress = false;
+    let run = setup.run(&|| false, &mut |_| Ok(())).unwrap();
+    let (a, b) = (&run.frames[20], &run.frames[30]);
+    let (ca, cb) = (centroid(&a.x, &a.z), centroid(&b.x, &b.z));
+    let period = b.time - a.time;
+    [(cb[0] - ca[0]) / period, (cb[1] - ca[1]) / period]
+}
+
+#[test]
+#[cfg_attr(debug_assertions, ignore)]
+fn radau_at_rtol_1e_2_is_converged_in_time_on_the_pyelastica_comparison() {
+    // The setting bench/pyelastica_peer.py compares (88 elements, rtol 1e-2) against the same
+    // mesh at rtol 1e-5: Radau's time error at 1e-3 is 1e-5 (80 to 96 elements), so 1e-5 is
+    // converged to well below the bound.
+    let loose = radau_period3_velocity(88, 1e-2);
+    let tight = radau_period3_velocity(88, 1e-5);
+    let time_error = relative(loose, tight);
+    println!("period-3 velocity {loose:?} m/s; time error at rtol 1e-2: {time_error:.2e}");
+    assert!(time_error < RADAU_TIME_ERROR, "{time_error:e}");
+}
+
+/// The bench's bound for a run counted as converged in time: a tenth of the 0.15 % compared at.
+/// Measured 6.0e-5 (the bench: 5.9e-5 against rtol 1e-6, 4.7e-5..6.7e-5 from 80 to 96 elements).
+const RADAU_TIME_ERROR: f64 = 1.5e-4;
 
 #[test]
 fn max_order_outside_one_to_five_is_refused_naming_the_key() {
