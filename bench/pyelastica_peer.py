@@ -25,7 +25,7 @@ the sheet's: the step is bounded by the stretch waves only, h / c with c = sqrt(
 grows with h, at the price of a model difference of about 1.2e-3 in the velocity).
 
     python bench/pyelastica_peer.py --elements 50 --dt 1e-5 [--section round]   # one run, JSON
-    python bench/pyelastica_peer.py compare [--repeat 2]   # both sides' cheapest runs at <= 0.15 %
+    python bench/pyelastica_peer.py compare [--repeat 3]   # both sides' cheapest runs at <= 0.15 %
                                                            # error, alternated: bench/pyelastica_peer.csv
     python bench/pyelastica_peer.py scan    # the settings searched for them: bench/pyelastica_scan.csv
 
@@ -39,6 +39,7 @@ import json
 import math
 import os
 import resource
+import statistics
 import subprocess
 import time
 
@@ -311,23 +312,30 @@ def write(name, rows):
 
 def compare(repeat):
     """Each side's cheapest run (and PyElastica with the sheet's inertia, magsheet with BDF),
-    alternated `repeat` times in one sitting; the CPU ratios of each repetition."""
+    alternated `repeat` times in one sitting; magsheet's cheapest three times in each (a 0.1 s
+    run is the one a burst of the machine's other jobs can double). Prints the CPU ratios of
+    the medians and of the minima over all sittings (the other jobs only add time)."""
     rows = []
     for _ in range(repeat):
-        sitting = [
-            row("pyelastica", "cheapest", PEER_CHEAPEST, peer(**PEER_CHEAPEST)),
-            row("magsheet", "cheapest", MAGSHEET_CHEAPEST, magsheet(**MAGSHEET_CHEAPEST)),
-            row("pyelastica", "sheet inertia", PEER_SHEET, peer(**PEER_SHEET)),
-            row("magsheet", "bdf", MAGSHEET_BDF, magsheet(**MAGSHEET_BDF)),
-        ]
-        for r in sitting:
+        rows.append(row("pyelastica", "cheapest", PEER_CHEAPEST, peer(**PEER_CHEAPEST)))
+        for _ in range(3):
+            rows.append(row("magsheet", "cheapest", MAGSHEET_CHEAPEST,
+                            magsheet(**MAGSHEET_CHEAPEST)))
+        rows.append(row("pyelastica", "sheet inertia", PEER_SHEET, peer(**PEER_SHEET)))
+        rows.append(row("magsheet", "bdf", MAGSHEET_BDF, magsheet(**MAGSHEET_BDF)))
+        for r in rows[-6:]:
             print(json.dumps(r), flush=True)
-        base = float(sitting[1]["cpu_s"])
-        print(f"CPU ratios against magsheet's cheapest: PyElastica cheapest "
-              f"{float(sitting[0]['cpu_s']) / base:.1f}x, sheet inertia "
-              f"{float(sitting[2]['cpu_s']) / base:.1f}x", flush=True)
-        rows += sitting
     write("pyelastica_peer.csv", rows)
+
+    def cpu(side, role):
+        return sorted(float(r["cpu_s"]) for r in rows if (r["side"], r["role"]) == (side, role))
+
+    base = cpu("magsheet", "cheapest")
+    for role in ("cheapest", "sheet inertia"):
+        peer_cpu = cpu("pyelastica", role)
+        print(f"PyElastica {role} / magsheet's cheapest, CPU: medians "
+              f"{statistics.median(peer_cpu) / statistics.median(base):.1f}x, minima "
+              f"{peer_cpu[0] / base[0]:.1f}x")
 
 
 def scan():
@@ -368,7 +376,7 @@ if __name__ == "__main__":
     p.add_argument("--elements", type=int)
     p.add_argument("--dt", type=float)
     p.add_argument("--section", choices=["sheet", "round"], default="sheet")
-    p.add_argument("--repeat", type=int, default=2)
+    p.add_argument("--repeat", type=int, default=3)
     a = p.parse_args()
     if a.what == "compare":
         compare(a.repeat)
