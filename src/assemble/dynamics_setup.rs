@@ -52,6 +52,9 @@ use crate::physics::fluid::plate_friction::PlateFriction;
 use crate::physics::fluid::rft::{RftDrag, RftError};
 use crate::physics::fluid::sbt::{RegularizedSlenderBody, SlenderBody};
 use crate::physics::fluid::surface_grid::{BlobRule, SurfaceGrid};
+use crate::physics::fluid::surface_lid::{
+    added_mass_factor, capillary_number, SurfaceBlade, SurfaceCondition, SurfaceError,
+};
 use crate::physics::fluid::unsteady::{BladeImpedance, FitRows, KernelError, MemoryKernel};
 use crate::scene::{
     BoundaryKind, FieldKind, FluidModel, FrameMotion, MagnetizationProfile, Medium as SceneMedium,
@@ -109,6 +112,13 @@ pub enum SceneSetupError {
         origin: String,
         #[source]
         source: KernelError,
+    },
+    #[error("{origin}: [fluid] surface = \"{surface}\": {source}")]
+    Surface {
+        origin: String,
+        surface: &'static str,
+        #[source]
+        source: SurfaceError,
     },
     #[error("{origin}: {what} is not implemented in the dynamics")]
     Unsupported { origin: String, what: String },
@@ -505,7 +515,9 @@ fn unsteady_fluid(
         origin: scene.origin.clone(),
         source,
     };
-    let normal_target = |w: f64| waving.normal(w);
+    let section = surface_blade(scene, waving, floating, warnings)?;
+    let normal_target = |w: f64| section.normal(w);
+    let pressure_release_target = |w: f64| waving.normal(w);
     // The corrected target scales the damping alone, which no passive kernel follows exactly
     // (its damping and added mass are tied, Kramers-Kronig): fitted with the damping's relative
     // error weighed as the whole impedance's, and allowed 10 % of |Z| (Fig. 9 swimmer, measured:
@@ -515,12 +527,13 @@ fn unsteady_fluid(
         None => (FitRows::RelativeToMagnitude, 0.02),
     };
     let normal = MemoryKernel::fit_weighted(
-        &normal_target,
+        &pressure_release_target,
         (sub_xi.xi_n, blade.potential_added_mass()),
         (lo, hi),
         rows,
     )
     .map_err(kernel_err)?;
+    let normal = section.kernel(normal);
     let tangential = MemoryKernel::tangential(&blade, sub_xi.xi_t, lo, hi).map_err(kernel_err)?;
     let errors = [
         normal.max_relative_error(&normal_target, 200),
@@ -558,6 +571,60 @@ fn unsteady_fluid(
     })
 }
 
+/// The floating section's normal law under `[fluid] surface` (pressure release when submerged:
+/// no surface): the added mass times [`added_mass_factor`] at the drive's `kW`
+/// ([`drive_kappa`]), with a warning when the rigid lid is asked for at a capillary number
+/// `sigma k^3 / (rho omega^2)` below 10 (the lid is then not the surface's limit,
+/// [`crate::physics::fluid::surface_lid`], "Which limit holds").
+fn surface_blade(
+    scene: &Scene,
+    waving: WavingBlade,
+    floating: bool,
+    warnings: &mut Vec<String>,
+) -> Result<SurfaceBlade, SceneSetupError> {
+    let surface = if floating {
+        scene.fluid.surface
+    } else {
+        SurfaceCondition::PressureRelease
+    };
+    let kappa = drive_kappa(scene);
+    let factor = added_mass_factor(surface, kappa).map_err(|source| SceneSetupError::Surface {
+        origin: scene.origin.clone(),
+        surface: surface.name(),
+        source,
+    })?;
+    let frequency = scene.field.kind.frequency();
+    if let (SurfaceCondition::RigidLid, Some(kappa), Some(f)) = (surface, kappa, frequency) {
+        let env = &scene.environment;
+        let k = kappa / scene.sheet.width;
+        let omega = 2.0 * std::f64::consts::PI * f;
+        let capillary = capillary_number(env.surface_tension, env.fluid_density, k, omega);
+        if capillary < 10.0 {
+            warnings.push(format!(
+                "{}: [fluid] surface = \"rigid-lid\" at a capillary number sigma k^3 / \
+                 (rho omega^2) = {capillary:.3}: the surface is not stiff at the sheet's wave \
+                 (the lid needs >> 1; \"pressure-release\" is the limit below 1)",
+                scene.origin
+            ));
+        }
+    }
+    Ok(SurfaceBlade { waving, factor })
+}
+
+/// `kW = 2 pi W / wavelength` of the sheet's travelling wave (the finite-width law's
+/// `omega W / c` at the drive, `c = wavelength / T`); `None` without one
+/// ([`crate::scene::fluid::drives_travelling_wave`]).
+pub fn drive_kappa(scene: &Scene) -> Option<f64> {
+    match scene.magnetization.profile {
+        MagnetizationProfile::Sinusoidal { wavelength }
+            if crate::scene::fluid::drives_travelling_wave(scene) =>
+        {
+            Some(2.0 * std::f64::consts::PI * scene.sheet.width / wavelength)
+        }
+        _ => None,
+    }
+}
+
 /// The wave-thinned drag's strain wavenumber kappa = k + 2 / W (`physics::fluid::wave_thinning`):
 /// k = 2 pi / wavelength of the programmed magnetization, or of one wavelength along the sheet
 /// for a uniform one (its first bending wave's scale).
@@ -575,9 +642,10 @@ fn strain_wavenumber(scene: &Scene) -> f64 {
 /// a travelling wave: an oscillating field (the cantilever's standing response), a uniform
 /// magnetization, or `[fluid] finite_width = false`.
 fn travelling_wave_speed(scene: &Scene, period: f64) -> Option<f64> {
-    let rotating = matches!(scene.field.kind, FieldKind::Rotating { .. });
     match scene.magnetization.profile {
-        MagnetizationProfile::Sinusoidal { wavelength } if rotating && scene.fluid.finite_width => {
+        MagnetizationProfile::Sinusoidal { wavelength }
+            if crate::scene::fluid::drives_travelling_wave(scene) && scene.fluid.finite_width =>
+        {
             Some(wavelength / period)
         }
         _ => None,
@@ -942,5 +1010,95 @@ mod steady_drag_tests {
             (stokes.steady_drag, stokes.thinning_wavenumber),
             (None, None)
         );
+    }
+}
+
+#[cfg(test)]
+mod surface_tests {
+    use super::*;
+    use crate::physics::fluid::surface_lid::rigid_lid_ratio;
+    use std::f64::consts::PI;
+
+    /// The floating Fig. 9 swimmer (1.85 x 0.85 mm, one wavelength along it, 10 mT at
+    /// `frequency`) with the unsteady fluid and `extra` in `[fluid]`; `medium` on-water or
+    /// submerged.
+    fn scene_text(medium: &str, frequency: &str, extra: &str) -> String {
+        format!(
+            "[sheet]\nlength = \"1.85 mm\"\nwidth = \"0.85 mm\"\nthickness = \"0.038 mm\"\n\
+             youngs_modulus = \"0.165 MPa\"\ndensity = \"1876 kg/m^3\"\n[magnetization]\n\
+             profile = \"sinusoidal\"\nmagnitude = \"45 kA/m\"\n[field]\nkind = \"rotating\"\n\
+             magnitude = \"10 mT\"\nfrequency = \"{frequency}\"\n[environment]\n\
+             medium = \"{medium}\"\nviscosity = \"1 cSt\"\n[fluid]\n{extra}"
+        )
+    }
+
+    fn scene(text: String) -> Result<Scene, crate::scene::SceneError> {
+        let table: toml::Table = text.parse().unwrap();
+        Scene::from_table(table, text, "t.toml")
+    }
+
+    fn normal_kernel(s: &Scene) -> (MemoryKernel, Vec<String>) {
+        let (setup, warnings) = setup_from_scene(s).unwrap();
+        (setup.unsteady.unwrap().normal, warnings)
+    }
+
+    /// The rigid lid multiplies the strip's floating added mass (pi/8) rho W^2 by
+    /// R(kW = 2 pi 0.85 / 1.85) and adds the same mass to the kernel's target, so the fitted
+    /// Maxwell elements (the damping) are the pressure-release kernel's exactly; at 40 Hz the
+    /// capillary number is 44.7 (no warning), at 400 Hz 0.447 (a warning).
+    #[test]
+    fn rigid_lid_scales_the_added_mass_and_keeps_the_damping() {
+        let model = "model = \"unsteady\"\n";
+        let lid = format!("{model}surface = \"rigid-lid\"\n");
+        let (pr, _) = normal_kernel(&scene(scene_text("on-water", "40 Hz", model)).unwrap());
+        let (rl, warnings) = normal_kernel(&scene(scene_text("on-water", "40 Hz", &lid)).unwrap());
+        let kappa = 2.0 * PI * 0.85 / 1.85;
+        let strip = PI / 8.0 * 1000.0 * 0.85e-3f64.powi(2);
+        assert!((pr.added_mass / strip - 1.0).abs() < 1e-12);
+        let r = rigid_lid_ratio(kappa).unwrap();
+        assert!((rl.added_mass / (r * strip) - 1.0).abs() < 1e-12, "{r}");
+        assert_eq!((&pr.rates, &pr.weights), (&rl.rates, &rl.weights));
+        assert!(
+            !warnings.iter().any(|w| w.contains("capillary")),
+            "{warnings:?}"
+        );
+        let fast = scene(scene_text("on-water", "400 Hz", &lid)).unwrap();
+        let (_, warnings) = normal_kernel(&fast);
+        assert!(
+            warnings
+                .iter()
+                .any(|w| w.contains("capillary number") && w.contains("0.447")),
+            "{warnings:?}"
+        );
+    }
+
+    /// `surface = "rigid-lid"` where no lid applies is refused naming the key: a submerged
+    /// sheet, a model other than "unsteady", a sheet without a travelling wave.
+    #[test]
+    fn rigid_lid_is_refused_where_it_cannot_apply() {
+        let lid = "surface = \"rigid-lid\"\n";
+        let refused = |text: String, why: &str| {
+            let msg = scene(text).expect_err("must fail").to_string();
+            assert!(msg.contains("fluid.surface") && msg.contains(why), "{msg}");
+        };
+        let unsteady = format!("model = \"unsteady\"\n{lid}");
+        refused(scene_text("submerged", "40 Hz", &unsteady), "floating");
+        refused(
+            scene_text("on-water", "40 Hz", &format!("model = \"rft\"\n{lid}")),
+            "unsteady",
+        );
+        let uniform = scene_text("on-water", "40 Hz", &unsteady)
+            .replace("profile = \"sinusoidal\"", "profile = \"uniform\"");
+        refused(uniform, "travelling wave");
+        // the default is accepted anywhere (and listed as unused off the water)
+        let sub = scene(scene_text(
+            "submerged",
+            "40 Hz",
+            "model = \"unsteady\"\nsurface = \"pressure-release\"\n",
+        ));
+        assert!(sub
+            .unwrap()
+            .ignored_keys
+            .contains(&"fluid.surface".to_string()));
     }
 }

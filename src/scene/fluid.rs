@@ -8,6 +8,7 @@ use super::units::Dimension as D;
 use super::{Scene, SceneError};
 use crate::mesh::GridSpacing;
 use crate::names::Named;
+use crate::physics::fluid::surface_lid::SurfaceCondition;
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct FluidSpec {
@@ -41,6 +42,9 @@ pub struct FluidSpec {
     pub band: Option<(f64, f64)>,
     /// Unsteady fluid: the steady edgewise drag law (default the boundary layer).
     pub steady_drag: SteadyDragSpec,
+    /// Unsteady fluid, floating sheet: the water surface beside the sheet (default pressure
+    /// release; [`crate::physics::fluid::surface_lid`]).
+    pub surface: SurfaceCondition,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -99,6 +103,21 @@ crate::named_enum!(SteadyDragSpec {
     BoundaryLayer => "boundary-layer",
     WaveThinned => "wave-thinned",
 });
+
+crate::named_enum!(SurfaceCondition {
+    PressureRelease => "pressure-release",
+    RigidLid => "rigid-lid",
+});
+
+/// Whether the field drives a travelling bending wave along the sheet: a rotating field on a
+/// sinusoidal magnetization turns it into a wave running one wavelength per field period.
+pub fn drives_travelling_wave(s: &Scene) -> bool {
+    matches!(s.field.kind, super::FieldKind::Rotating { .. })
+        && matches!(
+            s.magnetization.profile,
+            super::MagnetizationProfile::Sinusoidal { .. }
+        )
+}
 
 fn no_fluid(s: &Scene) -> bool {
     s.fluid.model == FluidModel::None
@@ -246,6 +265,18 @@ pub const BAND: Key = Key::new(
 .dynamics_only()
 .unused_when(not_unsteady);
 
+pub const SURFACE: Key = Key::new(
+    "fluid.surface",
+    Kind::Choice(names::<SurfaceCondition>),
+    "unsteady fluid, floating sheet: the water surface beside the sheet, \"pressure-release\" \
+     (p = 0, a clean surface at high frequency) or \"rigid-lid\" (w = 0, capillary-stiff: the \
+     added mass times R(kW) = m_lid / m_pr at the drive's wave; needs a rotating field on a \
+     sinusoidal magnetization)",
+)
+.default("\"pressure-release\"")
+.dynamics_only()
+.unused_when(|s| not_unsteady(s) || s.environment.medium != super::Medium::OnWater);
+
 pub const SECTION: Section = Section {
     name: "fluid",
     doc: "The fluid model of the dynamics (statics uses none).",
@@ -265,6 +296,7 @@ pub const SECTION: Section = Section {
         STEADY_DRAG,
         FINITE_WIDTH,
         BAND,
+        SURFACE,
     ],
 };
 
@@ -285,6 +317,7 @@ pub fn read(r: &Reader) -> Result<FluidSpec, SceneError> {
         finite_width: r.boolean(&FINITE_WIDTH)?.unwrap_or(true),
         band: r.band(&BAND)?,
         steady_drag: r.required_choice(&STEADY_DRAG)?,
+        surface: r.required_choice(&SURFACE)?,
     };
     if let (Some(spacing), Some(mesh)) = (fluid.grid_spacing, &fluid.mesh) {
         return Err(r.bad(
@@ -297,4 +330,24 @@ pub fn read(r: &Reader) -> Result<FluidSpec, SceneError> {
         ));
     }
     Ok(fluid)
+}
+
+/// Refuses `surface = "rigid-lid"` where it cannot apply: the lid changes the unsteady model's
+/// added mass of a floating sheet at its travelling wave (its added mass diverges without one).
+pub fn check_surface(r: &Reader, scene: &Scene) -> Result<(), SceneError> {
+    if scene.fluid.surface != SurfaceCondition::RigidLid {
+        return Ok(());
+    }
+    let why = if not_unsteady(scene) {
+        "applies to model = \"unsteady\" only (the other models carry no added mass)"
+    } else if scene.environment.medium != super::Medium::OnWater {
+        "applies to a floating sheet only ([environment] medium = \"on-water\"): a submerged \
+         sheet has no surface beside it"
+    } else if !drives_travelling_wave(scene) {
+        "needs the sheet's travelling wave (a rotating field on a sinusoidal magnetization): the \
+         rigid lid's added mass diverges like ln(1/kW) at kW -> 0"
+    } else {
+        return Ok(());
+    };
+    Err(r.bad(SURFACE.key, "\"rigid-lid\"", why))
 }

@@ -40,6 +40,7 @@ use std::path::Path;
 
 use toml::Table;
 
+pub use crate::physics::fluid::surface_lid::SurfaceCondition;
 pub use boundary::{BoundaryKind, BoundarySpec, FrameMotion, Orientation};
 pub use environment::{Environment, Medium, MeniscusLaw};
 pub use field::{FieldKind, FieldKindName, FieldSpec, Sense};
@@ -218,6 +219,7 @@ impl Scene {
             ignored_keys: Vec::new(),
             warnings: r.warnings.take(),
         };
+        fluid::check_surface(&r, &scene)?;
         // Keys present but unused by the chosen physics, in table order.
         scene.ignored_keys = keys::all_keys()
             .filter(|k| r.has(k.key) && (k.unused_when)(&scene))

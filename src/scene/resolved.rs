@@ -77,6 +77,7 @@ impl Scene {
                       "trailing_edge": f.trailing_edge.name(),
                       "leading_edge_suction": f.leading_edge_suction,
                       "steady_drag": f.steady_drag.name(),
+                      "surface": f.surface.name(),
                       "band_hz": f.band.map(|(a, b)| vec![a, b])},
             "solver": {"elements": v.elements, "rtol": v.rtol, "atol": v.atol, "periods": v.periods,
                        "frames_per_period": v.frames_per_period,

@@ -20,6 +20,7 @@ mod fluid_sbt;
 mod fluid_sbt_swimmer;
 mod fluid_sheet;
 mod fluid_skin_friction;
+mod fluid_surface_lid;
 mod fluid_travelling_wave;
 mod ns_swimmer;
 mod period_map;

@@ -23,6 +23,8 @@
 //! - [`travelling_wave`]: the normal load on a sheet carrying a travelling wave (3-D solver and
 //!   the closed-form plane sheet);
 //! - [`plane_limit`]: the unsteady model's loads per area at unbounded width (its 2-D limit);
+//! - [`surface_lid`]: a floating sheet's added mass under a pressure-release and a rigid-lid
+//!   (capillary-stiff) surface, and the factor the latter puts on the unsteady model's;
 //! - [`wave_thinning`]: the steady skin drag raised by the normal motion (Bone-Lighthill
 //!   boundary-layer thinning).
 pub mod finite_width;
@@ -37,6 +39,7 @@ pub mod sbt;
 pub mod stokeslet;
 pub mod stokeslet_sheet;
 pub mod surface_grid;
+pub mod surface_lid;
 pub mod travelling_wave;
 pub mod unsteady;
 pub mod unsteady_stokeslet;

@@ -545,7 +545,7 @@ fn distance(a: [f64; 3], b: [f64; 3]) -> f64 {
 
 /// Gauss-Legendre nodes and weights on `[0, 1]` (`m` points; Newton on `P_m` from the
 /// Chebyshev guesses, to round-off).
-fn gauss_legendre(m: usize) -> Vec<(f64, f64)> {
+pub(crate) fn gauss_legendre(m: usize) -> Vec<(f64, f64)> {
     (0..m)
         .map(|i| {
             let mut x = (PI * (i as f64 + 0.75) / (m as f64 + 0.5)).cos();
