@@ -16,6 +16,7 @@ import json
 import os
 import re
 import select
+import shutil
 import signal
 import socket
 import stat
@@ -168,6 +169,59 @@ def test_sigkill_then_restart_continues_from_the_last_whole_frame(magsheet_bin, 
     with h5py.File(work / "r.h5", "r") as f:
         assert f.attrs["complete"]
         assert f["frames/time"][0] == t[-1]
+
+
+def _pwrites(magsheet_bin, work) -> int:
+    """The writes (pwrite64) of an uninterrupted short run, as strace counts them."""
+    log = work / "strace.log"
+    subprocess.run(["strace", "-f", "-o", str(log), "-e", "trace=pwrite64", str(magsheet_bin),
+                    "run", "-q", "--force", "short.toml", "-o", "full.h5"], cwd=work,
+                   capture_output=True, timeout=120, check=True)
+    return sum(1 for line in log.read_text().splitlines() if "pwrite64(" in line)
+
+
+@pytest.mark.skipif(shutil.which("strace") is None, reason="needs strace (kill at a given write)")
+def test_sigkill_at_every_third_write_leaves_nothing_unreadable(magsheet_bin, work):
+    # strace kills the run on entering its n-th write of the result file: every moment a flush
+    # can be cut (HDF5 writes a flush as several pieces: superblock, root group, heaps, B-trees).
+    # A `.partial` made and flushed in place was unreadable after a kill inside its first flush
+    # (superblock only: "cut short"; no root attribute `format`) and inside the last one
+    # (links past the end of the file). What must be left: nothing under the final name but a
+    # complete result; a `.partial`, when there is one, opened by `inspect` with the frames of
+    # the uninterrupted run; the scratch `<final>.partial.partial` holds no frame of its own.
+    total = _pwrites(magsheet_bin, work)
+    with h5py.File(work / "full.h5", "r") as f:
+        reference = f["frames/time"][:]
+    left = {"partial": 0, "final": 0, "nothing": 0}
+    for n in range(1, total + 1, 3):
+        for p in work.glob("k.h5*"):
+            p.unlink()
+        subprocess.run(["strace", "-f", "-o", "/dev/null", "-e", "trace=pwrite64", "-e",
+                        f"inject=pwrite64:signal=SIGKILL:when={n}", str(magsheet_bin), "run",
+                        "-q", "--force", "short.toml", "-o", "k.h5"], cwd=work,
+                       capture_output=True, timeout=120)
+        assert_final_sound(work / "k.h5")
+        partial = work / "k.h5.partial"
+        if (work / "k.h5").exists():
+            left["final"] += 1
+        elif not partial.exists():
+            left["nothing"] += 1
+            continue
+        else:
+            left["partial"] += 1
+        if not partial.exists():
+            continue
+        r = subprocess.run([str(magsheet_bin), "inspect", "--json", str(partial)], cwd=work,
+                           capture_output=True, text=True, timeout=60)
+        assert r.returncode == 0, f"killed at write {n} of {total}: {r.stderr}"
+        count = json.loads(r.stdout)["frame_count"]
+        assert count >= 1, f"killed at write {n}: a .partial without frames"
+        _, t = frames_of(partial)
+        assert np.array_equal(t, reference[:count]), f"killed at write {n}"
+    # Both kinds of moment were hit: before the first frame (nothing but the scratch file) and
+    # after it (a .partial). A kill on entering a write never comes after the final rename,
+    # which follows the last one.
+    assert left["partial"] > 0 and left["nothing"] > 0 and left["final"] == 0, left
 
 
 def test_restart_skips_a_torn_tail(magsheet_bin, work):

@@ -56,12 +56,16 @@ fn finish_renames_and_frames_read_back() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("run.h5");
     let mut w = ResultWriter::create(&out, RunKind::Dynamics, false).unwrap();
-    assert!(partial_path(&out).exists());
+    // Made under a scratch name: the `.partial` appears once its first frame is on disk.
+    let scratch = partial_path(&partial_path(&out));
+    assert!(scratch.exists() && !partial_path(&out).exists());
     assert!(!out.exists());
     provenance(&mut w);
     let (_, s, _, _) = centreline(0);
     w.write_mesh(&s).unwrap();
+    assert!(!partial_path(&out).exists(), "no frame yet");
     write_frames(&mut w, 20);
+    assert!(partial_path(&out).exists() && !scratch.exists());
     w.write_series("analysis", "twc_r", &[1.0e-4, 2.0e-4], "m")
         .unwrap();
     w.write_scalar("analysis", "swim_speed", -3.5e-3, "m/s")
@@ -71,7 +75,7 @@ fn finish_renames_and_frames_read_back() {
     let done = w.finish().unwrap();
     assert_eq!(done, out);
     assert!(out.exists());
-    assert!(!partial_path(&out).exists());
+    assert!(!partial_path(&out).exists() && !scratch.exists());
     assert!(xdmf_path(&out).exists());
 
     let f = ResultFile::open(&out).unwrap();

@@ -40,16 +40,21 @@ fn uniform(state: &mut u64) -> f64 {
     (state.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
 }
 
-/// The Table 1 floating sheet on 16 elements for 2 periods of 10 frames (21 frames): a run of a
-/// few tenths of a second, so the kills land in every phase of it.
+/// The Table 1 floating sheet, massless (RFT), on 16 elements for 2 periods of 10 frames (21
+/// frames): a run of a few tenths of a second (its frames in the first tenth, then the analysis
+/// and the final rename), so the kills land in every phase of it.
 fn short_scene(dir: &Path) -> PathBuf {
     let text = std::fs::read_to_string(repo("scenes/run_floating_table1.toml")).unwrap();
-    assert!(text.contains("elements = 64") && text.contains("periods = 6"));
+    let shipped = ["model = \"unsteady\"", "elements = 64", "periods = 20"];
+    for key in shipped {
+        assert!(text.contains(key), "the shipped scene changed: no `{key}`");
+    }
     let path = dir.join("short.toml");
     std::fs::write(
         &path,
-        text.replace("elements = 64", "elements = 16")
-            .replace("periods = 6", "periods = 2"),
+        text.replace(shipped[0], "model = \"rft\"")
+            .replace(shipped[1], "elements = 16")
+            .replace(shipped[2], "periods = 2"),
     )
     .unwrap();
     path
@@ -143,9 +148,6 @@ fn check_readers(dir: &Path, scene: &Path, partial: &Path, frame_count: usize, l
 }
 
 #[test]
-#[ignore = "fails today: with this seed the 15th kill (k14), before the writer's first flush, \
-            leaves a .partial on which HDF5 never returns (`inspect` and h5py spin reading its \
-            variable-length string attributes); run with --ignored"]
 fn fifty_kills_at_random_moments_leave_partials_every_reader_reads() {
     let dir = tempfile::tempdir().unwrap();
     let scene = short_scene(dir.path());
@@ -169,7 +171,10 @@ fn fifty_kills_at_random_moments_leave_partials_every_reader_reads() {
         }
     }
     // The others came before the writer had made its `.partial` (the scene is read and the
-    // solver set up first) or after the rename: 24 of the 50 left one when this was written.
+    // solver set up first, and the file is made under `<final>.partial.partial` until its first
+    // frame is on disk) or after the rename. 24 of the 50 left one when the file was made under
+    // its `.partial` name directly; the 15th, killed before its first flush, left a file no
+    // reader could open. The whole test took 10 s in release (2 cores shared by 8 builds).
     assert!(partials.len() >= KILLS / 5, "{} partials", partials.len());
     let python = python_frame_counts(&partials);
     for (j, (partial, loaded)) in partials.iter().zip(python).enumerate() {

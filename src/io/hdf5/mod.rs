@@ -4,7 +4,10 @@
 //!   second) under `"<final>.partial"`, and only [`ResultWriter::finish`] marks it complete and
 //!   renames it to the final name (plus the XDMF sidecar `"<final>.xdmf"`). A writer dropped
 //!   without `finish` (an error, an interrupt) leaves a readable file marked `complete = false`
-//!   under the temporary name; the final name is never touched.
+//!   under the temporary name; the final name is never touched. So that a SIGKILL inside a
+//!   flush (several writes, each rewriting a piece of the metadata) cannot tear the `.partial`
+//!   at the start or the end of a run, the file is made under `"<final>.partial.partial"` until
+//!   its first frame is flushed, and the run's last writes go to a copy under that name.
 //! - The schemas of the kinds of result file (which frames, which `/analysis`) live above this
 //!   layer, in `crate::results` (dynamics, statics, flow) and `crate::study::sweep_result`
 //!   (sweeps): io knows the layout, not the analysis.

@@ -93,6 +93,19 @@ pub struct ResultWriter {
     frames_written: Arc<AtomicUsize>,
     /// The value of the root attribute `frame_count` on disk: frames whose data were flushed.
     frames_on_disk: usize,
+    /// Where the file is while it is not the `.partial` ([`creating_path`]): from its creation
+    /// to its first frame or record, and from the first write after the frames (the
+    /// `/analysis` of a finishing run, on a copy) to `finish`.
+    staged: Option<Stage>,
+}
+
+/// Why the file is under [`creating_path`] instead of its `.partial`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Stage {
+    /// A new file: no `.partial` yet.
+    New,
+    /// A copy of the `.partial` (which keeps every frame flushed) taking the run's last writes.
+    Finishing,
 }
 
 impl ResultWriter {
@@ -109,12 +122,15 @@ impl ResultWriter {
             xdmf_path(final_path),
             xdmf_path(&partial),
             crate::io::output_lock::lock_path(final_path),
+            creating_path(final_path),
         ];
         check_new_derived_files(others.iter().map(PathBuf::as_path), true)
     }
 
-    /// Starts a result file for `final_path`, writing to `"<final>.partial"` (root attribute
-    /// `complete = false`). Refuses, without touching anything, when another writer holds the
+    /// Starts a result file for `final_path` (root attribute `complete = false`), made under
+    /// `"<final>.partial.partial"` and renamed to `"<final>.partial"` once flushed with its first
+    /// frame or record (a file without either goes from there to its final name at `finish`;
+    /// an error or an interrupt before renames it to its `.partial`). Refuses, without touching anything, when another writer holds the
     /// output's lock ([`OutputLock`], taken first, [`OutputError::Busy`]), or when the final file
     /// or a stale partial file exists and `force` is false.
     pub fn create(
@@ -128,10 +144,15 @@ impl ResultWriter {
         // Checked again under the lock: the previous holder may have just finished.
         Self::check_target(final_path, force)?;
         let _writing = interrupt::critical_section();
+        // Made under a scratch name and renamed once its first frame (or record) is on disk:
+        // HDF5 writes a file's metadata in several pieces at a flush (the superblock and its end
+        // of file, the root group, the heaps of its names and strings), and a kill between them
+        // left a `.partial` that no reader could open.
+        let creating = creating_path(final_path);
         let file = super::child_processes::file_builder()
-            .create(&partial)
-            .ctx(&partial, || "creating the file".into())?;
-        super::child_processes::keep_out_of_child_processes(&partial);
+            .create(&creating)
+            .ctx(&creating, || "creating the file".into())?;
+        super::child_processes::keep_out_of_child_processes(&creating);
         let frames_written = Arc::new(AtomicUsize::new(0));
         let open_id = interrupt::register_open(&file, frames_written.clone());
         let now = Instant::now();
@@ -154,6 +175,7 @@ impl ResultWriter {
             open_id,
             frames_written,
             frames_on_disk: 0,
+            staged: Some(Stage::New),
         };
         writer.write_header()?;
         writer.flush()?;
@@ -222,6 +244,7 @@ impl ResultWriter {
             frames_on_disk: 0,
             // A reopened result (a sweep's): no frames, so no ribbon in its sidecar.
             ribbon_width: None,
+            staged: None,
         };
         let path = writer.partial.clone();
         if writer.file().attr("incomplete_reason").is_ok() {
@@ -271,7 +294,8 @@ impl ResultWriter {
         ds.resize(k + 1).ctx(&path, at)?;
         ds.write_slice(&[unicode(&text, &path)?], k..k + 1)
             .ctx(&path, at)?;
-        self.flush()
+        self.flush()?;
+        self.publish()
     }
 
     /// The final path given to [`ResultWriter::create`].
@@ -279,7 +303,9 @@ impl ResultWriter {
         &self.final_path
     }
 
-    /// The temporary path being written (`"<final>.partial"`).
+    /// The temporary path of the run (`"<final>.partial"`): the file being written from its
+    /// first frame or record on, until the run's last writes go to a copy of it (see
+    /// [`ResultWriter::create`] and `docs/hdf5.md`).
     pub fn partial_path(&self) -> &Path {
         &self.partial
     }
@@ -390,7 +416,7 @@ impl ResultWriter {
         set_str_attr(&ds, "content_type", "application/json", &path)?;
         set_str_attr(&ds, "units", "SI", &path)?;
         self.provenance_written = true;
-        self.flush()
+        Ok(())
     }
 
     /// Records that this run continues another one (`magsheet run --restart`): attributes
@@ -408,7 +434,7 @@ impl ResultWriter {
         }
         set_str_attr(&prov, "restart_from", &source.display().to_string(), &path)?;
         set_attr(&prov, "restart_time", &time, &path)?;
-        self.flush()
+        Ok(())
     }
 
     /// Writes `/mesh/s` (arc-length of the nodes, m) and `/mesh/segments` (the polyline's node
@@ -438,7 +464,7 @@ impl ResultWriter {
         )?;
         self.write_segments(&mesh, s.len())?;
         self.mesh_written = true;
-        self.flush()
+        Ok(())
     }
 
     fn write_segments(&self, mesh: &Group, nodes: usize) -> Result<(), OutputError> {
@@ -778,7 +804,7 @@ impl ResultWriter {
         if k == 0 || self.last_flush.elapsed() >= self.flush_interval {
             self.flush()?;
         }
-        Ok(())
+        self.publish()
     }
 
     /// Writes a 1-D dataset `/<group>/<name>` with a `units` attribute, e.g.
@@ -799,7 +825,7 @@ impl ResultWriter {
             .create(name)
             .ctx(&path, || format!("writing /{group}/{name}"))?;
         set_str_attr(&ds, "units", units, &path)?;
-        self.flush()
+        Ok(())
     }
 
     /// Writes an N-dimensional dataset `/<group>/<name>` of `shape` (row-major `values`) with a
@@ -832,7 +858,7 @@ impl ResultWriter {
         ds.write_raw(values)
             .ctx(&path, || format!("writing /{group}/{name}"))?;
         set_str_attr(&ds, "units", units, &path)?;
-        self.flush()
+        Ok(())
     }
 
     /// Writes a scalar dataset `/<group>/<name>` with a `units` attribute.
@@ -853,7 +879,7 @@ impl ResultWriter {
         ds.write_scalar(&value)
             .ctx(&path, || format!("writing /{group}/{name}"))?;
         set_str_attr(&ds, "units", units, &path)?;
-        self.flush()
+        Ok(())
     }
 
     /// Writes a JSON document as a string dataset `/<group>/<name>` (attribute
@@ -874,11 +900,12 @@ impl ResultWriter {
         })?;
         let ds = write_string_dataset(&g, name, &text, &path)?;
         set_str_attr(&ds, "content_type", "application/json", &path)?;
-        self.flush()
+        Ok(())
     }
 
-    fn new_entry(&self, group: &str, name: &str) -> Result<Group, OutputError> {
+    fn new_entry(&mut self, group: &str, name: &str) -> Result<Group, OutputError> {
         check_name(name, "dataset", &self.partial)?;
+        self.seal()?;
         if group == "frames" || group == "mesh" || group == "xdmf" {
             return Err(OutputError::BadName {
                 path: self.partial.clone(),
@@ -894,6 +921,74 @@ impl ResultWriter {
             });
         }
         Ok(g)
+    }
+
+    /// A new file becomes the `.partial` once flushed with its first frame or record (renamed
+    /// from [`creating_path`]); a no-op in any other stage.
+    fn publish(&mut self) -> Result<(), OutputError> {
+        if self.staged != Some(Stage::New) {
+            return Ok(());
+        }
+        self.flush()?;
+        rename_to(&creating_path(&self.final_path), &self.partial)?;
+        self.staged = None;
+        Ok(())
+    }
+
+    /// Before the first write after the frames (a finishing run's `/analysis`): flushes, then
+    /// goes on in a copy under [`creating_path`], so that the `.partial`, with every frame,
+    /// stays as its last flush left it until `finish` renames the copy to the final name (a
+    /// flush is several writes, and a kill inside one of them tears what it was rewriting).
+    fn seal(&mut self) -> Result<(), OutputError> {
+        if self.staged.is_some() {
+            return Ok(());
+        }
+        self.flush()?;
+        let had_velocity = self.frames.take().map(|d| d.velocity.is_some());
+        interrupt::unregister_open(self.open_id);
+        let file = self.file.take().expect("open until finish or abandon");
+        file.close()
+            .ctx(&self.partial, || "closing the file".into())?;
+        let copy = creating_path(&self.final_path);
+        std::fs::copy(&self.partial, &copy).map_err(|source| OutputError::Fs {
+            path: copy.clone(),
+            action: format!("copying {} to finish it", self.partial.display()),
+            source,
+        })?;
+        let file = super::child_processes::file_builder()
+            .open_rw(&copy)
+            .ctx(&copy, || "reopening the copy".into())?;
+        super::child_processes::keep_out_of_child_processes(&copy);
+        self.open_id = interrupt::register_open(&file, self.frames_written.clone());
+        self.file = Some(file);
+        self.staged = Some(Stage::Finishing);
+        if let Some(velocity) = had_velocity {
+            self.frames = Some(self.open_frame_datasets(velocity)?);
+        }
+        Ok(())
+    }
+
+    /// The frame datasets of the file, reopened (after [`Self::seal`]).
+    fn open_frame_datasets(&self, velocity: bool) -> Result<FrameDatasets, OutputError> {
+        let path = &self.partial;
+        let open = |name: &str| {
+            self.file()
+                .dataset(&format!("frames/{name}"))
+                .ctx(path, || format!("reopening /frames/{name}"))
+        };
+        Ok(FrameDatasets {
+            time: open("time")?,
+            field_angle: open("field_angle")?,
+            x: open("x")?,
+            z: open("z")?,
+            theta: open("theta")?,
+            velocity: if velocity {
+                Some([open("vx")?, open("vz")?])
+            } else {
+                None
+            },
+            xdmf: self.group("xdmf")?,
+        })
     }
 
     /// Flushes in two steps so that a kill at any moment leaves `frame_count` no larger than the
@@ -942,7 +1037,7 @@ impl ResultWriter {
             });
         }
         let path = self.partial.clone();
-        self.flush()?;
+        self.seal()?;
         set_attr(self.file(), "complete", &true, &path)?;
         self.flush()?;
         self.frames = None;
@@ -967,7 +1062,19 @@ impl ResultWriter {
             // the whole run under its temporary name instead of half of it renamed.
             crate::io::output_file::check_regular_or_absent(&sidecar)?;
         }
-        crate::io::output_file::rename_onto_output(&self.partial, &self.final_path)?;
+        let source = match self.staged {
+            Some(_) => creating_path(&self.final_path),
+            None => self.partial.clone(),
+        };
+        crate::io::output_file::rename_onto_output(&source, &self.final_path)?;
+        if self.staged == Some(Stage::Finishing) {
+            // The frames' file this run finished a copy of.
+            std::fs::remove_file(&self.partial).map_err(|source| OutputError::Fs {
+                path: self.partial.clone(),
+                action: "removing the temporary file (its run is finished)".into(),
+                source,
+            })?;
+        }
         // The temporary file's sidecar describes a file that no longer exists.
         let partial_sidecar = xdmf_path(&self.partial);
         if partial_sidecar.exists() {
@@ -1005,6 +1112,9 @@ impl ResultWriter {
         interrupt::unregister_open(self.open_id);
         let file = self.file.take().expect("open until finish or abandon");
         file.close().ctx(&path, || "closing the file".into())?;
+        if self.staged.take().is_some() {
+            rename_to(&creating_path(&self.final_path), &path)?;
+        }
         Ok(path)
     }
 }
@@ -1021,8 +1131,28 @@ impl Drop for ResultWriter {
             if let Some(file) = self.file.take() {
                 let _ = file.close();
             }
+            // Flushed: a new file or the finishing copy (a superset of the `.partial`) takes
+            // the `.partial`'s name.
+            if self.staged.take().is_some() {
+                let _ = rename_to(&creating_path(&self.final_path), &self.partial);
+            }
         }
     }
+}
+
+/// The scratch name a result file is made under until its header is on disk:
+/// `"<final>.partial.partial"` (renamed to `"<final>.partial"` by [`ResultWriter::create`]; one
+/// left by a kill in those first milliseconds holds no frame and is overwritten by the next run).
+fn creating_path(final_path: &Path) -> PathBuf {
+    partial_path(&partial_path(final_path))
+}
+
+fn rename_to(from: &Path, to: &Path) -> Result<(), OutputError> {
+    std::fs::rename(from, to).map_err(|source| OutputError::Fs {
+        path: from.to_path_buf(),
+        action: format!("renaming it to {}", to.display()),
+        source,
+    })
 }
 
 /// The last component of `path` (the name sidecars reference, relative to themselves).
