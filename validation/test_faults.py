@@ -707,6 +707,31 @@ def test_mill_warns_outside_the_range_its_fluid_model_holds(magsheet_bin, work):
     assert "warning: 1000000000 Hz: outside Stokes flow" in p.stderr, p.stderr
 
 
+def test_response_warns_outside_the_range_its_fluid_model_holds(magsheet_bin, work):
+    # The cantilever (W = 0.66 mm, in water) at 40 Hz: Re_w = omega W^2 / (4 nu) = 27.4. With
+    # the massless RFT that is far outside Stokes flow; with the unsteady fluid on a 1 mm blade
+    # (L/W = 1.52) Sader's strip law is outside its range. `response` printed its table and
+    # --json without a word on either; `run` warns the first.
+    scene = (REPO / "scenes" / "cantilever_fig10.toml").read_text()
+    (work / "cantilever.toml").write_text(scene)
+    cases = [(["--set", "fluid.model=rft"], "40 Hz: outside Stokes flow: Re_w = omega W^2/(4 nu) = 2.737e1"),
+             (["--set", "sheet.length=1 mm"], "outside the strip law's range: Sader's load on a "
+              "blade needs it long against its width (L/W >> 1), here L/W = 1.52")]
+    for args, said in cases:
+        p = subprocess.run([str(magsheet_bin), "response", "cantilever.toml", "--set",
+                            "solver.elements=8", *args, "--frequencies", "40", "--periods", "3",
+                            "--json"], cwd=work, capture_output=True, text=True, timeout=120)
+        assert p.returncode == 0, p.stderr
+        assert f"warning: {said}" in p.stderr, p.stderr
+        assert any(said in w for w in json.loads(p.stdout)["warnings"]), p.stdout
+    # The shipped scene (L/W = 3.33, Re_w 27, tip amplitudes of micrometres) is inside: no
+    # regime word.
+    p = subprocess.run([str(magsheet_bin), "response", "cantilever.toml", "--set",
+                        "solver.elements=8", "--frequencies", "40", "--periods", "3"], cwd=work,
+                       capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0 and "strip law" not in p.stderr and "Stokes" not in p.stderr, p.stderr
+
+
 def test_track_with_fewer_readings_than_its_max_time_needs_is_refused(magsheet_bin, work):
     # 1e-3 Hz: one reading every 1000 s against max_time = 600 s. The controller's first command
     # ran 1000 s, past max_time and off the workspace, and the track reported "path completed".

@@ -10,6 +10,7 @@ it.
 """
 from __future__ import annotations
 
+import re
 import subprocess
 from pathlib import Path
 
@@ -67,6 +68,22 @@ def test_response_equals_cli_json(tmp_path, run_magsheet):
         magsheet.response(magsheet.Scene.default(), [40], periods=3)
 
 
+
+
+def test_response_outside_its_fluid_models_range_raises_regime_warnings(tmp_path, run_magsheet):
+    # The cantilever at 40 Hz, Re_w = omega W^2 / (4 nu) = 27.4: the massless RFT is outside
+    # Stokes flow; the unsteady fluid on a 1 mm blade (L/W = 1.52) outside the strip law's range.
+    # Each is raised as a RegimeWarning and kept in ``warnings``, as the CLI's --json has it.
+    base = magsheet.Scene.from_toml(REPO / "scenes" / "cantilever_fig10.toml")
+    cases = [({"fluid.model": "rft"}, "outside Stokes flow: Re_w = omega W^2/(4 nu) = 2.737e1"),
+             ({"sheet.length": "1 mm"}, "outside the strip law's range")]
+    for change, said in cases:
+        scene = base.with_(**{"solver.elements": 8, **change})
+        with pytest.warns(magsheet.RegimeWarning, match=re.escape(said)):
+            r = magsheet.response(scene, [40], periods=3)
+        path = _scene_file(tmp_path, "cantilever.toml", scene)
+        cli = run_magsheet("response", path, "--frequencies", "40", "--periods", "3", "--json")
+        assert any(said in w for w in r.warnings) and any(said in w for w in cli["warnings"])
 
 
 def test_track_equals_cli_json(tmp_path, run_magsheet):

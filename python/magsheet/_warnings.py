@@ -27,7 +27,8 @@ class UnitsWarning(MagsheetWarning):
 
 class RegimeWarning(MagsheetWarning):
     """The run is outside the range of its physics: outside Stokes flow without the water's
-    inertia, rod inertia without the water's, RFT coefficients of a stubby body."""
+    inertia, rod inertia without the water's, RFT coefficients of a stubby body, Sader's strip
+    law on a short blade or a large amplitude."""
 
 
 class PeriodicityWarning(MagsheetWarning):
@@ -48,6 +49,7 @@ class SolverWarning(MagsheetWarning):
 KINDS: Sequence[Tuple[str, Type[MagsheetWarning]]] = (
     ("(a plain number is SI)", UnitsWarning),
     ("outside Stokes flow", RegimeWarning),
+    ("outside the strip law's range", RegimeWarning),
     ("moves the sheet's mass but not the water's", RegimeWarning),
     ("coefficients are outside their range", RegimeWarning),
     ("not periodic", PeriodicityWarning),

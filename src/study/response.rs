@@ -17,13 +17,16 @@
 use rayon::prelude::*;
 
 use crate::analysis::record::FrameRecord;
+use crate::analysis::regime::{BladeRegime, FluidAssumption};
 use crate::analysis::response::{fit_resonance, harmonic, sampled_peak, Harmonic, Resonance};
 use crate::analysis::swim::{periodicity_at, PeriodicityCheck, SHAPE_PERIODICITY_TOL};
 use crate::assemble::dynamics_setup::{setup_from_scene, SceneSetupError};
 use crate::dynamics::driver::observers::Observer;
 use crate::dynamics::driver::DynamicsError;
+use crate::dynamics::setup::DynamicsSetup;
 use crate::dynamics::time_scales::failure_advice;
 use crate::names::Named;
+use crate::physics::fluid::unsteady::BladeImpedance;
 use crate::scene::{FieldKind, Scene};
 
 /// Periods run at most per frequency unless the caller gives another cap: enough for a
@@ -210,7 +213,7 @@ fn response_point(
     let mut sc = scene.clone();
     sc.field.kind = FieldKind::Oscillating { angle, frequency };
     sc.solver.periods = max_periods as f64;
-    let (mut setup, warnings) =
+    let (mut setup, mut warnings) =
         setup_from_scene(&sc).map_err(|source| ResponseError::Setup { frequency, source })?;
     setup.progress = false;
     // The watch reads every frame from rest: a jump of the state would end a period in it. (A
@@ -242,6 +245,17 @@ fn response_point(
             frames: per,
         });
     };
+    let (blade, assumption) = (
+        blade_regime(&sc, frequency, tip.amplitude),
+        fluid_assumption(&setup),
+    );
+    warnings.extend(
+        blade
+            .warnings(assumption)
+            .into_iter()
+            .map(|w| format!("{frequency} Hz: {w}")),
+    );
+    warnings.extend(blade.shape_warning(assumption));
     Ok((
         ResponsePoint {
             frequency,
@@ -254,6 +268,31 @@ fn response_point(
         },
         warnings,
     ))
+}
+
+/// The blade numbers of the sheet driven at `frequency` with a tip amplitude `amplitude` (m).
+fn blade_regime(scene: &Scene, frequency: f64, amplitude: f64) -> BladeRegime {
+    let sheet = &scene.sheet;
+    let blade = BladeImpedance {
+        fluid_density: scene.environment.fluid_density,
+        viscosity: scene.environment.dynamic_viscosity(),
+        width: sheet.width,
+        immersion: 1.0, // Re_w does not depend on it
+    };
+    let omega = 2.0 * std::f64::consts::PI * frequency;
+    BladeRegime::new(blade.reynolds(omega), sheet.length, sheet.width, amplitude)
+}
+
+/// What the run's fluid model assumes of the liquid (as `magsheet run` decides whether its
+/// regime check applies).
+fn fluid_assumption(setup: &DynamicsSetup) -> FluidAssumption {
+    if setup.is_vacuum() {
+        FluidAssumption::NoLiquid
+    } else if setup.unsteady.is_some() {
+        FluidAssumption::StripLaw
+    } else {
+        FluidAssumption::StokesFlow
+    }
 }
 
 /// A warning when the fitted resonance lies outside the frequencies `f` that were run.
