@@ -25,6 +25,7 @@
 //! - the Keulegan-Carpenter number KC = 2 pi A / W: the law is linear in the motion, which needs
 //!   the amplitude small against the width (the convective terms and the vortex shedding at the
 //!   edges grow with KC; warned above KC = 0.5).
+use crate::physics::fluid::unsteady::SADER_FIT_RANGE;
 use serde::Serialize;
 
 /// The four regime numbers.
@@ -100,8 +101,6 @@ pub enum FluidAssumption {
 
 /// Above this Re_w the massless models are warned (module doc).
 const MASSLESS_MAX_WIDTH_REYNOLDS: f64 = 0.1;
-/// Sader's rational fit of the rectangular blade, `rectangular_correction` (module doc).
-const SADER_FIT_RANGE: (f64, f64) = (1e-6, 1e4);
 /// Below this L / W the strip law is warned (module doc).
 const STRIP_MIN_ASPECT_RATIO: f64 = 3.0;
 /// Above this KC the strip law is warned (module doc).

@@ -93,10 +93,14 @@ pub fn gamma_circular(reynolds: f64) -> C64 {
     C64::new(1.0, 0.0) + k1 / k0 * 4.0 / z
 }
 
+/// The range of Re_w over which Sader's rational fit [`rectangular_correction`] holds (Sader
+/// 1998); outside it the fit is held at the nearest end.
+pub const SADER_FIT_RANGE: (f64, f64) = (1e-6, 1e4);
+
 /// Sader's correction Omega(Re) from the circle to the rectangular blade (rational fit in
-/// tau = log10 Re, Eq. 21 of the 1998 paper), clamped to its range 1e-6 <= Re <= 1e4.
+/// tau = log10 Re, Eq. 21 of the 1998 paper), clamped to its range [`SADER_FIT_RANGE`].
 pub fn rectangular_correction(reynolds: f64) -> C64 {
-    let tau = reynolds.clamp(1e-6, 1e4).log10();
+    let tau = reynolds.clamp(SADER_FIT_RANGE.0, SADER_FIT_RANGE.1).log10();
     let poly = |c: &[f64]| c.iter().rev().fold(0.0, |acc, &ck| acc * tau + ck);
     let re = poly(&[
         0.91324, -0.48274, 0.46842, -0.12886, 0.044055, -0.0035117, 0.00069085,
