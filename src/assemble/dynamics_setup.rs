@@ -42,6 +42,7 @@ use std::sync::Arc;
 
 use crate::assemble;
 use crate::dynamics::boundary::{Boundary, EndKind};
+use crate::dynamics::driver::IntegrationMethod;
 use crate::dynamics::nonlocal_drag::NonlocalFluid;
 use crate::dynamics::setup::{DynamicsSetup, SheetParams};
 use crate::dynamics::unsteady_fluid::{TrailingEdge, UnsteadyFluid};
@@ -55,7 +56,7 @@ use crate::physics::fluid::surface_grid::{BlobRule, SurfaceGrid};
 use crate::physics::fluid::unsteady::{BladeImpedance, FitRows, KernelError, MemoryKernel};
 use crate::scene::{
     BoundaryKind, FieldKind, FluidModel, FrameMotion, MagnetizationProfile, Medium as SceneMedium,
-    Scene, Sense, SteadyDragSpec, TrailingEdgeSpec,
+    Scene, Sense, SteadyDragSpec, TimeIntegrator, TrailingEdgeSpec,
 };
 
 /// Why a scene cannot be run by the dynamics.
@@ -173,7 +174,7 @@ pub fn setup_from_scene(scene: &Scene) -> Result<(DynamicsSetup, Vec<String>), S
         mass_per_length,
         unsteady,
         max_order: scene.solver.max_order,
-        method: scene.solver.method,
+        method: integration_method(scene.solver.method),
         extrapolate_period_map: scene.solver.extrapolate_period_map,
         warm_start: scene.solver.warm_start,
         start_up_periods: scene.solver.start_up_periods,
@@ -757,6 +758,14 @@ pub fn regularized_line_panels(length: f64, blob: f64, elements: usize) -> usize
 
 /// Minimum SBT panel length in radii (dissipativity study in `tests/validation/fluid_dynamics.rs`).
 pub const SBT_PANEL_RADII: f64 = 3.0;
+
+/// The driver's integrator for the scene's `[solver] method`.
+fn integration_method(choice: TimeIntegrator) -> IntegrationMethod {
+    match choice {
+        TimeIntegrator::Bdf => IntegrationMethod::Bdf,
+        TimeIntegrator::Radau5 => IntegrationMethod::Radau5,
+    }
+}
 
 #[cfg(test)]
 mod tests {

@@ -46,7 +46,7 @@ pub use field::{FieldKind, FieldKindName, FieldSpec, Sense};
 pub use fluid::{FluidModel, FluidSpec, SteadyDragSpec, TrailingEdgeSpec};
 pub use output::OutputSpec;
 pub use sheet::{Magnetization, MagnetizationProfile, ProfileName, Sheet};
-pub use solver::{SolverSpec, StaticsMethod, MAX_TOLERANCE};
+pub use solver::{SolverSpec, StaticsMethod, TimeIntegrator, MAX_TOLERANCE};
 pub use units::{parse_quantity, Dimension, UnitError};
 
 use keys::Section;

@@ -5,7 +5,6 @@ use super::keys::{names, Key, Kind, Section};
 use super::reader::Reader;
 use super::units::Dimension as D;
 use super::{BoundarySpec, SceneError, Sheet};
-use crate::dynamics::driver::IntegrationMethod;
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct SolverSpec {
@@ -28,7 +27,7 @@ pub struct SolverSpec {
     /// [`crate::dynamics::driver::default_max_order`] (2 with rod inertia, 5 without).
     pub max_order: Option<usize>,
     /// The time integrator of a dynamics run (`[solver] method`).
-    pub method: IntegrationMethod,
+    pub method: TimeIntegrator,
     /// Extrapolate the period map of a run with rod inertia to its fixed point
     /// (`[solver] extrapolate_period_map`, default false; see
     /// [`crate::dynamics::driver::period_map`]).
@@ -44,6 +43,22 @@ pub struct SolverSpec {
     /// instead; see [`crate::dynamics::warm_start::settle`]).
     pub start_up_periods: usize,
 }
+
+/// `[solver] method`: the time integrator a dynamics run asks for (the scene's choice; the
+/// assembly hands it to the driver as its `IntegrationMethod`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum TimeIntegrator {
+    /// SUNDIALS IDA's variable-order BDF.
+    #[default]
+    Bdf,
+    /// Radau IIA of order 5 (L-stable at order 5).
+    Radau5,
+}
+
+crate::named_enum!(TimeIntegrator {
+    Bdf => "bdf",
+    Radau5 => "radau5",
+});
 
 /// `[solver] start_up_periods` when absent.
 pub const DEFAULT_START_UP_PERIODS: usize = 12;
@@ -172,7 +187,7 @@ pub const START_UP_PERIODS: Key = Key::new(
 
 pub const METHOD: Key = Key::new(
     "solver.method",
-    Kind::Choice(names::<IntegrationMethod>),
+    Kind::Choice(names::<TimeIntegrator>),
     "time integrator: IDA's BDF, or Radau IIA of order 5 (L-stable; for the lightly damped inertial runs)",
 )
 .default("\"bdf\"")
