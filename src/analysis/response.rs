@@ -16,9 +16,10 @@
 //!   A(f) = A_0 / sqrt((1 - (f/f_0)^2)^2 + (f / (f_0 Q))^2)
 //! ```
 //!
-//! (Levenberg-Marquardt on p = (ln A_0, ln f_0, ln Q); started from the largest sample; its
-//! damped normal equations solved by nalgebra's LU). With the residuals r_i = ln A(f_i; p) -
-//! ln A_i, their Jacobian J at the optimum and s^2 = sum r_i^2 / (n - 3), the parameters'
+//! (Levenberg-Marquardt on p = (ln A_0, ln f_0, ln Q) by the `levenberg-marquardt` crate, a
+//! port of MINPACK's trust-region LMDER; started from the largest sample, with the analytic
+//! Jacobian of [`log_oscillator_gradient`]). With the residuals r_i = ln A(f_i; p) - ln A_i,
+//! their Jacobian J at the optimum and s^2 = sum r_i^2 / (n - 3), the parameters'
 //! covariance is (J^T J)^-1 s^2 (the usual linearized least-squares estimate, e.g. Press et al.,
 //! Numerical Recipes, 15.5); by the delta method the standard errors of f_0 = e^{p_1} and
 //! Q = e^{p_2} are f_0 sqrt(C_11) and Q sqrt(C_22). They measure how well the curve pins f_0 and
@@ -49,11 +50,10 @@
 //!
 //! exact for a Gaussian peak, and within 1e-3 of the true maximum for that cantilever's nine
 //! frequencies over f_0 (1 +- 0.8 / Q) (measured on the reference's own response).
-#![allow(clippy::needless_range_loop)] // index loops mirror the normal equations
 use std::f64::consts::PI;
 
-type Matrix3 = nalgebra::Matrix3<f64>;
-type Vector3 = nalgebra::Vector3<f64>;
+use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt, TerminationReason};
+use nalgebra_lm::{storage::Owned, DVector, Dyn, Matrix3, OMatrix, Vector3, U3};
 
 /// The drive-frequency harmonic of one period of samples.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -144,6 +144,54 @@ fn oscillator(p: [f64; 3], f: f64) -> f64 {
     a0 / ((1.0 - r * r).powi(2) + (r / q).powi(2)).sqrt()
 }
 
+/// The gradient of ln A(f; p) over p = (ln A_0, ln f_0, ln Q). With r = f / f_0, q = Q and
+/// D = (1 - r^2)^2 + r^2 / q^2, ln A = p_0 - (1/2) ln D; dr/dp_1 = -r and d(1/q^2)/dp_2 =
+/// -2 / q^2 give dD/dp_1 = 4 r^2 (1 - r^2) - 2 r^2 / q^2 and dD/dp_2 = -2 r^2 / q^2.
+fn log_oscillator_gradient(p: [f64; 3], f: f64) -> [f64; 3] {
+    let r2 = (f / p[1].exp()).powi(2);
+    let damping = r2 * (-2.0 * p[2]).exp();
+    let d = (1.0 - r2).powi(2) + damping;
+    let d_p1 = 4.0 * r2 * (1.0 - r2) - 2.0 * damping;
+    [1.0, -0.5 * d_p1 / d, damping / d]
+}
+
+/// The least-squares problem of the fit: residuals r_i = ln A(f_i; p) - ln A_i with their
+/// Jacobian from [`log_oscillator_gradient`].
+struct OscillatorFit<'a> {
+    frequencies: &'a [f64],
+    log_amplitudes: Vec<f64>,
+    p: [f64; 3],
+}
+
+impl LeastSquaresProblem<f64, Dyn, U3> for OscillatorFit<'_> {
+    type ResidualStorage = Owned<f64, Dyn>;
+    type JacobianStorage = Owned<f64, Dyn, U3>;
+    type ParameterStorage = Owned<f64, U3>;
+
+    fn set_params(&mut self, x: &Vector3<f64>) {
+        self.p = [x[0], x[1], x[2]];
+    }
+
+    fn params(&self) -> Vector3<f64> {
+        Vector3::from(self.p)
+    }
+
+    fn residuals(&self) -> Option<DVector<f64>> {
+        let r = self.frequencies.iter().zip(&self.log_amplitudes);
+        Some(DVector::from_iterator(
+            self.frequencies.len(),
+            r.map(|(&f, &y)| oscillator(self.p, f).ln() - y),
+        ))
+    }
+
+    fn jacobian(&self) -> Option<OMatrix<f64, Dyn, U3>> {
+        let n = self.frequencies.len();
+        Some(OMatrix::<f64, Dyn, U3>::from_fn(n, |i, k| {
+            log_oscillator_gradient(self.p, self.frequencies[i])[k]
+        }))
+    }
+}
+
 /// Fits the damped-oscillator amplitude of the module doc to (f, A); needs at least 4 points with a maximum inside the range.
 pub fn fit_resonance(frequencies: &[f64], amplitudes: &[f64]) -> Option<Resonance> {
     let n = frequencies.len();
@@ -151,62 +199,38 @@ pub fn fit_resonance(frequencies: &[f64], amplitudes: &[f64]) -> Option<Resonanc
         return None;
     }
     let imax = (0..n).max_by(|&i, &j| amplitudes[i].total_cmp(&amplitudes[j]))?;
-    let cost = |p: [f64; 3]| -> f64 {
-        (0..n)
-            .map(|i| (oscillator(p, frequencies[i]).ln() - amplitudes[i].ln()).powi(2))
-            .sum()
-    };
     // Start: resonance at the peak sample, Q = 2, A_0 from the peak amplitude ~ A_0 Q.
-    let mut p = [
-        (amplitudes[imax] / 2.0).ln(),
-        frequencies[imax].ln(),
-        2f64.ln(),
-    ];
-    let mut c = cost(p);
-    let mut lambda = 1e-3;
-    for _ in 0..200 {
-        let (jtj, jtr) = normal_equations(p, frequencies, amplitudes);
-        let mut improved = false;
-        for _ in 0..20 {
-            let mut m = jtj;
-            for a in 0..3 {
-                m[(a, a)] *= 1.0 + lambda;
-            }
-            let Some(step) = m
-                .lu()
-                .solve(&jtr)
-                .filter(|x| x.iter().all(|v| v.is_finite()))
-            else {
-                lambda *= 10.0;
-                continue;
-            };
-            let trial = [p[0] - step[0], p[1] - step[1], p[2] - step[2]];
-            let ct = cost(trial);
-            if ct < c {
-                let rel = (c - ct) / c.max(1e-300);
-                p = trial;
-                c = ct;
-                lambda = (lambda / 10.0).max(1e-12);
-                improved = rel > 1e-14;
-                break;
-            }
-            lambda *= 10.0;
-        }
-        if !improved {
-            break;
-        }
+    let start = OscillatorFit {
+        frequencies,
+        log_amplitudes: amplitudes.iter().map(|a| a.ln()).collect(),
+        p: [
+            (amplitudes[imax] / 2.0).ln(),
+            frequencies[imax].ln(),
+            2f64.ln(),
+        ],
+    };
+    let (fit, report) = LevenbergMarquardt::new().minimize(start);
+    // Converged, or stopped at round-off (the default tolerances, 30 machine epsilons, can be
+    // out of reach for an exact curve).
+    let stopped = &report.termination;
+    if !(stopped.was_successful() || matches!(stopped, TerminationReason::NoImprovementPossible(_)))
+    {
+        return None;
     }
-    // Covariance (J^T J)^-1 s^2 at the optimum, s^2 = cost / (n - 3).
-    let (jtj, _) = normal_equations(p, frequencies, amplitudes);
-    let variance = jtj
+    // The objective is (1/2) sum r_i^2; covariance (J^T J)^-1 s^2 at the optimum, s^2 = sum
+    // r_i^2 / (n - 3).
+    let sum_sq = 2.0 * report.objective_function;
+    let jacobian = fit.jacobian()?;
+    let variance = (jacobian.transpose() * &jacobian)
         .try_inverse()
-        .map(|inv| inv * (c / (n - 3) as f64))
+        .map(|inv| inv * (sum_sq / (n - 3) as f64))
         .unwrap_or(Matrix3::from_element(f64::NAN));
+    let p = fit.p;
     let resonance = Resonance {
         frequency: p[1].exp(),
         quality_factor: p[2].exp(),
         static_amplitude: p[0].exp(),
-        rms_log_residual: (c / n as f64).sqrt(),
+        rms_log_residual: (sum_sq / n as f64).sqrt(),
         frequency_stderr: p[1].exp() * variance[(1, 1)].sqrt(),
         quality_factor_stderr: p[2].exp() * variance[(2, 2)].sqrt(),
     };
@@ -215,26 +239,6 @@ pub fn fit_resonance(frequencies: &[f64], amplitudes: &[f64]) -> Option<Resonanc
         .is_finite()
         .then_some(resonance)
         .filter(|r| r.quality_factor.is_finite())
-}
-
-/// J^T J and J^T r of the log residuals r_i = ln A(f_i; p) - ln A_i, with the Jacobian J by
-/// central differences (three parameters).
-fn normal_equations(p: [f64; 3], frequencies: &[f64], amplitudes: &[f64]) -> (Matrix3, Vector3) {
-    let mut jtj = Matrix3::zeros();
-    let mut jtr = Vector3::zeros();
-    let h = 1e-6;
-    for (&f, &a) in frequencies.iter().zip(amplitudes) {
-        let r = oscillator(p, f).ln() - a.ln();
-        let row = Vector3::from_fn(|k, _| {
-            let (mut pp, mut pm) = (p, p);
-            pp[k] += h;
-            pm[k] -= h;
-            (oscillator(pp, f).ln() - oscillator(pm, f).ln()) / (2.0 * h)
-        });
-        jtj += row * row.transpose();
-        jtr += row * r;
-    }
-    (jtj, jtr)
 }
 
 #[cfg(test)]
@@ -279,6 +283,23 @@ mod tests {
     }
 
     #[test]
+    fn analytic_jacobian_matches_central_differences() {
+        // Central differences of ln A with step 1e-6 are accurate to ~h^2 |d^3 ln A| ~ 1e-11
+        // plus rounding eps |ln A| / h ~ 1e-9: 1e-7 absolute leaves a margin over both.
+        let p = [(3e-6f64).ln(), 90f64.ln(), 4f64.ln()];
+        for f in [20.0, 85.0, 90.0, 96.0, 300.0] {
+            let g = log_oscillator_gradient(p, f);
+            for (k, &gk) in g.iter().enumerate() {
+                let (mut pp, mut pm) = (p, p);
+                pp[k] += 1e-6;
+                pm[k] -= 1e-6;
+                let fd = (oscillator(pp, f).ln() - oscillator(pm, f).ln()) / 2e-6;
+                assert!((gk - fd).abs() < 1e-7, "f {f}, k {k}: {gk} vs {fd}");
+            }
+        }
+    }
+
+    #[test]
     fn resonance_fit_recovers_an_exact_oscillator() {
         let truth = [(3e-6f64).ln(), 90f64.ln(), 4f64.ln()];
         let f: Vec<f64> = (0..9).map(|i| 50.0 + 10.0 * i as f64).collect();
@@ -287,7 +308,7 @@ mod tests {
         assert!((r.frequency / 90.0 - 1.0).abs() < 1e-8, "{r:?}");
         assert!((r.quality_factor / 4.0 - 1.0).abs() < 1e-8, "{r:?}");
         assert!(r.rms_log_residual < 1e-9);
-        // Exact data: no scatter, so no uncertainty (to the differences' rounding).
+        // Exact data: no scatter, so no uncertainty (to rounding).
         assert!(
             r.frequency_stderr < 1e-6 && r.quality_factor_stderr < 1e-6,
             "{r:?}"
