@@ -8,6 +8,7 @@ use magsheet::physics::meniscus::{
     capillary_length, fit_line, semi_infinite_depth, solve_young_laplace, SEED_FAR_DISTANCE,
     SEED_INTERCEPT, SEED_SLOPE,
 };
+use magsheet::physics::root_bracket::bisect;
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -74,16 +75,7 @@ pub fn run(args: Args) -> CliResult {
             .collect();
         fit_line(&h, &th).1
     };
-    let (mut lo, mut hi) = (0.01, 1.55);
-    for _ in 0..60 {
-        let mid = 0.5 * (lo + hi);
-        if fit_at(mid) > SEED_SLOPE {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    let seed_range = 0.5 * (lo + hi);
+    let seed_range = bisect(0.01, 1.55, 60, |tmax| fit_at(tmax) > SEED_SLOPE);
     if args.json {
         println!(
             "{}",

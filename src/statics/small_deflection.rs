@@ -683,9 +683,7 @@ impl SmallDeflection {
                 [(ga[0] - g0[0]) / da, (gb[0] - g0[0]) / 1e-9],
                 [(ga[1] - g0[1]) / da, (gb[1] - g0[1]) / 1e-9],
             ];
-            let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
-            let sa = (g0[0] * j[1][1] - g0[1] * j[0][1]) / det;
-            let sb = (j[0][0] * g0[1] - j[1][0] * g0[0]) / det;
+            let [sa, sb] = dense::solve_2x2(j, g0);
             a -= sa;
             bb -= sb;
             if sa.abs() < 1e-15 * l && sb.abs() < 1e-15 {
@@ -730,9 +728,7 @@ impl SmallDeflection {
         let iw = integ(we);
         let iws = integ(&we.iter().zip(&sc).map(|(a, b)| a * b).collect::<Vec<_>>());
         // w + a + b (s - L/2): [i1 is; is iss] [a b] = -[iw iws].
-        let det = i1 * iss - is * is;
-        let a = (-iw * iss + iws * is) / det;
-        let bb = (-i1 * iws + is * iw) / det;
+        let [a, bb] = dense::solve_2x2([[i1, is], [is, iss]], [-iw, -iws]);
         for (x, s) in we.iter_mut().zip(&sc) {
             *x += a + bb * s;
         }
