@@ -10,8 +10,8 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use magsheet::scene::sweep_spec::SweepSpec;
 use magsheet::study::sweep_run::run_points;
-use magsheet::study::sweep_spec::SweepSpec;
 
 fn sweep_spec(elements: usize) -> SweepSpec {
     let freqs: Vec<String> = (0..30)

@@ -36,11 +36,11 @@ use magsheet::dynamics::driver::DynamicsError;
 use magsheet::dynamics::time_scales::failure_advice;
 use magsheet::error_chain;
 use magsheet::run::scene_run::{OutputRequest, PreparedRun, SceneRunError};
+use magsheet::scene::sweep_spec::SweepSpec;
 use magsheet::scene::Scene as CoreScene;
 use magsheet::staggered::node_angles;
 use magsheet::statics::StaticsProblem;
 use magsheet::study::sweep_run::run_points;
-use magsheet::study::sweep_spec::SweepSpec;
 
 /// A validated scene (SI units inside); built by the `magsheet.Scene` class methods.
 #[pyclass(frozen, module = "magsheet._magsheet", name = "Scene")]

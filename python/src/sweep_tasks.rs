@@ -13,9 +13,10 @@ use std::sync::atomic::Ordering;
 use pyo3::prelude::*;
 
 use magsheet::error_chain;
-use magsheet::study::sweep_result::{SweepDefinition, SweepStream};
-use magsheet::study::sweep_run::{run_point, PointOutcome};
-use magsheet::study::sweep_spec::{point_scene, toml_to_json, SweepPoint, SweepSpec};
+use magsheet::results::sweep::PointOutcome;
+use magsheet::results::sweep::{SweepDefinition, SweepStream};
+use magsheet::scene::sweep_spec::{point_scene, toml_to_json, SweepPoint, SweepSpec};
+use magsheet::study::sweep_run::run_point;
 
 use super::{detached, error, scene_error, Scene};
 

@@ -5,8 +5,8 @@
 use std::path::{Path, PathBuf};
 
 use magsheet::io::hdf5::ResultFile;
+use magsheet::results::sweep::{merge, SweepResult};
 use magsheet::study::sweep_plot::plot_sweep;
-use magsheet::study::sweep_result::{merge, SweepResult};
 
 use super::CliResult;
 

@@ -6,8 +6,8 @@ use std::path::{Path, PathBuf};
 
 use magsheet::io::figures::plot_result;
 use magsheet::io::hdf5::{ResultFile, RunKind};
+use magsheet::results::sweep::SweepResult;
 use magsheet::study::sweep_plot::plot_sweep;
-use magsheet::study::sweep_result::SweepResult;
 
 use super::CliResult;
 

@@ -1,6 +1,6 @@
 //! `magsheet sweep SWEEP.toml [--json] [-o FILE.h5] [--shard i/n] [--force] [--jobs N]`: a grid
 //! over dotted scene keys run in parallel (file format in
-//! `magsheet::study::sweep_spec`). Writes the HDF5 points table, a CSV summary beside it and
+//! `magsheet::scene::sweep_spec`). Writes the HDF5 points table, a CSV summary beside it and
 //! (for a whole sweep, not a shard) the PNG figures beside it; `--json` prints one object per
 //! point on stdout. Progress and ETA on stderr.
 //!
@@ -13,11 +13,11 @@
 use std::path::{Path, PathBuf};
 
 use magsheet::io::interrupt;
+use magsheet::results::sweep::{SweepDefinition, SweepResult, SweepStream};
+use magsheet::scene::sweep_spec::{Shard, SweepPoint, SweepSpec, SweepSpecError};
 use magsheet::scene::Scene;
 use magsheet::study::sweep_plot::plot_sweep;
-use magsheet::study::sweep_result::{SweepDefinition, SweepResult, SweepStream};
 use magsheet::study::sweep_run::run_points;
-use magsheet::study::sweep_spec::{Shard, SweepPoint, SweepSpec, SweepSpecError};
 
 use super::CliResult;
 

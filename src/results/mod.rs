@@ -8,10 +8,11 @@
 //! - [`statics`]: a statics sweep (`StaticSweep::write_hdf5`);
 //! - [`flow`]: the flow around a Stokeslet run ([`flow::FlowResult`], `magsheet flow`);
 //! - the track and frequency-response files (`magsheet track`, `magsheet response`) start here
-//!   too; their tables are written by their commands.
-//!
-//! Sweeps write their own table (`crate::study::sweep_result`: the sweep's points, its shards and
-//! their resumption) and do not pass through this layer yet.
+//!   too; their tables are written by their commands;
+//! - [`sweep`]: a sweep's points table and its CSV summary, streamed point by point
+//!   ([`sweep::SweepStream`], resumable), read back ([`sweep::SweepResult`]) and shards joined
+//!   ([`sweep::merge`]). A sweep file's provenance is the sweep text and its base scene, not one
+//!   scene, so it is written there rather than by [`create_scene_result`].
 use std::path::Path;
 
 use crate::io::hdf5::{OutputError, Provenance, ResultWriter, RunKind};
@@ -20,6 +21,7 @@ use crate::scene::Scene;
 pub mod dynamics_run;
 pub mod flow;
 pub mod statics;
+pub mod sweep;
 
 pub use dynamics_run::{DynamicsResult, RestartOrigin};
 

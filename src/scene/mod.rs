@@ -13,7 +13,8 @@
 //! `fluid.rs`, `solver.rs`, `output.rs`) holding its types, its key table and its reader; the
 //! tables (see [`keys`]) hold every key's unit, bound, default, meaning and plausible range and
 //! drive the parser, the unused-key lists, `magsheet init` / `check` / `schema` and
-//! docs/scene.md ([`describe`]).
+//! docs/scene.md ([`describe`]). A sweep file ([`sweep_spec`]) is a base scene with a grid of
+//! its dotted keys, each point a scene read by the same parser.
 //!
 //! Required keys: `sheet.length`, `sheet.width`, `sheet.thickness`, `sheet.youngs_modulus`,
 //! `magnetization.magnitude`, `field.kind`, `field.magnitude` (and `field.frequency` for a
@@ -34,6 +35,7 @@ mod reader;
 mod resolved;
 pub mod sheet;
 pub mod solver;
+pub mod sweep_spec;
 pub mod units;
 
 use std::path::Path;

@@ -10,8 +10,7 @@ use std::path::{Path, PathBuf};
 
 use crate::io::axis::{max_abs, si_scale};
 use crate::io::plot::{Curve, LineChart, PlotError};
-use crate::study::sweep_result::SweepResult;
-use crate::study::sweep_run::PointOutcome;
+use crate::results::sweep::{PointOutcome, SweepResult};
 
 /// A number read off a point (None: the point has none).
 type Column<'a> = &'a dyn Fn(&PointOutcome) -> Option<f64>;
@@ -49,7 +48,7 @@ fn curves(result: &SweepResult, x: Column, y: Column) -> Vec<Curve> {
                 let (v, _) = p
                     .values
                     .get(k.as_str())
-                    .map(crate::study::sweep_result::si_value)
+                    .map(crate::results::sweep::si_value)
                     .unwrap_or((f64::NAN, ""));
                 if v.is_finite() {
                     format!("{:+030.15e}", v)

@@ -19,42 +19,10 @@ use crate::assemble::dynamics_setup::setup_from_scene;
 use crate::dynamics::time_scales::failure_advice;
 use crate::error_chain;
 use crate::progress::Bar;
+use crate::results::sweep::PointOutcome;
 use crate::run::summary::summarize_run;
+use crate::scene::sweep_spec::SweepPoint;
 use crate::scene::Scene;
-use crate::study::sweep_spec::SweepPoint;
-
-/// The result of one point (the rows of the sweep's points table).
-#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct PointOutcome {
-    pub index: usize,
-    /// `{key: value as given in the sweep file}`.
-    pub values: serde_json::Map<String, serde_json::Value>,
-    pub swim_speed_m_s: Option<f64>,
-    #[serde(rename = "thrust_N")]
-    pub thrust_n: Option<[f64; 2]>,
-    pub error: Option<String>,
-    /// Field frequency of the point's scene (None: constant field), Hz.
-    pub frequency_hz: Option<f64>,
-    pub viscosity_m2_s: f64,
-    pub dynamic_viscosity_pa_s: f64,
-    pub periodic_from_period: Option<usize>,
-    pub r_nor: Option<f64>,
-    pub steps: Option<i64>,
-    pub wall_s: f64,
-    pub warnings: Vec<String>,
-}
-
-impl PointOutcome {
-    /// The `--json` object of a sweep point: values, swim speed, thrust, error.
-    pub fn to_json(&self) -> serde_json::Value {
-        serde_json::json!({
-            "values": self.values,
-            "swim_speed_m_s": self.swim_speed_m_s,
-            "thrust_N": self.thrust_n,
-            "error": self.error,
-        })
-    }
-}
 
 /// Runs one point's scene (no progress output); never panics on a failing run.
 pub fn run_point(

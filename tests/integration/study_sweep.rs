@@ -4,11 +4,11 @@
 use std::path::PathBuf;
 
 use magsheet::assemble::dynamics_setup::setup_from_scene;
+use magsheet::results::sweep::{merge, SweepDefinition, SweepResult, SweepResultError};
 use magsheet::run::summary::summarize_run;
+use magsheet::scene::sweep_spec::{Shard, SweepSpec};
 use magsheet::scene::Scene;
-use magsheet::study::sweep_result::{merge, SweepDefinition, SweepResult, SweepResultError};
 use magsheet::study::sweep_run::run_points;
-use magsheet::study::sweep_spec::{Shard, SweepSpec};
 
 /// The built-in default scene (floating Table 1 sheet, 9 mT, 40 Hz, RFT), 16 elements, 3 periods.
 fn base() -> String {
