@@ -11,13 +11,14 @@ use std::sync::atomic::Ordering;
 
 use pyo3::prelude::*;
 
+use magsheet::analysis::response::Response;
 use magsheet::error_chain;
 use magsheet::results::flow::FlowResult;
 use magsheet::study::convergence::{studies_json, work_precision, ConvergenceError};
 use magsheet::study::flow::{compute as flow_of_run, plane_grid};
 use magsheet::study::mill::{compute as mill_points, mill_of, to_json as mill_json, MillError};
 use magsheet::study::response::{
-    check_frequency_count, frequency_response, Response, ResponseError, DEFAULT_MAX_PERIODS,
+    check_frequency_count, frequency_response, ResponseError, DEFAULT_MAX_PERIODS,
 };
 use magsheet::study::track::{path_of, track_scene, TrackError, TrackStudy};
 

@@ -55,6 +55,8 @@ use std::f64::consts::PI;
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt, TerminationReason};
 use nalgebra_lm::{storage::Owned, DVector, Dyn, Matrix3, OMatrix, Vector3, U3};
 
+use crate::analysis::swim::PeriodicityCheck;
+
 /// The drive-frequency harmonic of one period of samples.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Harmonic {
@@ -239,6 +241,36 @@ pub fn fit_resonance(frequencies: &[f64], amplitudes: &[f64]) -> Option<Resonanc
         .is_finite()
         .then_some(resonance)
         .filter(|r| r.quality_factor.is_finite())
+}
+
+/// One frequency's result.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ResponsePoint {
+    /// Hz.
+    pub frequency: f64,
+    /// Tip displacement along z over the last period: amplitude (m) and phase against the
+    /// field's sin (rad).
+    pub tip: Harmonic,
+    /// Periods run.
+    pub periods: usize,
+    /// The periodicity test over the last period (the worst of its frames).
+    pub periodicity: PeriodicityCheck,
+    /// Whether the test held (false: the cap was reached first).
+    pub periodic: bool,
+    pub wall_s: f64,
+    pub steps: u64,
+}
+
+/// A response curve (`crate::study::response`, `magsheet response`) and its fitted resonance.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Response {
+    pub points: Vec<ResponsePoint>,
+    /// None with fewer than 4 frequencies or no fit.
+    pub resonance: Option<Resonance>,
+    /// The amplitude peak read off the samples ([`sampled_peak`]), Hz; None when the largest
+    /// amplitude is at an end of the frequencies run.
+    pub peak: Option<f64>,
+    pub warnings: Vec<String>,
 }
 
 #[cfg(test)]

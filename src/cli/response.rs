@@ -6,20 +6,21 @@
 //! samples (the vertex of a parabola in ln A through the largest amplitude and its neighbours)
 //! and that of the fitted curve, f0 sqrt(1 - 1/(2 Q^2)) ([`magsheet::study::response`]).
 //! `-o F.h5` writes the same numbers as a result file (`run_kind = "response"`, `docs/hdf5.md`)
-//! through [`ResultWriter`], with its lock and `.partial` rules.
-use std::path::{Path, PathBuf};
+//! through the results layer ([`magsheet::results::response`]), with its lock and `.partial`
+//! rules.
+use std::path::PathBuf;
 
 use plotters::style::RGBColor;
 
 use super::{CliResult, Hinted};
+use magsheet::analysis::response::{Response, ResponsePoint};
 use magsheet::io::axis::{max_abs, si_scale};
-use magsheet::io::hdf5::{ResultWriter, RunKind};
+use magsheet::io::hdf5::ResultWriter;
 use magsheet::io::interrupt;
 use magsheet::io::plot::{colour, draw_stacked, svg_path, Curve, LineChart};
-use magsheet::results::{create_scene_result, process_command_line};
-use magsheet::scene::Scene;
+use magsheet::results::process_command_line;
 use magsheet::study::response::{
-    check_frequency_count, frequency_response, Response, ResponseError, DEFAULT_MAX_PERIODS,
+    check_frequency_count, frequency_response, ResponseError, DEFAULT_MAX_PERIODS,
 };
 
 #[derive(clap::Args)]
@@ -121,7 +122,7 @@ pub fn run(args: Args) -> CliResult {
         eprintln!("warning: {w}");
     }
     if let Some(o) = &args.output {
-        let written = write_h5(o, &scene, &response, args.force)?;
+        let written = response.write_hdf5(o, &scene, args.force, process_command_line())?;
         eprintln!("response written to {}", written.display());
     }
     if let Some(png) = &args.png {
@@ -142,45 +143,6 @@ pub fn run(args: Args) -> CliResult {
         print_resonance(&response);
     }
     Ok(())
-}
-
-/// The response as a result file: per frequency (`/analysis/response/...`) the drive
-/// frequency, tip amplitude and phase, periodicity and cost; `/analysis/summary` the `--json`
-/// object.
-fn write_h5(
-    path: &Path,
-    scene: &Scene,
-    response: &Response,
-    force: bool,
-) -> Result<PathBuf, Box<dyn std::error::Error>> {
-    let mut w = create_scene_result(
-        path,
-        RunKind::Response,
-        scene,
-        force,
-        process_command_line(),
-    )?;
-    let p = &response.points;
-    let col = |f: &dyn Fn(&magsheet::study::response::ResponsePoint) -> f64| -> Vec<f64> {
-        p.iter().map(f).collect()
-    };
-    let group = "analysis/response";
-    w.write_series(group, "frequency", &col(&|q| q.frequency), "Hz")?;
-    w.write_series(group, "tip_amplitude", &col(&|q| q.tip.amplitude), "m")?;
-    w.write_series(group, "tip_phase", &col(&|q| q.tip.phase), "rad")?;
-    w.write_series(
-        group,
-        "periodic",
-        &col(&|q| f64::from(u8::from(q.periodic))),
-        "1",
-    )?;
-    w.write_series(group, "periods", &col(&|q| q.periods as f64), "1")?;
-    let repeat = col(&|q| q.periodicity.shape_error);
-    w.write_series(group, "shape_repeat_error", &repeat, "1")?;
-    w.write_series(group, "steps", &col(&|q| q.steps as f64), "1")?;
-    w.write_series(group, "wall_time", &col(&|q| q.wall_s), "s")?;
-    w.write_json("analysis", "summary", &response.to_json(scene))?;
-    Ok(w.finish()?)
 }
 
 /// The fitted oscillator and the two readings of the amplitude peak, each said what it is.
@@ -211,7 +173,7 @@ fn print_resonance(response: &Response) {
 }
 
 /// Per frequency: amplitude, phase, periods run (`*`: not periodic) and wall time.
-fn print_table(p: &[magsheet::study::response::ResponsePoint]) {
+fn print_table(p: &[ResponsePoint]) {
     println!(
         "{:>12}  {:>14}  {:>11}  {:>8}  {:>10}",
         "f (Hz)", "tip amp (µm)", "phase (deg)", "periods", "wall (s)"

@@ -10,19 +10,17 @@
 //! `speed_table`. `--png PREFIX` writes `PREFIX_path.png` (path and centroids),
 //! `PREFIX_speed.png` and `PREFIX_deviation.png` (against time, segment starts marked), each with
 //! its SVG. `-o F.h5` writes the trajectory and the table (`run_kind = "track"`).
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
-use magsheet::io::hdf5::{ResultWriter, RunKind};
+use magsheet::analysis::track::Track;
+use magsheet::io::hdf5::ResultWriter;
 use magsheet::io::interrupt;
 use magsheet::io::output_file::check_new_files;
 use magsheet::io::plot::{svg_path, Curve, LineChart};
-use magsheet::results::{create_scene_result, process_command_line};
+use magsheet::results::process_command_line;
+use magsheet::results::track::TrackResult;
 use magsheet::scene::path::PathSpec;
-use magsheet::scene::Scene;
-use magsheet::study::track::{
-    path_of, speed_table_fields, track_scene, SpeedTable, Track, TrackStudy,
-};
-use serde_json::json;
+use magsheet::study::track::{path_of, speed_table_fields, track_scene, TrackStudy};
 
 use super::CliResult;
 
@@ -83,7 +81,13 @@ pub fn run(args: Args) -> CliResult {
     let tau = *tau;
 
     if let Some(o) = &args.output {
-        write_h5(o, &scene, track, table, tau, args.force)?;
+        let file = TrackResult {
+            scene: &scene,
+            track,
+            table,
+            time_constant: tau,
+        };
+        file.write_hdf5(o, args.force, process_command_line())?;
     }
     if let Some(f) = &figures {
         plot(f, spec, track)?;
@@ -126,51 +130,6 @@ pub fn run(args: Args) -> CliResult {
     if !track.completed {
         return Err(format!("{}: {}", scene.origin, track.stopped_because).into());
     }
-    Ok(())
-}
-
-fn write_h5(
-    path: &Path,
-    scene: &Scene,
-    track: &Track,
-    table: &SpeedTable,
-    tau: f64,
-    force: bool,
-) -> Result<(), Box<dyn std::error::Error>> {
-    let mut w = create_scene_result(path, RunKind::Track, scene, force, process_command_line())?;
-    for (name, v, unit) in [
-        ("time", &track.time, "s"),
-        ("x", &track.x, "m"),
-        ("y", &track.y, "m"),
-        ("heading", &track.heading, "rad"),
-        ("speed", &track.speed, "m/s"),
-        ("deviation", &track.deviation, "m"),
-        ("segment_start", &track.segment_start, "s"),
-    ] {
-        w.write_series("analysis/track", name, v, unit)?;
-    }
-    let col = |f: &dyn Fn(&magsheet::study::track::SpeedPoint) -> f64| -> Vec<f64> {
-        table.points.iter().map(f).collect()
-    };
-    w.write_series("analysis/speed_table", "field", &col(&|p| p.field), "T")?;
-    w.write_series("analysis/speed_table", "speed", &col(&|p| p.speed), "m/s")?;
-    w.write_series(
-        "analysis/speed_table",
-        "stiffness",
-        &col(&|p| p.stiffness),
-        "N m",
-    )?;
-    w.write_scalar("analysis", "yaw_drag", table.drag, "N m s")?;
-    let done_at = track.completed.then(|| *track.time.last().unwrap_or(&0.0));
-    w.write_json(
-        "analysis",
-        "summary",
-        &json!({
-        "completed": track.completed, "time_to_complete_s": done_at,
-        "max_deviation_m": track.max_deviation(), "mean_deviation_m": track.mean_deviation(),
-        "stopped_because": track.stopped_because, "time_constant_s": tau}),
-    )?;
-    w.finish()?;
     Ok(())
 }
 

@@ -7,8 +7,8 @@
 //!   the end, from the run's summary);
 //! - [`statics`]: a statics sweep (`StaticSweep::write_hdf5`);
 //! - [`flow`]: the flow around a Stokeslet run ([`flow::FlowResult`], `magsheet flow`);
-//! - the track and frequency-response files (`magsheet track`, `magsheet response`) start here
-//!   too; their tables are written by their commands;
+//! - [`track`]: a path following ([`track::TrackResult`], `magsheet track`);
+//! - [`response`]: a frequency response (`Response::write_hdf5`, `magsheet response`);
 //! - [`sweep`]: a sweep's points table and its CSV summary, streamed point by point
 //!   ([`sweep::SweepStream`], resumable), read back ([`sweep::SweepResult`]) and shards joined
 //!   ([`sweep::merge`]). A sweep file's provenance is the sweep text and its base scene, not one
@@ -20,8 +20,10 @@ use crate::scene::Scene;
 
 pub mod dynamics_run;
 pub mod flow;
+pub mod response;
 pub mod statics;
 pub mod sweep;
+pub mod track;
 
 pub use dynamics_run::{DynamicsResult, RestartOrigin};
 

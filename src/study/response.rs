@@ -17,7 +17,9 @@
 use rayon::prelude::*;
 
 use crate::analysis::record::FrameRecord;
-use crate::analysis::response::{fit_resonance, harmonic, sampled_peak, Harmonic, Resonance};
+use crate::analysis::response::{
+    fit_resonance, harmonic, sampled_peak, Resonance, Response, ResponsePoint,
+};
 use crate::analysis::swim::{periodicity_at, PeriodicityCheck, SHAPE_PERIODICITY_TOL};
 use crate::assemble::dynamics_setup::{setup_from_scene, SceneSetupError};
 use crate::dynamics::driver::observers::Observer;
@@ -59,36 +61,6 @@ pub enum ResponseError {
         /// What to change in the scene ([`failure_advice`]), if a change can mend it.
         advice: Option<String>,
     },
-}
-
-/// One frequency's result.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ResponsePoint {
-    /// Hz.
-    pub frequency: f64,
-    /// Tip displacement along z over the last period: amplitude (m) and phase against the
-    /// field's sin (rad).
-    pub tip: Harmonic,
-    /// Periods run.
-    pub periods: usize,
-    /// The periodicity test over the last period (the worst of its frames).
-    pub periodicity: PeriodicityCheck,
-    /// Whether the test held (false: the cap was reached first).
-    pub periodic: bool,
-    pub wall_s: f64,
-    pub steps: u64,
-}
-
-/// A response curve and its fitted resonance.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Response {
-    pub points: Vec<ResponsePoint>,
-    /// None with fewer than 4 frequencies or no fit.
-    pub resonance: Option<Resonance>,
-    /// The amplitude peak read off the samples ([`sampled_peak`]), Hz; None when the largest
-    /// amplitude is at an end of the frequencies run.
-    pub peak: Option<f64>,
-    pub warnings: Vec<String>,
 }
 
 /// Runs `scene` (an oscillating field) at each frequency to its periodic state, at most
@@ -267,44 +239,6 @@ fn outside_warning(r: &Resonance, f: &[f64]) -> Option<String> {
             r.frequency
         )
     })
-}
-
-impl Response {
-    /// The `--json` object of `magsheet response` (also `/analysis/summary` of its `-o` file,
-    /// and what the Python package's `magsheet.response` returns).
-    pub fn to_json(&self, scene: &Scene) -> serde_json::Value {
-        let response = self;
-        let p = &response.points;
-        serde_json::json!({
-            "scene": scene.origin,
-            "frequencies_Hz": p.iter().map(|p| p.frequency).collect::<Vec<_>>(),
-            "tip_amplitude_m": p.iter().map(|p| p.tip.amplitude).collect::<Vec<_>>(),
-            "tip_phase_rad": p.iter().map(|p| p.tip.phase).collect::<Vec<_>>(),
-            "periodic": p.iter().map(|p| p.periodic).collect::<Vec<_>>(),
-            "periods": p.iter().map(|p| p.periods).collect::<Vec<_>>(),
-            "shape_repeat_error": p.iter().map(|p| p.periodicity.shape_error).collect::<Vec<_>>(),
-            "wall_s": p.iter().map(|p| p.wall_s).collect::<Vec<_>>(),
-            "steps": p.iter().map(|p| p.steps).collect::<Vec<_>>(),
-            "resonance_Hz": response.resonance.map(|r| r.frequency),
-            "quality_factor": response.resonance.map(|r| r.quality_factor),
-            "peak_Hz": response.peak,
-            "fit_peak_Hz": response.resonance.and_then(|r| r.peak_frequency()),
-            "resonance_Hz_stderr": response.resonance.map(|r| r.frequency_stderr),
-            "quality_factor_stderr": response.resonance.map(|r| r.quality_factor_stderr),
-            "fit_rms_log_residual": response.resonance.map(|r| r.rms_log_residual),
-            "meaning": {
-                "resonance_Hz": "f0: natural (undamped) frequency of the damped oscillator fitted to the tip amplitudes",
-                "quality_factor": "Q of that oscillator",
-                "resonance_Hz_stderr": "standard error of f0 from the fit's covariance (J^T J)^-1 s^2",
-                "quality_factor_stderr": "standard error of Q, likewise",
-                "peak_Hz": "frequency of the largest tip amplitude: vertex of the parabola in ln(amplitude) through the largest sample and its two neighbours in frequency; null when the largest sample is at an end of the sweep",
-                "fit_peak_Hz": "maximum of the fitted oscillator's curve, f0 sqrt(1 - 1/(2 Q^2)); null when Q <= 1/sqrt(2); differs from peak_Hz where the load's frequency dependence bends the curve",
-                "periodic": "whether the run reached the periodic state (the periodicity test of `magsheet run` at every frame of the last period) before the cap",
-                "shape_repeat_error": "the test's shape measure over the last period (periodic below 1e-3)",
-            },
-            "warnings": response.warnings,
-        })
-    }
 }
 
 /// Refuses more than [`crate::limits::MAX_FREQUENCIES`] frequencies, before the list is built.

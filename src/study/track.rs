@@ -44,6 +44,7 @@
 //! deviation reported is the distance of the true centroid from the nearest point of the path.
 //! The equations are integrated with classical Runge-Kutta, at least 8 steps a camera interval
 //! and at least 40 a heading time constant.
+use crate::analysis::track::{SpeedPoint, SpeedTable, Track};
 use crate::limits::LimitError;
 use crate::physics::ode_step::rk4_step;
 use crate::physics::yaw::{net_moment_x, rft_yaw_drag, steering_stiffness, HeadingModel};
@@ -85,29 +86,6 @@ impl TrackError {
     }
 }
 
-/// One row of the speed table: a dynamics run at actuation amplitude `field`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SpeedPoint {
-    /// B_a, T.
-    pub field: f64,
-    /// U, m/s, along the sheet's axis (signed).
-    pub speed: f64,
-    /// K = <m_x B_x>, N m.
-    pub stiffness: f64,
-    /// Shape repeat error of the last period of the run.
-    pub shape_error: f64,
-    /// Wall time of the run, s.
-    pub wall_s: f64,
-}
-
-/// U(B_a) and K(B_a) at the scene's frequency and steering field, and the yaw drag D.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SpeedTable {
-    pub points: Vec<SpeedPoint>,
-    /// D, N m s.
-    pub drag: f64,
-}
-
 impl SpeedTable {
     /// Runs the scene's dynamics at each amplitude of `fields` (T), in order.
     /// `interrupted` is polled by each run (true: the run stops with an error).
@@ -144,33 +122,6 @@ impl SpeedTable {
         }
         Ok(SpeedTable { points, drag })
     }
-
-    /// (U, K) at amplitude `b`, linear between the table's amplitudes (clamped at its ends).
-    pub fn at(&self, b: f64) -> (f64, f64) {
-        let p = &self.points;
-        if b <= p[0].field || p.len() == 1 {
-            return (p[0].speed, p[0].stiffness);
-        }
-        for w in p.windows(2) {
-            if b <= w[1].field {
-                let t = (b - w[0].field) / (w[1].field - w[0].field);
-                return (
-                    w[0].speed + t * (w[1].speed - w[0].speed),
-                    w[0].stiffness + t * (w[1].stiffness - w[0].stiffness),
-                );
-            }
-        }
-        let l = p[p.len() - 1];
-        (l.speed, l.stiffness)
-    }
-
-    /// The heading model at amplitude `b`.
-    pub fn heading(&self, b: f64) -> HeadingModel {
-        HeadingModel {
-            stiffness: self.at(b).1,
-            drag: self.drag,
-        }
-    }
 }
 
 /// The amplitudes of the table: `n` from `min` to `max`, equally spaced.
@@ -181,43 +132,6 @@ pub fn table_fields(min: f64, max: f64, n: usize) -> Vec<f64> {
     (0..n)
         .map(|i| min + (max - min) * i as f64 / (n - 1) as f64)
         .collect()
-}
-
-/// A simulated path following.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Track {
-    /// Camera reading times, s, and the true state at each.
-    pub time: Vec<f64>,
-    pub x: Vec<f64>,
-    pub y: Vec<f64>,
-    pub heading: Vec<f64>,
-    /// |U| at the amplitude set at that reading, m/s.
-    pub speed: Vec<f64>,
-    /// Distance from the path, m.
-    pub deviation: Vec<f64>,
-    /// Time at which each segment was begun, s (first: 0).
-    pub segment_start: Vec<f64>,
-    pub completed: bool,
-    /// Why the simulation stopped short ("" when completed).
-    pub stopped_because: String,
-}
-
-impl Track {
-    fn record(&mut self, t: f64, p: [f64; 2], psi: f64, speed: f64, deviation: f64) {
-        self.time.push(t);
-        self.x.push(p[0]);
-        self.y.push(p[1]);
-        self.heading.push(psi);
-        self.speed.push(speed);
-        self.deviation.push(deviation);
-    }
-
-    pub fn max_deviation(&self) -> f64 {
-        self.deviation.iter().copied().fold(0.0, f64::max)
-    }
-    pub fn mean_deviation(&self) -> f64 {
-        self.deviation.iter().sum::<f64>() / self.deviation.len().max(1) as f64
-    }
 }
 
 /// SplitMix64 with Box-Muller: reproducible Gaussian reading noise from `path.seed`.

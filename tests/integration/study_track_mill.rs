@@ -5,9 +5,10 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+use magsheet::analysis::track::SpeedTable;
 use magsheet::scene::path::PathSpec;
 use magsheet::scene::Scene;
-use magsheet::study::track::{follow, SpeedTable};
+use magsheet::study::track::follow;
 
 fn repo(p: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(p)

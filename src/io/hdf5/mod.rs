@@ -6,7 +6,7 @@
 //!   without `finish` (an error, an interrupt) leaves a readable file marked `complete = false`
 //!   under the temporary name; the final name is never touched.
 //! - The schemas of the kinds of result file (which frames, which `/analysis`) live above this
-//!   layer, in `crate::results` (dynamics, statics, flow, sweep): io knows
+//!   layer, in `crate::results` (dynamics, statics, flow, sweep, track, response): io knows
 //!   the layout, not the analysis.
 //! - [`ResultFile`] reads any result file (complete or not) back: provenance, mesh, frames,
 //!   analysis and solver records; [`read_last_frame`] is the restart entry point.
