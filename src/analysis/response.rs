@@ -18,7 +18,7 @@
 //!
 //! (Levenberg-Marquardt on p = (ln A_0, ln f_0, ln Q) by the `levenberg-marquardt` crate, a
 //! port of MINPACK's trust-region LMDER; started from the largest sample, with the analytic
-//! Jacobian of [`log_oscillator_gradient`]). With the residuals r_i = ln A(f_i; p) - ln A_i,
+//! Jacobian of `log_oscillator_gradient`). With the residuals r_i = ln A(f_i; p) - ln A_i,
 //! their Jacobian J at the optimum and s^2 = sum r_i^2 / (n - 3), the parameters'
 //! covariance is (J^T J)^-1 s^2 (the usual linearized least-squares estimate, e.g. Press et al.,
 //! Numerical Recipes, 15.5); by the delta method the standard errors of f_0 = e^{p_1} and
