@@ -9,8 +9,8 @@
 //!   at the start or the end of a run, the file is made under `"<final>.partial.partial"` until
 //!   its first frame is flushed, and the run's last writes go to a copy under that name.
 //! - The schemas of the kinds of result file (which frames, which `/analysis`) live above this
-//!   layer, in `crate::results` (dynamics, statics, flow) and `crate::study::sweep_result`
-//!   (sweeps): io knows the layout, not the analysis.
+//!   layer, in `crate::results` (dynamics, statics, flow, sweep, track, response): io knows
+//!   the layout, not the analysis.
 //! - [`ResultFile`] reads any result file (complete or not) back: provenance, mesh, frames,
 //!   analysis and solver records; [`read_last_frame`] is the restart entry point.
 //!
