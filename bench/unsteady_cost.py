@@ -1,12 +1,18 @@
-"""The cost of the water's inertia: CPU time, steps and cost per step of the massless run and of
-the unsteady-fluid run (`[fluid] model = "unsteady"`, `[solver] inertia = true`, `[sheet]
-density`) under IDA's BDF and Radau IIA, on the Fig. 9 and Table 1 swimmers (32 elements, 20
+"""The cost of the water's inertia: CPU time, steps and cost per step of the massless run
+(`[fluid] model = "rft"`, no inertia) and of the unsteady-fluid run (`[fluid] model =
+"unsteady"`, `[solver] inertia = true`, `[sheet] density`) under IDA's BDF and Radau IIA, on the Fig. 9 and Table 1 swimmers (32 elements, 20
 periods) and the Fig. 12 free frame (32 elements, one period), rtol 1e-6.
 
 Binaries are alternated run by run (old, new, old, new, ... for each case), so that a change of
-the machine's load hits both alike; CPU is the child's user + system time.
+the machine's load hits both alike; CPU is the child's user + system time. Each row counts the
+steps, residual and Jacobian evaluations and LU factorizations (`linear_setups`: IDA's linear
+solver setups, Radau's factorized pairs of stage systems; blank from a binary that does not
+report them). With `--reference-rtol` each scene is first run once at that tolerance (the last
+binary, Radau for the unsteady fluid) and every row gets its swimming speed's relative error
+against that run of the same fluid model.
 
     python bench/unsteady_cost.py [--bin LABEL=PATH ...] [--repeat 2] [--only fig9] [--csv F]
+                                  [--reference-rtol 1e-9]
         # default: one binary, MAGSHEET_BIN or target/release/magsheet; appends each run to F
 """
 import argparse
@@ -36,7 +42,9 @@ RUNS = [
 
 def sets_for(density, elements, periods, run_label, extra, rtol):
     sets = [f"solver.elements={elements}", f"solver.periods={periods}", f"solver.rtol={rtol}"]
-    if run_label != "massless":
+    if run_label == "massless":
+        sets += ["fluid.model=rft"]
+    else:
         sets += ["fluid.model=unsteady", f"sheet.density={density}", "solver.inertia=true"]
     return sets + extra
 
@@ -55,6 +63,7 @@ def run_once(binary, scene, sets):
         "steps": s["steps"],
         "residual_evals": s["residual_evals"],
         "jacobian_evals": s["jacobian_evals"],
+        "linear_setups": s.get("linear_setups", ""),
         "cpu_s": round(cpu, 3),
         "wall_s": round(s["wall_s"], 3),
         "us_per_step": round(1e6 * cpu / max(s["steps"], 1), 1),
@@ -69,20 +78,33 @@ def main():
     parser.add_argument("--rtol", type=float, default=1e-6)
     parser.add_argument("--only", default="", help="run only cases whose label contains this")
     parser.add_argument("--csv", default="", help="append the rows to this CSV file")
+    parser.add_argument("--reference-rtol", type=float, default=0.0,
+                        help="add each speed's error against a run at this tolerance")
     args = parser.parse_args()
     binaries = [b.split("=", 1) for b in args.bin] or [["this", DEFAULT_BIN]]
     load = os.getloadavg()[0]
     for label, scene, density, elements, periods in SCENES:
+        references = {}
         for run_label, extra in RUNS:
             case = f"{label} {run_label}"
             if args.only and args.only not in case:
                 continue
             sets = sets_for(density, elements, periods, run_label, extra, args.rtol)
+            model = run_label.split()[0]
+            if args.reference_rtol > 0.0 and model not in references:
+                tight = sets_for(density, elements, periods, run_label, ["solver.method=radau5"]
+                                 if model == "unsteady" else [], args.reference_rtol)
+                references[model] = run_once(binaries[-1][1], scene, tight)
+                print(f"{label} {model} reference at rtol {args.reference_rtol:g}: "
+                      f"{references[model]}", flush=True)
             for repeat in range(args.repeat):
                 for bin_label, path in binaries:
                     rec = {"case": case, "binary": bin_label, "repeat": repeat,
                            "rtol": args.rtol, "load_1min": round(os.getloadavg()[0], 1)}
                     rec.update(run_once(path, scene, sets))
+                    if model in references:
+                        want = references[model]["speed_body_lengths_s"]
+                        rec["speed_error"] = abs(rec["speed_body_lengths_s"] / want - 1.0)
                     print(", ".join(f"{k} {v}" for k, v in rec.items()), flush=True)
                     if args.csv:
                         append_row(args.csv, rec)

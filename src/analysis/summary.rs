@@ -242,6 +242,7 @@ impl RunSummary {
                 "steps": self.stats.steps,
                 "residual_evals": self.stats.residual_evals,
                 "jacobian_evals": self.stats.jacobian_evals,
+                "linear_setups": self.stats.linear_setups,
                 "nonlinear_iters": self.stats.nonlinear_iters,
                 "nonlinear_conv_failures": self.stats.nonlinear_conv_failures,
                 "error_test_failures": self.stats.error_test_failures,
