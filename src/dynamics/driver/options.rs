@@ -108,6 +108,17 @@ pub fn ida_options(model: &mut RodModel, settings: &IntegrationSettings) -> IdaO
     }
 }
 
+/// Radau's Jacobian reuse and kept step for the rod (RADAU5's THET, and QUOT1 and QUOT2), the
+/// values Hairer & Wanner suggest for a costly Jacobian and a large system (radau5.f's comments)
+/// in place of RADAU5's 0.001 and (1, 1.2). With the water's inertia Newton contracts at 0.02 to
+/// 0.1 per iteration even with a fresh Jacobian (the rod's large rotations), so THET 0.001
+/// re-evaluated the Jacobian after 99 % of the steps. Measured on the Fig. 9, Table 1 and
+/// Fig. 12 runs with the unsteady fluid (`bench/unsteady_cost.py`, README "The cost of a step
+/// with the water's inertia"). Newton's tolerance stays RADAU5's: a fixed kappa = 0.1 saved a
+/// few iterations at rtol 1e-6 but moved Fig. 9's speed at rtol 1e-9 by 1.4e-6.
+const ROD_JACOBIAN_REUSE: f64 = 0.1;
+const ROD_KEEP_STEP: (f64, f64) = (0.99, 2.0);
+
 /// Radau's options for `model`: IDA's tolerances ([`atol_vector`]), the Jacobian's band (dense
 /// where IDA's options choose the dense LU), and the error estimate over the differential
 /// unknowns alone, as IDA's test with the algebraic unknowns suppressed.
@@ -127,6 +138,8 @@ pub fn radau_options(model: &mut RodModel, settings: &IntegrationSettings) -> Ra
     };
     opts.error_test = Some(model.layout.differential());
     opts.max_steps = settings.max_steps.map_or(100_000, |m| m.max(1) as u64);
+    opts.jacobian_reuse = ROD_JACOBIAN_REUSE;
+    opts.keep_step = ROD_KEEP_STEP;
     opts
 }
 

@@ -28,7 +28,8 @@
 //! ([`crate::dynamics::condensed_solve`]). The iteration stops when
 //! theta/(1 - theta) |dV| <= kappa (RADAU5's FNEWT, theta the observed contraction), is
 //! abandoned (step halved) when theta >= 0.99 or after `max_newton` iterations, and the step
-//! shrunk early when the predicted final error will not meet kappa in time.
+//! shrunk early when, from the third iteration on, the predicted final error will not meet
+//! kappa in time (RADAU5 predicts from the second; see `step::SLOW_TEST_FROM`).
 //!
 //! # Error estimate and step control
 //! RADAU5's embedded estimate, for F(t, y, y') = M y' - f(t, y) exactly RADAU5's:
@@ -44,9 +45,12 @@
 //! rtol' = 0.1 rtol^(2/3), atol' = atol rtol'/rtol. The new step h_new = h / quot,
 //! quot = clamp(err^(1/4) / fac, 1/8, 5), fac = min(0.9, 0.9 (1 + 2 nit)/(newt + 2 nit)),
 //! with Gustafsson's predictive controller after accepted steps. The Jacobian is re-evaluated
-//! after a step unless the Newton contraction was below `jacobian_reuse`; with the Jacobian kept,
-//! the step and its factorizations are kept when the new step would differ by a factor in
-//! `keep_step` ([1, 1.2]).
+//! after a step unless the Newton contraction was at most `jacobian_reuse` (RADAU5's THET);
+//! with the Jacobian kept, the step and its factorizations are kept when the new step would
+//! differ by a factor in `keep_step` ([1, 1.2]; RADAU5's QUOT1, QUOT2), and refactorized at the
+//! new step otherwise. After a Newton failure the Jacobian is re-evaluated (unless it belongs to
+//! the step's start already); after a rejection by the error test it is kept when Newton
+//! contracted at most `jacobian_reuse` (RADAU5 re-evaluates it after every rejection).
 //!
 //! # Dense output
 //! The collocation polynomial ([`collocation`]) gives y and y' at output times inside the last
@@ -82,9 +86,16 @@ pub struct RadauOptions {
     pub max_steps: u64,
     /// First step size (None: 1e-6 of the first output interval, as RADAU5's 1e-6).
     pub initial_step: Option<f64>,
-    /// Newton contraction below which the Jacobian is kept for the next step (RADAU5's THET,
-    /// 0.001 by default: re-evaluate after almost every step).
+    /// Newton contraction up to which the Jacobian is kept for the next step, and for the
+    /// retry after a rejection by the error test (RADAU5's THET, 0.001 by default: re-evaluate
+    /// after almost every step; Hairer suggests 0.1 where a Jacobian is costly; negative:
+    /// re-evaluate after every step).
     pub jacobian_reuse: f64,
+    /// Newton's stopping tolerance kappa on theta/(1 - theta) |dV| in the weighted RMS norm
+    /// (RADAU5's FNEWT; None: RADAU5's max(10 eps / rtol', min(0.03, sqrt(rtol'))) with the
+    /// transformed rtol', 3.2e-3 at rtol 1e-6; Hairer & Wanner IV.8 advise kappa between 0.01
+    /// and 0.1).
+    pub newton_tolerance: Option<f64>,
     /// Most Newton iterations per step (RADAU5's NIT, 7).
     pub max_newton: usize,
     /// With the Jacobian kept, a new step size h_new with h_new / h in this range is not taken:
@@ -107,6 +118,7 @@ impl RadauOptions {
             max_steps: 500_000,
             initial_step: None,
             jacobian_reuse: 0.001,
+            newton_tolerance: None,
             max_newton: 7,
             keep_step: (1.0, 1.2),
             condensation: None,
@@ -224,7 +236,9 @@ impl<P: DaeProblem> Radau<P> {
             });
         let rtol = 0.1 * opts.rtol.powf(2.0 / 3.0);
         let atol = opts.atol.iter().map(|a| a * rtol / opts.rtol).collect();
-        let newton_tol = (10.0 * f64::EPSILON / rtol).max(0.03f64.min(rtol.sqrt()));
+        let newton_tol = opts
+            .newton_tolerance
+            .unwrap_or_else(|| (10.0 * f64::EPSILON / rtol).max(0.03f64.min(rtol.sqrt())));
         let systems = StageSystems::new(opts.condensation.clone());
         Ok(Radau {
             problem,
@@ -418,6 +432,15 @@ fn check_options(n: usize, y0: &[f64], yp0: &[f64], opts: &RadauOptions) -> Resu
         .is_some_and(|m| m.len() != n || !m.contains(&true))
     {
         return bad("error_test", format!("need {n} flags, at least one set"));
+    }
+    if opts
+        .newton_tolerance
+        .is_some_and(|kappa| !(kappa > 0.0 && kappa < 1.0))
+    {
+        return bad(
+            "newton_tolerance",
+            format!("{:?} is not in (0, 1)", opts.newton_tolerance),
+        );
     }
     if let Some(c) = &opts.condensation {
         if c.size() != n {

@@ -11,6 +11,16 @@ use super::{Radau, RadauError};
 const SAFE: f64 = 0.9;
 const MIN_RATIO: f64 = 0.2;
 const MAX_RATIO: f64 = 8.0;
+/// The first Newton iteration whose contraction may predict a too slow convergence and shrink
+/// the step (RADAU5: the second). The second iteration's theta is one ratio |dV_2| / |dV_1|,
+/// set by the starting value's error, and the iteration then speeds up: on the Table 1 sheet
+/// with the water's inertia (rtol 1e-6, RADAU5's options) it is 0.14 at the median (0.31 at
+/// the 90th percentile) with a fresh Jacobian, the third's running estimate 0.04, and 1432 of
+/// some 5000 attempts were abandoned at the second. With THET 0.1, keep_step [0.99, 2] and a
+/// Newton tolerance of 0.1, judging from the third cut the Newton failures from 975 to 163 and
+/// the steps from 3441 to 2849 (1.47 to 1.23 s CPU); with the rod's options
+/// ([`crate::dynamics::driver::radau_options`]) the run has 626 Newton failures in 3525 steps.
+const SLOW_TEST_FROM: usize = 3;
 /// Consecutive singular stage systems before giving up.
 const MAX_SINGULAR: u32 = 5;
 
@@ -69,7 +79,7 @@ impl<P: DaeProblem> Radau<P> {
                         });
                     }
                     self.stats.newton_failures += 1;
-                    self.retry(h * 0.5);
+                    self.retry(h * 0.5, true);
                     continue;
                 }
                 self.control.singular = 0;
@@ -77,11 +87,11 @@ impl<P: DaeProblem> Radau<P> {
             match self.newton(h)? {
                 Newton::Failed => {
                     self.stats.newton_failures += 1;
-                    self.retry(h * 0.5);
+                    self.retry(h * 0.5, true);
                 }
                 Newton::Slow(factor) => {
                     self.stats.newton_failures += 1;
-                    self.retry(h * factor);
+                    self.retry(h * factor, true);
                 }
                 Newton::Converged { iterations } => {
                     let err = self.error_estimate(h)?;
@@ -93,12 +103,13 @@ impl<P: DaeProblem> Radau<P> {
         }
     }
 
-    /// A new attempt from the same state with step h: the Jacobian is re-evaluated unless it
+    /// A new attempt from the same state with step h. With `renew_jacobian` (a Newton
+    /// failure, or a rejection after slow convergence) the Jacobian is re-evaluated unless it
     /// already belongs to this state.
-    fn retry(&mut self, h: f64) {
+    fn retry(&mut self, h: f64, renew_jacobian: bool) {
         self.h = Some(h);
         self.control.rejected = true;
-        if !self.control.jacobian_fresh {
+        if renew_jacobian && !self.control.jacobian_fresh {
             self.control.jacobian_stale = true;
         }
     }
@@ -182,7 +193,7 @@ impl<P: DaeProblem> Radau<P> {
                 self.control.faccon = theta / (1.0 - theta);
                 let left = (nit - 1 - k) as f64;
                 let dyth = self.control.faccon * dyno * theta.powf(left) / self.newton_tol;
-                if dyth >= 1.0 {
+                if dyth >= 1.0 && k >= SLOW_TEST_FROM {
                     let qnewt = dyth.clamp(1e-4, 20.0);
                     return Ok(Newton::Slow(0.8 * qnewt.powf(-1.0 / (4.0 + left))));
                 }
@@ -262,7 +273,10 @@ impl<P: DaeProblem> Radau<P> {
             } else {
                 h / quot
             };
-            self.retry(h_new);
+            // Newton converged fast with this Jacobian: the error, not the Jacobian, failed,
+            // so the retry keeps it (RADAU5 re-evaluates it after every rejection).
+            let jacobian_fine = self.control.theta <= self.opts.jacobian_reuse;
+            self.retry(h_new, !jacobian_fine);
             return false;
         }
         if let Some((h_acc, err_acc)) = self.control.accepted {

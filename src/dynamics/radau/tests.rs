@@ -285,6 +285,126 @@ fn robertson_index_one_dae_matches_ida_and_keeps_the_mass_balance() {
     }
 }
 
+/// y1' = -1000 y1 + 999 y2, y2' = -y2, 0 = y3 - y1 + y2: y = (e^-t + e^-1000t, e^-t, e^-1000t)
+/// from y(0) = (2, 1, 1). Linear with constant coefficients, so J_y and J_y' never change and
+/// one simplified Newton iteration with them solves a step's stages exactly. Counts its
+/// Jacobian calls (two per evaluation: cj = 0 and 1).
+struct StiffLinear {
+    jacobian_calls: usize,
+}
+
+impl StiffLinear {
+    const Y0: [f64; 3] = [2.0, 1.0, 1.0];
+    const YP0: [f64; 3] = [-1001.0, -1.0, -1000.0];
+    fn exact(t: f64) -> [f64; 3] {
+        let (slow, fast) = ((-t).exp(), (-1000.0 * t).exp());
+        [slow + fast, slow, fast]
+    }
+}
+
+impl DaeProblem for StiffLinear {
+    fn size(&self) -> usize {
+        3
+    }
+    fn residual(
+        &mut self,
+        _t: f64,
+        y: &[f64],
+        yp: &[f64],
+        r: &mut [f64],
+    ) -> Result<(), CallbackError> {
+        r[0] = yp[0] + 1000.0 * y[0] - 999.0 * y[1];
+        r[1] = yp[1] + y[1];
+        r[2] = y[2] - y[0] + y[1];
+        Ok(())
+    }
+    fn jacobian(
+        &mut self,
+        _t: f64,
+        cj: f64,
+        _y: &[f64],
+        _yp: &[f64],
+        _r: &[f64],
+        jac: &mut dyn JacobianMut,
+    ) -> Result<bool, CallbackError> {
+        self.jacobian_calls += 1;
+        jac.set(0, 0, cj + 1000.0);
+        jac.set(0, 1, -999.0);
+        jac.set(1, 1, cj + 1.0);
+        jac.set(2, 2, 1.0);
+        jac.set(2, 0, -1.0);
+        jac.set(2, 1, 1.0);
+        Ok(true)
+    }
+}
+
+#[test]
+fn a_constant_jacobian_is_evaluated_once_and_keeping_it_keeps_the_solution() {
+    let atol = vec![1e-10; 3];
+    let times = [0.002, 0.01, 0.5, 2.0, 5.0];
+    // jacobian_reuse = RADAU5's 0.001 (kept while Newton contracts below it), or -1 (a new
+    // Jacobian and factorization after every step: the solver without reuse).
+    let run = |reuse: f64| {
+        let mut opts = RadauOptions::new(1e-6, atol.clone());
+        opts.jacobian_reuse = reuse;
+        // A first step 50 times the fast mode's time scale: rejected by the error test.
+        opts.initial_step = Some(0.05);
+        let problem = StiffLinear { jacobian_calls: 0 };
+        let mut radau =
+            Radau::new(problem, 0.0, &StiffLinear::Y0, &StiffLinear::YP0, opts).unwrap();
+        let ys: Vec<Vec<f64>> = times
+            .iter()
+            .map(|&t| {
+                radau.solve_to(t).unwrap();
+                radau.y().to_vec()
+            })
+            .collect();
+        (ys, radau.stats(), radau.problem().jacobian_calls)
+    };
+    let (kept, kept_stats, kept_calls) = run(0.001);
+    let (renewed, renewed_stats, renewed_calls) = run(-1.0);
+    // Newton converges in one exact iteration (contraction at round-off), so the first
+    // Jacobian serves the whole run, rejected steps included.
+    assert_eq!(
+        (kept_stats.jacobian_evals, kept_calls),
+        (1, 2),
+        "{kept_stats:?}"
+    );
+    assert!(
+        kept_stats.error_test_failures > 0,
+        "the run should exercise a rejection: {kept_stats:?}"
+    );
+    assert!(
+        renewed_stats.jacobian_evals >= renewed_stats.steps,
+        "{renewed_stats:?}"
+    );
+    assert_eq!(renewed_calls as u64, 2 * renewed_stats.jacobian_evals);
+    // The factorizations are kept while h_new / h stays in keep_step = [1, 1.2].
+    assert!(
+        kept_stats.factorizations < renewed_stats.factorizations,
+        "{kept_stats:?} against {renewed_stats:?}"
+    );
+    for ((t, a), b) in times.iter().zip(&kept).zip(&renewed) {
+        let exact = StiffLinear::exact(*t);
+        for k in 0..3 {
+            // The global error of rtol 1e-6 over about a hundred steps: 100 (rtol |y| + atol)
+            // bounds it; a wrong kept Jacobian or factorization (another h) would leave Newton
+            // unconverged or the stages wrong by O(h).
+            let bound = 100.0 * (1e-6 * exact[k].abs() + atol[k]);
+            assert!(
+                (a[k] - exact[k]).abs() < bound && (b[k] - exact[k]).abs() < bound,
+                "t {t} y{}: kept {} renewed {} exact {}",
+                k + 1,
+                a[k],
+                b[k],
+                exact[k]
+            );
+            // Both runs solve the same stages to the Newton tolerance.
+            assert!((a[k] - b[k]).abs() < 10.0 * (1e-6 * exact[k].abs() + atol[k]));
+        }
+    }
+}
+
 /// A residual that fails fatally after t = 5.
 struct FailsLate;
 
@@ -332,6 +452,21 @@ fn errors_name_the_option_or_the_time_and_callback() {
     .unwrap();
     assert!(
         matches!(bad, RadauError::BadOption { option: "rtol", .. }),
+        "{bad}"
+    );
+    let mut loose = RadauOptions::new(1e-6, vec![1e-8]);
+    loose.newton_tolerance = Some(1.5);
+    let bad = Radau::new(FailsLate, 0.0, &[1.0], &[-1.0], loose)
+        .err()
+        .unwrap();
+    assert!(
+        matches!(
+            bad,
+            RadauError::BadOption {
+                option: "newton_tolerance",
+                ..
+            }
+        ),
         "{bad}"
     );
     let mut radau = Radau::new(
