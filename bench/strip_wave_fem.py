@@ -15,7 +15,9 @@ of the 3-D sheet (its middle half). Ratios make the floating sheets' factor 1/2 
 with kind "check" are the k = 0 strip against Sader, kind "refine" the refinement study at the
 Fig. 9 drive, kind "plane" the width difference against the plane sheet. Takes about 20 min on
 the loaded 2-core machine; `--part seed` and `--part checks --append` share it between two
-processes.
+processes. The three "refine" rows of the Fig. 11/12 fourth harmonic (kW 24, Re_w 1108) in the
+stored CSV come from separate `reference_strip_wave.solve` runs at s = 0.25, 0.35, 0.5 (this
+script does not write them).
 """
 import argparse
 import csv
