@@ -29,6 +29,7 @@
 use super::period_map::Sample;
 use crate::analysis::thrust_budget::BudgetPart;
 use crate::dynamics::rod::RodModel;
+use crate::physics::root_bracket::illinois;
 
 /// The state to continue from, with what the balance changed.
 pub struct Balanced {
@@ -152,7 +153,7 @@ fn balance_root(load: &dyn Fn(f64) -> f64, speed: f64) -> Option<f64> {
     let limit = if direction > 0.0 { 20.0 } else { 0.95 } * speed;
     let (mut a, mut fa) = (0.0, f0);
     let mut step = 0.25 * speed;
-    let (mut b, mut fb) = loop {
+    let (b, fb) = loop {
         let b = (a + direction * step).clamp(-limit, limit);
         let fb = load(b);
         if fb.signum() != direction {
@@ -164,28 +165,7 @@ fn balance_root(load: &dyn Fn(f64) -> f64, speed: f64) -> Option<f64> {
         (a, fa) = (b, fb);
         step *= 2.0;
     };
-    let mut side = 0;
-    for _ in 0..60 {
-        let c = (a * fb - b * fa) / (fb - fa);
-        let fc = load(c);
-        if (b - a).abs() < 1e-6 * speed || fc == 0.0 {
-            return Some(c);
-        }
-        if fc.signum() == fb.signum() {
-            (b, fb) = (c, fc);
-            if side == -1 {
-                fa *= 0.5;
-            }
-            side = -1;
-        } else {
-            (a, fa) = (c, fc);
-            if side == 1 {
-                fb *= 0.5;
-            }
-            side = 1;
-        }
-    }
-    Some(0.5 * (a + b))
+    Some(illinois((a, fa), (b, fb), 1e-6 * speed, 60, load))
 }
 
 #[cfg(test)]
