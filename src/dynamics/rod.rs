@@ -357,18 +357,7 @@ impl RodModel {
                 self.fz[k] -= mass[k] * y[l.ax(k) + 1];
             }
         }
-        if let Some(term) = &self.auxiliary_term {
-            term.add_forces(t, &self.state, &mut self.fx, &mut self.fz);
-            let s = l.memory;
-            self.rates.resize((n + 1) * s, 0.0);
-            term.rates(t, &self.state, &mut self.rates);
-            for k in 0..=n {
-                for i in 0..s {
-                    let row = l.memory(k, i);
-                    r[row] = yp[row] - self.rates[k * s + i];
-                }
-            }
-        }
+        self.auxiliary_residual(t, yp, r);
         let st = &self.state;
         // Node force balance.
         for k in 0..=n {
@@ -402,6 +391,26 @@ impl RodModel {
         }
         self.frame_residual(y, r);
         Ok(())
+    }
+
+    /// The auxiliary term's share of the residual: its forces join the nodes' and its states'
+    /// rows are p' - g(t, state).
+    fn auxiliary_residual(&mut self, t: f64, yp: &[f64], r: &mut [f64]) {
+        let Some(term) = &self.auxiliary_term else {
+            return;
+        };
+        let l = self.layout;
+        let n = l.segments;
+        term.add_forces(t, &self.state, &mut self.fx, &mut self.fz);
+        let s = l.memory;
+        self.rates.resize((n + 1) * s, 0.0);
+        term.rates(t, &self.state, &mut self.rates);
+        for k in 0..=n {
+            for i in 0..s {
+                let row = l.memory(k, i);
+                r[row] = yp[row] - self.rates[k * s + i];
+            }
+        }
     }
 
     /// The frame rows (see [`crate::dynamics::boundary`]). With P_N = (span, 0) the far
