@@ -74,6 +74,46 @@ fn robertson_matches_sundials_published_output() {
     }
     let st = ida.stats();
     println!("{st:?}");
+    assert_published_statistics(&st);
+
+    // Tolerance: both runs are IDA 6.4.1 on the same problem with the same tolerances, so they
+    // agree to within the local error tolerance IDA enforces, rtol |y| + atol_i, plus the
+    // rounding of the published 5-digit values (half a unit in the 5th digit, 5e-5 |ref|).
+    for ((t, y), reference) in outputs.iter().zip(REFERENCE_OUTPUTS.iter()) {
+        assert!((t - reference[0]).abs() <= 1e-12 * reference[0]);
+        for i in 0..3 {
+            let r = reference[i + 1];
+            let tol = RTOL * r.abs() + ATOL[i] + 5e-5 * r.abs();
+            assert!(
+                (y[i] - r).abs() <= tol,
+                "t = {t:e}: y{} = {:e}, reference {r:e} (tolerance {tol:e})",
+                i + 1,
+                y[i]
+            );
+        }
+    }
+
+    assert_published_roots(&roots);
+
+    // The example's own check_ans(): the rtol = 1e-8 reference at t = 4e10 with weights
+    // 1 / (rtol |ref| + 10 atol); the WRMS error must be below 1.
+    let reference = [
+        5.2083474251394888e-08,
+        2.0833390772616859e-13,
+        9.9999994791631752e-01,
+    ];
+    let y = &outputs.last().unwrap().1;
+    let wrms = ((0..3)
+        .map(|i| ((y[i] - reference[i]) / (RTOL * reference[i].abs() + 10.0 * ATOL[i])).powi(2))
+        .sum::<f64>()
+        / 3.0)
+        .sqrt();
+    println!("check_ans WRMS error = {wrms:.3}");
+    assert!(wrms < 1.0, "check_ans WRMS error {wrms}");
+}
+
+/// The run's counters against the "Final Statistics" of the published .out file.
+fn assert_published_statistics(st: &solver_ffi::IdaStats) {
     // "Final Statistics" of the same .out file. Linked against the very library the reference
     // was produced with, the wrapper must make IDA take exactly the same path (same options,
     // same Jacobian, same residual arithmetic); on another SUNDIALS version only the values
@@ -97,24 +137,10 @@ fn robertson_matches_sundials_published_output() {
             (15, 5, 404)
         );
     }
+}
 
-    // Tolerance: both runs are IDA 6.4.1 on the same problem with the same tolerances, so they
-    // agree to within the local error tolerance IDA enforces, rtol |y| + atol_i, plus the
-    // rounding of the published 5-digit values (half a unit in the 5th digit, 5e-5 |ref|).
-    for ((t, y), reference) in outputs.iter().zip(REFERENCE_OUTPUTS.iter()) {
-        assert!((t - reference[0]).abs() <= 1e-12 * reference[0]);
-        for i in 0..3 {
-            let r = reference[i + 1];
-            let tol = RTOL * r.abs() + ATOL[i] + 5e-5 * r.abs();
-            assert!(
-                (y[i] - r).abs() <= tol,
-                "t = {t:e}: y{} = {:e}, reference {r:e} (tolerance {tol:e})",
-                i + 1,
-                y[i]
-            );
-        }
-    }
-
+/// The root events against the published ones.
+fn assert_published_roots(roots: &[(f64, Vec<i32>)]) {
     // Root times: IDA locates roots to within about 100 u |t| (its root-finding tolerance) of
     // its own interpolant, which carries the integration error rtol; the published times have 5
     // digits. So |t - ref| <= (rtol + 5e-5) |ref|.
@@ -126,20 +152,4 @@ fn robertson_matches_sundials_published_output() {
             "root at {t:e}, reference {t_ref:e}"
         );
     }
-
-    // The example's own check_ans(): the rtol = 1e-8 reference at t = 4e10 with weights
-    // 1 / (rtol |ref| + 10 atol); the WRMS error must be below 1.
-    let reference = [
-        5.2083474251394888e-08,
-        2.0833390772616859e-13,
-        9.9999994791631752e-01,
-    ];
-    let y = &outputs.last().unwrap().1;
-    let wrms = ((0..3)
-        .map(|i| ((y[i] - reference[i]) / (RTOL * reference[i].abs() + 10.0 * ATOL[i])).powi(2))
-        .sum::<f64>()
-        / 3.0)
-        .sqrt();
-    println!("check_ans WRMS error = {wrms:.3}");
-    assert!(wrms < 1.0, "check_ans WRMS error {wrms}");
 }
