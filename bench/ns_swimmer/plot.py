@@ -7,6 +7,7 @@ With `--thinned THINNED.csv` (the same example with `--wave-thinned`) the 2-D li
 boundary-layer thinning of the normal motion is drawn too.
 
 Usage: python3 plot.py NS.csv MODEL.csv OUT.png [--model-speed M_S --length M --thinned THINNED.csv]
+                       [--sheet "Fig. 9 swimmer"] [--parts-title TEXT]
 """
 import io
 import sys
@@ -38,6 +39,10 @@ out = sys.argv[3]
 length = float(sys.argv[sys.argv.index("--length") + 1]) if "--length" in sys.argv else 1.85e-3
 u3d = float(sys.argv[sys.argv.index("--model-speed") + 1]) if "--model-speed" in sys.argv else None
 thinned = load(sys.argv[sys.argv.index("--thinned") + 1]) if "--thinned" in sys.argv else None
+sheet = sys.argv[sys.argv.index("--sheet") + 1] if "--sheet" in sys.argv else "Fig. 9 swimmer"
+parts_title = (sys.argv[sys.argv.index("--parts-title") + 1] if "--parts-title" in sys.argv else
+               "pressure thrust agrees at low U; the viscous drag is larger"
+               + ("\n(the wave-thinned drag closes it at high U only)" if thinned is not None else ""))
 mm = 1e3
 fig, (ax, bx) = plt.subplots(1, 2, figsize=(12, 4.8))
 ax.axhline(0, color="0.6", lw=0.8)
@@ -68,7 +73,7 @@ if u3d:
             transform=ax.transAxes, fontsize=8.5, va="top", color="0.3")
 ax.set_xlabel("tow speed U (mm/s)")
 ax.set_ylabel("mean force along the swimming direction (uN per m width)\nthrust positive")
-ax.set_title(f"Fig. 9 swimmer's kinematics, towed in 2-D (L = {length * mm:.2f} mm, 40 Hz, 1 cSt)", fontsize=10)
+ax.set_title(f"{sheet}'s kinematics, towed in 2-D (L = {length * mm:.2f} mm, 40 Hz, 1 cSt)", fontsize=10)
 secax = ax.secondary_xaxis("top", functions=(lambda x: x / (length * mm), lambda x: x * length * mm))
 secax.set_xlabel("body lengths per second")
 ax.legend(fontsize=8, loc="lower left")
@@ -89,9 +94,7 @@ if thinned is not None:
             color="C3", label="2-D limit: tangential, wave-thinned drag")
 bx.set_xlabel("tow speed U (mm/s)")
 bx.set_ylabel("its parts (uN per m width)")
-bx.set_title("pressure thrust agrees at low U; the viscous drag is larger"
-             + ("\n(the wave-thinned drag closes it at high U only)" if thinned is not None else ""),
-             fontsize=10)
+bx.set_title(parts_title, fontsize=10)
 bx.legend(fontsize=8, loc="lower left")
 fig.tight_layout()
 fig.savefig(out, dpi=130)

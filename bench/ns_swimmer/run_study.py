@@ -2,13 +2,19 @@
 
 Usage:
   python3 run_study.py run KINEMATICS.csv WORKDIR --speeds 0.07,0.139,0.21 --study-speed 0.139
-                       [--jobs 5] [--periods 8]
+                       [--jobs 5] [--periods 8] [--study-periods 8]
+                       [--mesh h=0.02,h1=0.06,h2=0.25,h3=4.0] [--stiff 0]
   python3 run_study.py table KINEMATICS.csv WORKDIR OUT.csv [--study-speed 0.139]
 
 `run` converts the kinematics (kinematics.py's CSV) to towed_swimmer.edp's input and runs, side
 by side (--jobs), the base case at every speed (non-dimensional: L = 1, 1/f = 1) and at the
 study speed a finer mesh (every element size / 1.5) and a halved time step. `table` reads their
 force logs and writes OUT.csv (header below). Speeds are non-dimensional, U / (L f).
+`--mesh` sets the base mesh (towed_swimmer.edp's -h, -h1, -h2, -h3; the defaults are the Fig. 9
+study's), `--stiff` the mesh extension's stiffening exponent (towed_swimmer.edp's -stiff; the
+Table 1 study's 1 keeps its larger heave from inverting cells); `--study-periods` the length of
+the finer-mesh and halved-step runs (default: --periods), which are compared with the base at
+their last period.
 
 The periodic state. Each run starts from the steady flow past the straight body at its speed and
 ramps the deformation in over the first period; the period-mean force of period p, over the
@@ -74,16 +80,17 @@ def scales(head):
             "force": rho * length ** 3 * freq ** 2}  # N/m per non-dimensional force
 
 
-def cases(speeds, study, periods):
+def cases(speeds, study, periods, base, study_periods):
     out = []
     for u in speeds:
-        out.append((f"U{u}_base", u, dict(BASE), 32, periods))
-    out.append((f"U{study}_dt", study, dict(BASE), 64, periods))
-    out.append((f"U{study}_mesh", study, {k: v / REFINE for k, v in BASE.items()}, 32, periods))
+        out.append((f"U{u}_base", u, dict(base), 32, periods))
+    out.append((f"U{study}_dt", study, dict(base), 64, study_periods))
+    out.append((f"U{study}_mesh", study, {k: v / REFINE for k, v in base.items()}, 32,
+                study_periods))
     return out
 
 
-def run(kin, work, speeds, study, jobs, periods):
+def run(kin, work, speeds, study, jobs, periods, base, stiff, study_periods):
     os.makedirs(work, exist_ok=True)
     head = write_freefem_kinematics(kin, os.path.join(work, "kinematics.txt"))
     sc = scales(head)
@@ -96,13 +103,15 @@ def run(kin, work, speeds, study, jobs, periods):
                 "-out", f"force_{tag}.txt"]
         for k, v in mesh.items():
             args += [f"-{k}", str(v)]
+        if stiff:
+            args += ["-stiff", str(stiff)]
         t0 = time.time()
         with open(os.path.join(work, f"log_{tag}.txt"), "w") as log:
             subprocess.run(args, cwd=work, stdout=log, stderr=subprocess.STDOUT, check=True)
         print(tag, f"{time.time() - t0:.0f} s", flush=True)
 
     with ThreadPoolExecutor(max_workers=jobs) as pool:
-        list(pool.map(one, cases(speeds, study, periods)))
+        list(pool.map(one, cases(speeds, study, periods, base, study_periods)))
 
 
 def period_means(path, steps):
@@ -167,6 +176,7 @@ def table(kin, work, out, study):
         unc = np.nanmax(np.abs([mesh_change, dt_change, periodic_change]))
         unc_p = np.nanmax(np.abs([mesh_p, dt_p, periodic_p]))
         triangles = log_number(log, "triangles")
+        body_edge = log_number(log, "min_body_edge")  # the base mesh's element size along the body
         delta = np.sqrt(2 * sc["nu_nd"] / (2 * np.pi))
         rows.append({
             "U_m_s": u * sc["L"] * sc["f"],
@@ -183,7 +193,7 @@ def table(kin, work, out, study):
             "straight_drag_N_per_m": steady * sc["force"],
             "period": len(res),
             "triangles": int(triangles) if np.isfinite(triangles) else "",
-            "cells_per_stokes_layer": delta / BASE["h"],
+            "cells_per_stokes_layer": delta / body_edge,
             "Re_L": u / sc["nu_nd"],
         })
     with open(out, "w", newline="") as fh:
@@ -214,6 +224,17 @@ def table(kin, work, out, study):
         print(r)
 
 
+def mesh_option(text):
+    """The base mesh: BASE with the sizes given as "h=0.01,h1=0.03" replaced."""
+    mesh = dict(BASE)
+    for item in filter(None, text.split(",")):
+        key, value = item.split("=")
+        if key not in BASE:
+            sys.exit(f"--mesh: unknown size {key!r} (one of {', '.join(BASE)})")
+        mesh[key] = float(value)
+    return mesh
+
+
 def option(name, default):
     return sys.argv[sys.argv.index(name) + 1] if name in sys.argv else default
 
@@ -222,8 +243,11 @@ if __name__ == "__main__":
     mode = sys.argv[1]
     study_speed = float(option("--study-speed", "0.139087"))
     if mode == "run":
+        periods = int(option("--periods", "8"))
         run(sys.argv[2], sys.argv[3], [float(v) for v in option("--speeds", "").split(",")],
-            study_speed, int(option("--jobs", "5")), int(option("--periods", "8")))
+            study_speed, int(option("--jobs", "5")), periods,
+            mesh_option(option("--mesh", "")), float(option("--stiff", "0")),
+            int(option("--study-periods", str(periods))))
     elif mode == "table":
         table(sys.argv[2], sys.argv[3], sys.argv[4], study_speed)
     else:
