@@ -7,7 +7,8 @@ use crate::dynamics::condensed_solve::CondensedBandLu;
 use crate::dynamics::radau::RadauOptions;
 use crate::dynamics::rod::RodModel;
 
-/// The time integrator of a dynamics run (`[solver] method`).
+/// The time integrator of a dynamics run (the assembly maps the scene's `[solver] method`,
+/// spelled in `scene::solver::TimeIntegrator`, onto it).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum IntegrationMethod {
     /// SUNDIALS IDA: variable-order BDF (highest order [`default_max_order`]).
@@ -16,11 +17,6 @@ pub enum IntegrationMethod {
     /// Radau IIA of order 5 ([`crate::dynamics::radau`]): L-stable at order 5.
     Radau5,
 }
-
-crate::named_enum!(IntegrationMethod {
-    Bdf => "bdf",
-    Radau5 => "radau5",
-});
 
 /// Per-unknown absolute tolerances: `atol` (m) for positions, atol/L for angles, atol/T_s for
 /// velocities, atol/T_s^2 for accelerations, atol/(L T_s) for angular rates, (atol/L) EI/L^2
