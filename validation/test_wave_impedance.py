@@ -72,6 +72,20 @@ def test_rod_column_with_the_unsteady_fluid(run_magsheet):
     # the rod's kernel carries the corrected damping: below the strip's, a positive number
     rod = out["rod_impedance_re"][0]
     assert 0 < rod < out["strip_impedance_re"][0]
+    assert out["warnings"] == []
+
+
+def test_rigid_lid_rod_column_is_flagged(run_magsheet):
+    """With the rigid lid the rod's kernel carries the lid's added mass while the 3-D half-space
+    stays pressure-release: the rod column's added mass then grows by the lid's ratio R(kW) > 1
+    (physics/src/fluid/surface_lid.rs) against the same solver column, and a warning says so."""
+    args = ("impedance", FIG9, "--grid", "10x6", "--json", "--set", "fluid.model=unsteady",
+            "--set", "sheet.density=1876 kg/m^3", "--set", "solver.inertia=true")
+    release = run_magsheet(*args)
+    lid = run_magsheet(*args, "--set", "fluid.surface=rigid-lid")
+    assert np.allclose(lid["normal_impedance_im"], release["normal_impedance_im"], rtol=1e-12)
+    assert lid["rod_impedance_im"][0] > release["rod_impedance_im"][0]
+    assert any("rigid-lid" in w and "pressure-release" in w for w in lid["warnings"]), lid
 
 
 @pytest.mark.parametrize("args, named", [

@@ -20,7 +20,9 @@ use magsheet::physics::fluid::travelling_wave::{
 };
 use magsheet::physics::fluid::unsteady::BladeImpedance;
 use magsheet::physics::surface_mesh::GridSpacing;
-use magsheet::scene::{parse_quantity, Dimension, MagnetizationProfile, Medium, Scene};
+use magsheet::scene::{
+    parse_quantity, Dimension, MagnetizationProfile, Medium, Scene, SurfaceCondition,
+};
 
 /// One frequency's result.
 struct Row {
@@ -92,9 +94,12 @@ pub fn run(args: &Args) -> CliResult {
         (None, None, Some(f)) => vec![(f, k)],
         (None, _, None) => return Err(ImpedanceArgError::NoFrequency(scene.origin.clone()).into()),
     };
+    let mut warnings = Vec::new();
     let rod_kernel = match scene.fluid.model {
         magsheet::scene::FluidModel::Unsteady => {
-            let (setup, _) = magsheet::assemble::dynamics_setup::setup_from_scene(&scene)?;
+            let (setup, setup_warnings) =
+                magsheet::assemble::dynamics_setup::setup_from_scene(&scene)?;
+            warnings.extend(setup_warnings);
             setup.unsteady.map(|u| u.normal)
         }
         _ => None,
@@ -120,6 +125,9 @@ pub fn run(args: &Args) -> CliResult {
     )?;
     let floating = scene.environment.medium == Medium::OnWater;
     let faces = if floating { 0.5 } else { 1.0 };
+    if floating && rod_kernel.is_some() && scene.fluid.surface == SurfaceCondition::RigidLid {
+        warnings.push(lid_warning(&scene));
+    }
     let blade = BladeImpedance {
         fluid_density: liquid.density,
         viscosity: liquid.viscosity,
@@ -153,14 +161,37 @@ pub fn run(args: &Args) -> CliResult {
         });
     }
     if args.json {
-        print_json(&scene, grid, floating, &rows);
+        print_json(&scene, grid, floating, &rows, &warnings);
     } else {
+        for w in &warnings {
+            eprintln!("warning: {w}");
+        }
         print_text(&scene, grid, floating, &rows);
     }
     Ok(())
 }
 
-fn print_json(scene: &Scene, grid: (usize, usize), floating: bool, rows: &[Row]) {
+/// The rod's kernel of a floating sheet under `[fluid] surface = "rigid-lid"` carries the lid's
+/// added mass (the strip's times `R(kW)`), while the 3-D solver's half-space here is the
+/// pressure-release one (half the liquid-on-both-faces load): the `rod/Z im` column then
+/// compares the two surface limits, not the rod's law with its reference.
+fn lid_warning(scene: &Scene) -> String {
+    format!(
+        "{}: [fluid] surface = \"rigid-lid\": the rod's kernel carries the rigid lid's added \
+         mass, the 3-D solver's half-space is pressure-release (p = 0 on the surface); the rod \
+         column's added mass compares the two surface limits (\"pressure-release\" compares \
+         like with like)",
+        scene.origin
+    )
+}
+
+fn print_json(
+    scene: &Scene,
+    grid: (usize, usize),
+    floating: bool,
+    rows: &[Row],
+    warnings: &[String],
+) {
     let col = |f: &dyn Fn(&Row) -> f64| rows.iter().map(f).collect::<Vec<f64>>();
     let rod = |f: fn(faer::c64) -> f64| {
         rows.iter()
@@ -192,6 +223,7 @@ fn print_json(scene: &Scene, grid: (usize, usize), floating: bool, rows: &[Row])
         "rod_impedance_re": rod(|z| z.re),
         "rod_impedance_im": rod(|z| z.im),
         "units": "N s/m^2 (load per length per normal velocity); re damping, im omega x added mass",
+        "warnings": warnings,
     });
     println!("{out:#}");
 }
