@@ -18,11 +18,11 @@ release binary (``$MAGSHEET_BIN``, see conftest.py) and checks two things:
 
 Budget: the whole file runs in about 5 minutes (4.6 measured) on the loaded 2-core machine (the longest,
 ``run_floating_inertia``, about 85 s as shipped: its headline is that it does not settle within
-its 6 periods, which a shorter run cannot show). The overrides: ``run_underwater_fig12``'s
-``--set solver.elements=16 --set solver.periods=3``, the resolution its README number was made
-at, and on the scenes shipped with the unsteady fluid a second, massless run (``MASSLESS``:
-``--set fluid.model=rft --set solver.periods=6``) whose numbers the Stokes-flow references
-check; their unsteady run is checked against the same scene run from rest for 40 periods. Every scene in scenes/ must have a test here (``test_every_shipped_scene_has_a_headline``).
+its 6 periods, which a shorter run cannot show). The overrides: on the scenes shipped with the unsteady
+fluid a second, massless run (``MASSLESS``: ``--set fluid.model=rft --set solver.periods=6``;
+``run_underwater_fig12``'s at 16 elements and 3 periods, the resolution its README number was
+made at) whose numbers the Stokes-flow references check; their unsteady run is checked against
+the same scene run from rest for 40 periods. Every scene in scenes/ must have a test here (``test_every_shipped_scene_has_a_headline``).
 """
 
 from __future__ import annotations
@@ -128,7 +128,7 @@ MASSLESS = ("fluid.model=rft", "solver.periods=6")
 
 
 def against_run_from_rest(run_magsheet, report, name: str, u: float, tolerance: float) -> None:
-    """The shipped unsteady run (warm start, 20 periods) against the same scene run from rest
+    """The shipped unsteady run (warm start, the scene's periods) against the same scene run from rest
     for 40 periods: the periodic state must not depend on how the run starts, and what is left
     of the warm run's transient must be below `tolerance`."""
     ref = run(run_magsheet, name, "solver.warm_start=false",
@@ -328,14 +328,24 @@ def test_run_underwater_3cst(run_magsheet, report):
 
 
 def test_run_underwater_fig12(run_magsheet, report):
-    # The README's number (Stokeslet convergence, "Thrust sign") was made at 16 elements and 3
-    # periods; the same overrides here.
-    d = run(run_magsheet, "run_underwater_fig12.toml", "solver.elements=16", "solver.periods=3")
+    name = "run_underwater_fig12.toml"
+    shipped = run(run_magsheet, name)
+    assert shipped["fluid_model"] == "unsteady" and shipped["periodic_from_period"] is not None
+    us = shipped["swim_speed_m_s"]
+    # Massless at the resolution its README number was made at (16 elements, 3 periods).
+    d = run(run_magsheet, name, "fluid.model=rft", "solver.elements=16", "solver.periods=3")
+    assert d["fluid_model"] == "rft"
     u = d["swim_speed_m_s"]
-    check_readme("run_underwater_fig12.toml", {"U (16 elements, 3 periods)": u}, report)
-    # The free frame's speed is T_0 / (C + R) of the held frame's thrust within 5 % (measured
-    # 0.3 %) in tests/validation/dynamics_frame.rs, which backs this README value. RFT (xi_n < xi_t at
-    # L/a = 4.2) moves the frame with its wave, towards +x: asserted.
+    check_readme(name, {"U": us, "U (rft, 16 elements, 3 periods)": u}, report)
+    # Unsteady: 4 periods after the start-up against 40 from rest measured 1.9e-4 apart (the
+    # run from rest periodic from period 12); asked within 1e-3, a few periods' remaining
+    # transient from rest (it decays by about 0.67 per period, README "Periodic sooner"). The
+    # water's inertia swims the frame against its wave, towards -x: asserted.
+    against_run_from_rest(run_magsheet, report, name, us, 1e-3)
+    assert us < 0
+    # Massless: the free frame's speed is T_0 / (C + R) of the held frame's thrust within 5 %
+    # (measured 0.3 %) in tests/validation/dynamics_frame.rs, which backs this README value. RFT
+    # (xi_n < xi_t at L/a = 4.2) moves the frame with its wave, towards +x: asserted.
     assert u > 0
 
 
