@@ -6,7 +6,8 @@
 //! Prints, per frequency, the thrust, the beam's angular velocity, its tip Reynolds number and
 //! the shares of the drag law; `--json` prints `frequencies_Hz`, `angular_velocity_rad_s` and
 //! besides them `thrust_N`, `reynolds`, `drag_parts_N_m` (`[linear, skin, form]` per frequency),
-//! `shape_error` and `sense`. `--png F` draws the angular velocity against the frequency (and its
+//! `shape_error`, `periods` (the periods each swimmer run lasted: it ends once periodic) and
+//! `sense`. `--png F` draws the angular velocity against the frequency (and its
 //! SVG).
 use std::path::PathBuf;
 

@@ -11,7 +11,11 @@
 //!
 //! Thrust. F(f) is the period-mean force a swimmer's sheet exerts on its held frame along its
 //! axis (`thrust_N[0]` of `magsheet run` on the scene with `field.frequency` = f): a real dynamics
-//! run of the scene (`PreparedRun`, any fluid model the scene names, `unsteady` included). When
+//! run of the scene (`PreparedRun`, any fluid model the scene names, `unsteady` included), over
+//! its last period. The run ends at the first period whose every frame repeats the frame one
+//! period before ([`UntilPeriodic`], the test of `magsheet response`), at most `[solver]
+//! periods`: with the water's inertia the held sheet rings down over 3 to 20 periods
+//! depending on the frequency, massless it repeats from the third. When
 //! the beam turns at Omega the swimmer moves along its own axis at V_i = sigma_i Omega y_i; in
 //! Stokes flow (linear in the velocities, shape unchanged to first order) its force is then
 //! F - C V_i with C = xi_t L the swimmer's axial drag from the scene's RFT coefficients.
@@ -32,9 +36,10 @@ use crate::limits::LimitError;
 use crate::names::Named;
 use crate::physics::beam_drag::BeamDrag;
 use crate::physics::root_bracket::bisect;
-use crate::run::scene_run::{OutputRequest, PreparedRun, SceneRunError};
+use crate::run::scene_run::{PreparedRun, SceneRunError};
 use crate::scene::mill::MillSpec;
 use crate::scene::{FieldKind, Scene, SceneError};
+use crate::study::response::UntilPeriodic;
 
 /// Why the mill could not be computed.
 #[derive(thiserror::Error, Debug)]
@@ -93,6 +98,7 @@ pub fn to_json(scene: &Scene, points: &[MillPoint], warnings: &[String]) -> serd
         "reynolds": points.iter().map(|q| q.reynolds).collect::<Vec<_>>(),
         "drag_parts_N_m": points.iter().map(|q| q.drag_parts).collect::<Vec<_>>(),
         "shape_error": points.iter().map(|q| q.shape_error).collect::<Vec<_>>(),
+        "periods": points.iter().map(|q| q.periods).collect::<Vec<_>>(),
         "sense": field_sense(scene),
     })
 }
@@ -112,6 +118,8 @@ pub struct MillPoint {
     pub drag_parts: [f64; 3],
     /// Shape repeat error of the swimmer run's last period.
     pub shape_error: f64,
+    /// Periods the swimmer run lasted (it ends once periodic, at most `[solver] periods`).
+    pub periods: usize,
 }
 
 /// Solves the torque balance of the module doc for Omega, rad/s.
@@ -167,14 +175,20 @@ pub fn compute(
             .setup
             .effective_drag()
             .rigid_rod_resistance(prepared.setup.sheet.length)[0];
-        let run = prepared.execute(&OutputRequest::default(), interrupted)?;
-        for w in prepared.warnings.iter().chain(&run.summary.warnings) {
+        let per = sc.solver.frames_per_period;
+        let mut watch = UntilPeriodic::new(per, prepared.setup.sheet.length);
+        let dynamics = prepared
+            .setup
+            .run_observed(None, interrupted, &mut [&mut watch])
+            .map_err(SceneRunError::from)?;
+        let summary = prepared.summarize(&dynamics).map_err(SceneRunError::from)?;
+        for w in prepared.warnings.iter().chain(&summary.warnings) {
             if !seen.contains(w) {
                 seen.push(w.clone());
                 warnings.push(format!("{f} Hz: {w}"));
             }
         }
-        let thrust = run.summary.swim.thrust.ok_or_else(|| {
+        let thrust = summary.swim.thrust.ok_or_else(|| {
             model("key `boundary.frame`: the run reports no thrust on a held frame".into())
         })?[0];
         let om = angular_velocity(thrust * lever, axial * arm2, &beam);
@@ -184,7 +198,8 @@ pub fn compute(
             angular_velocity: om,
             reynolds: beam.reynolds(om),
             drag_parts: beam.parts(om),
-            shape_error: run.summary.swim.shape_error,
+            shape_error: summary.swim.shape_error,
+            periods: watch.periods(),
         });
     }
     Ok((out, warnings))

@@ -145,13 +145,36 @@ fn not_periodic_warning(p: &ResponsePoint) -> String {
 }
 
 /// Keeps the frames and ends the run at the first whole period (from [`MIN_PERIODS`] on) all
-/// of whose frames pass the periodicity test against the frame one period before.
-struct UntilPeriodic {
+/// of whose frames pass the periodicity test against the frame one period before (also the
+/// end of each run of `magsheet mill`, [`crate::study::mill`]).
+pub struct UntilPeriodic {
     frames_per_period: usize,
     length: f64,
     frames: Vec<FrameRecord>,
     /// The test over the last whole period (the worst of its frames), once there is one.
     last_period: Option<PeriodicityCheck>,
+}
+
+impl UntilPeriodic {
+    /// A watch of a run with `frames_per_period` frames per period of a sheet of `length` m.
+    pub fn new(frames_per_period: usize, length: f64) -> UntilPeriodic {
+        UntilPeriodic {
+            frames_per_period,
+            length,
+            frames: Vec::new(),
+            last_period: None,
+        }
+    }
+
+    /// Whole periods seen so far.
+    pub fn periods(&self) -> usize {
+        self.frames.len().saturating_sub(1) / self.frames_per_period
+    }
+
+    /// The test over the last whole period (the worst of its frames), once there is one.
+    pub fn last_period(&self) -> Option<PeriodicityCheck> {
+        self.last_period
+    }
 }
 
 impl Observer for UntilPeriodic {
@@ -193,12 +216,7 @@ fn response_point(
     // frequency; the period map's extrapolation was not measured on it.)
     setup.extrapolate_period_map = false;
     let per = sc.solver.frames_per_period;
-    let mut watch = UntilPeriodic {
-        frames_per_period: per,
-        length: setup.sheet.length,
-        frames: Vec::new(),
-        last_period: None,
-    };
+    let mut watch = UntilPeriodic::new(per, setup.sheet.length);
     let run = setup
         .run_observed(None, &|| interrupted(), &mut [&mut watch])
         .map_err(|source| ResponseError::Run {
@@ -328,12 +346,7 @@ mod tests {
     }
 
     fn watch() -> UntilPeriodic {
-        UntilPeriodic {
-            frames_per_period: 8,
-            length: 1.0,
-            frames: Vec::new(),
-            last_period: None,
-        }
+        UntilPeriodic::new(8, 1.0)
     }
 
     #[test]

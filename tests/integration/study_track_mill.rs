@@ -258,3 +258,45 @@ fn mill_keys_are_checked() {
     let e = String::from_utf8_lossy(&o.stderr);
     assert!(!o.status.success() && e.contains("mill.arms[0]"), "{e}");
 }
+
+#[test]
+#[cfg_attr(debug_assertions, ignore)]
+fn each_mill_run_ends_once_periodic_with_the_thrust_of_a_longer_run() {
+    // The massless swimmer repeats from its third period: with a cap of 10 periods the mill's
+    // run ends at the first period whose every frame repeats the one before, and its thrust is
+    // that of `magsheet run` over as many periods (the same run: measured identical, asked to
+    // 1e-12), and within 1e-3 of the 10-period run's (measured 1.1e-4: what is left of the
+    // transient once the shape repeats to 1e-3).
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("m.toml"), mill_scene("ccw", r#"["20 Hz"]"#)).unwrap();
+    let cap = ["--set", "solver.periods=10"];
+    let j = json_of(&magsheet(
+        &[&["mill", "m.toml", "--json"][..], &cap].concat(),
+        dir.path(),
+    ));
+    let periods = j["periods"][0].as_u64().unwrap();
+    assert!((3..10).contains(&periods), "ran {periods} periods");
+    let thrust = j["thrust_N"][0].as_f64().unwrap();
+    let run = |periods: &str| {
+        let set = format!("solver.periods={periods}");
+        let args = [
+            "run",
+            "m.toml",
+            "--json",
+            "-q",
+            "--set",
+            "field.frequency=20 Hz",
+            "--set",
+            &set,
+        ];
+        json_of(&magsheet(&args, dir.path()))["thrust_N"][0]
+            .as_f64()
+            .unwrap()
+    };
+    let same = run(&periods.to_string());
+    eprintln!("mill: {periods} periods, thrust {thrust:e} N; run: {same:e} N");
+    assert!((thrust / same - 1.0).abs() < 1e-12, "{thrust} vs {same}");
+    let long = run("10");
+    eprintln!("10-period run: {long:e} N");
+    assert!((thrust / long - 1.0).abs() < 1e-3, "{thrust} vs {long}");
+}
