@@ -55,13 +55,15 @@ pub fn skin_friction_coefficient(reynolds: f64) -> f64 {
     skin_friction_and_slope(reynolds).0
 }
 
-/// C_f ([`skin_friction_coefficient`]) and d C_f / d Re_L, from one square root and one power:
-/// Re^(-7/8) = Re^(-1/2) Re^(-3/8), and the slope's powers are those over Re (the law sits in
-/// the residual and the Jacobian of every unsteady run, where separate `powf` calls cost a
-/// fifth of a step).
+/// C_f ([`skin_friction_coefficient`]) and d C_f / d Re_L from three square roots and no
+/// power: Re^(-1/2) = 1 / sqrt(Re) and Re^(-7/8) = Re^(1/8) / Re with Re^(1/8) the square root
+/// of the square root of sqrt(Re); the slope's powers are those over Re (the law sits in the
+/// residual and the Jacobian of every unsteady run, where separate `powf` calls cost a fifth of
+/// a step, and one `powf` still 2 % of a Radau run).
 fn skin_friction_and_slope(reynolds: f64) -> (f64, f64) {
-    let inv_sqrt = 1.0 / reynolds.sqrt();
-    let seven_eighths = inv_sqrt * reynolds.powf(-0.375);
+    let root = reynolds.sqrt();
+    let inv_sqrt = 1.0 / root;
+    let seven_eighths = root.sqrt().sqrt() / reynolds;
     let cf = BLASIUS * inv_sqrt + TRAILING_EDGE * seven_eighths;
     let slope = (-0.5 * BLASIUS * inv_sqrt - 0.875 * TRAILING_EDGE * seven_eighths) / reynolds;
     (cf, slope)
@@ -151,10 +153,19 @@ impl PlateFriction {
             return (1.0, 0.0);
         }
         let p = self.exponent;
-        // The default p = 8: r^8 by squaring and the eighth root by three square roots.
+        // The default p = 8: r^8 by squaring and the eighth root by three square roots (none
+        // where 1 + r^8 rounds to 1, whose roots are 1).
         let (rp, g) = if p == BLEND_EXPONENT {
             let rp = (r * r * (r * r)).powi(2);
-            (rp, (1.0 + rp).sqrt().sqrt().sqrt())
+            let sum = 1.0 + rp;
+            (
+                rp,
+                if sum == 1.0 {
+                    1.0
+                } else {
+                    sum.sqrt().sqrt().sqrt()
+                },
+            )
         } else {
             let rp = r.powf(p);
             (rp, (1.0 + rp).powf(1.0 / p))

@@ -104,16 +104,22 @@ pub fn ida_options(model: &mut RodModel, settings: &IntegrationSettings) -> IdaO
     }
 }
 
-/// Radau's Jacobian reuse and kept step for the rod (RADAU5's THET, and QUOT1 and QUOT2), the
-/// values Hairer & Wanner suggest for a costly Jacobian and a large system (radau5.f's comments)
-/// in place of RADAU5's 0.001 and (1, 1.2). With the water's inertia Newton contracts at 0.02 to
-/// 0.1 per iteration even with a fresh Jacobian (the rod's large rotations), so THET 0.001
-/// re-evaluated the Jacobian after 99 % of the steps. Measured on the Fig. 9, Table 1 and
-/// Fig. 12 runs with the unsteady fluid (`bench/unsteady_cost.py`, README "The cost of a step
-/// with the water's inertia"). Newton's tolerance stays RADAU5's: a fixed kappa = 0.1 saved a
-/// few iterations at rtol 1e-6 but moved Fig. 9's speed at rtol 1e-9 by 1.4e-6.
+/// Radau's Jacobian reuse and kept step for the rod (RADAU5's THET, and QUOT1 and QUOT2): THET
+/// 0.1, the value Hairer & Wanner suggest for a costly Jacobian (radau5.f's comments), in place
+/// of RADAU5's 0.001. With the water's inertia Newton contracts at 0.02 to 0.1 per iteration even
+/// with a fresh Jacobian (the rod's large rotations), so THET 0.001 re-evaluated the Jacobian
+/// after 99 % of the steps. QUOT2 = 2 as Hairer suggests for large systems; QUOT1 = 0.5, below
+/// his 0.99: with the Jacobian kept, a step the controller would shrink by less than half is
+/// taken again at its size (it passed the error test) and the factorizations are kept. On the
+/// Fig. 9 and Table 1 runs (rtol 1e-6) QUOT1 0.99, 0.9, 0.8, 0.7, 0.5 factorized 1036, 900,
+/// 725, 650, 563 (Fig. 9) and 2190, 1929, 1724, 1587, 1513 (Table 1) times, with fewer
+/// steps (1864 to 1804, 3535 to 3425), about 12 % more error-test failures, and the same speeds
+/// to their scatter (within 3e-8 to 8e-8 of Radau's at rtol 1e-9). Measured with
+/// `bench/unsteady_cost.py` (README "The cost of a step with the water's inertia", "A cheaper
+/// Radau step"). Newton's tolerance stays RADAU5's: a fixed kappa = 0.1 saved a few iterations
+/// at rtol 1e-6 but moved Fig. 9's speed at rtol 1e-9 by 1.4e-6.
 const ROD_JACOBIAN_REUSE: f64 = 0.1;
-const ROD_KEEP_STEP: (f64, f64) = (0.99, 2.0);
+const ROD_KEEP_STEP: (f64, f64) = (0.5, 2.0);
 
 /// Radau's options for `model`: IDA's tolerances ([`atol_vector`]), the Jacobian's band (dense
 /// where IDA's options choose the dense LU), and the error estimate over the differential

@@ -4,7 +4,10 @@
 //! with lower bandwidth kl and upper ku, row interchanges widen U to kv = kl + ku, column j
 //! keeps rows j - kv ..= j + kl at `ab[j * ldab + kv + i - j]`, ldab = 2 kl + ku + 1. Plain
 //! loops: the complex system is factorized as often as the real one, solved as often, and the
-//! rod's bands are narrow.
+//! rod's bands are narrow. As in the real LU, the back-substitution runs over the widest
+//! non-zero part of U's columns above the diagonal (found once per factorization: with few row
+//! interchanges it stays near ku, not kv); the zeros it skips change nothing (b - 0 x = b for a
+//! finite x), so the solution is that of the loop over all kv rows, bit for bit.
 use nalgebra::Complex;
 
 /// A complex band LU factorization, its buffers kept between factorizations.
@@ -15,6 +18,8 @@ pub struct ComplexBandLu {
     ku: usize,
     ab: Vec<Complex<f64>>,
     pivots: Vec<usize>,
+    /// The most rows above the diagonal, up to a column's first non-zero, of any column of U.
+    u_width: usize,
 }
 
 /// A zero pivot of a complex band matrix.
@@ -139,12 +144,23 @@ impl ComplexBandLu {
                 }
             }
         }
+        let zero = Complex::new(0.0, 0.0);
+        self.u_width = (0..n)
+            .map(|j| {
+                let above = &ab[j * ldab + kv - j.min(kv)..j * ldab + kv];
+                above
+                    .iter()
+                    .position(|&u| u != zero)
+                    .map_or(0, |first| above.len() - first)
+            })
+            .max()
+            .unwrap_or(0);
         Ok(())
     }
 
     /// Overwrites `b` with the solution of A x = b for the last factorization.
     pub fn solve(&self, b: &mut [Complex<f64>]) {
-        let (n, kl, ldab, kv) = (self.n, self.kl, self.ldab(), self.kv());
+        let (n, kl, ldab, kv, width) = (self.n, self.kl, self.ldab(), self.kv(), self.u_width);
         assert_eq!(b.len(), n, "right-hand side length");
         let ab = &self.ab;
         for j in 0..n {
@@ -161,7 +177,7 @@ impl ComplexBandLu {
         for j in (0..n).rev() {
             // The diagonal holds 1 / U(j, j).
             b[j] *= ab[j * ldab + kv];
-            let (bj, lo) = (b[j], j.saturating_sub(kv));
+            let (bj, lo) = (b[j], j.saturating_sub(width));
             let u = &ab[j * ldab + kv - (j - lo)..j * ldab + kv];
             for (x, ui) in b[lo..j].iter_mut().zip(u) {
                 *x -= ui * bj;

@@ -154,6 +154,54 @@ impl BandMatrix {
     }
 }
 
+/// The non-zero entries of a [`BandMatrix`], in the order [`BandMatrix::mul_vec`] visits them,
+/// so that a product costs the non-zeros, not the band: J_y' of the rod holds a few entries per
+/// row (the mass and damping terms of the differential unknowns) in a band of some 100 columns.
+/// The sums are those of [`BandMatrix::mul_vec`] in the same order less the zero terms (b + 0 x =
+/// b for a finite x), so the product is the band's bit for bit.
+#[derive(Debug, Clone, Default)]
+pub struct NonZeros {
+    entries: Vec<(usize, usize, f64)>,
+}
+
+impl NonZeros {
+    /// Takes the non-zeros of `m` (row, column, value).
+    pub fn gather(&mut self, m: &BandMatrix) {
+        self.entries.clear();
+        let w = m.upper + m.lower + 1;
+        match &m.written {
+            Some(written) => {
+                for &k in &written.slots {
+                    let (i, j) = m.position(k);
+                    if m.values[k] != 0.0 {
+                        self.entries.push((i, j, m.values[k]));
+                    }
+                }
+            }
+            None => {
+                for j in 0..m.n {
+                    let lo = j.saturating_sub(m.upper);
+                    let hi = (j + m.lower + 1).min(m.n);
+                    let col = &m.values[j * w + m.upper + lo - j..];
+                    for (i, &a) in (lo..hi).zip(col) {
+                        if a != 0.0 {
+                            self.entries.push((i, j, a));
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// out = M x for the gathered M.
+    pub fn mul_vec(&self, x: &[f64], out: &mut [f64]) {
+        out.fill(0.0);
+        for &(i, j, a) in &self.entries {
+            out[i] += a * x[j];
+        }
+    }
+}
+
 impl JacobianMut for BandMatrix {
     fn set(&mut self, row: usize, col: usize, value: f64) {
         *self.entry_mut(row, col) = value;
@@ -345,6 +393,34 @@ mod tests {
         assert_eq!(out, vec![0.0; n]);
         a.set(1, 1, 7.0);
         assert_eq!(dense(&a)[5], 7.0);
+    }
+
+    /// The gathered non-zeros multiply as the band does, bit for bit, banded and full width.
+    #[test]
+    fn non_zeros_multiply_as_the_band_does() {
+        for (n, upper, lower) in [(9, 2, 3), (6, 5, 5)] {
+            let mut m = BandMatrix::zeros(n, upper, lower);
+            for j in 0..n {
+                for i in j.saturating_sub(upper)..(j + lower + 1).min(n) {
+                    // About a third of the band's entries non-zero, of mixed sizes and signs.
+                    if (3 * i + 5 * j) % 3 == 0 {
+                        m.set(
+                            i,
+                            j,
+                            ((i * 7 + j * 3) as f64).sin() * 10f64.powi(i as i32 % 4),
+                        );
+                    }
+                }
+            }
+            let x: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).cos() - 0.2).collect();
+            let (mut band, mut sparse) = (vec![0.0; n], vec![0.0; n]);
+            m.mul_vec(&x, &mut band);
+            let mut nz = NonZeros::default();
+            nz.gather(&m);
+            nz.mul_vec(&x, &mut sparse);
+            assert!(nz.entries.len() < n * (upper + lower + 1) / 2);
+            assert_eq!(band, sparse, "n {n} upper {upper} lower {lower}");
+        }
     }
 
     #[test]

@@ -68,7 +68,7 @@ pub mod tableau;
 mod tests;
 
 use collocation::Collocation;
-use linear::{BandMatrix, StageSystems};
+use linear::{BandMatrix, NonZeros, StageSystems};
 use tableau::Tableau;
 
 /// Options of a Radau integration.
@@ -207,6 +207,8 @@ pub struct Radau<P: DaeProblem> {
     h: Option<f64>,
     jy: BandMatrix,
     jyp: BandMatrix,
+    /// J_y''s non-zeros, for the error estimate's product.
+    jyp_nonzeros: NonZeros,
     systems: StageSystems,
     /// Stage increments Z_i.
     z: [Vec<f64>; 3],
@@ -216,6 +218,8 @@ pub struct Radau<P: DaeProblem> {
     /// The state at the last output time.
     out: (f64, Vec<f64>, Vec<f64>),
     stats: RadauStats,
+    /// Work vectors of a step ([`step::StepBuffers`]).
+    buffers: step::StepBuffers,
 }
 
 impl<P: DaeProblem> Radau<P> {
@@ -254,6 +258,7 @@ impl<P: DaeProblem> Radau<P> {
             yp: yp0.to_vec(),
             jy: BandMatrix::zeros(n, upper, lower),
             jyp: BandMatrix::zeros(n, upper, lower),
+            jyp_nonzeros: NonZeros::default(),
             systems,
             z: std::array::from_fn(|_| vec![0.0; n]),
             dense: None,
@@ -265,6 +270,7 @@ impl<P: DaeProblem> Radau<P> {
             },
             out: (t0, y0.to_vec(), yp0.to_vec()),
             stats: RadauStats::default(),
+            buffers: step::StepBuffers::new(n),
         })
     }
 
@@ -366,7 +372,7 @@ impl<P: DaeProblem> Radau<P> {
     /// J_y and J_y' at the accepted state.
     fn evaluate_jacobian(&mut self) -> Result<(), RadauError> {
         self.stats.jacobian_evals += 1;
-        let r = vec![0.0; self.n];
+        let r = &self.buffers.zero_residual;
         let fail = |t: f64, e: CallbackError| RadauError::Callback {
             t,
             callback: "jacobian",
@@ -379,7 +385,7 @@ impl<P: DaeProblem> Radau<P> {
         let (t, y, yp) = (self.t, &self.y, &self.yp);
         let given = self
             .problem
-            .jacobian(t, 0.0, y, yp, &r, &mut self.jy)
+            .jacobian(t, 0.0, y, yp, r, &mut self.jy)
             .map_err(|e| fail(t, e))?;
         if !given {
             return Err(RadauError::BadOption {
@@ -388,22 +394,21 @@ impl<P: DaeProblem> Radau<P> {
             });
         }
         self.problem
-            .jacobian(t, 1.0, y, yp, &r, &mut self.jyp)
+            .jacobian(t, 1.0, y, yp, r, &mut self.jyp)
             .map_err(|e| fail(t, e))?;
         self.jyp.subtract(&self.jy);
+        self.jyp_nonzeros.gather(&self.jyp);
         self.control.jacobian_fresh = true;
         self.control.jacobian_stale = false;
         self.systems.h = None;
         Ok(())
     }
 
-    /// The weights atol_i + rtol |y_i| of the accepted state.
-    fn scale(&self) -> Vec<f64> {
-        self.atol
-            .iter()
-            .zip(&self.y)
-            .map(|(a, y)| a + self.rtol * y.abs())
-            .collect()
+    /// The weights atol_i + rtol |y_i| of the accepted state into `scale`.
+    fn scale_into(&self, scale: &mut [f64]) {
+        for ((s, a), y) in scale.iter_mut().zip(&self.atol).zip(&self.y) {
+            *s = a + self.rtol * y.abs();
+        }
     }
 }
 

@@ -19,7 +19,7 @@ const MAX_RATIO: f64 = 8.0;
 /// some 5000 attempts were abandoned at the second. With THET 0.1, keep_step [0.99, 2] and a
 /// Newton tolerance of 0.1, judging from the third cut the Newton failures from 975 to 163 and
 /// the steps from 3441 to 2849 (1.47 to 1.23 s CPU); with the rod's options
-/// ([`crate::dynamics::driver::radau_options`]) the run has 626 Newton failures in 3525 steps.
+/// ([`crate::dynamics::driver::radau_options`]) the run has 623 Newton failures in 3425 steps.
 const SLOW_TEST_FROM: usize = 3;
 /// Consecutive singular stage systems before giving up.
 const MAX_SINGULAR: u32 = 5;
@@ -35,13 +35,56 @@ pub(super) enum Newton {
     Slow(f64),
 }
 
+/// The work vectors of a step, kept between steps so that a step allocates nothing.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct StepBuffers {
+    /// A stage's y and y' (the error estimate's y_n + err and its linearization's argument).
+    stage_y: Vec<f64>,
+    stage_yp: Vec<f64>,
+    /// Transformed increments V, stage residuals G (the error estimate's right-hand side,
+    /// estimate and residual) and Newton increments dV.
+    v: [Vec<f64>; 3],
+    g: [Vec<f64>; 3],
+    dv: [Vec<f64>; 3],
+    /// dV_2 + i dV_3.
+    complex: Vec<Complex<f64>>,
+    /// The weights atol + rtol |y_n|.
+    scale: Vec<f64>,
+    /// 1 / scale^2: Newton's norm by multiplications.
+    inv_scale_squared: Vec<f64>,
+    /// Zeros: the residual handed to the problem's Jacobian.
+    pub(super) zero_residual: Vec<f64>,
+}
+
+impl StepBuffers {
+    pub(super) fn new(n: usize) -> StepBuffers {
+        let vectors = || std::array::from_fn(|_| vec![0.0; n]);
+        StepBuffers {
+            stage_y: vec![0.0; n],
+            stage_yp: vec![0.0; n],
+            v: vectors(),
+            g: vectors(),
+            dv: vectors(),
+            complex: vec![Complex::new(0.0, 0.0); n],
+            scale: vec![0.0; n],
+            inv_scale_squared: vec![0.0; n],
+            zero_residual: vec![0.0; n],
+        }
+    }
+}
+
 /// Z = M V (or V = M Z) applied unknown by unknown for a 3 x 3 M.
 fn transform(m: &[[f64; 3]; 3], v: &[Vec<f64>; 3], out: &mut [Vec<f64>; 3]) {
-    for i in 0..v[0].len() {
-        let x = [v[0][i], v[1][i], v[2][i]];
-        for (r, o) in out.iter_mut().enumerate() {
-            o[i] = m[r][0] * x[0] + m[r][1] * x[1] + m[r][2] * x[2];
-        }
+    let n = v[0].len();
+    // Slices of one length n: the loop runs without bounds checks.
+    let (v0, v1, v2) = (&v[0][..n], &v[1][..n], &v[2][..n]);
+    let [o0, o1, o2] = out;
+    let (o0, o1, o2) = (&mut o0[..n], &mut o1[..n], &mut o2[..n]);
+    for i in 0..n {
+        let x = [v0[i], v1[i], v2[i]];
+        o0[i] = m[0][0] * x[0] + m[0][1] * x[1] + m[0][2] * x[2];
+        o1[i] = m[1][0] * x[0] + m[1][1] * x[1] + m[1][2] * x[2];
+        o2[i] = m[2][0] * x[0] + m[2][1] * x[1] + m[2][2] * x[2];
     }
 }
 
@@ -127,33 +170,45 @@ impl<P: DaeProblem> Radau<P> {
         }
     }
 
-    /// The stage residuals F(t_n + c_i h, y_n + Z_i, (1/h) sum_j w_ij Z_j) into g; false on a
-    /// recoverable failure.
-    fn stage_residuals(&mut self, h: f64, g: &mut [Vec<f64>; 3]) -> Result<bool, RadauError> {
-        let (n, w, c) = (self.n, self.tab.w, self.tab.c);
-        let (mut y, mut yp) = (vec![0.0; n], vec![0.0; n]);
+    /// The stage residuals F(t_n + c_i h, y_n + Z_i, (1/h) sum_j w_ij Z_j) into `buf.g`; false
+    /// on a recoverable failure.
+    fn stage_residuals(&mut self, h: f64, buf: &mut StepBuffers) -> Result<bool, RadauError> {
+        let (n, c) = (self.n, self.tab.c);
+        // W / h: multiplications in the loop, no division per unknown.
+        let w = self.tab.w.map(|row| row.map(|x| x / h));
+        let (y, yp) = (&mut buf.stage_y, &mut buf.stage_yp);
         for i in 0..3 {
+            // Slices of one length n: the loop runs without bounds checks.
+            let (y, yp, y0) = (&mut y[..n], &mut yp[..n], &self.y[..n]);
+            let (z0, z1, z2, zi) = (
+                &self.z[0][..n],
+                &self.z[1][..n],
+                &self.z[2][..n],
+                &self.z[i][..n],
+            );
             for k in 0..n {
-                y[k] = self.y[k] + self.z[i][k];
-                yp[k] =
-                    (w[i][0] * self.z[0][k] + w[i][1] * self.z[1][k] + w[i][2] * self.z[2][k]) / h;
+                y[k] = y0[k] + zi[k];
+                yp[k] = w[i][0] * z0[k] + w[i][1] * z1[k] + w[i][2] * z2[k];
             }
-            if !self.residual(self.t + c[i] * h, &y, &yp, &mut g[i])? {
+            if !self.residual(self.t + c[i] * h, y, yp, &mut buf.g[i])? {
                 return Ok(false);
             }
         }
         Ok(true)
     }
 
-    /// The increments dV of one simplified Newton iteration from the stage residuals g.
-    fn newton_increments(&mut self, g: &[Vec<f64>; 3], dv: &mut [Vec<f64>; 3]) {
-        transform(&self.tab.t_inv, g, dv);
+    /// The increments `buf.dv` of one simplified Newton iteration from the stage residuals
+    /// `buf.g`.
+    fn newton_increments(&mut self, buf: &mut StepBuffers) {
+        let dv = &mut buf.dv;
+        transform(&self.tab.t_inv, &buf.g, dv);
         dv.iter_mut().flatten().for_each(|v| *v = -*v);
         self.systems.solve_real(&mut dv[0]);
-        let mut b: Vec<Complex<f64>> = (0..self.n)
-            .map(|k| Complex::new(dv[1][k], dv[2][k]))
-            .collect();
-        self.systems.solve_complex(&mut b);
+        let b = &mut buf.complex;
+        for (k, bk) in b.iter_mut().enumerate() {
+            *bk = Complex::new(dv[1][k], dv[2][k]);
+        }
+        self.systems.solve_complex(b);
         for (k, bk) in b.iter().enumerate() {
             (dv[1][k], dv[2][k]) = (bk.re, bk.im);
         }
@@ -161,25 +216,33 @@ impl<P: DaeProblem> Radau<P> {
 
     /// RADAU5's simplified Newton iteration on the stage increments.
     pub(super) fn newton(&mut self, h: f64) -> Result<Newton, RadauError> {
+        let mut buf = std::mem::take(&mut self.buffers);
+        let outcome = self.newton_with(h, &mut buf);
+        self.buffers = buf;
+        outcome
+    }
+
+    /// [`Radau::newton`] with the step's work vectors.
+    fn newton_with(&mut self, h: f64, buf: &mut StepBuffers) -> Result<Newton, RadauError> {
         let (n, nit) = (self.n, self.opts.max_newton);
         self.starting_values(h);
-        let scale = self.scale();
-        let mut v: [Vec<f64>; 3] = std::array::from_fn(|_| vec![0.0; n]);
-        transform(&self.tab.t_inv, &self.z, &mut v);
-        let (mut g, mut dv) = (v.clone(), v.clone());
+        self.scale_into(&mut buf.scale);
+        for (w, s) in buf.inv_scale_squared.iter_mut().zip(&buf.scale) {
+            *w = 1.0 / (s * s);
+        }
+        transform(&self.tab.t_inv, &self.z, &mut buf.v);
         self.control.faccon = self.control.faccon.max(f64::EPSILON).powf(0.8);
         self.control.theta = self.opts.jacobian_reuse.abs();
         let (mut dyno_old, mut thq_old) = (0.0, 0.0);
         for k in 1..=nit {
-            if !self.stage_residuals(h, &mut g)? {
+            if !self.stage_residuals(h, buf)? {
                 return Ok(Newton::Failed);
             }
-            self.newton_increments(&g, &mut dv);
+            self.newton_increments(buf);
             self.stats.newton_iterations += 1;
+            let (dv, weight) = (&buf.dv, &buf.inv_scale_squared);
             let sum: f64 = (0..n)
-                .map(|i| {
-                    (dv[0][i].powi(2) + dv[1][i].powi(2) + dv[2][i].powi(2)) / scale[i].powi(2)
-                })
+                .map(|i| (dv[0][i].powi(2) + dv[1][i].powi(2) + dv[2][i].powi(2)) * weight[i])
                 .sum();
             let dyno = (sum / (3 * n) as f64).sqrt();
             if k > 1 && k < nit {
@@ -199,10 +262,10 @@ impl<P: DaeProblem> Radau<P> {
                 }
             }
             dyno_old = dyno.max(f64::EPSILON);
-            for (vi, dvi) in v.iter_mut().zip(&dv) {
+            for (vi, dvi) in buf.v.iter_mut().zip(&buf.dv) {
                 vi.iter_mut().zip(dvi).for_each(|(a, b)| *a += b);
             }
-            transform(&self.tab.t, &v, &mut self.z);
+            transform(&self.tab.t, &buf.v, &mut self.z);
             if !dyno.is_finite() {
                 return Ok(Newton::Failed);
             }
@@ -215,29 +278,41 @@ impl<P: DaeProblem> Radau<P> {
 
     /// RADAU5's embedded error estimate, in the weighted RMS norm.
     fn error_estimate(&mut self, h: f64) -> Result<f64, RadauError> {
-        let (n, d) = (self.n, self.tab.d);
-        let scale = self.scale();
-        let v: Vec<f64> = (0..n)
-            .map(|k| {
-                self.yp[k] + (d[0] * self.z[0][k] + d[1] * self.z[1][k] + d[2] * self.z[2][k]) / h
-            })
-            .collect();
-        let mut rhs = vec![0.0; n];
-        self.jyp.mul_vec(&v, &mut rhs);
-        let mut err = rhs.clone();
-        self.systems.solve_real(&mut err);
-        let mut norm = self.error_norm(&err, &scale);
+        let mut buf = std::mem::take(&mut self.buffers);
+        let outcome = self.error_estimate_with(h, &mut buf);
+        self.buffers = buf;
+        outcome
+    }
+
+    /// [`Radau::error_estimate`] with the step's work vectors.
+    fn error_estimate_with(&mut self, h: f64, buf: &mut StepBuffers) -> Result<f64, RadauError> {
+        let d = self.tab.d.map(|x| x / h);
+        self.scale_into(&mut buf.scale);
+        let v = &mut buf.stage_yp;
+        for (k, vk) in v.iter_mut().enumerate() {
+            *vk = self.yp[k] + d[0] * self.z[0][k] + d[1] * self.z[1][k] + d[2] * self.z[2][k];
+        }
+        let [rhs, err, r] = &mut buf.g;
+        self.jyp_nonzeros.mul_vec(v, rhs);
+        err.copy_from_slice(rhs);
+        self.systems.solve_real(err);
+        let mut norm = self.error_norm(err, &buf.scale);
         if norm >= 1.0 && (self.control.first || self.control.rejected) {
             // The filtered estimate: the residual at y_n + err replaces the linearization.
-            let y: Vec<f64> = self.y.iter().zip(&err).map(|(a, b)| a + b).collect();
-            let (t, yp) = (self.t, self.yp.clone());
-            let mut r = vec![0.0; n];
-            if self.residual(t, &y, &yp, &mut r)? {
+            let y = &mut buf.stage_y;
+            for ((yk, a), b) in y.iter_mut().zip(&self.y).zip(err.iter()) {
+                *yk = a + b;
+            }
+            let t = self.t;
+            let yp = std::mem::take(&mut self.yp);
+            let fine = self.residual(t, y, &yp, r);
+            self.yp = yp;
+            if fine? {
                 err.iter_mut()
-                    .zip(rhs.iter().zip(&r))
+                    .zip(rhs.iter().zip(r.iter()))
                     .for_each(|(e, (a, b))| *e = a - b);
-                self.systems.solve_real(&mut err);
-                norm = self.error_norm(&err, &scale);
+                self.systems.solve_real(err);
+                norm = self.error_norm(err, &buf.scale);
             }
         }
         Ok(norm)
