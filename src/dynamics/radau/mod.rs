@@ -28,7 +28,7 @@
 //! ([`crate::dynamics::condensed_solve`]). The iteration stops when
 //! theta/(1 - theta) |dV| <= kappa (RADAU5's FNEWT, theta the observed contraction), is
 //! abandoned (step halved) when theta >= 0.99 or after `max_newton` iterations, and the step
-//! shrunk early when, from the third iteration on, the predicted final error will not meet
+//! shrunk early when, from the fifth iteration on, the predicted final error will not meet
 //! kappa in time (RADAU5 predicts from the second; see `step::SLOW_TEST_FROM`).
 //!
 //! # Error estimate and step control

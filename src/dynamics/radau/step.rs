@@ -18,9 +18,16 @@ const MAX_RATIO: f64 = 8.0;
 /// the 90th percentile) with a fresh Jacobian, the third's running estimate 0.04, and 1432 of
 /// some 5000 attempts were abandoned at the second. With THET 0.1, keep_step [0.99, 2] and a
 /// Newton tolerance of 0.1, judging from the third cut the Newton failures from 975 to 163 and
-/// the steps from 3441 to 2849 (1.47 to 1.23 s CPU); with the rod's options
-/// ([`crate::dynamics::driver::radau_options`]) the run has 623 Newton failures in 3425 steps.
-const SLOW_TEST_FROM: usize = 3;
+/// the steps from 3441 to 2849 (1.47 to 1.23 s CPU). With the rod's options
+/// ([`crate::dynamics::driver::radau_options`]) judging from the third, fourth, fifth or never
+/// (a failure then only when theta >= 0.99 or after `max_newton`) gave 623, 374, 325, 298
+/// Newton failures on the Table 1 sheet in 3425, 3202, 3118, 3163 steps, 1513, 1283, 1197,
+/// 1225 factorizations and 43814, 41145, 39891, 40635 residuals, the speed within 6e-8 of
+/// Radau's at rtol 1e-9 in each: half the attempts the third iteration gave up would have
+/// converged. On Fig. 9 the fifth is neutral (1801 against 1804 steps, 550 against 563
+/// factorizations); never judging moved Fig. 12's speed error from 3.5e-6 to 1.0e-5, the fifth
+/// to 4.3e-6.
+const SLOW_TEST_FROM: usize = 5;
 /// Consecutive singular stage systems before giving up.
 const MAX_SINGULAR: u32 = 5;
 
