@@ -60,8 +60,14 @@ pub struct StartUp {
     pub rtol: f64,
     /// The solver's counts of the inertial start-up periods.
     pub stats: solver_ffi::IdaStats,
-    /// Wall time of the start-up periods, s.
+    /// Wall time of the start-up periods, s (their balances included).
     pub wall_s: f64,
+    /// Of which the balances at their ends, s.
+    pub balance_wall_s: f64,
+    /// Each balance's evaluations of the period-mean load.
+    pub load_evaluations: Vec<usize>,
+    /// Wall time of the massless periods and the memory states of the start before them, s.
+    pub massless_wall_s: f64,
     /// Each start-up period's drift-speed change by its balance, relative to its mean speed.
     pub speed_changes: Vec<f64>,
     /// Each start-up period's height change by its balance (a floating sheet), relative to its
@@ -81,6 +87,9 @@ impl StartUp {
             "rtol": self.rtol,
             "steps": self.stats.steps,
             "wall_s": self.wall_s,
+            "balance_wall_s": self.balance_wall_s,
+            "load_evaluations": self.load_evaluations,
+            "massless_wall_s": self.massless_wall_s,
             "speed_changes": self.speed_changes,
             "height_changes": self.height_changes,
             "settled": self.settled,

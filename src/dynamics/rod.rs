@@ -1219,6 +1219,64 @@ mod tests {
         }
     }
 
+    /// The periodic memory states are affine in the drift shift: the section velocities are
+    /// the motion's plus the shift's components along the moving tangent and normal, and the
+    /// periodic response is linear in them, so the states at a shift d e are those at 0 plus d
+    /// times the response to e (what the periodic-memory balance uses instead of recomputing
+    /// them per trial). Over a period of a bending, turning, heaving rod, to round-off.
+    #[test]
+    fn periodic_memory_states_are_affine_in_the_shift() {
+        use crate::dynamics::terms::unsteady_fluid::TrailingEdge;
+        let m = model(Boundary::Free, true)
+            .with_inertia(Some(2.7e-4))
+            .with_auxiliary_term(Box::new(unsteady(TrailingEdge::End)));
+        let (l, size, samples) = (m.layout, m.size(), 41);
+        let dt = 2.5e-2 / (samples - 1) as f64;
+        let motion_state = |i: usize| -> (Vec<f64>, Vec<f64>) {
+            let phase = 2.0 * std::f64::consts::PI * i as f64 / (samples - 1) as f64;
+            let mut y = vec![0.0; size];
+            for j in 0..l.segments {
+                y[l.theta(j)] = 0.6 * (phase - 0.8 * j as f64).sin();
+                y[l.omega(j)] = 150.0 * (phase - 0.8 * j as f64).cos();
+            }
+            for k in 0..=l.segments {
+                y[l.vx(k)] = -0.01 + 0.004 * (phase + 0.3 * k as f64).cos();
+                y[l.vz(k)] = 0.006 * (phase - 0.5 * k as f64).sin();
+            }
+            (y, vec![0.0; size])
+        };
+        let states: Vec<_> = (0..samples).map(motion_state).collect();
+        let motion: Vec<RodState> = states.iter().map(|(y, yp)| m.unpacked(y, yp)).collect();
+        let memory = |shift: [f64; 2]| -> Vec<Vec<f64>> {
+            let mut ys: Vec<Vec<f64>> = states.iter().map(|s| s.0.clone()).collect();
+            assert!(m.set_periodic_auxiliary_states(&motion, dt, shift, &mut ys));
+            ys
+        };
+        let e = [0.8, -0.6];
+        let (scale, delta) = (0.01, -0.037);
+        let (base, unit) = (memory([0.0, 0.0]), memory([scale * e[0], scale * e[1]]));
+        let direct = memory([delta * e[0], delta * e[1]]);
+        let indices: Vec<usize> = (0..=l.segments)
+            .flat_map(|k| (0..l.memory).map(move |i| l.memory(k, i)))
+            .collect();
+        let largest = direct
+            .iter()
+            .flat_map(|y| indices.iter().map(|&j| y[j].abs()))
+            .fold(0.0, f64::max);
+        assert!(largest > 0.0);
+        for s in 0..samples {
+            for &j in &indices {
+                let affine = base[s][j] + delta / scale * (unit[s][j] - base[s][j]);
+                // Round-off of sums over a period's steps, relative to the largest state.
+                assert!(
+                    (affine - direct[s][j]).abs() <= 1e-10 * largest,
+                    "sample {s}, unknown {j}: {affine} against {}",
+                    direct[s][j]
+                );
+            }
+        }
+    }
+
     /// The Newton solve with the memory states condensed out against the full band LU, on the
     /// rod's Jacobian at a random state (cj of a BDF2 step of 1e-5 s).
     #[test]

@@ -128,6 +128,8 @@ fn field_is_periodic(setup: &DynamicsSetup) -> bool {
 pub struct WarmStart {
     /// A y of the inertial model's layout, its differential unknowns set.
     pub state: Vec<f64>,
+    /// Wall time of building it (the massless periods, the memory states), s.
+    pub wall_s: f64,
 }
 
 /// The inertial start state from the massless periodic state (module doc); None when it does
@@ -141,6 +143,7 @@ pub fn massless_periodic_start(
     if model.auxiliary_term.is_none() || !model.layout.inertia || !field_is_periodic(setup) {
         return Ok(None);
     }
+    let clock = std::time::Instant::now();
     let mut massless = setup.clone();
     massless.mass_per_length = None;
     massless.unsteady = None;
@@ -179,16 +182,21 @@ pub fn massless_periodic_start(
     let mut end = vec![start];
     model.set_periodic_auxiliary_states(&motion, dt, [0.0, 0.0], &mut end);
     let start = end.pop().unwrap_or_default();
-    Ok(Some(WarmStart { state: start }))
+    Ok(Some(WarmStart {
+        state: start,
+        wall_s: clock.elapsed().as_secs_f64(),
+    }))
 }
 
 /// The relative tolerance of the start-up periods (the run's own when it is looser). The
 /// periodicity test asks for 1e-2 of the displacement per period and 1e-3 of the shape's
-/// amplitude; measured at 32 elements, a run at rtol 1e-6 from the end state of start-up
-/// periods at 1e-4 was periodic from its period 2 (Fig. 9) or 4 (Table 1), its 20th-period
-/// speed within 1e-6 and 4e-5 of a 40-period run's from rest (README "Periodic from the first
-/// periods"). A period at 1e-4 takes about a third of the steps of one at 1e-6.
-pub const START_UP_RTOL: f64 = 1e-4;
+/// amplitude; measured at 32 elements, runs at rtol 1e-6 from the end state of start-up
+/// periods at 1e-3 were periodic from their period 2 (Fig. 9) and 4 (Table 1), as at 1e-4, their
+/// 20th-period speeds 2.4e-6 and 4.7e-5 from 40-period runs from rest (at 1e-4: 2.3e-6 and
+/// 3.4e-5), the balances' speed changes the same to two digits, and a start-up period at 1e-3
+/// took 196 (Fig. 9) and 297 (Table 1) steps against 438 and 787 at 1e-4 (README "The
+/// start-up's cost").
+pub const START_UP_RTOL: f64 = 1e-3;
 
 /// A start-up balance that moves the drift speed by less than this fraction of itself (and a
 /// floating sheet's height by less than this fraction of the displacement per period) ends the
@@ -226,6 +234,7 @@ pub fn settle(
         .with_period_map(Some(schedule))
         .start()?;
     let (mut speed_changes, mut height_changes) = (Vec::new(), Vec::new());
+    let (mut balance_wall_s, mut load_evaluations) = (0.0, Vec::new());
     let (mut periods, mut settled) = (0, false);
     while periods < most && !settled {
         periods += 1;
@@ -239,6 +248,8 @@ pub fn settle(
             break;
         };
         speed_changes.push(jump.speed_change);
+        balance_wall_s += jump.wall_s;
+        load_evaluations.push(jump.load_evaluations);
         height_changes.push(jump.height_change);
         settled = jump.speed_change < SETTLED_CHANGE && jump.height_change < SETTLED_CHANGE;
     }
@@ -261,9 +272,16 @@ pub fn settle(
         rtol: settings.rtol,
         stats: report.stats,
         wall_s: report.wall_s,
+        balance_wall_s,
+        load_evaluations,
+        massless_wall_s: warm.wall_s,
         speed_changes,
         height_changes,
         settled,
     };
-    Ok(Some((WarmStart { state }, start_up)))
+    let start = WarmStart {
+        state,
+        wall_s: warm.wall_s,
+    };
+    Ok(Some((start, start_up)))
 }

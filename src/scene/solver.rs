@@ -180,7 +180,7 @@ pub const WARM_START: Key = Key::new(
 pub const START_UP_PERIODS: Key = Key::new(
     "solver.start_up_periods",
     Kind::Count { min: 0, max: 50 },
-    "with the warm start: before the run, at most this many periods at rtol 1e-4 (the run's when looser), each ending with the periodic-memory balance, until a balance moves the drift speed (and a floating sheet's height) by less than 2e-3; the run starts from their end state with no replacement and reports them (JSON start_up); 0: the balances at the end of the run's periods 1 and 2 instead",
+    "with the warm start: before the run, at most this many periods at rtol 1e-3 (the run's when looser), each ending with the periodic-memory balance, until a balance moves the drift speed (and a floating sheet's height) by less than 2e-3; the run starts from their end state with no replacement and reports them (JSON start_up); 0: the balances at the end of the run's periods 1 and 2 instead",
 )
 .default("12")
 .dynamics_only();

@@ -75,10 +75,11 @@ fn warm_start_is_periodic_sooner_and_matches_a_long_run_from_rest() {
 /// test's 1 % of the displacement per period, the last frame's shape within its 1e-3, and the
 /// run periodic from period 4 at the latest with the run's own test; the start-up settled
 /// (its last balance moved the speed by less than 2e-3) within the default number of periods.
-/// Measured (release build, the same 16 elements): 6 start-up periods at rtol 1e-4 (2437
-/// steps, balances moving the speed by 3.1, 0.15, 0.071, 0.030, 6.6e-3, 2.3e-4), the run
-/// periodic from period 2, its 4th-period speed -5.4963 body lengths/s against -5.4940 from
-/// rest at 30 periods (4.3e-4); 5454 + 2437 steps against the long run's 50721.
+/// Measured (release build, the same 16 elements): 6 start-up periods at rtol 1e-3 (1080
+/// steps, balances moving the speed by 3.1, 0.15, 0.074, 0.031, 7.3e-3, 1.9e-4), the run
+/// periodic from period 2, its 4th-period speed -5.4953 body lengths/s against -5.4940 from
+/// rest at 30 periods (2.5e-4); 5321 + 1080 steps against the long run's 50721. (At rtol 1e-4:
+/// 2437 start-up steps, -5.4963, 4.3e-4.)
 #[test]
 #[cfg_attr(debug_assertions, ignore = "heavy: run with --release")]
 fn start_up_periods_make_the_run_periodic_by_period_4_at_the_long_runs_speed() {

@@ -120,6 +120,11 @@ pub struct Extrapolation {
     /// A periodic-memory jump's height change of a floating sheet relative to the period's
     /// drift displacement |U| T (0 otherwise).
     pub height_change: f64,
+    /// A periodic-memory jump's evaluations of the period-mean load (its balance's trials; 0
+    /// for a fixed point).
+    pub load_evaluations: usize,
+    /// Wall time of computing the jump (the balance, or the extrapolation), s.
+    pub wall_s: f64,
 }
 
 /// The period-boundary states of a run and its extrapolation schedule.
@@ -256,6 +261,7 @@ impl PeriodMap {
         if !due {
             return None;
         }
+        let clock = std::time::Instant::now();
         let take = self.states.len().min(self.settings.window.max(3));
         let used = &self.states[self.states.len() - take..];
         let weights = self.weights(used.last()?);
@@ -274,6 +280,8 @@ impl PeriodMap {
             state_change: (change / weights.len().max(1) as f64).sqrt(),
             speed_change: 0.0,
             height_change: 0.0,
+            load_evaluations: 0,
+            wall_s: clock.elapsed().as_secs_f64(),
         };
         // The jumped-to state starts the next sequence.
         self.states = vec![fixed_point];
@@ -299,6 +307,7 @@ impl PeriodMap {
         if (covered - self.settings.period).abs() > 1e-6 * self.settings.period {
             return None;
         }
+        let clock = std::time::Instant::now();
         let floating = self.settings.drifting == [true, false];
         let balanced =
             super::periodic_memory::balanced_periodic_state(model, samples, velocity, floating)?;
@@ -327,6 +336,8 @@ impl PeriodMap {
                 state_change: (change / weights.len().max(1) as f64).sqrt(),
                 speed_change,
                 height_change,
+                load_evaluations: balanced.load_evaluations,
+                wall_s: clock.elapsed().as_secs_f64(),
             },
         ))
     }

@@ -26,6 +26,26 @@
 //! 4. the new state is the period's last, with v_0 + delta e and the memory states of step 1.
 //!
 //! Held frames and other runs without drift get step 1 alone (delta = 0).
+//!
+//! # Affine in the shift and the height
+//! The trials of step 3 need no new memory states. The section velocities of node k at sample m
+//! shifted by delta e are u + delta (e . t_m) and w + delta (e . n_m) (t, n the node's tangent and
+//! normal at that sample, which the shift does not change), and the periodic solution of
+//! p' = -lambda (p + a v) over the sampled period (v linear between samples,
+//! [`crate::physics::fluid::unsteady::MemoryKernel::periodic_states`]) is a linear map of the
+//! sequence v_0..v_M. So p_m(delta) = p_m(0) + delta q_m with q_m the periodic response to the
+//! drive e . (t_m, n_m) alone, and every state the trials read,
+//!
+//!   y_m(delta, h) = y_m(0, 0) + delta dy_m/d delta + h Z,
+//!
+//! is affine: dy_m/d delta is e on every node's velocity and q_m on the memory states, Z is one
+//! on every node's z (the height enters no memory state). Two periodic responses per balance
+//! (to the motion and to the motion shifted at the drift speed, q_m their difference over it)
+//! replace one per trial; `periodic_memory_states_are_affine_in_the_shift` (src/dynamics/rod.rs)
+//! checks the identity against the direct response at another shift to 1e-10 of the states.
+//! Only the loads are nonlinear in delta (the boundary-layer drag's law, the reactive load's
+//! quadratic flux), so F is evaluated per trial and the root found by secant steps
+//! ([`balance_root`]): 3 to 7 evaluations of F a balance on the seed's sheets.
 use super::period_map::Sample;
 use crate::analysis::thrust_budget::BudgetPart;
 use crate::dynamics::rod::RodModel;
@@ -38,6 +58,91 @@ pub struct Balanced {
     pub shift: [f64; 2],
     /// The height added to every node (a floating sheet; else 0), m.
     pub heave: f64,
+    /// Evaluations of the period-mean load F (the height's two and the drift root's).
+    pub load_evaluations: usize,
+}
+
+/// The period's samples as functions of the drift shift delta (along `e`) and the height h:
+/// y_m(delta, h) = base_m + delta slope_m + h Z, Z one on every node's z (module doc, "Affine
+/// in the shift and the height").
+struct AffineSamples<'a> {
+    samples: &'a [Sample],
+    /// y_m at delta = 0, h = 0: the sample with its periodic memory states.
+    base: Vec<Vec<f64>>,
+    /// d y_m / d delta: e on every node's velocity, the memory states' response to e.
+    slope: Vec<Vec<f64>>,
+    /// The indices of the nodes' z in y.
+    heights: Vec<usize>,
+}
+
+impl<'a> AffineSamples<'a> {
+    /// The base and the slope from two periodic-memory responses: to the motion as sampled and
+    /// to it translated at `scale` e (scale: the drift speed, so that the difference is of the
+    /// states' own size).
+    fn new(model: &RodModel, samples: &'a [Sample], dt: f64, e: [f64; 2], scale: f64) -> Self {
+        let l = model.layout;
+        let motion: Vec<_> = samples
+            .iter()
+            .map(|(_, y, yp)| model.unpacked(y, yp))
+            .collect();
+        let mut base: Vec<Vec<f64>> = samples.iter().map(|s| s.1.clone()).collect();
+        model.set_periodic_auxiliary_states(&motion, dt, [0.0, 0.0], &mut base);
+        // d y / d delta: e on every node's velocity, (p(scale e) - p(0)) / scale on the memory.
+        let mut slope = vec![vec![0.0; l.size()]; samples.len()];
+        if scale > 0.0 {
+            model.set_periodic_auxiliary_states(
+                &motion,
+                dt,
+                [scale * e[0], scale * e[1]],
+                &mut slope,
+            );
+            let memory: Vec<usize> = (0..=l.segments)
+                .flat_map(|k| (0..l.memory).map(move |i| l.memory(k, i)))
+                .collect();
+            for (d, b) in slope.iter_mut().zip(&base) {
+                for &i in &memory {
+                    d[i] = (d[i] - b[i]) / scale;
+                }
+                for k in 0..=l.segments {
+                    d[l.vx(k)] = e[0];
+                    d[l.vz(k)] = e[1];
+                }
+            }
+        }
+        AffineSamples {
+            samples,
+            base,
+            slope,
+            heights: (0..=l.segments).map(|k| l.z(k)).collect(),
+        }
+    }
+
+    /// y_m(delta, h) written into `y`.
+    fn state_into(&self, m: usize, delta: f64, heave: f64, y: &mut [f64]) {
+        for ((y, b), s) in y.iter_mut().zip(&self.base[m]).zip(&self.slope[m]) {
+            *y = b + delta * s;
+        }
+        for &i in &self.heights {
+            y[i] += heave;
+        }
+    }
+
+    /// The period-mean load at (delta, h): the trapezoidal mean over the samples of
+    /// [`balance_load`], N.
+    fn mean_load(&self, model: &RodModel, delta: f64, heave: f64) -> [f64; 2] {
+        let mut y = vec![0.0; model.layout.size()];
+        let along: Vec<[f64; 2]> = self
+            .samples
+            .iter()
+            .enumerate()
+            .map(|(m, (t, _, yp))| {
+                self.state_into(m, delta, heave, &mut y);
+                balance_load(model, *t, &y, yp)
+            })
+            .collect();
+        let component = |c: usize| trapezoid_mean(&along.iter().map(|f| f[c]).collect::<Vec<_>>());
+        [component(0), component(1)]
+    }
 }
 
 /// The state to continue from and the drift shift delta e applied (module doc); None without
@@ -49,62 +154,51 @@ pub fn balanced_periodic_state(
     floating: bool,
 ) -> Option<Balanced> {
     model.auxiliary_term.as_ref()?;
-    let motion: Vec<_> = samples
-        .iter()
-        .map(|(_, y, yp)| model.unpacked(y, yp))
-        .collect();
     let (dt, period) = match samples {
         [a, b, .., c] => (b.0 - a.0, c.0 - a.0),
         _ => return None,
     };
     let l = model.layout;
-    // The samples raised by `heave` and translated at `shift`, with their periodic memory.
-    let shifted = |shift: [f64; 2], heave: f64, all: bool| -> Vec<Vec<f64>> {
-        let from = if all { 0 } else { samples.len() - 1 };
-        let mut ys: Vec<Vec<f64>> = samples[from..].iter().map(|s| s.1.clone()).collect();
-        for y in ys.iter_mut() {
-            for k in 0..=l.segments {
-                y[l.vx(k)] += shift[0];
-                y[l.vz(k)] += shift[1];
-                y[l.z(k)] += heave;
-            }
-        }
-        model.set_periodic_auxiliary_states(&motion, dt, shift, &mut ys);
-        ys
-    };
-    let mean_load = |shift: [f64; 2], heave: f64, e: [f64; 2]| {
-        let ys = shifted(shift, heave, true);
-        let along: Vec<f64> = ys
-            .iter()
-            .zip(samples)
-            .map(|(y, (t, _, yp))| balance_load(model, t.to_owned(), y, yp, e))
-            .collect();
-        trapezoid_mean(&along)
-    };
-    // A floating sheet's height: the mean vertical load is linear in it (buoyancy), so the
-    // root is one secant step; its mean heave velocity over the period is taken out.
-    let l0 = samples[0].1[l.z(0)];
-    let heave = if floating {
-        let vertical = |h: f64| mean_load([0.0, 0.0], h, [0.0, 1.0]);
-        let probe = 1e-3 * model.length;
-        let (f0, f1) = (vertical(0.0), vertical(probe));
-        if f1 != f0 {
-            -f0 * probe / (f1 - f0)
-        } else {
-            0.0
-        }
-    } else {
-        0.0
-    };
     let speed = velocity[0].hypot(velocity[1]);
-    let shift = if speed > 0.0 && speed.is_finite() {
-        let e = [velocity[0] / speed, velocity[1] / speed];
-        let delta = balance_root(&|d| mean_load([d * e[0], d * e[1]], heave, e), speed)?;
-        [delta * e[0], delta * e[1]]
+    let drifts = speed > 0.0 && speed.is_finite();
+    let e = if drifts {
+        [velocity[0] / speed, velocity[1] / speed]
     } else {
         [0.0, 0.0]
     };
-    let mut end = shifted(shift, heave, false).pop()?;
+    let affine = AffineSamples::new(model, samples, dt, e, if drifts { speed } else { 0.0 });
+    let evaluations = std::cell::Cell::new(0);
+    let mean_load = |delta: f64, heave: f64| {
+        evaluations.set(evaluations.get() + 1);
+        affine.mean_load(model, delta, heave)
+    };
+    let along = |f: [f64; 2]| f[0] * e[0] + f[1] * e[1];
+    // A floating sheet's height: the mean vertical load is linear in it (buoyancy), so the
+    // root is one secant step; its mean heave velocity over the period is taken out. The two
+    // evaluations give the load along e at that height too, by the same interpolation (exact
+    // where the height enters only buoyancy and the interface, linear in the depth; it only
+    // seeds the drift root's secant, whose later points are evaluated).
+    let l0 = samples[0].1[l.z(0)];
+    let (heave, seed) = if floating {
+        let probe = 1e-3 * model.length;
+        let (f0, f1) = (mean_load(0.0, 0.0), mean_load(0.0, probe));
+        let h = if f1[1] != f0[1] {
+            -f0[1] * probe / (f1[1] - f0[1])
+        } else {
+            0.0
+        };
+        (h, Some(along(f0) + (along(f1) - along(f0)) * h / probe))
+    } else {
+        (0.0, None)
+    };
+    let delta = if drifts {
+        balance_root(&|d| along(mean_load(d, heave)), seed, speed)?
+    } else {
+        0.0
+    };
+    let shift = [delta * e[0], delta * e[1]];
+    let mut end = vec![0.0; l.size()];
+    affine.state_into(samples.len() - 1, delta, heave, &mut end);
     let last = &samples.last()?.1;
     // Only v_0 is differential: the other nodes' velocities follow from it and the rates.
     end[l.vx(0)] = last[l.vx(0)] + shift[0];
@@ -116,18 +210,18 @@ pub fn balanced_periodic_state(
         state: end,
         shift,
         heave,
+        load_evaluations: evaluations.get(),
     })
 }
 
-/// The loads on the rod at (t, y, y') along `e` that balance in a periodic state: all but the
-/// body's inertia and the interior reactive load (module doc, step 2).
-fn balance_load(model: &RodModel, t: f64, y: &[f64], yp: &[f64], e: [f64; 2]) -> f64 {
+/// The loads on the rod at (t, y, y') that balance in a periodic state: all but the body's
+/// inertia and the interior reactive load (module doc, step 2), N.
+fn balance_load(model: &RodModel, t: f64, y: &[f64], yp: &[f64]) -> [f64; 2] {
     model
         .load_totals(t, y, yp)
         .iter()
         .filter(|(part, _)| !matches!(part, BudgetPart::BodyInertia | BudgetPart::ReactiveInterior))
-        .map(|(_, f)| f[0] * e[0] + f[1] * e[1])
-        .sum()
+        .fold([0.0, 0.0], |s, (_, f)| [s[0] + f[0], s[1] + f[1]])
 }
 
 /// The trapezoidal mean of equally spaced values (both ends included).
@@ -141,14 +235,60 @@ fn trapezoid_mean(v: &[f64]) -> f64 {
     }
 }
 
-/// The root of the mean load F(delta), decreasing in the drift shift delta: bracketed from 0 in
-/// steps growing from a quarter of `speed`, then the Illinois variant of regula falsi to 1e-6
-/// of `speed`. None when no sign change is found within -0.95 `speed` .. 20 `speed`.
-fn balance_root(load: &dyn Fn(f64) -> f64, speed: f64) -> Option<f64> {
-    let f0 = load(0.0);
+/// The root of the mean load F(delta), decreasing in the drift shift delta, to [`ROOT_TOLERANCE`]
+/// of `speed`:
+/// secant steps from 0 and a probe of 1e-2 `speed` (F is smooth and nearly linear: the memory
+/// states and the velocities are affine in delta, only the steady drag's law is not) until a
+/// step moves by less than the tolerance. Once two points straddle the root a step must stay
+/// inside their bracket, else the Illinois variant of regula falsi finishes on it; a step that
+/// leaves -0.95 `speed` .. 20 `speed` or a slope that is not negative falls back to bracketing
+/// from 0 ([`bracketed_root`]). `seed`: F(0) when known (else evaluated). None when no sign
+/// change is found within those limits.
+fn balance_root(load: &dyn Fn(f64) -> f64, seed: Option<f64>, speed: f64) -> Option<f64> {
+    let f0 = seed.unwrap_or_else(|| load(0.0));
     if f0 == 0.0 {
         return Some(0.0);
     }
+    let tolerance = ROOT_TOLERANCE * speed;
+    let (lo, hi) = (-0.95 * speed, 20.0 * speed);
+    let (mut a, mut fa) = (0.0, f0);
+    let mut b = f0.signum() * 1e-2 * speed;
+    let mut fb = load(b);
+    // The latest pair of points of opposite signs, once there is one.
+    let mut bracket: Option<((f64, f64), (f64, f64))> = None;
+    for _ in 0..12 {
+        if fb == 0.0 {
+            return Some(b);
+        }
+        if fb.signum() != fa.signum() {
+            bracket = Some(((a, fa), (b, fb)));
+        }
+        let slope = (fb - fa) / (b - a);
+        let next = b - fb / slope;
+        if slope >= 0.0 || !next.is_finite() || !(lo..=hi).contains(&next) {
+            break;
+        }
+        if let Some(((p, fp), (q, fq))) = bracket {
+            if !(p.min(q)..=p.max(q)).contains(&next) {
+                return Some(illinois((p, fp), (q, fq), tolerance, 60, load));
+            }
+        }
+        if (next - b).abs() < tolerance {
+            return Some(next);
+        }
+        (a, fa) = (b, fb);
+        (b, fb) = (next, load(next));
+    }
+    match bracket {
+        Some((p, q)) => Some(illinois(p, q, tolerance, 60, load)),
+        None => bracketed_root(load, f0, speed),
+    }
+}
+
+/// [`balance_root`]'s fallback: bracketed from 0 in steps growing from a quarter of `speed`,
+/// then the Illinois variant of regula falsi to [`ROOT_TOLERANCE`] of `speed`; None when no
+/// sign change is found within -0.95 `speed` .. 20 `speed`.
+fn bracketed_root(load: &dyn Fn(f64) -> f64, f0: f64, speed: f64) -> Option<f64> {
     let direction = f0.signum();
     let limit = if direction > 0.0 { 20.0 } else { 0.95 } * speed;
     let (mut a, mut fa) = (0.0, f0);
@@ -165,12 +305,21 @@ fn balance_root(load: &dyn Fn(f64) -> f64, speed: f64) -> Option<f64> {
         (a, fa) = (b, fb);
         step *= 2.0;
     };
-    Some(illinois((a, fa), (b, fb), 1e-6 * speed, 60, load))
+    Some(illinois((a, fa), (b, fb), ROOT_TOLERANCE * speed, 60, load))
 }
+
+/// The drift root's tolerance relative to the period's speed: a fifth of a percent of the
+/// start-up's settling criterion [`crate::dynamics::warm_start::SETTLED_CHANGE`] (2e-3), and
+/// what is left of it after the start-up decays with the run's transient (0.7 per period on
+/// the seed's sheets).
+const ROOT_TOLERANCE: f64 = 1e-5;
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A mean load F(delta) as the root finders take it.
+    type Load<'a> = &'a dyn Fn(f64) -> f64;
 
     #[test]
     fn the_balance_root_finds_the_speed_of_a_nonlinear_balance() {
@@ -180,10 +329,38 @@ mod tests {
             let u: f64 = speed + d;
             5.0 - 0.3 * u - 0.2 * u.powf(1.5)
         };
-        let delta = balance_root(&load, speed).unwrap();
-        assert!(load(delta).abs() < 1e-9, "{delta}: {}", load(delta));
+        let delta = balance_root(&load, None, speed).unwrap();
+        // The root by bisection to round-off (F decreases: positive below it).
+        let exact = crate::physics::root_bracket::bisect(0.0, 20.0 * speed, 200, |d| load(d) > 0.0);
+        assert!(
+            (delta - exact).abs() < ROOT_TOLERANCE * speed,
+            "{delta} against {exact}"
+        );
+        // The secant start and the bracketing fallback find the same root (to their common
+        // tolerance), the secant in fewer evaluations.
+        let count = |root: &dyn Fn(Load) -> Option<f64>| {
+            let n = std::cell::Cell::new(0);
+            let counted = |d: f64| {
+                n.set(n.get() + 1);
+                load(d)
+            };
+            (root(&counted).unwrap(), n.get())
+        };
+        let (secant, secant_evaluations) = count(&|f| balance_root(f, None, speed));
+        let (bracketed, bracketed_evaluations) = count(&|f| bracketed_root(f, f(0.0), speed));
+        assert!(
+            (secant - bracketed).abs() < 2.0 * ROOT_TOLERANCE * speed,
+            "{secant} {bracketed}"
+        );
+        assert!(
+            secant_evaluations < bracketed_evaluations,
+            "{secant_evaluations} against {bracketed_evaluations}"
+        );
         // A load that never changes sign has no balance.
-        assert!(balance_root(&|_| 1.0, speed).is_none());
+        assert!(balance_root(&|_| 1.0, None, speed).is_none());
+        // A seed of F(0) off by 1e-3 of itself (an interpolated one) costs no accuracy.
+        let seeded = balance_root(&load, Some(load(0.0) * 1.001), speed).unwrap();
+        assert!((seeded - exact).abs() < ROOT_TOLERANCE * speed, "{seeded}");
     }
 
     #[test]

@@ -203,13 +203,15 @@ impl UnsteadyFluid {
 
     /// The viscous loads per length at node k, normal K_n w - sum p_n and tangential
     /// K_t u - sum p_t ([`MemoryKernel::load`], the memory states p node k's auxiliary states:
-    /// its normal states, then its tangential ones).
-    fn viscous_loads(&self, st: &RodState, k: usize, q: &SectionMotion) -> (f64, f64) {
+    /// its normal states, then its tangential ones), and the tangential one's steady excess
+    /// ([`Self::steady_excess`]).
+    fn viscous_loads(&self, st: &RodState, k: usize, q: &SectionMotion) -> (f64, f64, f64) {
         let (pn, pt) = st.auxiliary_of(k).split_at(self.normal.states());
         let (excess, _, _) = self.steady_excess(q.u, q.w);
         (
             self.normal.load(q.w, pn),
             self.tangential.load(q.u, pt) + excess,
+            excess,
         )
     }
 
@@ -253,12 +255,12 @@ impl UnsteadyFluid {
         };
         for k in 0..nodes {
             let q = self.kinematics(st, k);
-            let (ln, lt) = self.viscous_loads(st, k, &q);
+            let (ln, lt, excess) = self.viscous_loads(st, k, &q);
             let h = st.weight[k];
             let local = self.cell_reactive(st, k).local(&q);
+            let steady = -c0t * q.u + excess;
             for c in 0..2 {
                 parts.normal[c] += h * ln * q.n[c];
-                let steady = -c0t * q.u + self.steady_excess(q.u, q.w).0;
                 parts.tangential_steady[c] += h * steady * q.t[c];
                 parts.tangential_oscillatory[c] += h * (lt - steady) * q.t[c];
                 parts.interior[c] += local[c];
@@ -319,7 +321,7 @@ impl NodalForce for UnsteadyFluid {
         let mut flux = vec![[0.0; 2]; nodes];
         for k in 0..nodes {
             let q = self.kinematics(st, k);
-            let (ln, lt) = self.viscous_loads(st, k, &q);
+            let (ln, lt, _) = self.viscous_loads(st, k, &q);
             let h = st.weight[k];
             let local = self.cell_reactive(st, k).local(&q);
             fx[k] += h * (ln * q.n[0] + lt * q.t[0]) + local[0];
@@ -339,7 +341,7 @@ impl NodalForce for UnsteadyFluid {
         let kn = self.normal.states();
         for k in 0..st.x.len() {
             let q = self.kinematics(st, k);
-            let (ln, lt) = self.viscous_loads(st, k, &q);
+            let (ln, lt, _) = self.viscous_loads(st, k, &q);
             let h = st.weight[k];
             let v_cols = [Var::Vx(k), Var::Vz(k)];
             let a_cols = [Var::Ax(k), Var::Az(k)];
@@ -437,15 +439,12 @@ impl AuxiliaryStates for UnsteadyFluid {
         let first = motion.len() - last.min(motion.len());
         let nodes = motion.first().map_or(0, |st| st.x.len());
         for k in 0..nodes {
-            let along = |normal: bool| -> Vec<f64> {
-                motion
-                    .iter()
-                    .map(|st| self.section_velocity(st, k).shifted(shift))
-                    .map(|(u, w)| if normal { w } else { u })
-                    .collect()
-            };
-            let normal = self.normal.periodic_states(&along(true), dt);
-            let tangential = self.tangential.periodic_states(&along(false), dt);
+            let (u, w): (Vec<f64>, Vec<f64>) = motion
+                .iter()
+                .map(|st| self.section_velocity(st, k).shifted(shift))
+                .unzip();
+            let normal = self.normal.periodic_states(&w, dt);
+            let tangential = self.tangential.periodic_states(&u, dt);
             for (i, states) in normal.iter().chain(&tangential).enumerate() {
                 for (m, p) in states[first..].iter().take(last).enumerate() {
                     set(m, k, i, *p);
