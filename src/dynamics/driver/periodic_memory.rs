@@ -42,7 +42,9 @@
 //! on every node's z (the height enters no memory state). Two periodic responses per balance
 //! (to the motion and to the motion shifted at the drift speed, q_m their difference over it)
 //! replace one per trial; `periodic_memory_states_are_affine_in_the_shift` (src/dynamics/rod.rs)
-//! checks the identity against the direct response at another shift to 1e-10 of the states.
+//! checks the identity against the direct response at another shift to 1e-10 of the states,
+//! and `affine_samples_give_the_trial_loops_mean_load` the period-mean load against the trial
+//! loop's to 1e-9 of the load.
 //! Only the loads are nonlinear in delta (the boundary-layer drag's law, the reactive load's
 //! quadratic flux), so F is evaluated per trial and the root found by secant steps
 //! ([`balance_root`]): 3 to 7 evaluations of F a balance on the seed's sheets.
@@ -361,6 +363,98 @@ mod tests {
         // A seed of F(0) off by 1e-3 of itself (an interpolated one) costs no accuracy.
         let seeded = balance_root(&load, Some(load(0.0) * 1.001), speed).unwrap();
         assert!((seeded - exact).abs() < ROOT_TOLERANCE * speed, "{seeded}");
+    }
+
+    /// The affine samples' period-mean load against the trial loop it replaces (every trial's
+    /// samples translated and raised, their periodic memory states recomputed), at shifts and
+    /// heights either side of the balance's, on a bending, turning rod in the unsteady fluid
+    /// with the boundary-layer drag (nonlinear in the velocity): the same to round-off.
+    #[test]
+    fn affine_samples_give_the_trial_loops_mean_load() {
+        use crate::dynamics::boundary::Boundary;
+        use crate::dynamics::terms::unsteady_fluid::{TrailingEdge, UnsteadyFluid};
+        use crate::physics::fluid::plate_friction::PlateFriction;
+        use crate::physics::fluid::unsteady::{BladeImpedance, MemoryKernel};
+        let blade = BladeImpedance {
+            fluid_density: 1000.0,
+            viscosity: 1e-6 * 1000.0,
+            width: 1.31e-3,
+            immersion: 1.0,
+        };
+        let (normal, tangential) = (
+            MemoryKernel::normal(&blade, 3e-3, 25.0, 2500.0).unwrap(),
+            MemoryKernel::tangential(&blade, 2e-3, 25.0, 2500.0).unwrap(),
+        );
+        let friction = PlateFriction::new(tangential.drag, 150.0, 1e-6, 4e-3, 1.31e-3, 2.0);
+        let fluid = UnsteadyFluid {
+            normal,
+            tangential,
+            trailing: TrailingEdge::End,
+            leading_edge_suction: true,
+            steady_drag: Some(friction),
+            thinning_wavenumber: None,
+        };
+        let model = RodModel::new(6, 4.59e-3, 2e-10, Boundary::Free)
+            .with_inertia(Some(2.7e-4))
+            .with_auxiliary_term(Box::new(fluid));
+        let (l, size, count) = (model.layout, model.size(), 41);
+        let dt = 2.5e-2 / (count - 1) as f64;
+        let samples: Vec<Sample> = (0..count)
+            .map(|i| {
+                let phase = 2.0 * std::f64::consts::PI * i as f64 / (count - 1) as f64;
+                let mut y = vec![0.0; size];
+                for j in 0..l.segments {
+                    y[l.theta(j)] = 0.6 * (phase - 0.8 * j as f64).sin();
+                    y[l.omega(j)] = 150.0 * (phase - 0.8 * j as f64).cos();
+                }
+                for k in 0..=l.segments {
+                    y[l.x(k)] = 4.59e-3 * k as f64 / l.segments as f64;
+                    y[l.vx(k)] = -0.01 + 0.004 * (phase + 0.3 * k as f64).cos();
+                    y[l.vz(k)] = 0.006 * (phase - 0.5 * k as f64).sin();
+                }
+                (i as f64 * dt, y, vec![0.0; size])
+            })
+            .collect();
+        let e = [-1.0, 0.0];
+        let affine = AffineSamples::new(&model, &samples, dt, e, 0.01);
+        let motion: Vec<_> = samples
+            .iter()
+            .map(|(_, y, yp)| model.unpacked(y, yp))
+            .collect();
+        // The trial loop: each trial's samples shifted and raised, the memory recomputed.
+        let trial = |delta: f64, heave: f64| -> [f64; 2] {
+            let shift = [delta * e[0], delta * e[1]];
+            let mut ys: Vec<Vec<f64>> = samples.iter().map(|s| s.1.clone()).collect();
+            for y in ys.iter_mut() {
+                for k in 0..=l.segments {
+                    y[l.vx(k)] += shift[0];
+                    y[l.vz(k)] += shift[1];
+                    y[l.z(k)] += heave;
+                }
+            }
+            model.set_periodic_auxiliary_states(&motion, dt, shift, &mut ys);
+            let loads: Vec<[f64; 2]> = ys
+                .iter()
+                .zip(&samples)
+                .map(|(y, (t, _, yp))| balance_load(&model, *t, y, yp))
+                .collect();
+            let mean = |c: usize| trapezoid_mean(&loads.iter().map(|f| f[c]).collect::<Vec<_>>());
+            [mean(0), mean(1)]
+        };
+        let scale = trial(0.0, 0.0)[0].abs().max(trial(0.0, 0.0)[1].abs());
+        assert!(scale > 0.0);
+        for (delta, heave) in [(0.0, 0.0), (-0.004, 0.0), (0.013, 2e-6), (0.031, -5e-6)] {
+            let (a, b) = (affine.mean_load(&model, delta, heave), trial(delta, heave));
+            for c in 0..2 {
+                // Round-off of the memory states' affine combination, relative to the load.
+                assert!(
+                    (a[c] - b[c]).abs() <= 1e-9 * scale,
+                    "delta {delta}, heave {heave}, component {c}: {} against {}",
+                    a[c],
+                    b[c]
+                );
+            }
+        }
     }
 
     #[test]
