@@ -3,8 +3,8 @@
 Usage:
   python3 run_study.py run KINEMATICS.csv WORKDIR --speeds 0.07,0.139,0.21 --study-speed 0.139
                        [--jobs 5] [--periods 8] [--study-periods 8]
-                       [--mesh h=0.02,h1=0.06,h2=0.25,h3=4.0] [--stiff 0]
-  python3 run_study.py table KINEMATICS.csv WORKDIR OUT.csv [--study-speed 0.139]
+                       [--mesh h=0.02,h1=0.06,h2=0.25,h3=4.0] [--stiff 0] [--steps 32]
+  python3 run_study.py table KINEMATICS.csv WORKDIR OUT.csv [--study-speed 0.139] [--steps 32]
 
 `run` converts the kinematics (kinematics.py's CSV) to towed_swimmer.edp's input and runs, side
 by side (--jobs), the base case at every speed (non-dimensional: L = 1, 1/f = 1) and at the
@@ -14,7 +14,8 @@ force logs and writes OUT.csv (header below). Speeds are non-dimensional, U / (L
 study's), `--stiff` the mesh extension's stiffening exponent (towed_swimmer.edp's -stiff; the
 Table 1 study's 1 keeps its larger heave from inverting cells); `--study-periods` the length of
 the finer-mesh and halved-step runs (default: --periods), which are compared with the base at
-their last period.
+their last period. `--steps` is the base case's time steps per period (the halved-step run takes
+twice as many); `table` needs the value the runs were made with to cut the force logs into periods.
 
 The periodic state. Each run starts from the steady flow past the straight body at its speed and
 ramps the deformation in over the first period; the period-mean force of period p, over the
@@ -80,17 +81,17 @@ def scales(head):
             "force": rho * length ** 3 * freq ** 2}  # N/m per non-dimensional force
 
 
-def cases(speeds, study, periods, base, study_periods):
+def cases(speeds, study, periods, base, study_periods, steps=32):
     out = []
     for u in speeds:
-        out.append((f"U{u}_base", u, dict(base), 32, periods))
-    out.append((f"U{study}_dt", study, dict(base), 64, study_periods))
-    out.append((f"U{study}_mesh", study, {k: v / REFINE for k, v in base.items()}, 32,
+        out.append((f"U{u}_base", u, dict(base), steps, periods))
+    out.append((f"U{study}_dt", study, dict(base), 2 * steps, study_periods))
+    out.append((f"U{study}_mesh", study, {k: v / REFINE for k, v in base.items()}, steps,
                 study_periods))
     return out
 
 
-def run(kin, work, speeds, study, jobs, periods, base, stiff, study_periods):
+def run(kin, work, speeds, study, jobs, periods, base, stiff, study_periods, steps=32):
     os.makedirs(work, exist_ok=True)
     head = write_freefem_kinematics(kin, os.path.join(work, "kinematics.txt"))
     sc = scales(head)
@@ -111,7 +112,7 @@ def run(kin, work, speeds, study, jobs, periods, base, stiff, study_periods):
         print(tag, f"{time.time() - t0:.0f} s", flush=True)
 
     with ThreadPoolExecutor(max_workers=jobs) as pool:
-        list(pool.map(one, cases(speeds, study, periods, base, study_periods)))
+        list(pool.map(one, cases(speeds, study, periods, base, study_periods, steps)))
 
 
 def period_means(path, steps):
@@ -142,14 +143,14 @@ def log_number(path, key):
     return float("nan")
 
 
-def table(kin, work, out, study):
+def table(kin, work, out, study, steps_per_period=32):
     head, _ = read_kinematics(kin)
     sc = scales(head)
     runs = {}
     for name in sorted(os.listdir(work)):
         if name.startswith("force_") and name.endswith(".txt"):
             tag = name[len("force_"):-len(".txt")]
-            steps = 64 if tag.endswith("_dt") else 32
+            steps = 2 * steps_per_period if tag.endswith("_dt") else steps_per_period
             means = period_means(os.path.join(work, name), steps)
             if len(means[0]):
                 runs[tag] = means
@@ -247,8 +248,8 @@ if __name__ == "__main__":
         run(sys.argv[2], sys.argv[3], [float(v) for v in option("--speeds", "").split(",")],
             study_speed, int(option("--jobs", "5")), periods,
             mesh_option(option("--mesh", "")), float(option("--stiff", "0")),
-            int(option("--study-periods", str(periods))))
+            int(option("--study-periods", str(periods))), int(option("--steps", "32")))
     elif mode == "table":
-        table(sys.argv[2], sys.argv[3], sys.argv[4], study_speed)
+        table(sys.argv[2], sys.argv[3], sys.argv[4], study_speed, int(option("--steps", "32")))
     else:
         sys.exit(__doc__)
