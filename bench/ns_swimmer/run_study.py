@@ -19,12 +19,23 @@ twice as many); `table` needs the value the runs were made with to cut the force
 
 The periodic state. Each run starts from the steady flow past the straight body at its speed and
 ramps the deformation in over the first period; the period-mean force of period p, over the
-steps t in (p - 1, p], is tabulated for the last period reached. After the ramp the period means
-approach their limit geometrically (successive changes shrink by a ratio of 0.6-0.7 per period
-in the Fig. 9 runs); `periodic_change` is what they still lack by that series (function
-`remainder`). Mesh and time-step changes are
-compared at the same period of the two runs (the last both reached): the start-up transient is
-the same flow in both.
+steps t in (p - 1, p], is tabulated for the last period reached. After the start-up the period
+means m_p approach their limit geometrically: the changes d_p = m_p - m_(p-1) follow
+d_(p+1) = r d_p with a decay ratio |r| < 1 (single ratios of 0.45-0.7 in the Fig. 9 runs; fitted
+0.7-0.94 in the 12-period Table 1 runs at 32 steps per period), so the last period N still lacks the series' tail
+
+    m_inf - m_N = d_N (r + r^2 + ...) = d_N r / (1 - r).
+
+`remainder` fits r by least squares through the origin to the pairs (d_p, d_(p+1)) of the last
+WINDOW changes (from d_4 on: d_2 and d_3 are the ramp's and the start-up's), with the standard
+error s_r of that slope from the pairs' scatter about it; `periodic_change` is d_N r / (1 - r)
+and `periodic_bound` the largest |d_N r' / (1 - r')| for r' in [r - 2 s_r, r + 2 s_r] (r/(1-r)
+grows with r, so an end of the interval). When r + 2 s_r >= 1 the data do not show the means
+settling: the bound is infinite, and so is the row's uncertainty, rather than the finite number
+a single ratio near 1 gave (d r / (1 - r) -> inf as r -> 1, while r >= 1 fell back to d alone).
+Runs with fewer than MIN_PAIRS pairs have no scatter to judge r by: infinite too.
+Mesh and time-step changes are compared at the same period of the two runs (the last both
+reached): the start-up transient is the same flow in both.
 """
 import csv
 import os
@@ -38,6 +49,9 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 BASE = {"h": 0.02, "h1": 0.06, "h2": 0.25, "h3": 4.0}
 REFINE = 1.5
+WINDOW = 6  # the last changes of the period means fitted for the decay ratio (module doc)
+START_CHANGES = 2  # changes d_2 and d_3 are the ramp's and the start-up's, not the decay
+MIN_PAIRS = 3  # fewer (d_p, d_(p+1)) pairs leave no scatter to judge the ratio by
 
 
 def read_kinematics(path):
@@ -124,14 +138,21 @@ def period_means(path, steps):
 
 
 def remainder(means):
-    """How far the last period's mean may still be from the periodic state: the last change
-    d_p = m_p - m_(p-1) continued geometrically at the ratio r = d_p / d_(p-1) of the last two,
-    d_p r / (1 - r) when 0 < r < 1, otherwise d_p itself."""
-    if len(means) < 3:
-        return means[-1] - means[-2] if len(means) == 2 else np.nan
-    d, d0 = means[-1] - means[-2], means[-2] - means[-3]
-    r = d / d0 if d0 != 0 else 0.0
-    return d * r / (1 - r) if 0 < r < 1 else d
+    """What the last period's mean still lacks from the periodic state (module doc): the signed
+    estimate d_N r / (1 - r), its bound over the decay ratio's r +- 2 s_r, r and s_r."""
+    changes = np.diff(means)[START_CHANGES:][-WINDOW:]
+    if len(changes) < MIN_PAIRS + 1:
+        return np.nan, np.inf, np.nan, np.nan
+    x, y = changes[:-1], changes[1:]
+    if x @ x == 0:  # periodic to the last digit
+        return 0.0, 0.0, 0.0, 0.0
+    r = float(x @ y / (x @ x))
+    s_r = float(np.sqrt(np.sum((y - r * x) ** 2) / (len(x) - 1) / (x @ x)))
+    last = changes[-1]
+    estimate = last * r / (1 - r) if r < 1 else np.inf * np.sign(last)
+    lo, hi = r - 2 * s_r, r + 2 * s_r
+    bound = np.inf if hi >= 1 else max(abs(last * lo / (1 - lo)), abs(last * hi / (1 - hi)))
+    return estimate, bound, r, s_r
 
 
 def log_number(path, key):
@@ -173,9 +194,10 @@ def table(kin, work, out, study, steps_per_period=32):
         scale = steady / study_steady  # study changes scaled with the drag at this speed
         mesh_change, mesh_p = (np.array(rel["mesh"][0]) * scale if "mesh" in rel else [np.nan] * 2)
         dt_change, dt_p = (np.array(rel["dt"][0]) * scale if "dt" in rel else [np.nan] * 2)
-        periodic_change, periodic_p = remainder(res), remainder(pres)
-        unc = np.nanmax(np.abs([mesh_change, dt_change, periodic_change]))
-        unc_p = np.nanmax(np.abs([mesh_p, dt_p, periodic_p]))
+        periodic_change, periodic_bound, ratio, ratio_error = remainder(res)
+        periodic_bound_p = remainder(pres)[1]
+        unc = np.nanmax(np.abs([mesh_change, dt_change, periodic_bound]))
+        unc_p = np.nanmax(np.abs([mesh_p, dt_p, periodic_bound_p]))
         triangles = log_number(log, "triangles")
         body_edge = log_number(log, "min_body_edge")  # the base mesh's element size along the body
         delta = np.sqrt(2 * sc["nu_nd"] / (2 * np.pi))
@@ -187,6 +209,9 @@ def table(kin, work, out, study, steps_per_period=32):
             "mesh_change_N_per_m": mesh_change * sc["force"],
             "dt_change_N_per_m": dt_change * sc["force"],
             "periodic_change_N_per_m": periodic_change * sc["force"],
+            "periodic_bound_N_per_m": periodic_bound * sc["force"],
+            "decay_ratio": ratio,
+            "decay_ratio_error": ratio_error,
             "thrust_traction_N_per_m": tra[-1] * sc["force"],
             "pressure_thrust_N_per_m": pres[-1] * sc["force"],
             "pressure_thrust_uncertainty_N_per_m": unc_p * sc["force"],
@@ -214,9 +239,11 @@ def table(kin, work, out, study, steps_per_period=32):
             "#   straight_drag_N_per_m the steady drag (+) of the straight body at U (the run's start).\n"
             "# mesh_change / dt_change: finer mesh (sizes / 1.5) and halved time step minus the base at the same\n"
             f"#   period, run at U = {study} L f ({study_text}), scaled to each U by straight_drag;\n"
-            "#   periodic_change: what the period means still lack, the last change continued geometrically\n"
-            "#   at the ratio of the last two changes; thrust_uncertainty: the largest\n"
-            "#   magnitude of the three (pressure_thrust_uncertainty: the same for the pressure part).\n"
+            "#   periodic_change: what the period means still lack, the last change d continued geometrically,\n"
+            "#   d r / (1 - r), at the decay_ratio r fitted to the last changes (decay_ratio_error its standard\n"
+            "#   error from their scatter); periodic_bound: the largest |d r' / (1 - r')| for r' within r +- 2 errors\n"
+            "#   (inf if that reaches 1: not shown to settle); thrust_uncertainty: the largest magnitude of\n"
+            "#   mesh_change, dt_change and periodic_bound (pressure_thrust_uncertainty: the same for the pressure part).\n"
             "# cells_per_stokes_layer: sqrt(2 nu / omega) / the element size along the body (P2: two nodes per cell).\n")
         w = csv.DictWriter(fh, fieldnames=list(rows[0]))
         w.writeheader()
