@@ -7,7 +7,10 @@ With `--thinned THINNED.csv` (the same example with `--wave-thinned`) the 2-D li
 boundary-layer thinning of the normal motion is drawn too.
 
 Usage: python3 plot.py NS.csv MODEL.csv OUT.png [--model-speed M_S --length M --thinned THINNED.csv]
-                       [--sheet "Fig. 9 swimmer"] [--parts-title TEXT]
+                       [--sheet "Fig. 9 swimmer"] [--parts-title TEXT] [--label-x 0.53]
+
+`--label-x`: where the list of self-propelled speeds starts, as a fraction of the left panel's
+width (move it off the dotted line of the 3-D model's speed).
 """
 import io
 import sys
@@ -43,6 +46,7 @@ sheet = sys.argv[sys.argv.index("--sheet") + 1] if "--sheet" in sys.argv else "F
 parts_title = (sys.argv[sys.argv.index("--parts-title") + 1] if "--parts-title" in sys.argv else
                "pressure thrust agrees at low U; the viscous drag is larger"
                + ("\n(the wave-thinned drag closes it at high U only)" if thinned is not None else ""))
+label_x = float(sys.argv[sys.argv.index("--label-x") + 1]) if "--label-x" in sys.argv else 0.53
 mm = 1e3
 fig, (ax, bx) = plt.subplots(1, 2, figsize=(12, 4.8))
 ax.axhline(0, color="0.6", lw=0.8)
@@ -61,15 +65,15 @@ if thinned is not None:
             label="2-D limit, wave-thinned drag")
     marks.append((zero(thinned["U_m_s"], thinned["total_N_per_m"]), "C3", "2-D limit, wave-thinned"))
 # the self-propelled speeds: markers on the zero line, their values listed in the free upper right
-ax.text(0.53, 0.95, "U* (markers: zero mean force)", transform=ax.transAxes, fontsize=8.5, va="top")
+ax.text(label_x, 0.95, "U* (markers: zero mean force)", transform=ax.transAxes, fontsize=8.5, va="top")
 for i, (u, c, name) in enumerate(marks):
     if np.isfinite(u):
         ax.plot(u * mm, 0, "v", color=c, ms=9)
-        ax.text(0.53, 0.89 - 0.06 * i, f"{name}: {u * mm:.2f} mm/s", transform=ax.transAxes,
-                color=c, fontsize=8.5, va="top")
+    text = f"{name}: {u * mm:.2f} mm/s" if np.isfinite(u) else f"{name}: no zero in range"
+    ax.text(label_x, 0.89 - 0.06 * i, text, transform=ax.transAxes, color=c, fontsize=8.5, va="top")
 if u3d:
     ax.axvline(u3d * mm, color="0.4", ls=":", lw=1)
-    ax.text(0.53, 0.89 - 0.06 * len(marks), f"3-D model run (dotted): {u3d * mm:.2f} mm/s",
+    ax.text(label_x, 0.89 - 0.06 * len(marks), f"3-D model run (dotted): {u3d * mm:.2f} mm/s",
             transform=ax.transAxes, fontsize=8.5, va="top", color="0.3")
 ax.set_xlabel("tow speed U (mm/s)")
 ax.set_ylabel("mean force along the swimming direction (uN per m width)\nthrust positive")

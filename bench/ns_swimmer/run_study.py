@@ -225,7 +225,8 @@ def table(kin, work, out, study, steps_per_period=32):
     with open(out, "w", newline="") as fh:
         version = subprocess.run(["FreeFem++", "-nw", "-v", "0"], capture_output=True,
                                  text=True).stdout.splitlines()[0]
-        study_text = ", ".join(f"{k} at period {v[1]}" for k, v in rel.items())
+        study_text = ", ".join([f"{k} at period {v[1]}" for k, v in rel.items()]
+                               + [f"{k}: no full period, nan" for k in ("mesh", "dt") if k not in rel])
         fh.write(
             "# Period-mean force per width on a swimming sheet with prescribed kinematics, towed at U,\n"
             f"# 2-D Navier-Stokes (bench/ns_swimmer/run_study.py, towed_swimmer.edp, {version}, "
@@ -244,6 +245,7 @@ def table(kin, work, out, study, steps_per_period=32):
             "#   error from their scatter); periodic_bound: the largest |d r' / (1 - r')| for r' within r +- 2 errors\n"
             "#   (inf if that reaches 1: not shown to settle); thrust_uncertainty: the largest magnitude of\n"
             "#   mesh_change, dt_change and periodic_bound (pressure_thrust_uncertainty: the same for the pressure part).\n"
+            f"# time steps per period: {steps_per_period} (base and finer mesh), {2 * steps_per_period} (halved step).\n"
             "# cells_per_stokes_layer: sqrt(2 nu / omega) / the element size along the body (P2: two nodes per cell).\n")
         w = csv.DictWriter(fh, fieldnames=list(rows[0]))
         w.writeheader()

@@ -1,9 +1,10 @@
 //! The unsteady fluid model's 2-D limit (`physics::fluid::plane_limit`, evaluated by
 //! `magsheet::analysis::towed_sheet`) against 2-D Navier-Stokes on the same prescribed
 //! kinematics: the Fig. 9 swimmer's last period (`bench/ns_swimmer/kinematics_fig9.csv`, from the
-//! default unsteady run of `scenes/run_floating_fig9.toml`) towed at several speeds.
+//! default unsteady run of `scenes/run_floating_fig9.toml`) towed at several speeds, and the same
+//! for the Table 1 sheet (`kinematics_table1.csv`, `scenes/run_floating_table1.toml`).
 //!
-//! Reference: `bench/ns_swimmer/swimmer_thrust_fig9.csv`, written by
+//! Reference: `bench/ns_swimmer/swimmer_thrust_fig9.csv` (and `swimmer_thrust_table1.csv`), written by
 //! `bench/ns_swimmer/run_study.py` with FreeFem++ (ALE, P2/P1, BDF2; the body of the sheet's
 //! thickness; liquid on both faces, as the limit here is taken). Each row carries its
 //! uncertainty: the largest of the changes with a finer mesh, a halved time step and over the
@@ -14,9 +15,10 @@
 //! speed and falls below it as U grows; the Navier-Stokes viscous drag of the undulating sheet is
 //! well above the boundary-layer drag of the model (the normal motion thins the boundary layer,
 //! which the model's quasi-steady drag does not know), so the model's 2-D self-propelled speed
-//! is an upper estimate, about twice the Navier-Stokes one. The tests hold those statements,
-//! with the measured numbers and margins stated at each assertion.
-use magsheet::analysis::towed_sheet::{SheetKinematics, TowedSheet};
+//! is an upper estimate, 3.7 times the Navier-Stokes one. For the Table 1 sheet the 2-D limit
+//! is far off the other way (its tests below). The tests hold those statements, with the
+//! measured numbers and margins stated at each assertion.
+use magsheet::analysis::towed_sheet::{SheetKinematics, TowForce, TowedSheet};
 
 /// U*(2-D limit) / U*(Navier-Stokes) is 3.5 (README); asserted below this bound.
 const RATIO_BOUND: f64 = 4.0;
@@ -40,15 +42,16 @@ struct Row {
     viscous: f64,
 }
 
-fn table() -> Vec<Row> {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/bench/ns_swimmer/swimmer_thrust_fig9.csv"
+/// The stored Navier-Stokes table of a sheet (`fig9`, `table1`).
+fn table_of(sheet: &str) -> Vec<Row> {
+    let path = format!(
+        "{}/bench/ns_swimmer/swimmer_thrust_{sheet}.csv",
+        env!("CARGO_MANIFEST_DIR")
     );
     let mut reader = csv::ReaderBuilder::new()
         .comment(Some(b'#'))
-        .from_path(path)
-        .expect("bench/ns_swimmer/swimmer_thrust_fig9.csv");
+        .from_path(&path)
+        .expect(&path);
     let headers = reader.headers().unwrap().clone();
     let col = |name: &str| headers.iter().position(|h| h == name).unwrap();
     let c = [
@@ -76,13 +79,40 @@ fn table() -> Vec<Row> {
         .collect()
 }
 
-fn model() -> TowedSheet {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/bench/ns_swimmer/kinematics_fig9.csv"
+fn table() -> Vec<Row> {
+    table_of("fig9")
+}
+
+/// The model's 2-D limit on a sheet's stored kinematics (`fig9`, `table1`).
+fn model_of(sheet: &str) -> TowedSheet {
+    let path = format!(
+        "{}/bench/ns_swimmer/kinematics_{sheet}.csv",
+        env!("CARGO_MANIFEST_DIR")
     );
-    let text = std::fs::read_to_string(path).expect("bench/ns_swimmer/kinematics_fig9.csv");
+    let text = std::fs::read_to_string(&path).expect(&path);
     TowedSheet::submerged(SheetKinematics::parse(&text).unwrap())
+}
+
+fn model() -> TowedSheet {
+    model_of("fig9")
+}
+
+/// A row of the table beside the 2-D limit at its speed: net force, pressure thrust against the
+/// normal load, viscous against the tangential drag (N/m).
+fn describe(row: &Row, f: &TowForce) -> String {
+    let normal = f.normal_damping + f.normal_added_mass + f.normal_steady;
+    let tangential = f.tangential_oscillatory + f.steady_drag;
+    format!(
+        "U {:.3e} m/s: net NS {:+.3e} +- {:.1e}, model {:+.3e}; NS pressure {:.3e} +- {:.1e}, \
+         model normal {normal:.3e}; viscous NS {:.3e}, model {tangential:.3e}",
+        row.speed,
+        row.thrust,
+        row.uncertainty,
+        f.total,
+        row.pressure,
+        row.pressure_uncertainty,
+        row.viscous
+    )
 }
 
 /// The Navier-Stokes U*: linear interpolation between the two rows that bracket F = 0, and its
@@ -131,19 +161,8 @@ fn the_parts_of_the_force_against_navier_stokes() {
         let p_ratio = normal / row.pressure;
         let v_ratio = row.viscous / tangential;
         eprintln!(
-            "U {:.3e} m/s: net NS {:+.3e} +- {:.1e}, model {:+.3e}; normal: NS pressure {:.3e} +- {:.1e}, \
-             model {:.3e} ({:.3}); viscous: NS {:.3e}, model {:.3e} (NS / model {:.3})",
-            row.speed,
-            row.thrust,
-            row.uncertainty,
-            f.total,
-            row.pressure,
-            row.pressure_uncertainty,
-            normal,
-            p_ratio,
-            row.viscous,
-            tangential,
-            v_ratio
+            "{}; model normal / NS pressure {p_ratio:.3}, NS / model viscous {v_ratio:.3}",
+            describe(&row, &f)
         );
         let p_rel = row.pressure_uncertainty / row.pressure;
         if row.speed <= LOW_SPEED {
@@ -245,4 +264,100 @@ fn wave_thinned_self_propelled_speed_against_navier_stokes() {
     assert!(u_thin < u_flat, "{u_thin} {u_flat}");
     assert!(ratio > 1.0 + rel, "{ratio}");
     assert!(ratio < THINNED_RATIO_BOUND * (1.0 + rel), "{ratio}");
+}
+
+// The Table 1 sheet (`kinematics_table1.csv`, 4.59 mm, 106 um thick, heave up to 0.12 L, slopes up
+// to 0.5 rad) against `swimmer_thrust_table1.csv`. Here the 2-D limit is far from Navier-Stokes
+// the other way round from Fig. 9: its U* is about a tenth of the Navier-Stokes one. The tests
+// hold the measured disagreement within bounds (README "A 2-D Navier-Stokes check of the
+// thrust", the Table 1 sheet), so that a change to the plane-sheet impedance, the boundary-layer
+// law or the kinematics' evaluation moves them; rows whose periodic state is not shown (an
+// infinite uncertainty) are printed, not asserted.
+/// U*(Navier-Stokes) / U*(2-D limit): measured 10.2 from the periods reached when the table was
+/// stored (10.9 with the 6.4 body lengths/s row's periodic remainder added); asserted within
+/// TABLE1_RATIO_LOW..TABLE1_RATIO_HIGH widened by the Navier-Stokes U*'s relative uncertainty.
+/// The band's 20-25 % margin is for what that uncertainty leaves out: the finer-mesh change at
+/// 64 steps per period (at 32 steps, +47 uN/m against a viscous drag of 1.6 mN/m) and the
+/// straight line between the two bracketing speeds (the 2-D limit's own curve there departs
+/// from its chord by 2 % of the speed step).
+const TABLE1_RATIO_LOW: f64 = 8.0;
+const TABLE1_RATIO_HIGH: f64 = 14.0;
+/// Navier-Stokes pressure thrust minus the 2-D limit's normal-load thrust (N/m), at every
+/// settled speed: measured +1.42 mN/m at 6.4 and +0.74 at 10.4 body lengths/s (the limit's
+/// speed-independent added mass alone is -0.87 mN/m); asserted within these bounds widened by
+/// the pressure part's uncertainty: the 2-D limit's normal load is short at every speed, by no
+/// more than 2 mN/m, the lower bound leaving room for the fall with U at faster tows.
+const TABLE1_EXCESS_LOW: f64 = 0.25e-3;
+const TABLE1_EXCESS_HIGH: f64 = 2.0e-3;
+/// Navier-Stokes viscous drag / the 2-D limit's tangential drag at every settled speed:
+/// measured 1.39 at 6.4 and 0.74 at 10.4 body lengths/s (the Navier-Stokes drag nearly flat in
+/// U, the boundary-layer law's growing like U^1.5); asserted within these bounds widened by the
+/// row's net and pressure uncertainties over the viscous drag (the viscous part is their
+/// difference): a factor 2 either way.
+const TABLE1_VISCOUS_LOW: f64 = 0.5;
+const TABLE1_VISCOUS_HIGH: f64 = 2.0;
+
+fn table1_settled_rows() -> Vec<Row> {
+    let rows = table_of("table1");
+    assert!(rows.len() >= 2, "two or more tow speeds");
+    let settled: Vec<Row> = rows
+        .into_iter()
+        .filter(|r| {
+            let ok = r.uncertainty.is_finite() && r.pressure_uncertainty.is_finite();
+            if !ok {
+                eprintln!("Table 1, U {:.3e} m/s: not settled, not asserted", r.speed);
+            }
+            ok
+        })
+        .collect();
+    assert!(settled.len() >= 2, "two or more settled tow speeds");
+    settled
+}
+
+#[test]
+fn table1_self_propelled_speed_against_navier_stokes() {
+    let rows = table1_settled_rows();
+    let (u_ns, du_ns) = navier_stokes_speed(&rows);
+    let u_model = model_of("table1")
+        .self_propelled_speed(0.01 * u_ns, 10.0 * u_ns)
+        .expect("the 2-D limit has a self-propelled speed");
+    let ratio = u_ns / u_model;
+    eprintln!(
+        "Table 1: U* Navier-Stokes {u_ns:.4e} +- {du_ns:.1e} m/s, 2-D limit {u_model:.4e} m/s, \
+         NS / model {ratio:.3}"
+    );
+    let rel = du_ns / u_ns;
+    assert!(ratio > TABLE1_RATIO_LOW * (1.0 - rel), "{ratio}");
+    assert!(ratio < TABLE1_RATIO_HIGH * (1.0 + rel), "{ratio}");
+}
+
+#[test]
+fn table1_parts_of_the_force_against_navier_stokes() {
+    let sheet = model_of("table1");
+    for row in table1_settled_rows() {
+        let f = sheet.mean_force(row.speed);
+        let normal = f.normal_damping + f.normal_added_mass + f.normal_steady;
+        let tangential = f.tangential_oscillatory + f.steady_drag;
+        let excess = row.pressure - normal;
+        let v_ratio = row.viscous / tangential;
+        eprintln!(
+            "Table 1, {}; damping {:.3e}, NS pressure - model normal {excess:.3e}, NS / model \
+             viscous {v_ratio:.3}",
+            describe(&row, &f),
+            f.normal_damping
+        );
+        let dp = row.pressure_uncertainty;
+        assert!(
+            excess > TABLE1_EXCESS_LOW - dp && excess < TABLE1_EXCESS_HIGH + dp,
+            "U {}: {excess}",
+            row.speed
+        );
+        let v_rel = (row.uncertainty + row.pressure_uncertainty) / row.viscous.abs();
+        assert!(
+            v_ratio > TABLE1_VISCOUS_LOW * (1.0 - v_rel)
+                && v_ratio < TABLE1_VISCOUS_HIGH * (1.0 + v_rel),
+            "U {}: {v_ratio}",
+            row.speed
+        );
+    }
 }
