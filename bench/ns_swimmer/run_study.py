@@ -131,8 +131,11 @@ def run(kin, work, speeds, study, jobs, periods, base, stiff, study_periods, ste
 
 def period_means(path, steps):
     """Period means, per completed period, of the thrust -F_x in the residual form, in the
-    traction form, and the traction's pressure and viscous parts."""
-    d = np.loadtxt(path, ndmin=2)
+    traction form, and the traction's pressure and viscous parts. A run still going may have
+    written its last line in part: only whole lines (five numbers) count."""
+    with open(path) as fh:
+        lines = [f for f in (line.split() for line in fh if not line.startswith("#")) if len(f) == 5]
+    d = np.array(lines, dtype=float).reshape(-1, 5)
     full = len(d) // steps if d.shape[1] == 5 else 0
     return [-d[: full * steps, c].reshape(full, steps).mean(axis=1) for c in (1, 2, 3, 4)]
 
