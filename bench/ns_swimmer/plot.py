@@ -50,8 +50,16 @@ label_x = float(sys.argv[sys.argv.index("--label-x") + 1]) if "--label-x" in sys
 mm = 1e3
 fig, (ax, bx) = plt.subplots(1, 2, figsize=(12, 4.8))
 ax.axhline(0, color="0.6", lw=0.8)
+# rows whose periodic state is not shown (infinite uncertainty) are drawn open, without a bar,
+# and left out of the self-propelled speed
+settled = np.isfinite(ns["thrust_uncertainty_N_per_m"]) & np.isfinite(ns["pressure_thrust_uncertainty_N_per_m"])
+open_rows = ns[~settled]
+ns = ns[settled]
 ax.errorbar(ns["U_m_s"] * mm, ns["thrust_N_per_m"] * 1e6, yerr=ns["thrust_uncertainty_N_per_m"] * 1e6,
             fmt="o", color="C0", capsize=4, label="2-D Navier-Stokes (FreeFem++), last period")
+if len(open_rows):
+    ax.plot(open_rows["U_m_s"] * mm, open_rows["thrust_N_per_m"] * 1e6, "o", mfc="none", color="C0",
+            label="Navier-Stokes, not settled (period " + ", ".join(str(int(p)) for p in open_rows["period"]) + ")")
 ax.plot(model["U_m_s"] * mm, model["total_N_per_m"] * 1e6, "-", color="C1",
         label="unsteady model, 2-D limit (no reactive load)")
 with_te = model["total_N_per_m"] + model["reactive_trailing_edge_at_width"]

@@ -158,6 +158,17 @@ def remainder(means):
     return estimate, bound, r, s_r
 
 
+def run_log(work, tag):
+    """A run's log; FreeFem++ writes it out at the run's end, so a run stopped before (or still
+    going) leaves it empty: then log_TAG_steady.txt, the output of towed_swimmer.edp with
+    -periods 0 at the same speed and mesh (the steady start and the mesh alone), stands in."""
+    path = os.path.join(work, f"log_{tag}.txt")
+    steady = os.path.join(work, f"log_{tag}_steady.txt")
+    if np.isnan(log_number(path, "Fx")) and os.path.exists(steady):
+        return steady
+    return path
+
+
 def log_number(path, key):
     with open(path) as fh:
         for line in fh:
@@ -191,9 +202,9 @@ def table(kin, work, out, study, steps_per_period=32):
     rows = []
     for tag, (res, tra, pres, visc) in sorted(base.items(), key=lambda kv: float(kv[0][1:].split("_")[0])):
         u = float(tag[1:].split("_")[0])
-        log = os.path.join(work, f"log_{tag}.txt")
+        log = run_log(work, tag)
         steady = log_number(log, "Fx")  # the straight body's steady drag at this speed
-        study_steady = log_number(os.path.join(work, f"log_{st}_base.txt"), "Fx")
+        study_steady = log_number(run_log(work, f"{st}_base"), "Fx")
         scale = steady / study_steady  # study changes scaled with the drag at this speed
         mesh_change, mesh_p = (np.array(rel["mesh"][0]) * scale if "mesh" in rel else [np.nan] * 2)
         dt_change, dt_p = (np.array(rel["dt"][0]) * scale if "dt" in rel else [np.nan] * 2)

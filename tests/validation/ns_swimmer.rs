@@ -273,24 +273,24 @@ fn wave_thinned_self_propelled_speed_against_navier_stokes() {
 // thrust", the Table 1 sheet), so that a change to the plane-sheet impedance, the boundary-layer
 // law or the kinematics' evaluation moves them; rows whose periodic state is not shown (an
 // infinite uncertainty) are printed, not asserted.
-/// U*(Navier-Stokes) / U*(2-D limit): measured 10.2 from the periods reached when the table was
-/// stored (10.9 with the 6.4 body lengths/s row's periodic remainder added); asserted within
+/// U*(Navier-Stokes) / U*(2-D limit): measured 10.6 from the periods reached when the table was
+/// stored (10.8 with the rows' periodic remainders added); asserted within
 /// TABLE1_RATIO_LOW..TABLE1_RATIO_HIGH widened by the Navier-Stokes U*'s relative uncertainty.
 /// The band's 20-25 % margin is for what that uncertainty leaves out: the finer-mesh change at
-/// 64 steps per period (at 32 steps, +47 uN/m against a viscous drag of 1.6 mN/m) and the
+/// 64 steps per period (measured only at period 3: +15 uN/m; at 32 steps +47 uN/m) and the
 /// straight line between the two bracketing speeds (the 2-D limit's own curve there departs
 /// from its chord by 2 % of the speed step).
 const TABLE1_RATIO_LOW: f64 = 8.0;
 const TABLE1_RATIO_HIGH: f64 = 14.0;
 /// Navier-Stokes pressure thrust minus the 2-D limit's normal-load thrust (N/m), at every
-/// settled speed: measured +1.42 mN/m at 6.4 and +0.74 at 10.4 body lengths/s (the limit's
+/// settled speed: measured +1.49 mN/m at 6.4 and +0.74 at 10.4 body lengths/s (the limit's
 /// speed-independent added mass alone is -0.87 mN/m); asserted within these bounds widened by
 /// the pressure part's uncertainty: the 2-D limit's normal load is short at every speed, by no
 /// more than 2 mN/m, the lower bound leaving room for the fall with U at faster tows.
 const TABLE1_EXCESS_LOW: f64 = 0.25e-3;
 const TABLE1_EXCESS_HIGH: f64 = 2.0e-3;
 /// Navier-Stokes viscous drag / the 2-D limit's tangential drag at every settled speed:
-/// measured 1.39 at 6.4 and 0.74 at 10.4 body lengths/s (the Navier-Stokes drag nearly flat in
+/// measured 1.37 at 6.4 and 0.74 at 10.4 body lengths/s (the Navier-Stokes drag nearly flat in
 /// U, the boundary-layer law's growing like U^1.5); asserted within these bounds widened by the
 /// row's net and pressure uncertainties over the viscous drag (the viscous part is their
 /// difference): a factor 2 either way.
