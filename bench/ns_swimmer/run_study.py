@@ -3,8 +3,8 @@
 Usage:
   python3 run_study.py run KINEMATICS.csv WORKDIR --speeds 0.07,0.139,0.21 --study-speed 0.139
                        [--jobs 5] [--periods 8] [--study-periods 8]
-                       [--mesh h=0.02,h1=0.06,h2=0.25,h3=4.0] [--stiff 0]
-  python3 run_study.py table KINEMATICS.csv WORKDIR OUT.csv [--study-speed 0.139]
+                       [--mesh h=0.02,h1=0.06,h2=0.25,h3=4.0] [--stiff 0] [--steps 32]
+  python3 run_study.py table KINEMATICS.csv WORKDIR OUT.csv [--study-speed 0.139] [--steps 32]
 
 `run` converts the kinematics (kinematics.py's CSV) to towed_swimmer.edp's input and runs, side
 by side (--jobs), the base case at every speed (non-dimensional: L = 1, 1/f = 1) and at the
@@ -14,16 +14,28 @@ force logs and writes OUT.csv (header below). Speeds are non-dimensional, U / (L
 study's), `--stiff` the mesh extension's stiffening exponent (towed_swimmer.edp's -stiff; the
 Table 1 study's 1 keeps its larger heave from inverting cells); `--study-periods` the length of
 the finer-mesh and halved-step runs (default: --periods), which are compared with the base at
-their last period.
+their last period. `--steps` is the base case's time steps per period (the halved-step run takes
+twice as many); `table` needs the value the runs were made with to cut the force logs into periods.
 
 The periodic state. Each run starts from the steady flow past the straight body at its speed and
 ramps the deformation in over the first period; the period-mean force of period p, over the
-steps t in (p - 1, p], is tabulated for the last period reached. After the ramp the period means
-approach their limit geometrically (successive changes shrink by a ratio of 0.6-0.7 per period
-in the Fig. 9 runs); `periodic_change` is what they still lack by that series (function
-`remainder`). Mesh and time-step changes are
-compared at the same period of the two runs (the last both reached): the start-up transient is
-the same flow in both.
+steps t in (p - 1, p], is tabulated for the last period reached. After the start-up the period
+means m_p approach their limit geometrically: the changes d_p = m_p - m_(p-1) follow
+d_(p+1) = r d_p with a decay ratio |r| < 1 (single ratios of 0.45-0.7 in the Fig. 9 runs; fitted
+0.7-0.94 in the 12-period Table 1 runs at 32 steps per period), so the last period N still lacks the series' tail
+
+    m_inf - m_N = d_N (r + r^2 + ...) = d_N r / (1 - r).
+
+`remainder` fits r by least squares through the origin to the pairs (d_p, d_(p+1)) of the last
+WINDOW changes (from d_4 on: d_2 and d_3 are the ramp's and the start-up's), with the standard
+error s_r of that slope from the pairs' scatter about it; `periodic_change` is d_N r / (1 - r)
+and `periodic_bound` the largest |d_N r' / (1 - r')| for r' in [r - 2 s_r, r + 2 s_r] (r/(1-r)
+grows with r, so an end of the interval). When r + 2 s_r >= 1 the data do not show the means
+settling: the bound is infinite, and so is the row's uncertainty, rather than the finite number
+a single ratio near 1 gave (d r / (1 - r) -> inf as r -> 1, while r >= 1 fell back to d alone).
+Runs with fewer than MIN_PAIRS pairs have no scatter to judge r by: infinite too.
+Mesh and time-step changes are compared at the same period of the two runs (the last both
+reached): the start-up transient is the same flow in both.
 """
 import csv
 import os
@@ -37,6 +49,9 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 BASE = {"h": 0.02, "h1": 0.06, "h2": 0.25, "h3": 4.0}
 REFINE = 1.5
+WINDOW = 6  # the last changes of the period means fitted for the decay ratio (module doc)
+START_CHANGES = 2  # changes d_2 and d_3 are the ramp's and the start-up's, not the decay
+MIN_PAIRS = 3  # fewer (d_p, d_(p+1)) pairs leave no scatter to judge the ratio by
 
 
 def read_kinematics(path):
@@ -80,17 +95,17 @@ def scales(head):
             "force": rho * length ** 3 * freq ** 2}  # N/m per non-dimensional force
 
 
-def cases(speeds, study, periods, base, study_periods):
+def cases(speeds, study, periods, base, study_periods, steps=32):
     out = []
     for u in speeds:
-        out.append((f"U{u}_base", u, dict(base), 32, periods))
-    out.append((f"U{study}_dt", study, dict(base), 64, study_periods))
-    out.append((f"U{study}_mesh", study, {k: v / REFINE for k, v in base.items()}, 32,
+        out.append((f"U{u}_base", u, dict(base), steps, periods))
+    out.append((f"U{study}_dt", study, dict(base), 2 * steps, study_periods))
+    out.append((f"U{study}_mesh", study, {k: v / REFINE for k, v in base.items()}, steps,
                 study_periods))
     return out
 
 
-def run(kin, work, speeds, study, jobs, periods, base, stiff, study_periods):
+def run(kin, work, speeds, study, jobs, periods, base, stiff, study_periods, steps=32):
     os.makedirs(work, exist_ok=True)
     head = write_freefem_kinematics(kin, os.path.join(work, "kinematics.txt"))
     sc = scales(head)
@@ -111,26 +126,47 @@ def run(kin, work, speeds, study, jobs, periods, base, stiff, study_periods):
         print(tag, f"{time.time() - t0:.0f} s", flush=True)
 
     with ThreadPoolExecutor(max_workers=jobs) as pool:
-        list(pool.map(one, cases(speeds, study, periods, base, study_periods)))
+        list(pool.map(one, cases(speeds, study, periods, base, study_periods, steps)))
 
 
 def period_means(path, steps):
     """Period means, per completed period, of the thrust -F_x in the residual form, in the
-    traction form, and the traction's pressure and viscous parts."""
-    d = np.loadtxt(path, ndmin=2)
+    traction form, and the traction's pressure and viscous parts. A run still going may have
+    written its last line in part: only whole lines (five numbers) count."""
+    with open(path) as fh:
+        lines = [f for f in (line.split() for line in fh if not line.startswith("#")) if len(f) == 5]
+    d = np.array(lines, dtype=float).reshape(-1, 5)
     full = len(d) // steps if d.shape[1] == 5 else 0
     return [-d[: full * steps, c].reshape(full, steps).mean(axis=1) for c in (1, 2, 3, 4)]
 
 
 def remainder(means):
-    """How far the last period's mean may still be from the periodic state: the last change
-    d_p = m_p - m_(p-1) continued geometrically at the ratio r = d_p / d_(p-1) of the last two,
-    d_p r / (1 - r) when 0 < r < 1, otherwise d_p itself."""
-    if len(means) < 3:
-        return means[-1] - means[-2] if len(means) == 2 else np.nan
-    d, d0 = means[-1] - means[-2], means[-2] - means[-3]
-    r = d / d0 if d0 != 0 else 0.0
-    return d * r / (1 - r) if 0 < r < 1 else d
+    """What the last period's mean still lacks from the periodic state (module doc): the signed
+    estimate d_N r / (1 - r), its bound over the decay ratio's r +- 2 s_r, r and s_r."""
+    changes = np.diff(means)[START_CHANGES:][-WINDOW:]
+    if len(changes) < MIN_PAIRS + 1:
+        return np.nan, np.inf, np.nan, np.nan
+    x, y = changes[:-1], changes[1:]
+    if x @ x == 0:  # periodic to the last digit
+        return 0.0, 0.0, 0.0, 0.0
+    r = float(x @ y / (x @ x))
+    s_r = float(np.sqrt(np.sum((y - r * x) ** 2) / (len(x) - 1) / (x @ x)))
+    last = changes[-1]
+    estimate = last * r / (1 - r) if r < 1 else np.inf * np.sign(last)
+    lo, hi = r - 2 * s_r, r + 2 * s_r
+    bound = np.inf if hi >= 1 else max(abs(last * lo / (1 - lo)), abs(last * hi / (1 - hi)))
+    return estimate, bound, r, s_r
+
+
+def run_log(work, tag):
+    """A run's log; FreeFem++ writes it out at the run's end, so a run stopped before (or still
+    going) leaves it empty: then log_TAG_steady.txt, the output of towed_swimmer.edp with
+    -periods 0 at the same speed and mesh (the steady start and the mesh alone), stands in."""
+    path = os.path.join(work, f"log_{tag}.txt")
+    steady = os.path.join(work, f"log_{tag}_steady.txt")
+    if np.isnan(log_number(path, "Fx")) and os.path.exists(steady):
+        return steady
+    return path
 
 
 def log_number(path, key):
@@ -142,14 +178,14 @@ def log_number(path, key):
     return float("nan")
 
 
-def table(kin, work, out, study):
+def table(kin, work, out, study, steps_per_period=32):
     head, _ = read_kinematics(kin)
     sc = scales(head)
     runs = {}
     for name in sorted(os.listdir(work)):
         if name.startswith("force_") and name.endswith(".txt"):
             tag = name[len("force_"):-len(".txt")]
-            steps = 64 if tag.endswith("_dt") else 32
+            steps = 2 * steps_per_period if tag.endswith("_dt") else steps_per_period
             means = period_means(os.path.join(work, name), steps)
             if len(means[0]):
                 runs[tag] = means
@@ -166,15 +202,16 @@ def table(kin, work, out, study):
     rows = []
     for tag, (res, tra, pres, visc) in sorted(base.items(), key=lambda kv: float(kv[0][1:].split("_")[0])):
         u = float(tag[1:].split("_")[0])
-        log = os.path.join(work, f"log_{tag}.txt")
+        log = run_log(work, tag)
         steady = log_number(log, "Fx")  # the straight body's steady drag at this speed
-        study_steady = log_number(os.path.join(work, f"log_{st}_base.txt"), "Fx")
+        study_steady = log_number(run_log(work, f"{st}_base"), "Fx")
         scale = steady / study_steady  # study changes scaled with the drag at this speed
         mesh_change, mesh_p = (np.array(rel["mesh"][0]) * scale if "mesh" in rel else [np.nan] * 2)
         dt_change, dt_p = (np.array(rel["dt"][0]) * scale if "dt" in rel else [np.nan] * 2)
-        periodic_change, periodic_p = remainder(res), remainder(pres)
-        unc = np.nanmax(np.abs([mesh_change, dt_change, periodic_change]))
-        unc_p = np.nanmax(np.abs([mesh_p, dt_p, periodic_p]))
+        periodic_change, periodic_bound, ratio, ratio_error = remainder(res)
+        periodic_bound_p = remainder(pres)[1]
+        unc = np.nanmax(np.abs([mesh_change, dt_change, periodic_bound]))
+        unc_p = np.nanmax(np.abs([mesh_p, dt_p, periodic_bound_p]))
         triangles = log_number(log, "triangles")
         body_edge = log_number(log, "min_body_edge")  # the base mesh's element size along the body
         delta = np.sqrt(2 * sc["nu_nd"] / (2 * np.pi))
@@ -186,6 +223,9 @@ def table(kin, work, out, study):
             "mesh_change_N_per_m": mesh_change * sc["force"],
             "dt_change_N_per_m": dt_change * sc["force"],
             "periodic_change_N_per_m": periodic_change * sc["force"],
+            "periodic_bound_N_per_m": periodic_bound * sc["force"],
+            "decay_ratio": ratio,
+            "decay_ratio_error": ratio_error,
             "thrust_traction_N_per_m": tra[-1] * sc["force"],
             "pressure_thrust_N_per_m": pres[-1] * sc["force"],
             "pressure_thrust_uncertainty_N_per_m": unc_p * sc["force"],
@@ -199,7 +239,8 @@ def table(kin, work, out, study):
     with open(out, "w", newline="") as fh:
         version = subprocess.run(["FreeFem++", "-nw", "-v", "0"], capture_output=True,
                                  text=True).stdout.splitlines()[0]
-        study_text = ", ".join(f"{k} at period {v[1]}" for k, v in rel.items())
+        study_text = ", ".join([f"{k} at period {v[1]}" for k, v in rel.items()]
+                               + [f"{k}: no full period, nan" for k in ("mesh", "dt") if k not in rel])
         fh.write(
             "# Period-mean force per width on a swimming sheet with prescribed kinematics, towed at U,\n"
             f"# 2-D Navier-Stokes (bench/ns_swimmer/run_study.py, towed_swimmer.edp, {version}, "
@@ -213,9 +254,12 @@ def table(kin, work, out, study):
             "#   straight_drag_N_per_m the steady drag (+) of the straight body at U (the run's start).\n"
             "# mesh_change / dt_change: finer mesh (sizes / 1.5) and halved time step minus the base at the same\n"
             f"#   period, run at U = {study} L f ({study_text}), scaled to each U by straight_drag;\n"
-            "#   periodic_change: what the period means still lack, the last change continued geometrically\n"
-            "#   at the ratio of the last two changes; thrust_uncertainty: the largest\n"
-            "#   magnitude of the three (pressure_thrust_uncertainty: the same for the pressure part).\n"
+            "#   periodic_change: what the period means still lack, the last change d continued geometrically,\n"
+            "#   d r / (1 - r), at the decay_ratio r fitted to the last changes (decay_ratio_error its standard\n"
+            "#   error from their scatter); periodic_bound: the largest |d r' / (1 - r')| for r' within r +- 2 errors\n"
+            "#   (inf if that reaches 1: not shown to settle); thrust_uncertainty: the largest magnitude of\n"
+            "#   mesh_change, dt_change and periodic_bound (pressure_thrust_uncertainty: the same for the pressure part).\n"
+            f"# time steps per period: {steps_per_period} (base and finer mesh), {2 * steps_per_period} (halved step).\n"
             "# cells_per_stokes_layer: sqrt(2 nu / omega) / the element size along the body (P2: two nodes per cell).\n")
         w = csv.DictWriter(fh, fieldnames=list(rows[0]))
         w.writeheader()
@@ -247,8 +291,8 @@ if __name__ == "__main__":
         run(sys.argv[2], sys.argv[3], [float(v) for v in option("--speeds", "").split(",")],
             study_speed, int(option("--jobs", "5")), periods,
             mesh_option(option("--mesh", "")), float(option("--stiff", "0")),
-            int(option("--study-periods", str(periods))))
+            int(option("--study-periods", str(periods))), int(option("--steps", "32")))
     elif mode == "table":
-        table(sys.argv[2], sys.argv[3], sys.argv[4], study_speed)
+        table(sys.argv[2], sys.argv[3], sys.argv[4], study_speed, int(option("--steps", "32")))
     else:
         sys.exit(__doc__)
