@@ -268,29 +268,31 @@ fn wave_thinned_self_propelled_speed_against_navier_stokes() {
 
 // The Table 1 sheet (`kinematics_table1.csv`, 4.59 mm, 106 um thick, heave up to 0.12 L, slopes up
 // to 0.5 rad) against `swimmer_thrust_table1.csv`. Here the 2-D limit is far from Navier-Stokes
-// the other way round from Fig. 9: its U* is about a tenth of the Navier-Stokes one. The tests
+// the other way round from Fig. 9: its U* is about a tenth of the Navier-Stokes one. The third
+// row (16.0 body lengths/s) drifts by 0.2 % a period and is not asserted; it lies outside the
+// pressure and viscous bands (README), the model's drag growing with U faster than Navier-Stokes. The tests
 // hold the measured disagreement within bounds (README "A 2-D Navier-Stokes check of the
 // thrust", the Table 1 sheet), so that a change to the plane-sheet impedance, the boundary-layer
 // law or the kinematics' evaluation moves them; rows whose periodic state is not shown (an
 // infinite uncertainty) are printed, not asserted.
-/// U*(Navier-Stokes) / U*(2-D limit): measured 10.6 from the periods reached when the table was
-/// stored (10.8 with the rows' periodic remainders added); asserted within
-/// TABLE1_RATIO_LOW..TABLE1_RATIO_HIGH widened by the Navier-Stokes U*'s relative uncertainty.
-/// The band's 20-25 % margin is for what that uncertainty leaves out: the finer-mesh change at
-/// 64 steps per period (measured only at period 3: +15 uN/m; at 32 steps +47 uN/m) and the
+/// U*(Navier-Stokes) / U*(2-D limit): measured 10.8 (10.9 with the rows' periodic remainders
+/// added); asserted within TABLE1_RATIO_LOW..TABLE1_RATIO_HIGH widened by the Navier-Stokes U*'s
+/// relative uncertainty. The band's 20-25 % margin is for what that uncertainty leaves out: the
+/// finer-mesh and halved-step changes measured at period 8 only (+15 and +14 uN/m; at 32 steps
+/// per period the halved step moved it by +152 uN/m) and the
 /// straight line between the two bracketing speeds (the 2-D limit's own curve there departs
 /// from its chord by 2 % of the speed step).
 const TABLE1_RATIO_LOW: f64 = 8.0;
 const TABLE1_RATIO_HIGH: f64 = 14.0;
 /// Navier-Stokes pressure thrust minus the 2-D limit's normal-load thrust (N/m), at every
-/// settled speed: measured +1.49 mN/m at 6.4 and +0.74 at 10.4 body lengths/s (the limit's
+/// settled speed: measured +1.53 mN/m at 6.4 and +0.73 at 10.4 body lengths/s (the limit's
 /// speed-independent added mass alone is -0.87 mN/m); asserted within these bounds widened by
 /// the pressure part's uncertainty: the 2-D limit's normal load is short at every speed, by no
 /// more than 2 mN/m, the lower bound leaving room for the fall with U at faster tows.
 const TABLE1_EXCESS_LOW: f64 = 0.25e-3;
 const TABLE1_EXCESS_HIGH: f64 = 2.0e-3;
 /// Navier-Stokes viscous drag / the 2-D limit's tangential drag at every settled speed:
-/// measured 1.37 at 6.4 and 0.74 at 10.4 body lengths/s (the Navier-Stokes drag nearly flat in
+/// measured 1.35 at 6.4 and 0.74 at 10.4 body lengths/s (the Navier-Stokes drag nearly flat in
 /// U, the boundary-layer law's growing like U^1.5); asserted within these bounds widened by the
 /// row's net and pressure uncertainties over the viscous drag (the viscous part is their
 /// difference): a factor 2 either way.
