@@ -9,11 +9,14 @@ density`) and with the body's and the water's inertia (`[fluid] model = "unstead
 
 Needs MAGSHEET_BIN or target/release/magsheet and Python >= 3.11 (tomllib). Each run is one
 `magsheet run --json` of a temporary scene written from the shipped one; runs go one after
-another (the wall time is that of the integration, `solver.wall_s`).
+another. Each row records the integration's wall time (`solver.wall_s`), the CPU of the whole
+command (user + system of the child: start-up included), the run's steps and the start-up's, and
+the CPU per step (whole-command CPU over all steps, start-up steps included).
 """
 import argparse
 import json
 import os
+import resource
 import subprocess
 import sys
 import tomllib
@@ -76,6 +79,7 @@ def run(args):
                     f.write(scene_toml.dumps(scene))
                 rec = {"case": label, "viscosity": viscosity, "model": model,
                        "elements": args.elements, "periods": PERIODS[model]}
+                before = resource.getrusage(resource.RUSAGE_CHILDREN)
                 try:
                     proc = subprocess.run([BIN, "run", tmp, "--json", "-q"], capture_output=True,
                                           text=True, timeout=args.timeout)
@@ -87,7 +91,14 @@ def run(args):
                 elif proc.returncode != 0:
                     rec["failed"] = proc.stderr.strip()[-400:]
                 else:
+                    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+                    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
                     d = json.loads(proc.stdout)
+                    start_steps = (d.get("start_up") or {}).get("steps", 0)
+                    all_steps = d["solver"]["steps"] + start_steps
+                    rec.update(cpu_s=round(cpu, 3), start_up_steps=start_steps,
+                               us_per_step=round(1e6 * cpu / max(all_steps, 1), 1),
+                               load_1min=round(os.getloadavg()[0], 1))
                     rec.update(
                         speed_m_s=d["swim_speed_m_s"],
                         velocity_m_s=d["swim_velocity_m_s"],
@@ -109,18 +120,21 @@ def table(_args):
         for line in f:
             r = json.loads(line)
             rows[(r["case"], r["viscosity"], r["model"], r["elements"])] = r   # last run wins
-    print("| case | nu | model | speed (body lengths/s) or thrust | R_nor | epsilon | periodic from | steps | wall (s) |")
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("| case | nu | model | speed (body lengths/s) or thrust | R_nor | epsilon | periodic from "
+          "| steps (+ start-up) | CPU (s) | us / step | wall (s) |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for (case, nu, model, n), r in rows.items():
         if "failed" in r:
-            print(f"| {case} | {nu} | {model} | failed: {r['failed'][-80:]} | | | | | |")
+            print(f"| {case} | {nu} | {model} | failed: {r['failed'][-80:]} | | | | | | | |")
             continue
         if r["thrust_N"] is not None:
             what = f"thrust ({r['thrust_N'][0] * 1e9:+.2f}, {r['thrust_N'][1] * 1e9:+.2f}) nN"
         else:
             what = f"{r['body_lengths_s']:+.3f} ({r['speed_m_s'] * 1e3:+.3f} mm/s)"
         print(f"| {case} | {nu} | {model} ({n} el.) | {what} | {r['R_nor']:.4f} | "
-              f"{r['epsilon']:.3f} | {r['periodic_from']} | {r['steps']} | {r['wall_s']:.1f} |")
+              f"{r['epsilon']:.3f} | {r['periodic_from']} | {r['steps']} (+ {r.get('start_up_steps', 0)}) | "
+              f"{r.get('cpu_s', float('nan')):.2f} | {r.get('us_per_step', float('nan')):.0f} | "
+              f"{r['wall_s']:.1f} |")
 
 
 def main():
