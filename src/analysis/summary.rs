@@ -8,6 +8,7 @@ use serde_json::{json, Value};
 
 use crate::analysis::record::FrameRecord;
 use crate::analysis::regime::{RegimeInputs, RegimeNumbers};
+use crate::analysis::rotation::period_mean_rotation_rate;
 use crate::analysis::swim::{normal_deflection, summarize, SwimSummary};
 use crate::analysis::thrust_budget::{thrust_budget, ThrustBudget};
 use crate::analysis::twc::{twc_summary, twc_vector, PhaseSense, TwcSummary, TwcVector};
@@ -108,6 +109,10 @@ pub enum SummaryError {
 #[derive(Debug, Clone)]
 pub struct RunSummary {
     pub swim: SwimSummary,
+    /// The turning rate from the mean angles of the last two periods, rad/s (None with fewer
+    /// than two): the steady turn of a sheet whose stroke repeats in its co-rotating frame,
+    /// without the wobble that the last period's ends add ([`crate::analysis::rotation`]).
+    pub rotation_rate_period_mean: Option<f64>,
     /// TWC vectors of the last period (10 frames when frames_per_period is a multiple of 10).
     pub twc_vectors: Vec<TwcVector>,
     pub twc: TwcSummary,
@@ -202,6 +207,7 @@ pub fn summarize_frames(
     warnings.extend(regime.warnings(inputs.stokes_flow_assumed));
     let budget = thrust_budget(&frames[last_start..], swim.axis, swim.velocity, swim.thrust);
     Ok(RunSummary {
+        rotation_rate_period_mean: period_mean_rotation_rate(frames, fpp, inputs.period),
         swim,
         twc_vectors,
         twc,
@@ -229,6 +235,7 @@ impl RunSummary {
             "swim_speed_body_lengths_s": s.speed_along_axis / self.length,
             "mean_axis": s.axis,
             "rotation_rate_rad_s": s.rotation_rate,
+            "rotation_rate_period_mean_rad_s": self.rotation_rate_period_mean,
             "displacement_per_period_m": s.displacement_per_period,
             "thrust_N": s.thrust,
             "thrust_budget_N": self.budget.as_ref().map(ThrustBudget::to_json),
@@ -302,13 +309,16 @@ impl RunSummary {
         out.push_str(&format!(
             "swim velocity      ({:+.4}, {:+.4}) mm/s\n\
              speed along axis   {:+.4} mm/s = {:+.3} body lengths/s (towards s = L positive)\n\
-             rotation rate      {:+.4e} rad/s\n\
+             rotation rate      {:+.4e} rad/s (last period's ends){}\n\
              displacement/period ({:+.4e}, {:+.4e}) m\n",
             mm(s.velocity[0]),
             mm(s.velocity[1]),
             mm(s.speed_along_axis),
             s.speed_along_axis / self.length,
             s.rotation_rate,
+            self.rotation_rate_period_mean
+                .map(|w| format!(", {w:+.4e} rad/s (period-mean angles)"))
+                .unwrap_or_default(),
             s.displacement_per_period[0],
             s.displacement_per_period[1]
         ));
