@@ -289,17 +289,36 @@ def test_run_floating_steering(run_magsheet, report):
 
 
 def test_run_submerged_fig10(run_magsheet, report):
-    d = run(run_magsheet, "run_submerged_fig10.toml")
-    w = d["rotation_rate_rad_s"]
-    check_readme("run_submerged_fig10.toml", {"rotation rate": w}, report)
-    # Free in the plane, the submerged sheet turns as it swims and is never periodic (README,
-    # "What inertia changes"); its speed is indicative only, its rotation rate is the headline.
-    # Richardson 64/128 elements: measured 64-element error 1.8e-3, asked within 3e-3.
-    assert d["periodic_from_period"] is None
-    ref = richardson(run_magsheet, "run_submerged_fig10.toml", w,
-                     key=lambda r: r["rotation_rate_rad_s"])
-    report("run_submerged_fig10 rotation vs Richardson 64/128 (rel)", rel(w, ref), 3e-3)
-    assert rel(w, ref) < 3e-3
+    name = "run_submerged_fig10.toml"
+    key = "rotation_rate_period_mean_rad_s"
+    shipped = run(run_magsheet, name)
+    # Free in the plane, the submerged sheet turns as it swims and is periodic only in its
+    # co-rotating frame, never in the lab's (README "The free Fig. 10 sheet's turn"); its speed
+    # is indicative only, its turning rate from the last two periods' mean angles is the headline.
+    assert shipped["fluid_model"] == "unsteady" and shipped["periodic_from_period"] is None
+    w = shipped[key]
+    massless = run(run_magsheet, name, *MASSLESS)
+    assert massless["fluid_model"] == "rft"
+    wm = massless[key]
+    check_readme(name, {"turning rate": w, "turning rate (rft)": wm}, report)
+    # Unsteady, time: 30 periods from rest against 60, measured 3.5e-4 apart (the start's
+    # transient decays by about 0.7 per period with the memory kernel's slowest poles, then an
+    # overshoot of 1e-3 that decays alike); asked within 2e-3.
+    longer = run(run_magsheet, name, "solver.periods=60")[key]
+    report(f"{name} turning rate (unsteady) vs 60 periods (rel)", rel(w, longer), 2e-3)
+    assert rel(w, longer) < 2e-3
+    # Unsteady, elements: Richardson 64/128, measured 64-element error 4.9e-3 (the observed
+    # order from 32/64/128 elements at 40 periods is 1.5, not 2: that extrapolation is 7e-4
+    # higher); asked within 1e-2.
+    ref = richardson(run_magsheet, name, w, key=lambda r: r[key])
+    report(f"{name} turning rate (unsteady) vs Richardson 64/128 (rel)", rel(w, ref), 1e-2)
+    assert rel(w, ref) < 1e-2
+    # Massless: Richardson 64/128 at 6 periods, measured 64-element error 1.8e-3; asked within
+    # 3e-3. The water's inertia turns the sheet 7.4 times slower: asserted as a ratio in 5..10.
+    ref = richardson(run_magsheet, name, wm, *MASSLESS, key=lambda r: r[key])
+    report(f"{name} turning rate (rft) vs Richardson 64/128 (rel)", rel(wm, ref), 3e-3)
+    assert rel(wm, ref) < 3e-3
+    assert 5.0 < wm / w < 10.0
 
 
 def test_run_underwater_clamped(run_magsheet, report):

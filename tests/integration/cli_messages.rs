@@ -44,8 +44,9 @@ fn short_run(dir: &Path, extra: &[&str]) -> Output {
 #[test]
 fn run_keeps_warnings_and_file_notes_off_stdout_and_a_vacuum_gets_no_liquid_warnings() {
     let dir = tempfile::tempdir().unwrap();
-    // In water at 40 Hz the RFT run is outside Stokes flow (omega L^2 / nu = 1.2e3): warned.
-    let water = short_run(dir.path(), &[]);
+    // In water at 40 Hz the massless RFT run is outside Stokes flow (omega L^2 / nu = 1.2e3):
+    // warned (the scene ships with the unsteady fluid, which carries the water's inertia).
+    let water = short_run(dir.path(), &["--set", "fluid.model=rft"]);
     assert!(water.status.success(), "{}", text(&water.stderr));
     let (out, err) = (text(&water.stdout), text(&water.stderr));
     assert!(out.contains("swim velocity"), "{out}");
