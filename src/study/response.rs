@@ -4,7 +4,8 @@
 //!
 //! Each frequency runs from rest until its motion repeats, by the periodicity test of the
 //! dynamics run ([`crate::analysis::swim`]: the body-frame shape one period later within
-//! [`SHAPE_PERIODICITY_TOL`] of the shape's angular amplitude, and the same displacement per
+//! [`SHAPE_PERIODICITY_TOL`] of the shape's angular amplitude, and, the cantilever being held,
+//! every node back to its place one period before within 1e-2 of its excursion over the
 //! period), or until a cap of `max_periods` periods. The test is applied at every frame of the
 //! last period against the frame one period before, not only at the period's start: near a
 //! resonance the start-up transient rings at nearly the drive frequency, so a test at one phase
@@ -21,7 +22,9 @@ use crate::analysis::regime::{BladeRegime, FluidAssumption};
 use crate::analysis::response::{
     fit_resonance, harmonic, sampled_peak, Resonance, Response, ResponsePoint,
 };
-use crate::analysis::swim::{periodicity_at, PeriodicityCheck, SHAPE_PERIODICITY_TOL};
+use crate::analysis::swim::{
+    periodicity_at, PeriodicityCheck, DISPLACEMENT_PERIODICITY_TOL, SHAPE_PERIODICITY_TOL,
+};
 use crate::assemble::dynamics_setup::{setup_from_scene, SceneSetupError};
 use crate::dynamics::driver::observers::Observer;
 use crate::dynamics::driver::DynamicsError;
@@ -137,8 +140,8 @@ pub fn frequency_response(
 fn not_periodic_warning(p: &ResponsePoint) -> String {
     format!(
         "{} Hz: not periodic after {} periods (over the last period the shape repeats to {:.1e} \
-         of its amplitude, the test asks below {SHAPE_PERIODICITY_TOL:.0e}; displacement per \
-         period changed by {:.1e}): its amplitude and phase still carry the start-up transient; \
+         of its amplitude, the test asks below {SHAPE_PERIODICITY_TOL:.0e}; its place by \
+         {:.1e}, below {DISPLACEMENT_PERIODICITY_TOL:.0e}): its amplitude and phase still carry the start-up transient; \
          allow more periods",
         p.frequency, p.periods, p.periodicity.shape_error, p.periodicity.displacement_change
     )
