@@ -697,12 +697,13 @@ def test_track_fails_when_it_leaves_the_workspace_or_passes_max_time(magsheet_bi
 
 
 def test_mill_warns_outside_the_range_its_fluid_model_holds(magsheet_bin, work):
-    # At 1 GHz the RFT swimmer runs at omega L^2 / nu ~ 3e10: `run` warned "outside Stokes
-    # flow", the mill (built on the same runs) printed its table without a word.
+    # At 1 GHz the RFT swimmer (the scene's massless model) runs at omega L^2 / nu ~ 3e10: `run`
+    # warned "outside Stokes flow", the mill (built on the same runs) printed its table without
+    # a word.
     (work / "mill.toml").write_text((REPO / "scenes" / "mill_figS5.toml").read_text())
-    p = subprocess.run([str(magsheet_bin), "mill", "mill.toml", "--set",
-                        'mill.frequencies=["1e9 Hz"]'], cwd=work, capture_output=True, text=True,
-                       timeout=120)
+    p = subprocess.run([str(magsheet_bin), "mill", "mill.toml", "--set", "fluid.model=rft",
+                        "--set", 'mill.frequencies=["1e9 Hz"]'], cwd=work, capture_output=True,
+                       text=True, timeout=120)
     assert p.returncode == 0, p.stderr
     assert "warning: 1000000000 Hz: outside Stokes flow" in p.stderr, p.stderr
 

@@ -470,18 +470,26 @@ def test_track_ut(run_magsheet, report, tmp_path):
 def test_mill_figs5(run_magsheet, report):
     out = run_magsheet("mill", scene("mill_figS5.toml"), "--json", timeout=1200.0)
     f = list(out["frequencies_Hz"])
-    thrust, omega = out["thrust_N"], out["angular_velocity_rad_s"]
-    i10, i40 = f.index(10.0), f.index(40.0)
+    thrust, omega, periods = out["thrust_N"], out["angular_velocity_rad_s"], out["periods"]
+    i40 = f.index(40.0)
     check_readme("mill_figS5.toml", {"thrust(40 Hz)": thrust[i40],
                                      "Omega(40 Hz)": omega[i40]}, report)
-    # Stokes flow with the shape locked to the field: the swimmers' thrust is proportional to the
-    # frequency (measured 4.0006 from 10 to 40 Hz); asked within 1e-3. Omega is not (the beam's
-    # Blasius and form drag are nonlinear); it is backed by tests/integration/study_track_mill.rs (the
-    # torque balance, reversal with the field sense) and the README's 64-element, 8-period run
-    # (0.6 %).
-    report("mill thrust(40 Hz) / (4 thrust(10 Hz)) (rel)", rel(thrust[i40], 4 * thrust[i10]), 1e-3)
-    assert rel(thrust[i40], 4 * thrust[i10]) < 1e-3
-    assert all(o > 0 for o in omega) and out["sense"] == "ccw"
+    # With the water's inertia each frequency's held swimmer rings down from the massless start
+    # and its run ends at the first period whose every frame repeats the one before (periods 3
+    # to 14 of the cap 24: every frequency periodic). The reference: the same swimmer run by
+    # `magsheet run` for the whole 24 periods, where the ring-down (a factor 0.6 a period at
+    # 40 Hz) has left a shape repeat of 7e-6. Measured 5.7e-4 apart at 40 Hz: the mill's run
+    # stopped at period 14 with a shape repeat of 6.2e-4, and a transient shrinking by r = 0.6 a
+    # period still has r / (1 - r) = 1.5 times its last change to go; asked within 2e-3.
+    assert all(p < 24 for p in periods), periods
+    ref = run(run_magsheet, "mill_figS5.toml", "field.frequency=40 Hz",
+              "solver.periods=24")["thrust_N"][0]
+    report("mill thrust(40 Hz) vs a 24-period run (rel)", rel(thrust[i40], ref), 2e-3)
+    assert rel(thrust[i40], ref) < 2e-3
+    # The thrust pushes against the wave, so the beam turns clockwise in a ccw field at every
+    # frequency (README "The two-swimmer mill"; the reversal with the sense is
+    # tests/integration/study_track_mill.rs).
+    assert all(o < 0 for o in omega) and out["sense"] == "ccw"
 
 
 def test_flow_underwater_fig13(run_magsheet, report, tmp_path):

@@ -14,6 +14,7 @@ use std::path::PathBuf;
 use magsheet::io::interrupt;
 use magsheet::io::output_file::check_new_files;
 use magsheet::io::plot::{svg_path, Curve, LineChart};
+use magsheet::names::Named;
 use magsheet::study::mill::{compute, field_sense, mill_of, to_json};
 
 use super::CliResult;
@@ -62,8 +63,9 @@ pub fn run(args: Args) -> CliResult {
         LineChart {
             notes: vec![
                 format!(
-                    "{f:.0} mT rotating field; beam {:.0} mm",
-                    spec.beam_length * 1e3
+                    "{f:.0} mT rotating field; beam {:.0} mm; fluid model \"{}\"",
+                    spec.beam_length * 1e3,
+                    scene.fluid.model.name()
                 ),
                 "positive: counter-clockwise seen from above".into(),
             ],

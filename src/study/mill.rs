@@ -14,8 +14,8 @@
 //! run of the scene (`PreparedRun`, any fluid model the scene names, `unsteady` included), over
 //! its last period. The run ends at the first period whose every frame repeats the frame one
 //! period before ([`UntilPeriodic`], the test of `magsheet response`), at most `[solver]
-//! periods`: with the water's inertia the held sheet rings down over 3 to 20 periods
-//! depending on the frequency, massless it repeats from the third. When
+//! periods`: with the water's inertia (the shipped scene) the held sheet rings down from the
+//! massless start for 3 (5 Hz) to 14 (40 Hz) periods, massless it repeats from the third. When
 //! the beam turns at Omega the swimmer moves along its own axis at V_i = sigma_i Omega y_i; in
 //! Stokes flow (linear in the velocities, shape unchanged to first order) its force is then
 //! F - C V_i with C = xi_t L the swimmer's axial drag from the scene's RFT coefficients.

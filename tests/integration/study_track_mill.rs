@@ -262,11 +262,12 @@ fn mill_keys_are_checked() {
 #[test]
 #[cfg_attr(debug_assertions, ignore)]
 fn each_mill_run_ends_once_periodic_with_the_thrust_of_a_longer_run() {
-    // The massless swimmer repeats from its third period: with a cap of 10 periods the mill's
-    // run ends at the first period whose every frame repeats the one before, and its thrust is
-    // that of `magsheet run` over as many periods (the same run: measured identical, asked to
-    // 1e-12), and within 1e-3 of the 10-period run's (measured 1.1e-4: what is left of the
-    // transient once the shape repeats to 1e-3).
+    // The shipped swimmer (the water's inertia) rings down from its massless start: with a cap
+    // of 10 periods the mill's run at 20 Hz ends at the first period whose every frame repeats
+    // the one before (measured: period 6), and its thrust is that of `magsheet run` over as
+    // many periods (the same run: measured identical, asked to 1e-12), and within 1e-3 of the
+    // 10-period run's (measured 3.2e-4: what is left of the transient once the shape repeats
+    // to 1e-3).
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("m.toml"), mill_scene("ccw", r#"["20 Hz"]"#)).unwrap();
     let cap = ["--set", "solver.periods=10"];
