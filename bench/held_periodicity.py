@@ -15,7 +15,8 @@ its solver counts and its periodicity verdict in D/NAME.json, then prints what `
   mid-node's height at the period's start (a stroboscopic section: a periodic
   motion gives one point, a subharmonic of order m gives m points, chaos a scatter); the
   period-mean force on the frame (x, z) by the trapezoid rule over the frames (it needs many
-  frames a period: the force has high harmonics, and at 20 frames a period it is aliased);
+  frames a period: the force has high harmonics; at 200 a period it matched the program's
+  last-period thrust to 1 %, at 20 a period it was off by several uN);
 - the mean of those period means from period --mean-from on, with its standard error
   (the periods taken as independent: an estimate of a chaotic motion's long-time mean force);
 - the spectrum of the mid-node's height over the last K periods (K = --spectrum-periods):
