@@ -64,6 +64,7 @@ def run_once(binary, scene, sets):
         "residual_evals": s["residual_evals"],
         "jacobian_evals": s["jacobian_evals"],
         "linear_setups": s.get("linear_setups", ""),
+        "newton_iters": s.get("nonlinear_iters", ""),
         "cpu_s": round(cpu, 3),
         "wall_s": round(s["wall_s"], 3),
         "us_per_step": round(1e6 * cpu / max(s["steps"], 1), 1),

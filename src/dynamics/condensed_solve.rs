@@ -86,7 +86,7 @@ pub trait BandScalar:
         band: &[Self],
     ) -> Result<(), SingularBand>;
     /// Overwrites `x` with the solution for the last factorization.
-    fn solve_band(lu: &Self::Lu, x: &mut [Self]);
+    fn solve_band(lu: &mut Self::Lu, x: &mut [Self]);
 }
 
 impl BandScalar for f64 {
@@ -104,8 +104,8 @@ impl BandScalar for f64 {
         let width = kl + ku + 1;
         lu.factor_columns(n, kl, ku, |j| &band[j * width..(j + 1) * width])
     }
-    fn solve_band(lu: &BandLu, x: &mut [f64]) {
-        lu.solve(x);
+    fn solve_band(lu: &mut BandLu, x: &mut [f64]) {
+        BandLu::solve(lu, x);
     }
 }
 
@@ -125,7 +125,7 @@ impl BandScalar for Complex<f64> {
         lu.factor_columns((n, kl, ku), |j| &band[j * width..(j + 1) * width])
             .map_err(|e| SingularBand { column: e.column })
     }
-    fn solve_band(lu: &ComplexBandLu, x: &mut [Complex<f64>]) {
+    fn solve_band(lu: &mut ComplexBandLu, x: &mut [Complex<f64>]) {
         lu.solve(x);
     }
 }
@@ -490,7 +490,7 @@ impl<T: BandScalar> CondensedBandLu<T> {
             Some((_, lu)) => {
                 lu.solve(&mut self.rhs);
             }
-            None => T::solve_band(&self.lu, &mut self.rhs),
+            None => T::solve_band(&mut self.lu, &mut self.rhs),
         }
         for (&v, &i) in self.rhs.iter().zip(&s.kept) {
             x[i] = v;

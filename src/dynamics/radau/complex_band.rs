@@ -20,6 +20,13 @@ pub struct ComplexBandLu {
     pivots: Vec<usize>,
     /// The most rows above the diagonal, up to a column's first non-zero, of any column of U.
     u_width: usize,
+    /// The factors' real and imaginary parts apart (`ab` split after the elimination), and
+    /// the right-hand side's: the substitutions' loops then run on plain f64 slices, which the
+    /// compiler vectorizes, with the products and differences of the complex loop, bit for bit.
+    re: Vec<f64>,
+    im: Vec<f64>,
+    x_re: Vec<f64>,
+    x_im: Vec<f64>,
 }
 
 /// A zero pivot of a complex band matrix.
@@ -155,33 +162,56 @@ impl ComplexBandLu {
             })
             .max()
             .unwrap_or(0);
+        self.re.clear();
+        self.re.extend(ab.iter().map(|z| z.re));
+        self.im.clear();
+        self.im.extend(ab.iter().map(|z| z.im));
         Ok(())
     }
 
-    /// Overwrites `b` with the solution of A x = b for the last factorization.
-    pub fn solve(&self, b: &mut [Complex<f64>]) {
+    /// Overwrites `b` with the solution of A x = b for the last factorization. The complex
+    /// products are written out: x - l b is (x.re - (l.re b.re - l.im b.im), x.im - (l.re b.im
+    /// + l.im b.re)), as `Complex`'s operators compute it.
+    pub fn solve(&mut self, b: &mut [Complex<f64>]) {
         let (n, kl, ldab, kv, width) = (self.n, self.kl, self.ldab(), self.kv(), self.u_width);
         assert_eq!(b.len(), n, "right-hand side length");
-        let ab = &self.ab;
+        self.x_re.clear();
+        self.x_re.extend(b.iter().map(|z| z.re));
+        self.x_im.clear();
+        self.x_im.extend(b.iter().map(|z| z.im));
+        let (re, im) = (&self.re, &self.im);
+        let (xr, xi) = (&mut self.x_re[..n], &mut self.x_im[..n]);
         for j in 0..n {
             let p = self.pivots[j];
             if p != j {
-                b.swap(j, p);
+                xr.swap(j, p);
+                xi.swap(j, p);
             }
-            let (bj, km) = (b[j], kl.min(n - 1 - j));
-            let l = &ab[j * ldab + kv + 1..j * ldab + kv + 1 + km];
-            for (x, li) in b[j + 1..j + 1 + km].iter_mut().zip(l) {
-                *x -= li * bj;
+            let ((br, bi), km) = ((xr[j], xi[j]), kl.min(n - 1 - j));
+            let at = j * ldab + kv + 1;
+            let (lr, li) = (&re[at..at + km], &im[at..at + km]);
+            let (yr, yi) = (&mut xr[j + 1..j + 1 + km], &mut xi[j + 1..j + 1 + km]);
+            for q in 0..km {
+                yr[q] -= lr[q] * br - li[q] * bi;
+                yi[q] -= lr[q] * bi + li[q] * br;
             }
         }
         for j in (0..n).rev() {
             // The diagonal holds 1 / U(j, j).
-            b[j] *= ab[j * ldab + kv];
-            let (bj, lo) = (b[j], j.saturating_sub(width));
-            let u = &ab[j * ldab + kv - (j - lo)..j * ldab + kv];
-            for (x, ui) in b[lo..j].iter_mut().zip(u) {
-                *x -= ui * bj;
+            let d = j * ldab + kv;
+            let (br, bi) = (xr[j], xi[j]);
+            let (br, bi) = (br * re[d] - bi * im[d], br * im[d] + bi * re[d]);
+            (xr[j], xi[j]) = (br, bi);
+            let lo = j.saturating_sub(width);
+            let (ur, ui) = (&re[d - (j - lo)..d], &im[d - (j - lo)..d]);
+            let (yr, yi) = (&mut xr[lo..j], &mut xi[lo..j]);
+            for q in 0..j - lo {
+                yr[q] -= ur[q] * br - ui[q] * bi;
+                yi[q] -= ur[q] * bi + ui[q] * br;
             }
+        }
+        for ((z, &r), &i) in b.iter_mut().zip(xr.iter()).zip(xi.iter()) {
+            *z = Complex::new(r, i);
         }
     }
 }

@@ -21,17 +21,21 @@ use crate::dynamics::condensed_solve::{Condensation, CondensedBandLu, SingularCo
 /// An n x n band matrix, entry (i, j) for j - upper <= i <= j + lower stored by columns at
 /// `values[j * (upper + lower + 1) + upper + i - j]`.
 ///
-/// A band of half the matrix or more (a dense Jacobian: a free frame couples the rod's ends)
-/// keeps the list of the entries written since the last [`BandMatrix::clear`], so that clearing,
-/// subtracting and multiplying cost the Jacobian's entries, not the n (upper + lower + 1) of the
-/// storage (2100 unknowns: 8.8 million slots against some 10^5 entries).
+/// The matrix keeps the list of the storage slots written since the last [`BandMatrix::clear`],
+/// so that clearing, subtracting and gathering the non-zeros ([`NonZeros::gather`]) cost the
+/// Jacobian's entries, not the n (upper + lower + 1) slots of the storage: the Fig. 9 rod with
+/// the unsteady fluid's memory states writes a few entries per row (a memory state's row: its
+/// diagonal and its node's velocity and angles) into band columns of 110 slots (1184 unknowns,
+/// half-bandwidths 70 and 39), a dense Jacobian (a free frame couples the rod's ends; 2100
+/// unknowns: 8.8 million slots) some 10^5 entries. A band of half the matrix or more is also
+/// multiplied by its written entries ([`BandMatrix::mul_vec`]).
 #[derive(Debug, Clone)]
 pub struct BandMatrix {
     pub n: usize,
     pub upper: usize,
     pub lower: usize,
     values: Vec<f64>,
-    written: Option<WrittenSlots>,
+    written: WrittenSlots,
 }
 
 /// The storage slots written since the last clear, each once, and a flag per slot.
@@ -58,11 +62,16 @@ impl BandMatrix {
             upper,
             lower,
             values: vec![0.0; size],
-            written: (upper + lower + 1 >= n / 2).then(|| WrittenSlots {
+            written: WrittenSlots {
                 slots: Vec::new(),
                 flag: vec![false; size],
-            }),
+            },
         }
+    }
+
+    /// A band of half the matrix or more: multiplied by its written entries, in their order.
+    fn is_wide(&self) -> bool {
+        self.upper + self.lower + 1 >= self.n / 2
     }
 
     /// Row and column of storage slot k.
@@ -83,32 +92,19 @@ impl BandMatrix {
     }
 
     pub fn clear(&mut self) {
-        match &mut self.written {
-            Some(written) => {
-                for &k in &written.slots {
-                    self.values[k] = 0.0;
-                    written.flag[k] = false;
-                }
-                written.slots.clear();
-            }
-            None => self.values.fill(0.0),
+        let written = &mut self.written;
+        for &k in &written.slots {
+            self.values[k] = 0.0;
+            written.flag[k] = false;
         }
+        written.slots.clear();
     }
 
-    /// self -= other (same shape).
+    /// self -= other (same shape). Only the slots `other` wrote are non-zero in it.
     pub fn subtract(&mut self, other: &BandMatrix) {
-        match (&mut self.written, &other.written) {
-            (Some(written), Some(theirs)) => {
-                for &k in &theirs.slots {
-                    written.mark(k);
-                    self.values[k] -= other.values[k];
-                }
-            }
-            _ => {
-                for (a, b) in self.values.iter_mut().zip(&other.values) {
-                    *a -= b;
-                }
-            }
+        for &k in &other.written.slots {
+            self.written.mark(k);
+            self.values[k] -= other.values[k];
         }
     }
 
@@ -121,8 +117,8 @@ impl BandMatrix {
     /// out = self x.
     pub fn mul_vec(&self, x: &[f64], out: &mut [f64]) {
         out.fill(0.0);
-        if let Some(written) = &self.written {
-            for &k in &written.slots {
+        if self.is_wide() {
+            for &k in &self.written.slots {
                 let (i, j) = self.position(k);
                 out[i] += self.values[k] * x[j];
             }
@@ -141,9 +137,7 @@ impl BandMatrix {
     fn entry_mut(&mut self, row: usize, col: usize) -> &mut f64 {
         match self.slot(row, col) {
             Some(k) => {
-                if let Some(written) = &mut self.written {
-                    written.mark(k);
-                }
+                self.written.mark(k);
                 &mut self.values[k]
             }
             None => panic!(
@@ -162,35 +156,31 @@ impl BandMatrix {
 #[derive(Debug, Clone, Default)]
 pub struct NonZeros {
     entries: Vec<(usize, usize, f64)>,
+    /// The sorted slots of a narrow band's non-zeros.
+    slots: Vec<usize>,
 }
 
 impl NonZeros {
-    /// Takes the non-zeros of `m` (row, column, value).
+    /// Takes the non-zeros of `m` (row, column, value) from its written slots: in their order
+    /// for a wide band, sorted into the band's column order otherwise (slot k = j w + upper +
+    /// i - j grows with (j, i)), as [`BandMatrix::mul_vec`] visits them.
     pub fn gather(&mut self, m: &BandMatrix) {
         self.entries.clear();
-        let w = m.upper + m.lower + 1;
-        match &m.written {
-            Some(written) => {
-                for &k in &written.slots {
-                    let (i, j) = m.position(k);
-                    if m.values[k] != 0.0 {
-                        self.entries.push((i, j, m.values[k]));
-                    }
-                }
-            }
-            None => {
-                for j in 0..m.n {
-                    let lo = j.saturating_sub(m.upper);
-                    let hi = (j + m.lower + 1).min(m.n);
-                    let col = &m.values[j * w + m.upper + lo - j..];
-                    for (i, &a) in (lo..hi).zip(col) {
-                        if a != 0.0 {
-                            self.entries.push((i, j, a));
-                        }
-                    }
-                }
-            }
+        let nonzero = m.written.slots.iter().filter(|&&k| m.values[k] != 0.0);
+        if m.is_wide() {
+            self.entries.extend(nonzero.map(|&k| {
+                let (i, j) = m.position(k);
+                (i, j, m.values[k])
+            }));
+            return;
         }
+        self.slots.clear();
+        self.slots.extend(nonzero);
+        self.slots.sort_unstable();
+        self.entries.extend(self.slots.iter().map(|&k| {
+            let (i, j) = m.position(k);
+            (i, j, m.values[k])
+        }));
     }
 
     /// out = M x for the gathered M.
@@ -372,7 +362,6 @@ mod tests {
     fn a_full_band_clears_subtracts_and_multiplies_its_written_entries() {
         let n = 4;
         let (mut a, mut b) = (BandMatrix::zeros(n, 3, 3), BandMatrix::zeros(n, 3, 3));
-        assert!(a.written.is_some());
         a.set(0, 3, 2.0);
         a.add(2, 1, -1.0);
         a.add(2, 1, 4.0);
@@ -400,7 +389,8 @@ mod tests {
     fn non_zeros_multiply_as_the_band_does() {
         for (n, upper, lower) in [(9, 2, 3), (6, 5, 5)] {
             let mut m = BandMatrix::zeros(n, upper, lower);
-            for j in 0..n {
+            // Written from the last column back: the narrow band's gather must sort them.
+            for j in (0..n).rev() {
                 for i in j.saturating_sub(upper)..(j + lower + 1).min(n) {
                     // About a third of the band's entries non-zero, of mixed sizes and signs.
                     if (3 * i + 5 * j) % 3 == 0 {

@@ -45,14 +45,15 @@ pub(super) enum Newton {
 /// The work vectors of a step, kept between steps so that a step allocates nothing.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct StepBuffers {
-    /// A stage's y and y' (the error estimate's y_n + err and its linearization's argument).
-    stage_y: Vec<f64>,
-    stage_yp: Vec<f64>,
+    /// The stages' y and y' (the first: also the error estimate's y_n + err and its
+    /// linearization's argument).
+    stage_y: [Vec<f64>; 3],
+    stage_yp: [Vec<f64>; 3],
     /// Transformed increments V, stage residuals G (the error estimate's right-hand side,
-    /// estimate and residual) and Newton increments dV.
+    /// estimate and residual) and the real Newton increment dV_1.
     v: [Vec<f64>; 3],
     g: [Vec<f64>; 3],
-    dv: [Vec<f64>; 3],
+    dv: Vec<f64>,
     /// dV_2 + i dV_3.
     complex: Vec<Complex<f64>>,
     /// The weights atol + rtol |y_n|.
@@ -67,11 +68,11 @@ impl StepBuffers {
     pub(super) fn new(n: usize) -> StepBuffers {
         let vectors = || std::array::from_fn(|_| vec![0.0; n]);
         StepBuffers {
-            stage_y: vec![0.0; n],
-            stage_yp: vec![0.0; n],
+            stage_y: vectors(),
+            stage_yp: vectors(),
             v: vectors(),
             g: vectors(),
-            dv: vectors(),
+            dv: vec![0.0; n],
             complex: vec![Complex::new(0.0, 0.0); n],
             scale: vec![0.0; n],
             inv_scale_squared: vec![0.0; n],
@@ -178,47 +179,81 @@ impl<P: DaeProblem> Radau<P> {
     }
 
     /// The stage residuals F(t_n + c_i h, y_n + Z_i, (1/h) sum_j w_ij Z_j) into `buf.g`; false
-    /// on a recoverable failure.
+    /// on a recoverable failure. The three stages' arguments are formed in one pass.
     fn stage_residuals(&mut self, h: f64, buf: &mut StepBuffers) -> Result<bool, RadauError> {
         let (n, c) = (self.n, self.tab.c);
         // W / h: multiplications in the loop, no division per unknown.
         let w = self.tab.w.map(|row| row.map(|x| x / h));
-        let (y, yp) = (&mut buf.stage_y, &mut buf.stage_yp);
-        for i in 0..3 {
+        {
             // Slices of one length n: the loop runs without bounds checks.
-            let (y, yp, y0) = (&mut y[..n], &mut yp[..n], &self.y[..n]);
-            let (z0, z1, z2, zi) = (
+            let [y0, y1, y2] = &mut buf.stage_y;
+            let [p0, p1, p2] = &mut buf.stage_yp;
+            let (y0, y1, y2) = (&mut y0[..n], &mut y1[..n], &mut y2[..n]);
+            let (p0, p1, p2) = (&mut p0[..n], &mut p1[..n], &mut p2[..n]);
+            let (yn, z0, z1, z2) = (
+                &self.y[..n],
                 &self.z[0][..n],
                 &self.z[1][..n],
                 &self.z[2][..n],
-                &self.z[i][..n],
             );
             for k in 0..n {
-                y[k] = y0[k] + zi[k];
-                yp[k] = w[i][0] * z0[k] + w[i][1] * z1[k] + w[i][2] * z2[k];
+                let (a, b, d) = (z0[k], z1[k], z2[k]);
+                y0[k] = yn[k] + a;
+                y1[k] = yn[k] + b;
+                y2[k] = yn[k] + d;
+                p0[k] = w[0][0] * a + w[0][1] * b + w[0][2] * d;
+                p1[k] = w[1][0] * a + w[1][1] * b + w[1][2] * d;
+                p2[k] = w[2][0] * a + w[2][1] * b + w[2][2] * d;
             }
-            if !self.residual(self.t + c[i] * h, y, yp, &mut buf.g[i])? {
+        }
+        let stages = buf.stage_y.iter().zip(&buf.stage_yp).zip(&mut buf.g);
+        for (((y, yp), g), ci) in stages.zip(c) {
+            if !self.residual(self.t + ci * h, y, yp, g)? {
                 return Ok(false);
             }
         }
         Ok(true)
     }
 
-    /// The increments `buf.dv` of one simplified Newton iteration from the stage residuals
-    /// `buf.g`.
+    /// The increments of one simplified Newton iteration from the stage residuals `buf.g`:
+    /// dV_1 into `buf.dv`, dV_2 + i dV_3 into `buf.complex` (-T^-1 G formed in one pass).
     fn newton_increments(&mut self, buf: &mut StepBuffers) {
-        let dv = &mut buf.dv;
-        transform(&self.tab.t_inv, &buf.g, dv);
-        dv.iter_mut().flatten().for_each(|v| *v = -*v);
-        self.systems.solve_real(&mut dv[0]);
-        let b = &mut buf.complex;
-        for (k, bk) in b.iter_mut().enumerate() {
-            *bk = Complex::new(dv[1][k], dv[2][k]);
+        let n = self.n;
+        // -T^-1: the same products as T^-1 then negation, bit for bit.
+        let m = self.tab.t_inv.map(|row| row.map(|x| -x));
+        let (g0, g1, g2) = (&buf.g[0][..n], &buf.g[1][..n], &buf.g[2][..n]);
+        let (dv, b) = (&mut buf.dv[..n], &mut buf.complex[..n]);
+        for k in 0..n {
+            let x = [g0[k], g1[k], g2[k]];
+            dv[k] = m[0][0] * x[0] + m[0][1] * x[1] + m[0][2] * x[2];
+            b[k] = Complex::new(
+                m[1][0] * x[0] + m[1][1] * x[1] + m[1][2] * x[2],
+                m[2][0] * x[0] + m[2][1] * x[1] + m[2][2] * x[2],
+            );
         }
-        self.systems.solve_complex(b);
-        for (k, bk) in b.iter().enumerate() {
-            (dv[1][k], dv[2][k]) = (bk.re, bk.im);
+        self.systems.solve_real(&mut buf.dv);
+        self.systems.solve_complex(&mut buf.complex);
+    }
+
+    /// V += dV and Z = T V in one pass; returns |dV| in Newton's weighted RMS norm.
+    fn update_increments(&mut self, buf: &mut StepBuffers) -> f64 {
+        let (n, t) = (self.n, self.tab.t);
+        let (dv, b, weight) = (&buf.dv[..n], &buf.complex[..n], &buf.inv_scale_squared[..n]);
+        let [v0, v1, v2] = &mut buf.v;
+        let (v0, v1, v2) = (&mut v0[..n], &mut v1[..n], &mut v2[..n]);
+        let [z0, z1, z2] = &mut self.z;
+        let (z0, z1, z2) = (&mut z0[..n], &mut z1[..n], &mut z2[..n]);
+        let mut sum = 0.0;
+        for k in 0..n {
+            let (d0, d1, d2) = (dv[k], b[k].re, b[k].im);
+            sum += (d0 * d0 + d1 * d1 + d2 * d2) * weight[k];
+            let x = [v0[k] + d0, v1[k] + d1, v2[k] + d2];
+            (v0[k], v1[k], v2[k]) = (x[0], x[1], x[2]);
+            z0[k] = t[0][0] * x[0] + t[0][1] * x[1] + t[0][2] * x[2];
+            z1[k] = t[1][0] * x[0] + t[1][1] * x[1] + t[1][2] * x[2];
+            z2[k] = t[2][0] * x[0] + t[2][1] * x[1] + t[2][2] * x[2];
         }
+        (sum / (3 * n) as f64).sqrt()
     }
 
     /// RADAU5's simplified Newton iteration on the stage increments.
@@ -231,7 +266,7 @@ impl<P: DaeProblem> Radau<P> {
 
     /// [`Radau::newton`] with the step's work vectors.
     fn newton_with(&mut self, h: f64, buf: &mut StepBuffers) -> Result<Newton, RadauError> {
-        let (n, nit) = (self.n, self.opts.max_newton);
+        let nit = self.opts.max_newton;
         self.starting_values(h);
         self.scale_into(&mut buf.scale);
         for (w, s) in buf.inv_scale_squared.iter_mut().zip(&buf.scale) {
@@ -247,11 +282,9 @@ impl<P: DaeProblem> Radau<P> {
             }
             self.newton_increments(buf);
             self.stats.newton_iterations += 1;
-            let (dv, weight) = (&buf.dv, &buf.inv_scale_squared);
-            let sum: f64 = (0..n)
-                .map(|i| (dv[0][i].powi(2) + dv[1][i].powi(2) + dv[2][i].powi(2)) * weight[i])
-                .sum();
-            let dyno = (sum / (3 * n) as f64).sqrt();
+            // Z is updated before the tests: an abandoned attempt starts afresh from the
+            // polynomial, so its Z is not read again.
+            let dyno = self.update_increments(buf);
             if k > 1 && k < nit {
                 let thq = dyno / dyno_old;
                 self.control.theta = if k == 2 { thq } else { (thq * thq_old).sqrt() };
@@ -269,10 +302,6 @@ impl<P: DaeProblem> Radau<P> {
                 }
             }
             dyno_old = dyno.max(f64::EPSILON);
-            for (vi, dvi) in buf.v.iter_mut().zip(&buf.dv) {
-                vi.iter_mut().zip(dvi).for_each(|(a, b)| *a += b);
-            }
-            transform(&self.tab.t, &buf.v, &mut self.z);
             if !dyno.is_finite() {
                 return Ok(Newton::Failed);
             }
@@ -295,7 +324,7 @@ impl<P: DaeProblem> Radau<P> {
     fn error_estimate_with(&mut self, h: f64, buf: &mut StepBuffers) -> Result<f64, RadauError> {
         let d = self.tab.d.map(|x| x / h);
         self.scale_into(&mut buf.scale);
-        let v = &mut buf.stage_yp;
+        let v = &mut buf.stage_yp[0];
         for (k, vk) in v.iter_mut().enumerate() {
             *vk = self.yp[k] + d[0] * self.z[0][k] + d[1] * self.z[1][k] + d[2] * self.z[2][k];
         }
@@ -306,7 +335,7 @@ impl<P: DaeProblem> Radau<P> {
         let mut norm = self.error_norm(err, &buf.scale);
         if norm >= 1.0 && (self.control.first || self.control.rejected) {
             // The filtered estimate: the residual at y_n + err replaces the linearization.
-            let y = &mut buf.stage_y;
+            let y = &mut buf.stage_y[0];
             for ((yk, a), b) in y.iter_mut().zip(&self.y).zip(err.iter()) {
                 *yk = a + b;
             }
