@@ -23,10 +23,10 @@ use crate::dynamics::condensed_solve::{Condensation, CondensedBandLu, SingularCo
 ///
 /// The matrix keeps the list of the storage slots written since the last [`BandMatrix::clear`],
 /// so that clearing, subtracting and gathering the non-zeros ([`NonZeros::gather`]) cost the
-/// Jacobian's entries, not the n (upper + lower + 1) slots of the storage: the Fig. 9 rod with
-/// the unsteady fluid's memory states writes a few entries per row (a memory state's row: its
-/// diagonal and its node's velocity and angles) into band columns of 110 slots (1184 unknowns,
-/// half-bandwidths 70 and 39), a dense Jacobian (a free frame couples the rod's ends; 2100
+/// Jacobian's entries, not the n (upper + lower + 1) slots of the storage: the rod with the
+/// unsteady fluid's memory states writes a few entries per row (a memory state's row: its
+/// diagonal and its node's velocity and angles) into band columns of 110 slots (32 elements
+/// with 26 states per node: 1184 unknowns, half-bandwidths 70 and 39), a dense Jacobian (a free frame couples the rod's ends; 2100
 /// unknowns: 8.8 million slots) some 10^5 entries. A band of half the matrix or more is also
 /// multiplied by its written entries ([`BandMatrix::mul_vec`]).
 #[derive(Debug, Clone)]
