@@ -56,7 +56,9 @@ use crate::physics::fluid::surface_grid::{BlobRule, SurfaceGrid};
 use crate::physics::fluid::surface_lid::{
     added_mass_factor, capillary_number, SurfaceBlade, SurfaceCondition, SurfaceError,
 };
-use crate::physics::fluid::unsteady::{BladeImpedance, FitRows, KernelError, MemoryKernel};
+use crate::physics::fluid::unsteady::{
+    BladeImpedance, FitRows, KernelError, MemoryKernel, PoleGrid,
+};
 use crate::scene::{
     BoundaryKind, FieldKind, FluidModel, FrameMotion, MagnetizationProfile, Medium as SceneMedium,
     Scene, Sense, SteadyDragSpec, TimeIntegrator, TrailingEdgeSpec,
@@ -529,15 +531,27 @@ fn unsteady_fluid(
         Some(_) => (FitRows::DampingRelative, 0.10),
         None => (FitRows::RelativeToMagnitude, 0.02),
     };
-    let normal = MemoryKernel::fit_weighted(
+    let poles = PoleGrid {
+        per_decade: scene.fluid.poles_per_decade,
+        ..PoleGrid::default()
+    };
+    let normal = MemoryKernel::fit_on_poles(
         &pressure_release_target,
         (sub_xi.xi_n, blade.potential_added_mass()),
         (lo, hi),
         rows,
+        poles,
     )
     .map_err(kernel_err)?;
     let normal = section.kernel(normal);
-    let tangential = MemoryKernel::tangential(&blade, sub_xi.xi_t, lo, hi).map_err(kernel_err)?;
+    let tangential = MemoryKernel::fit_on_poles(
+        &|w| blade.tangential(w),
+        (sub_xi.xi_t, 0.0),
+        (lo, hi),
+        FitRows::RelativeToMagnitude,
+        poles,
+    )
+    .map_err(kernel_err)?;
     let errors = [
         normal.max_relative_error(&normal_target, 200),
         tangential.max_relative_error(&|w| blade.tangential(w), 200),

@@ -9,6 +9,7 @@ use super::{Scene, SceneError};
 use crate::mesh::GridSpacing;
 use crate::names::Named;
 use crate::physics::fluid::surface_lid::SurfaceCondition;
+use crate::physics::fluid::unsteady::PoleGrid;
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct FluidSpec {
@@ -40,6 +41,8 @@ pub struct FluidSpec {
     /// Unsteady fluid: the frequency band (Hz) its memory kernel is fitted over (default: from
     /// the field frequency f, f/2 to 40 f).
     pub band: Option<(f64, f64)>,
+    /// Unsteady fluid: candidate poles per decade of its memory kernel (default 3).
+    pub poles_per_decade: usize,
     /// Unsteady fluid: the steady edgewise drag law (default the boundary layer).
     pub steady_drag: SteadyDragSpec,
     /// Unsteady fluid, floating sheet: the water surface beside the sheet (default pressure
@@ -264,6 +267,21 @@ pub const BAND: Key = Key::new(
 .derived("[f/2, 40 f] from the field frequency f")
 .dynamics_only()
 .unused_when(not_unsteady);
+/// The densest pole grid `fluid.poles_per_decade` accepts.
+pub const MAX_POLES_PER_DECADE: usize = 12;
+pub const POLES_PER_DECADE: Key = Key::new(
+    "fluid.poles_per_decade",
+    Kind::Count {
+        min: 1,
+        max: MAX_POLES_PER_DECADE as i64,
+    },
+    "unsteady fluid: candidate poles per decade of its memory kernel, log-spaced from a tenth of \
+     the band's low end to ten times its high end (each pole the fit keeps is one state per node \
+     and direction)",
+)
+.default("3")
+.dynamics_only()
+.unused_when(not_unsteady);
 
 pub const SURFACE: Key = Key::new(
     "fluid.surface",
@@ -296,6 +314,7 @@ pub const SECTION: Section = Section {
         STEADY_DRAG,
         FINITE_WIDTH,
         BAND,
+        POLES_PER_DECADE,
         SURFACE,
     ],
 };
@@ -316,9 +335,22 @@ pub fn read(r: &Reader) -> Result<FluidSpec, SceneError> {
         leading_edge_suction: r.boolean(&LEADING_EDGE_SUCTION)?.unwrap_or(true),
         finite_width: r.boolean(&FINITE_WIDTH)?.unwrap_or(true),
         band: r.band(&BAND)?,
+        poles_per_decade: r
+            .count(&POLES_PER_DECADE)?
+            .unwrap_or(PoleGrid::default().per_decade),
         steady_drag: r.required_choice(&STEADY_DRAG)?,
         surface: r.required_choice(&SURFACE)?,
     };
+    if fluid.poles_per_decade > MAX_POLES_PER_DECADE {
+        return Err(r.bad(
+            POLES_PER_DECADE.key,
+            fluid.poles_per_decade,
+            format!(
+                "must be at most {MAX_POLES_PER_DECADE}: denser poles only add memory states \
+                 to every node"
+            ),
+        ));
+    }
     if let (Some(spacing), Some(mesh)) = (fluid.grid_spacing, &fluid.mesh) {
         return Err(r.bad(
             GRID_SPACING.key,

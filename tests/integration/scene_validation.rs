@@ -234,3 +234,23 @@ fn the_builtin_default_is_the_shipped_floating_scene() {
     assert_eq!(builtin.solver, shipped.solver);
     assert!(builtin.ignored_keys.is_empty() && builtin.warnings.is_empty());
 }
+
+/// `[fluid] poles_per_decade` defaults to 3, and 0 or more than 12 is refused naming the key.
+#[test]
+fn poles_per_decade_is_validated() {
+    let s = Scene::from_toml_str(BUILTIN_DEFAULT, "t.toml").unwrap();
+    assert_eq!(s.fluid.poles_per_decade, 3);
+    let with = |n: &str| {
+        BUILTIN_DEFAULT.replace(
+            "model = \"unsteady\"",
+            &format!("model = \"unsteady\"\npoles_per_decade = {n}"),
+        )
+    };
+    let s = Scene::from_toml_str(&with("6"), "t.toml").unwrap();
+    assert_eq!(s.fluid.poles_per_decade, 6);
+    for bad in ["0", "13", "2.5"] {
+        let (e, msg) = refuse(&with(bad));
+        assert_eq!(e.key(), Some("fluid.poles_per_decade"), "{bad}: {msg}");
+        assert!(msg.contains("bad_scene.toml"), "{msg}");
+    }
+}

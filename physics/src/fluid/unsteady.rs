@@ -46,11 +46,12 @@
 //!   p_k' = -lambda_k (p_k + a_k v),      load = -(c_0 v + m_inf v' + sum_k (p_k + a_k v)).
 //! ```
 //!
-//! The poles lambda_k are fixed, log-spaced over the band [w_lo, w_hi] the run needs (three per
-//! decade, from w_lo/10 to 10 w_hi); the weights a_k are the non-negative least-squares fit
+//! The poles lambda_k are fixed, log-spaced over the band [w_lo, w_hi] the run needs ([`PoleGrid`]:
+//! by default three per decade, from w_lo/10 to 10 w_hi; `[fluid] poles_per_decade` sets the
+//! density); the weights a_k are the non-negative least-squares fit
 //! (Lawson-Hanson) of Z - c_0 - i w m_inf, relative to |Z|, on log-spaced frequencies in the band.
 //! A pole the fit gives a zero weight is dropped: its state would obey p' = -lambda p from rest
-//! and stay zero, contributing nothing but an unknown per node (4 of the 26 poles of the Fig. 9
+//! and stay zero, contributing nothing but an unknown per node (7 of the 26 poles of the Fig. 9
 //! swimmer's two kernels). Non-negative weights make every element passive: the kernel dissipates energy for any motion,
 //! so it cannot destabilize the rod. [`MemoryKernel::max_relative_error`] reports the fit error
 //! over the band. Above the band the kernel's damping saturates at c_0 + sum a_k (Z's grows like
@@ -62,6 +63,14 @@
 //! decays slowly (the Basset force). With the default band [f/2, 40 f] that is 20/(2 pi), about
 //! 3 drive periods, so a periodic state needs some 20 periods. (Poles only from w_lo/2 up were
 //! tried: the fit error at the drive frequency rose from 2e-4 to 2.5e-2.)
+//!
+//! How dense the poles must be (the `kernel_poles` example, the seed's 40 Hz sections, default
+//! band): at 2, 3, 4, 6 per decade the skin-friction kernel is within 3.6e-4, 1.7e-4, 8e-5,
+//! 5e-5 of Z_t at the drive and its harmonics 2-4, Sader's strip kernel within 1.6e-4 and 5e-5
+//! at 2 and 3; the margin matters more than the density (poles only a factor 3 beyond the band:
+//! up to 5e-3). The finite-width corrected normal target stays 0.4-3.6 % off in damping at the
+//! drive whatever the density (its damping is not the passive partner of its added mass), and
+//! it is that residual, moving by a few 1e-3 from grid to grid, that moves the runs' speeds.
 use std::f64::consts::PI;
 
 use nalgebra::Complex;
@@ -179,6 +188,11 @@ pub enum KernelError {
     BadBand { low: f64, high: f64 },
     #[error("the unsteady fluid's quasi-steady drag must be >= 0 and finite (got {0} Pa s)")]
     BadDrag(f64),
+    #[error(
+        "the unsteady fluid's memory kernel needs at least 1 pole per decade and a margin >= 1 \
+         (got {0:?})"
+    )]
+    BadPoles(PoleGrid),
 }
 
 /// How the fit weighs each sample's real and imaginary rows.
@@ -191,6 +205,37 @@ pub enum FitRows {
     /// normal load, [`super::finite_width`]), the damping's relative error is then weighed as
     /// the whole impedance's.
     DampingRelative,
+}
+
+/// Where the kernel's candidate poles lie: log-spaced, `per_decade` of them per decade, from
+/// `low / margin` to `margin high` of the fitted band (before the fit drops its zero weights).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PoleGrid {
+    /// Poles per decade (the default 3).
+    pub per_decade: usize,
+    /// The factor the poles extend beyond each end of the band (the default 10).
+    pub margin: f64,
+}
+
+impl Default for PoleGrid {
+    fn default() -> Self {
+        PoleGrid {
+            per_decade: 3,
+            margin: 10.0,
+        }
+    }
+}
+
+impl PoleGrid {
+    /// The candidate rates lambda_k, 1/s, for the band (low, high) rad/s: the span
+    /// log10(margin^2 high / low) divided into ceil(span per_decade) equal steps (at least 2).
+    pub fn rates(&self, low: f64, high: f64) -> Vec<f64> {
+        let (lo, hi) = ((low / self.margin).log10(), (high * self.margin).log10());
+        let steps = (((hi - lo) * self.per_decade as f64).ceil() as usize).max(2);
+        (0..=steps)
+            .map(|k| 10f64.powf(lo + (hi - lo) * k as f64 / steps as f64))
+            .collect()
+    }
 }
 
 /// A passive realization Z(w) ~ c_0 + i w m_inf + sum a_k i w / (i w + lambda_k).
@@ -227,12 +272,29 @@ impl MemoryKernel {
     }
 
     /// The non-negative least-squares fit of `target` with `(c_0, m_inf)` over the band
-    /// `(low, high)` rad/s, the rows scaled as `rows` says.
+    /// `(low, high)` rad/s, the rows scaled as `rows` says, on the default [`PoleGrid`].
     pub fn fit_weighted(
         target: &dyn Fn(f64) -> C64,
         (drag, added_mass): (f64, f64),
         (low, high): (f64, f64),
         rows: FitRows,
+    ) -> Result<MemoryKernel, KernelError> {
+        Self::fit_on_poles(
+            target,
+            (drag, added_mass),
+            (low, high),
+            rows,
+            PoleGrid::default(),
+        )
+    }
+
+    /// [`Self::fit_weighted`] on the candidate poles of `poles`.
+    pub fn fit_on_poles(
+        target: &dyn Fn(f64) -> C64,
+        (drag, added_mass): (f64, f64),
+        (low, high): (f64, f64),
+        rows: FitRows,
+        poles: PoleGrid,
     ) -> Result<MemoryKernel, KernelError> {
         let scales = |z: C64| match rows {
             FitRows::RelativeToMagnitude => (1.0 / z.norm(), 1.0 / z.norm()),
@@ -244,13 +306,12 @@ impl MemoryKernel {
         if !(drag >= 0.0 && drag.is_finite()) {
             return Err(KernelError::BadDrag(drag));
         }
-        // Poles: three per decade from low/10 to 10 high (the poles below the band carry the
-        // damping at its low end; see the module doc for the transients they bring).
-        let (lo, hi) = ((low / 10.0).log10(), (high * 10.0).log10());
-        let poles = (((hi - lo) * 3.0).ceil() as usize).max(2);
-        let rates: Vec<f64> = (0..=poles)
-            .map(|k| 10f64.powf(lo + (hi - lo) * k as f64 / poles as f64))
-            .collect();
+        if !(poles.per_decade >= 1 && poles.margin >= 1.0 && poles.margin.is_finite()) {
+            return Err(KernelError::BadPoles(poles));
+        }
+        // Poles beyond the band carry the damping at its low end (see the module doc for the
+        // transients they bring).
+        let rates = poles.rates(low, high);
         // Samples: eight per decade over the band.
         let decades = (high / low).log10();
         let samples = ((decades * 8.0).ceil() as usize).max(8);
@@ -845,6 +906,76 @@ mod tests {
         let k = MemoryKernel::fit(&target, 0.1, 0.0, 1.0, 1e4).unwrap();
         assert!(k.max_relative_error(&target, 200) < 1e-3);
         assert!(k.weights.iter().all(|&a| a >= 0.0));
+    }
+
+    #[test]
+    fn pole_grid_spans_the_band_and_its_margins_log_evenly() {
+        // Band 1 .. 100 rad/s, margin 10: 0.1 .. 1000, four decades; 3 per decade is 12 steps,
+        // 13 rates 10^(k/3 - 1); 2 per decade with margin 3: log10(9 * 100) = 2.954 decades,
+        // ceil(5.91) = 6 steps from 1/3 to 300.
+        let rates = PoleGrid::default().rates(1.0, 100.0);
+        assert_eq!(rates.len(), 13);
+        for (k, r) in rates.iter().enumerate() {
+            let want = 10f64.powf(k as f64 / 3.0 - 1.0);
+            assert!((r / want - 1.0).abs() < 1e-12, "{k}: {r} vs {want}");
+        }
+        let coarse = PoleGrid {
+            per_decade: 2,
+            margin: 3.0,
+        }
+        .rates(1.0, 100.0);
+        assert_eq!(coarse.len(), 7);
+        assert!((coarse[0] * 3.0 - 1.0).abs() < 1e-12 && (coarse[6] / 300.0 - 1.0).abs() < 1e-12);
+        let bad = PoleGrid {
+            per_decade: 0,
+            margin: 10.0,
+        };
+        let target = |w: f64| C64::new(1.0, w);
+        let refused = MemoryKernel::fit_on_poles(
+            &target,
+            (0.5, 0.0),
+            (1.0, 10.0),
+            FitRows::RelativeToMagnitude,
+            bad,
+        );
+        assert_eq!(refused, Err(KernelError::BadPoles(bad)));
+    }
+
+    #[test]
+    fn stokes_layer_kernel_error_falls_with_pole_density() {
+        // The skin friction of the Fig. 9 swimmer's section on water (W = 0.85 mm, one face,
+        // c_0 = 1.2e-3 Pa s) over the default band of a 40 Hz drive. Measured: max error over
+        // the band 4.9e-4, 2.5e-4, 1.7e-4 at 2, 3, 4 poles per decade, 1.8e-2 with the poles
+        // only a factor 3 beyond the band. The bounds leave a factor 2 and check the order:
+        // density helps, the margin beyond the band matters more.
+        let blade = BladeImpedance {
+            fluid_density: 1000.0,
+            viscosity: 1e-3,
+            width: 0.85e-3,
+            immersion: 0.5,
+        };
+        let (lo, hi) = (2.0 * PI * 20.0, 2.0 * PI * 1600.0);
+        let target = |w: f64| blade.tangential(w);
+        let error = |per_decade, margin| {
+            let poles = PoleGrid { per_decade, margin };
+            let rows = FitRows::RelativeToMagnitude;
+            let k = MemoryKernel::fit_on_poles(&target, (1.2e-3, 0.0), (lo, hi), rows, poles);
+            k.unwrap().max_relative_error(&target, 400)
+        };
+        let (e2, e3, e4, narrow) = (
+            error(2, 10.0),
+            error(3, 10.0),
+            error(4, 10.0),
+            error(3, 3.0),
+        );
+        assert!(
+            e2 < 1e-3 && e3 < 6e-4 && e4 < 4e-4,
+            "{e2:.2e} {e3:.2e} {e4:.2e}"
+        );
+        assert!(
+            e4 < e3 && e3 < e2 && narrow > 1e-2,
+            "{e2:.2e} {e3:.2e} {e4:.2e} {narrow:.2e}"
+        );
     }
 
     #[test]
