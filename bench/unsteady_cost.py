@@ -49,7 +49,9 @@ def sets_for(density, elements, periods, run_label, extra, rtol):
     return sets + extra
 
 
-def run_once(binary, scene, sets):
+def run_summary(binary, scene, sets):
+    """One `magsheet run SCENE --json` with the `--set` values: its summary and the child's CPU
+    seconds (user + system)."""
     args = [binary, "run", os.path.join(ROOT, "scenes", scene), "--json", "-q"]
     for s in sets:
         args += ["--set", s]
@@ -57,7 +59,11 @@ def run_once(binary, scene, sets):
     out = subprocess.run(args, check=True, capture_output=True, text=True).stdout
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
-    summary = json.loads(out)
+    return json.loads(out), cpu
+
+
+def run_once(binary, scene, sets):
+    summary, cpu = run_summary(binary, scene, sets)
     s = summary["solver"]
     return {
         "steps": s["steps"],
