@@ -68,6 +68,11 @@ def run_once(binary, scene, sets):
         "wall_s": round(s["wall_s"], 3),
         "us_per_step": round(1e6 * cpu / max(s["steps"], 1), 1),
         "speed_body_lengths_s": summary["swim_speed_body_lengths_s"],
+        # The loose-tolerance start-up periods before the run (README "Periodic from the first
+        # periods"), blank without them; their CPU is inside cpu_s, their steps are not in steps.
+        "start_up_periods": (summary.get("start_up") or {}).get("periods", ""),
+        "start_up_steps": (summary.get("start_up") or {}).get("steps", ""),
+        "start_up_wall_s": round((summary.get("start_up") or {}).get("wall_s", 0.0), 3),
     }
 
 

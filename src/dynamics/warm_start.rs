@@ -37,11 +37,15 @@
 //! `[solver] start_up_periods` periods). The run itself then starts from that state with no
 //! replacement, so its periodicity test reads every period from the first; the start-up
 //! periods are reported as such (the run's JSON `start_up`, with their steps and wall time).
+//! With Radau the start-up's integrator starts, and restarts after each balance, with a first
+//! step of [`START_UP_INITIAL_STEP`] of the period instead of its own, far shorter one.
 //!
 //! [`MemoryKernel::periodic_states`]: crate::physics::fluid::unsteady::MemoryKernel::periodic_states
 use crate::dynamics::driver::observers::Observer;
 use crate::dynamics::driver::period_map::JumpKind;
-use crate::dynamics::driver::{DynamicsError, Integrator, StartUp, THRUST_SUBSAMPLES};
+use crate::dynamics::driver::{
+    DynamicsError, IntegrationMethod, Integrator, StartUp, THRUST_SUBSAMPLES,
+};
 use crate::dynamics::layout::Layout;
 use crate::dynamics::rod::RodModel;
 use crate::dynamics::setup::DynamicsSetup;
@@ -203,6 +207,18 @@ pub const START_UP_RTOL: f64 = 1e-3;
 /// start-up: a fifth of the periodicity test's 1e-2 on the displacement per period.
 pub const SETTLED_CHANGE: f64 = 2e-3;
 
+/// The first step of a Radau start-up integration and of its restarts after every balance, as
+/// a fraction of the period (Radau's own: 1e-6 of the sub-sample interval, 6e-9 of the
+/// period). Measured on the Fig. 9 swimmer and the Table 1 sheet (32 elements, runs at rtol
+/// 1e-6): Radau's start-up steps 366 and 823 with its own, 332 and 782 with 1e-3, the same
+/// periods and speed changes to two digits. IDA keeps its own (1e-3 of the output interval,
+/// limited by y'): 1e-3 of the period gave 1148 and 2330 steps against 1176 and 2375, inside
+/// the scatter of its balances at rtol 1e-3, and took the shipped Table 1 scene's start-up from
+/// 8 to 10 periods. The restart still costs: a balance changes the state, and the first frame
+/// interval after it takes 13 to 30 Radau steps against 2 to 5 later in the period whatever the
+/// first step (README "The start-up's cost").
+pub const START_UP_INITIAL_STEP: f64 = 1e-3;
+
 /// The start state after the start-up periods (module doc, "Settling"), and their cost; None
 /// when `setup.start_up_periods` is 0, the period map does not apply, or the run is shorter
 /// than two periods (it has no periodicity test to shorten, and a short check run should not
@@ -229,6 +245,10 @@ pub fn settle(
     settings.progress = false;
     let mut run = Integrator::new(setup.build_model(), settings.clone())
         .with_start_state(0.0, &warm.state)
+        .with_initial_step(
+            (settings.method == IntegrationMethod::Radau5)
+                .then_some(START_UP_INITIAL_STEP * setup.period),
+        )
         .with_field(field)
         .with_interrupt(interrupted)
         .with_period_map(Some(schedule))

@@ -223,6 +223,8 @@ pub struct Integrator<'a> {
     interrupted: &'a dyn Fn() -> bool,
     period_map: Option<PeriodMapSettings>,
     start_up: Option<StartUp>,
+    /// The solver's first step at the start and after every restart, s (None: its own).
+    initial_step: Option<f64>,
 }
 
 fn no_field(_t: f64) -> [f64; 2] {
@@ -251,6 +253,7 @@ impl<'a> Integrator<'a> {
             interrupted: &never,
             period_map: None,
             start_up: None,
+            initial_step: None,
         }
     }
 
@@ -299,6 +302,15 @@ impl<'a> Integrator<'a> {
         self
     }
 
+    /// The solver's first step, s, at the start and at every restart after a jump of the state
+    /// (IDA keeps IDASetInitStep's value across IDAReInit, Radau its `initial_step` option);
+    /// `None`: the solver's own choice (IDA 1e-3 of the first output interval, limited by
+    /// y'; Radau 1e-6 of it).
+    pub fn with_initial_step(mut self, step: Option<f64>) -> Integrator<'a> {
+        self.initial_step = step;
+        self
+    }
+
     /// The start state comes from `start_up`'s periods: their cost goes into the report.
     pub fn with_start_up(mut self, start_up: Option<StartUp>) -> Integrator<'a> {
         self.start_up = start_up;
@@ -334,12 +346,13 @@ impl<'a> Integrator<'a> {
             interrupted,
             period_map,
             start_up,
+            initial_step,
         } = self;
         let mut period_map = period_map.map(|p| {
             let atol = atol_vector(&model, settings.atol, settings.time_scale);
             period_map::PeriodMap::new(p, &model.layout, start.t0, settings.rtol, &atol)
         });
-        let (solver, warnings) = start_solver(model, &settings, &start, interrupted)?;
+        let (solver, warnings) = start_solver(model, &settings, &start, initial_step, interrupted)?;
         if let Some(map) = period_map.as_mut() {
             // The start is the first state of the sequence (period 0: never a jump).
             let model = &solver.problem().rod.model;
@@ -401,12 +414,13 @@ impl<'a> Integrator<'a> {
     }
 }
 
-/// The integrator set up at the start (IDA or Radau, `settings.method`) from consistent initial
-/// conditions; the warnings of IDACalcIC.
+/// The integrator set up at the start (IDA or Radau, `settings.method`, its first step
+/// `initial_step` when given) from consistent initial conditions; the warnings of IDACalcIC.
 fn start_solver<'a>(
     mut model: RodModel,
     settings: &IntegrationSettings,
     start: &Start,
+    initial_step: Option<f64>,
     interrupted: &'a dyn Fn() -> bool,
 ) -> Result<(Box<dyn TimeStepper<'a> + 'a>, Vec<String>), DynamicsError> {
     let t0 = start.t0;
@@ -424,7 +438,8 @@ fn start_solver<'a>(
             DynamicsError::Setup("consistent initial conditions: singular system".into())
         })?;
     if settings.method == IntegrationMethod::Radau5 {
-        let opts = radau_options(&mut model, settings);
+        let mut opts = radau_options(&mut model, settings);
+        opts.initial_step = initial_step.or(opts.initial_step);
         let problem = Watched {
             rod: RodProblem { model },
             interrupted,
@@ -434,7 +449,8 @@ fn start_solver<'a>(
             .map_err(|source| DynamicsError::Radau { t: t0, source })?;
         return Ok((Box::new(radau), Vec::new()));
     }
-    let opts = ida_options(&mut model, settings);
+    let mut opts = ida_options(&mut model, settings);
+    opts.init_step = initial_step.or(opts.init_step);
     let ida_err = |source: IdaError| DynamicsError::Ida { t: t0, source };
     let problem = Watched {
         rod: RodProblem { model },
