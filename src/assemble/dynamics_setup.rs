@@ -544,14 +544,8 @@ fn unsteady_fluid(
     )
     .map_err(kernel_err)?;
     let normal = section.kernel(normal);
-    let tangential = MemoryKernel::fit_on_poles(
-        &|w| blade.tangential(w),
-        (sub_xi.xi_t, 0.0),
-        (lo, hi),
-        FitRows::RelativeToMagnitude,
-        poles,
-    )
-    .map_err(kernel_err)?;
+    let tangential = MemoryKernel::tangential_on_poles(&blade, sub_xi.xi_t, (lo, hi), poles)
+        .map_err(kernel_err)?;
     let errors = [
         normal.max_relative_error(&normal_target, 200),
         tangential.max_relative_error(&|w| blade.tangential(w), 200),

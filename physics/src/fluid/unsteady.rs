@@ -372,7 +372,23 @@ impl MemoryKernel {
         low: f64,
         high: f64,
     ) -> Result<MemoryKernel, KernelError> {
-        Self::fit(&|w| blade.tangential(w), drag, 0.0, low, high)
+        Self::tangential_on_poles(blade, drag, (low, high), PoleGrid::default())
+    }
+
+    /// [`Self::tangential`] on the candidate poles of `poles`.
+    pub fn tangential_on_poles(
+        blade: &BladeImpedance,
+        drag: f64,
+        (low, high): (f64, f64),
+        poles: PoleGrid,
+    ) -> Result<MemoryKernel, KernelError> {
+        Self::fit_on_poles(
+            &|w| blade.tangential(w),
+            (drag, 0.0),
+            (low, high),
+            FitRows::RelativeToMagnitude,
+            poles,
+        )
     }
 
     /// The kernel's impedance at w.
